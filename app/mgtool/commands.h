@@ -1,0 +1,14 @@
+#pragma once
+// Sub-commands of mgtool. Each registers its options on the CLI11 app and returns the action
+// to run when it was chosen; the action returns the process exit status.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace mgtool {
+
+using Action = std::function<int()>;
+
+Action add_info_command(CLI::App& app);
+
+}  // namespace mgtool

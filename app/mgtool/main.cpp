@@ -1,0 +1,30 @@
+// mgtool: everything Motion Graph Studio does, headless.
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "app/mgtool/commands.h"
+#include "core/base/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mgtool: Motion Graph Studio on the command line"};
+  app.require_subcommand(1);
+  std::vector<std::pair<std::string, mgtool::Action>> commands;
+  commands.emplace_back("info", mgtool::add_info_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, action] : commands)
+      if (app.got_subcommand(sub)) return action();
+  } catch (const mg::ParseError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

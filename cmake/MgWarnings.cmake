@@ -1,0 +1,13 @@
+# Project-wide compile options: warnings, warnings-as-errors and sanitizers.
+add_library(mg_options INTERFACE)
+target_compile_options(mg_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+if(MG_WERROR)
+  target_compile_options(mg_options INTERFACE -Werror)
+endif()
+if(MG_SANITIZE)
+  target_compile_options(mg_options INTERFACE -fsanitize=${MG_SANITIZE} -fno-omit-frame-pointer
+                         -fno-sanitize-recover=all)
+  target_link_options(mg_options INTERFACE -fsanitize=${MG_SANITIZE})
+endif()
