@@ -146,6 +146,7 @@ void Tokenizer::skip_blanks() {
 
 std::string_view Tokenizer::next() {
   skip_blanks();
+  if (pos_ >= text_.size()) return {};  // keep the line of the last token for errors at the end
   token_line_ = line_;
   const std::size_t start = pos_;
   while (pos_ < text_.size() && !is_blank(text_[pos_]) && text_[pos_] != '\n') ++pos_;

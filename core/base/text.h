@@ -52,7 +52,7 @@ class Tokenizer {
   /// Returns an empty view at the end of the text.
   std::string_view next();
   std::string_view peek();
-  /// Line of the last token returned by next() (or of the end of the text).
+  /// Line of the last token returned by next() (at the end of the text: of the last token).
   std::int64_t line() const { return token_line_; }
   bool at_end();
   /// Bytes not consumed yet (used to bound allocations against what the text can hold).

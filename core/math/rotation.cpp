@@ -72,8 +72,9 @@ std::optional<EulerOrder> parse_axis_order(std::string_view s) {
 }
 
 double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const double d = std::abs(a.normalized().dot(b.normalized()));
-  return 2.0 * std::acos(std::min(1.0, d));
+  // atan2 form: accurate for tiny angles, where acos of the dot product loses half the digits.
+  const Eigen::Quaterniond d = a.normalized().conjugate() * b.normalized();
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
 }  // namespace mg

@@ -35,6 +35,10 @@ std::optional<EulerOrder> parse_axis_order(std::string_view s);
 
 /// Acclaim reads "XYZ" as X applied first: the outermost-first order is the reverse.
 inline EulerOrder acclaim_order(const EulerOrder& written) { return {written[2], written[1], written[0]}; }
+/// Acclaim rotation: angles (radians) in the written order, the first written applied first.
+inline Eigen::Quaterniond acclaim_rotation(const EulerOrder& written, const Eigen::Vector3d& angles) {
+  return euler_to_quat(acclaim_order(written), Eigen::Vector3d(angles[2], angles[1], angles[0]));
+}
 
 /// Smallest angle (radians) between two orientations.
 double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);

@@ -19,7 +19,7 @@ struct RawBone {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
   double length = 0;
   Eigen::Vector3d axis_angles = Eigen::Vector3d::Zero();
-  EulerOrder axis_order{Axis::Z, Axis::Y, Axis::X};
+  EulerOrder axis_order{Axis::X, Axis::Y, Axis::Z};  ///< as written
   std::vector<AcclaimDof> dofs;
   std::int64_t line = 0;
 };
@@ -73,7 +73,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
   AsfData out;
   double length_factor = 1.0;
   std::vector<AcclaimDof> root_dofs;
-  EulerOrder root_axis{Axis::Z, Axis::Y, Axis::X};
+  EulerOrder root_axis{Axis::X, Axis::Y, Axis::Z};  // as written
   Eigen::Vector3d root_orientation = Eigen::Vector3d::Zero();
   std::vector<RawBone> bones;
   std::vector<std::pair<std::string, std::string>> edges;  // parent, child
@@ -117,7 +117,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
       } else if (key == "axis") {
         const auto o = tok.size() > 1 ? parse_axis_order(tok[1]) : std::nullopt;
         if (!o) fail("expected an axis order such as XYZ after 'axis'");
-        root_axis = acclaim_order(*o);
+        root_axis = *o;
       } else if (key == "orientation") {
         if (tok.size() < 4) fail("expected three orientation angles");
         for (int a = 0; a < 3; ++a) root_orientation[a] = num(tok[static_cast<std::size_t>(a) + 1], "an orientation angle");
@@ -148,7 +148,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
           for (int a = 0; a < 3; ++a) bone->axis_angles[a] = num(tok[static_cast<std::size_t>(a) + 1], "an axis angle");
           const auto o = parse_axis_order(tok[4]);
           if (!o) fail("expected an axis order such as XYZ");
-          bone->axis_order = acclaim_order(*o);
+          bone->axis_order = *o;
         } else if (key == "dof") {
           for (std::size_t i = 1; i < tok.size(); ++i) {
             const auto d = parse_dof(tok[i]);
@@ -197,7 +197,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
   }
   sk.joints.push_back(root);
   AsfBone root_bone;
-  root_bone.axis = euler_to_quat(root_axis, root_orientation * deg);
+  root_bone.axis = acclaim_rotation(root_axis, root_orientation * deg);
   root_bone.dofs = root_dofs;
   out.bones.push_back(root_bone);
 
@@ -208,44 +208,58 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
     kids[p].push_back(c);
   }
   std::vector<bool> placed(bones.size(), false);
-  std::vector<std::pair<std::string, int>> queue{{"root", 0}};  // bone name, its joint index
-  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-    const auto [pname, pjoint] = queue[qi];
-    const auto it = kids.find(pname);
-    const bool has_kids = it != kids.end() && !it->second.empty();
-    const RawBone* pb = pname == "root" ? nullptr : &bones[by_name[pname]];
-    const Eigen::Vector3d tip = pb ? Eigen::Vector3d(pb->direction.normalized() * pb->length * out.metres_per_unit)
-                                   : Eigen::Vector3d::Zero();
-    if (!has_kids) {
-      if (pb) {
-        Joint end;
-        end.name = pb->name + "_End";
-        end.parent = pjoint;
-        end.offset = tip;
-        end.end_site = true;
-        sk.joints.push_back(end);
-        out.bones.emplace_back();
-      }
-      continue;
+  // Depth-first, children in hierarchy order: the joint order a BVH export of it has too.
+  // A joint is created when its bone is taken off the stack; its end site follows at once.
+  struct Pending {
+    std::string bone;
+    int parent_joint;
+  };
+  std::vector<Pending> stack;
+  auto push_children = [&](const std::string& bone, int joint) {
+    const auto it = kids.find(bone);
+    if (it == kids.end()) return false;
+    for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) stack.push_back({*c, joint});
+    return !it->second.empty();
+  };
+  push_children("root", 0);
+  while (!stack.empty()) {
+    const Pending cur = stack.back();
+    stack.pop_back();
+    const std::size_t bi = by_name[cur.bone];
+    if (placed[bi]) fail(fmt::format("bone '{}' has two parents or lies on a cycle", cur.bone));
+    placed[bi] = true;
+    const RawBone& b = bones[bi];
+    if (b.direction.norm() < 1e-12 && b.length > 0)
+      throw ParseError(file, FileLocation::at_line(b.line), "bone '" + b.name + "' has a zero direction");
+    const int parent_bone_joint = cur.parent_joint;
+    // The joint sits at the tip of the parent bone (the root's children start at the root).
+    const std::string& parent_name = sk.joints[static_cast<std::size_t>(parent_bone_joint)].name;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    if (parent_bone_joint != 0) {
+      const RawBone& pb = bones[by_name[parent_name]];
+      offset = pb.length > 0 ? Eigen::Vector3d(pb.direction.normalized() * pb.length * out.metres_per_unit)
+                             : Eigen::Vector3d::Zero();
     }
-    for (const std::string& cname : it->second) {
-      const std::size_t bi = by_name[cname];
-      if (placed[bi]) fail(fmt::format("bone '{}' has two parents or lies on a cycle", cname));
-      placed[bi] = true;
-      const RawBone& b = bones[bi];
-      if (b.direction.norm() < 1e-12 && b.length > 0)
-        throw ParseError(file, FileLocation::at_line(b.line), "bone '" + b.name + "' has a zero direction");
-      Joint j;
-      j.name = b.name;
-      j.parent = pjoint;
-      j.offset = tip;
-      j.channels = {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
-      sk.joints.push_back(j);
-      AsfBone ab;
-      ab.axis = euler_to_quat(b.axis_order, b.axis_angles * deg);
-      ab.dofs = b.dofs;
-      out.bones.push_back(ab);
-      queue.emplace_back(cname, sk.size() - 1);
+    Joint j;
+    j.name = b.name;
+    j.parent = parent_bone_joint;
+    j.offset = offset;
+    j.channels = {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
+    sk.joints.push_back(j);
+    AsfBone ab;
+    ab.axis = acclaim_rotation(b.axis_order, b.axis_angles * deg);
+    ab.dofs = b.dofs;
+    out.bones.push_back(ab);
+    const int joint = sk.size() - 1;
+    if (!push_children(b.name, joint)) {
+      Joint end;
+      end.name = b.name + "_End";
+      end.parent = joint;
+      end.offset = b.length > 0 ? Eigen::Vector3d(b.direction.normalized() * b.length * out.metres_per_unit)
+                                : Eigen::Vector3d::Zero();
+      end.end_site = true;
+      sk.joints.push_back(end);
+      out.bones.emplace_back();
     }
   }
   return out;

@@ -140,15 +140,18 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
 
   p.expect_keyword("Frames:");
   const double frames_d = p.number("the frame count");
+  const std::int64_t frames_line = p.tok.line();
   if (frames_d < 0 || frames_d != std::floor(frames_d)) p.fail("the frame count must be a whole number >= 0");
   p.expect_keyword("Frame");
   p.expect_keyword("Time:");
   const double frame_time = p.number("the frame time");
   if (!(frame_time > 1e-6 && frame_time < 10.0)) p.fail(fmt::format("frame time {} s is not plausible (expected 1e-6 to 10 s)", frame_time));
-  // Each value takes at least two bytes ("0 "): a claim beyond that cannot be honoured.
-  const double needed = frames_d * std::max(1, total_channels) * 2.0;
-  if (needed > static_cast<double>(p.tok.remaining()) + 2.0)
-    p.fail(fmt::format("the header claims {} frames of {} channels, more than the file holds", frames_d, total_channels));
+  // Each value takes at least two bytes ("0 "): a claim beyond that cannot be honoured, and is
+  // refused before anything is allocated.
+  const double needed = frames_d * total_channels * 2.0 - 1.0;
+  if (needed > static_cast<double>(p.tok.remaining()))
+    throw ParseError(file, FileLocation::at_line(frames_line),
+                     fmt::format("the header claims {} frames of {} channels, more than the file holds", frames_d, total_channels));
   const int frames = static_cast<int>(frames_d);
 
   Unit unit{1.0, "given"};

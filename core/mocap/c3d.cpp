@@ -24,7 +24,7 @@ class Bytes {
   }
   void need(std::size_t at, std::size_t len, const char* what) const {
     if (at > n_ || len > n_ - at)
-      fail(std::min(at, n_), fmt::format("file ends inside {} (needs {} bytes at offset {}, file has {})", what, len, at, n_));
+      fail(n_, fmt::format("file ends inside {} (needs {} bytes at offset {}, file has {})", what, len, at, n_));
   }
   std::uint8_t u8(std::size_t at) const { need(at, 1, "a byte"); return d_[at]; }
   std::int8_t i8(std::size_t at) const { return static_cast<std::int8_t>(u8(at)); }

@@ -62,18 +62,18 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
     const auto comps = text::split_csv(line);
     if (comps.size() < 2 || !text::iequals(comps[0], "Frame"))
       fail("expected the component line to start with 'Frame,Sub Frame'");
-    if (!lines.next(line)) fail("file ends after the component line, expected the units line");
-    const auto units = text::split_csv(line);
     const std::size_t ncols = comps.size();
-
     const bool traj = text::iequals(title, "Trajectories");
     const bool dev = text::iequals(title, "Devices");
+    if (traj && out.has_trajectories) fail("a second Trajectories section");
+    if (traj && (ncols - 2) % 3 != 0) fail(fmt::format("expected X,Y,Z triples after 'Frame,Sub Frame', found {} columns", ncols - 2));
+    if (!lines.next(line)) fail("file ends after the component line, expected the units line");
+    const auto units = text::split_csv(line);
+
     MarkerSet ms;
     NexusDevices devices;
     double to_m = 1e-3;
     if (traj) {
-      if (out.has_trajectories) fail("a second Trajectories section");
-      if ((ncols - 2) % 3 != 0) fail(fmt::format("expected X,Y,Z triples after 'Frame,Sub Frame', found {} columns", ncols - 2));
       for (std::size_t c = 2; c < ncols; c += 3) {
         std::string n = c < names.size() ? text::sanitize_utf8(names[c]) : std::string();
         if (n.empty()) n = fmt::format("M{:03}", (c - 2) / 3 + 1);

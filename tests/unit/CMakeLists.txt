@@ -1,1 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(mg_test_support INTERFACE)
+target_include_directories(mg_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mg_test_support INTERFACE
+  MG_SHARED_DATA_DIR="${MG_SHARED_DIR}/data"
+  MG_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
+
+# One executable for the core tests keeps link time low; tests are listed per case in CTest.
+add_executable(mg_core_tests
+  test_text.cpp test_rotation.cpp test_bvh.cpp test_asf_amc.cpp test_c3d.cpp test_nexus_csv.cpp
+  test_accel_csv.cpp test_manifest.cpp test_hdm05_agreement.cpp test_hostile_input.cpp)
+target_link_libraries(mg_core_tests PRIVATE mg_database mg_test_support GTest::gtest_main GTest::gmock mg_options)
+gtest_discover_tests(mg_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS core)
+
+add_executable(mg_mgtool_tests test_mgtool.cpp)
+target_link_libraries(mg_mgtool_tests PRIVATE mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json mg_options)
+target_compile_definitions(mg_mgtool_tests PRIVATE MGTOOL_PATH="$<TARGET_FILE:mgtool>")
+add_dependencies(mg_mgtool_tests mgtool)
+gtest_discover_tests(mg_mgtool_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)

@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include "core/base/error.h"
+#include "core/base/text.h"
+
+namespace mg::text {
+
+TEST(Text, NumbersAreStrictAndFinite) {
+  EXPECT_EQ(to_double(" 1.5 "), 1.5);
+  EXPECT_EQ(to_double("+2e3"), 2000.0);
+  EXPECT_EQ(to_double("-7.80787"), -7.80787);
+  EXPECT_FALSE(to_double("1.5x"));
+  EXPECT_FALSE(to_double(""));
+  EXPECT_FALSE(to_double("nan"));
+  EXPECT_FALSE(to_double("inf"));
+  EXPECT_FALSE(to_double("1e999"));
+  EXPECT_EQ(to_int("2925"), 2925);
+  EXPECT_FALSE(to_int("29.5"));
+}
+
+TEST(Text, LinesHandleLfCrlfAndCr) {
+  LineReader r("a\r\nb\nc\rd");
+  std::string_view l;
+  std::vector<std::string> got;
+  while (r.next(l)) got.emplace_back(l);
+  EXPECT_EQ(got, (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_EQ(r.line_number(), 4);
+}
+
+TEST(Text, CsvQuotesAndBlanks) {
+  EXPECT_EQ(split_csv("a, \"b,c\" ,\"d\"\"e\",\r"), (std::vector<std::string>{"a", "b,c", "d\"e", ""}));
+  EXPECT_EQ(split_csv(",,UTD:head,,").size(), 5u);
+}
+
+TEST(Text, TokenizerTracksLines) {
+  Tokenizer t("A B\n\n C\r\nD");
+  EXPECT_EQ(t.next(), "A");
+  EXPECT_EQ(t.line(), 1);
+  EXPECT_EQ(t.next(), "B");
+  EXPECT_EQ(t.next(), "C");
+  EXPECT_EQ(t.line(), 3);
+  EXPECT_EQ(t.next(), "D");
+  EXPECT_EQ(t.line(), 4);
+  EXPECT_TRUE(t.at_end());
+  EXPECT_EQ(t.next(), "");
+}
+
+TEST(Text, SanitizeReplacesInvalidUtf8) {
+  EXPECT_EQ(sanitize_utf8("Gr\xC3\xBC\xC3\x9F"), "Gr\xC3\xBC\xC3\x9F");
+  EXPECT_EQ(sanitize_utf8("a\xFF\xC3z"), "a??z");
+  EXPECT_EQ(sanitize_utf8(std::string("a\0b", 3)), "a?b");
+}
+
+TEST(Errors, ParseErrorNamesFileAndPlace) {
+  EXPECT_STREQ(ParseError("x.bvh", FileLocation::at_line(12), "expected OFFSET").what(), "x.bvh:line 12: expected OFFSET");
+  EXPECT_STREQ(ParseError("y.c3d", FileLocation::at_byte(512), "bad").what(), "y.c3d:byte 512: bad");
+  EXPECT_STREQ(ParseError("z", {}, "file not found").what(), "z: file not found");
+}
+
+}  // namespace mg::text
