@@ -28,6 +28,7 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_subdirectory(core)
 if(MG_BUILD_GUI)
+  include(MgGui)
   add_subdirectory(editor)
 endif()
 add_subdirectory(app)

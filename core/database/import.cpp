@@ -160,6 +160,7 @@ Take import_take(const std::filesystem::path& path, const ImportOptions& options
     case FileFormat::c3d: {
       C3dData d = read_c3d(path);
       take.first_frame = d.markers.first_frame;
+      take.metadata["up_axis"] = d.up_axis + (d.up_axis_from_data ? " (from the markers; the file says otherwise)" : "");
       take.markers = std::move(d.markers);
       break;
     }

@@ -1,5 +1,6 @@
 #include "core/mocap/c3d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fmt/format.h>
@@ -134,6 +135,55 @@ void read_parameters(const Bytes& b, std::size_t start, std::size_t end, C3dData
   }
 }
 
+// Mean over frames of the extent of the marker cloud along each axis, from the 10th to the 90th
+// percentile so that a few far markers (a reference marker on the floor, a club) do not count.
+Eigen::Vector3d mean_extent(const MarkerSet& ms) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  const int step = std::max(1, ms.frames / 200);
+  std::vector<double> v[3];
+  for (int f = 0; f < ms.frames; f += step) {
+    for (auto& a : v) a.clear();
+    for (int m = 0; m < ms.markers(); ++m) {
+      if (!ms.valid(f, m)) continue;
+      for (int k = 0; k < 3; ++k) v[k].push_back(ms.at(f, m)[k]);
+    }
+    if (v[0].size() < 5) continue;
+    for (int k = 0; k < 3; ++k) {
+      std::sort(v[k].begin(), v[k].end());
+      const std::size_t lo = v[k].size() / 10, hi = v[k].size() - 1 - v[k].size() / 10;
+      sum[k] += v[k][hi] - v[k][lo];
+    }
+    ++n;
+  }
+  return n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Zero();
+}
+
+// The file's up axis, unless the markers say clearly otherwise: a standing or moving person is
+// taller than wide, so along the true vertical the cloud's extent is the largest. Some exports
+// (the GEARS golf files) declare +Z but store Y up.
+std::string choose_up_axis(const MarkerSet& ms, const std::string& declared, bool& from_data) {
+  from_data = false;
+  const Eigen::Vector3d e = mean_extent(ms);
+  int best = 0;
+  e.maxCoeff(&best);
+  const int decl = declared[1] - 'X';
+  if (e[best] > 0 && e[decl] < 0.6 * e[best]) {
+    from_data = true;
+    return std::string("+") + static_cast<char>('X' + best);
+  }
+  return declared;
+}
+
+Eigen::Vector3d to_y_up(const Eigen::Vector3d& p, const std::string& up) {
+  if (up == "+Z") return z_up_to_y_up(p);
+  if (up == "-Z") return {p.x(), -p.z(), p.y()};
+  if (up == "-Y") return {p.x(), -p.y(), -p.z()};
+  if (up == "+X") return {-p.y(), p.x(), p.z()};
+  if (up == "-X") return {p.y(), -p.x(), p.z()};
+  return p;  // +Y
+}
+
 const C3dParameter* find(const C3dData& d, const char* key) {
   const auto it = d.parameters.find(key);
   return it == d.parameters.end() ? nullptr : &it->second;
@@ -206,8 +256,9 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   const auto unit_m = length_unit_metres(out.point_units);
   if (!unit_m) b.fail(pstart, fmt::format("POINT:UNITS '{}' is not a length unit", out.point_units));
   std::string up = "+Z";
-  if (auto y = string(out, "POINT:Y_SCREEN")) up = upper(*y);
-
+  if (auto y = string(out, "POINT:Y_SCREEN"); y && y->size() == 2 && (y->front() == '+' || y->front() == '-') &&
+                                                    (upper(*y)[1] >= 'X' && upper(*y)[1] <= 'Z'))
+    up = upper(*y);
   // Bound everything by what the file holds before allocating.
   const std::size_t word = out.float_storage ? 4 : 2;
   const std::size_t frame_bytes = (points * 4 + analog_per_frame) * word;
@@ -242,13 +293,12 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
       // raw word; with float storage its value truncated to a 16-bit integer.
       const double residual = out.float_storage ? v[3] : static_cast<double>(b.i16(at + 3 * word));
       if (residual < 0 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) continue;
-      Eigen::Vector3d p(v[0] * to_m, v[1] * to_m, v[2] * to_m);
-      if (up == "+Z") p = z_up_to_y_up(p);
-      else if (up == "-Z") p = Eigen::Vector3d(p.x(), -p.z(), p.y());
-      else if (up == "-Y") p = Eigen::Vector3d(p.x(), -p.y(), -p.z());
-      ms.at(static_cast<int>(f), static_cast<int>(m)) = p;
+      ms.at(static_cast<int>(f), static_cast<int>(m)) = Eigen::Vector3d(v[0] * to_m, v[1] * to_m, v[2] * to_m);
     }
   }
+  out.up_axis = choose_up_axis(ms, up, out.up_axis_from_data);
+  for (auto& p : ms.positions)
+    if (!std::isnan(p.x())) p = to_y_up(p, out.up_axis);
   return out;
 }
 

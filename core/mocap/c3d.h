@@ -2,7 +2,8 @@
 // C3D (www.c3d.org) marker files. Hand-written because Debian ships no C3D library; the reader
 // needs bounded memory and byte offsets in its errors. Reads Intel, DEC (VAX floats) and MIPS
 // (big-endian) files, float and integer storage; marker samples with a negative residual are
-// gaps. Points are converted to metres (POINT:UNITS) and to Y up (POINT:Y_SCREEN, default +Z).
+// gaps. Points are converted to metres (POINT:UNITS) and to Y up: the up axis is the file's
+// POINT:Y_SCREEN (default +Z) unless the markers clearly disagree (see up_axis_from_data).
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -30,6 +31,8 @@ struct C3dData {
   bool float_storage = true;
   double point_scale = 1.0;
   std::string point_units = "mm";
+  std::string up_axis = "+Z";      ///< the source axis that was turned to +Y
+  bool up_axis_from_data = false;  ///< POINT:Y_SCREEN was overruled by the marker cloud's shape
   int analog_channels = 0;
   double analog_rate_hz = 0.0;
   std::map<std::string, C3dParameter> parameters;  ///< key "GROUP:NAME", upper case

@@ -1,0 +1,5 @@
+add_executable(mgstudio main.cpp)
+target_link_libraries(mgstudio PRIVATE mg_editor mg_options)
+target_compile_definitions(mgstudio PRIVATE MG_VERSION="${PROJECT_VERSION}")
+vtk_module_autoinit(TARGETS mgstudio MODULES ${VTK_LIBRARIES})
+install(TARGETS mgstudio RUNTIME DESTINATION bin)

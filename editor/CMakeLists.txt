@@ -1,0 +1,17 @@
+# Qt 6 Widgets + VTK. VTK's own Qt module is Qt 5 only on Debian, so the viewport hosts a
+# vtkGenericOpenGLRenderWindow in a QOpenGLWidget itself (docs/vtk-in-qt6.md in ../shared).
+# Qt and VTK are found in the top-level CMakeLists.txt (cmake/MgGui.cmake).
+set(CMAKE_AUTOMOC ON)
+
+add_library(mg_editor STATIC
+  viewport/vtk_viewport.cpp viewport/vtk_viewport.h viewport/gl_setup.cpp viewport/gl_setup.h
+  viewport/take_scene.cpp viewport/take_scene.h
+  jobs/load_take_job.cpp jobs/load_take_job.h
+  main_window.cpp main_window.h)
+target_include_directories(mg_editor PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mg_editor
+  PUBLIC mg_database Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Concurrent ${VTK_LIBRARIES}
+  PRIVATE mg_options)
+target_compile_definitions(mg_editor PUBLIC QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_NO_FOREACH
+                                            QT_NO_URL_CAST_FROM_STRING QT_DISABLE_DEPRECATED_BEFORE=0x060000)
+vtk_module_autoinit(TARGETS mg_editor MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,60 @@
+#pragma once
+// Turns a Take into VTK actors: bones (tubes) and joints (spheres) of a skeletal motion,
+// markers (spheres) of a marker set, on a ground grid. set_frame() moves them; nothing else
+// is rebuilt during playback.
+#include <Eigen/Core>
+#include <vector>
+
+#include <vtkNew.h>
+#include <vtkSmartPointer.h>
+
+#include "core/database/take.h"
+
+class vtkActor;
+class vtkPoints;
+class vtkPolyData;
+class vtkRenderer;
+
+namespace mg::editor {
+
+class TakeScene {
+ public:
+  explicit TakeScene(vtkRenderer* renderer);
+  ~TakeScene();
+  TakeScene(const TakeScene&) = delete;
+  TakeScene& operator=(const TakeScene&) = delete;
+
+  /// Shows a take (replacing the previous one) and frames the camera on its whole motion.
+  void set_take(const Take& take);
+  void clear();
+  void set_frame(int frame);
+  int frames() const { return frames_; }
+  int frame() const { return frame_; }
+
+  /// World positions drawn in the current frame: joints (end sites included), then valid markers.
+  std::vector<Eigen::Vector3d> visible_points() const;
+  void reset_camera();
+
+  static constexpr double kBackground[3] = {0.16, 0.17, 0.20};
+
+ private:
+  void build_grid();
+  vtkRenderer* renderer_;
+  int frames_ = 0;
+  int frame_ = 0;
+  int joints_ = 0;
+  int markers_ = 0;
+  std::vector<Eigen::Vector3d> joint_positions_;   ///< frames * joints
+  std::vector<Eigen::Vector3d> marker_positions_;  ///< frames * markers (NaN gaps)
+  std::vector<std::pair<int, int>> bones_;
+  Eigen::Vector3d lo_ = Eigen::Vector3d::Zero(), hi_ = Eigen::Vector3d::Zero();
+
+  vtkSmartPointer<vtkPoints> joint_points_;
+  vtkSmartPointer<vtkPolyData> skeleton_poly_;
+  vtkSmartPointer<vtkPoints> marker_points_;
+  vtkSmartPointer<vtkPolyData> marker_poly_;
+  std::vector<vtkSmartPointer<vtkActor>> actors_;
+  vtkSmartPointer<vtkActor> grid_;
+};
+
+}  // namespace mg::editor
