@@ -51,8 +51,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(loader_, &LoadTakeJob::failed, this, [this](const QString& message, const QString&) {
     statusBar()->showMessage(tr("Could not open the file"));
     emit load_failed(message);
-    if (isVisible() && !QApplication::arguments().contains(QStringLiteral("--screenshot")))
-      QMessageBox::warning(this, tr("Open take"), message);
+    // Window-modal but not blocking: the take already open stays usable behind it.
+    if (isVisible() && !QApplication::arguments().contains(QStringLiteral("--screenshot"))) {
+      auto* box = new QMessageBox(QMessageBox::Warning, tr("Open take"), message, QMessageBox::Ok, this);
+      box->setAttribute(Qt::WA_DeleteOnClose);
+      box->open();
+    }
   });
   connect(play_, &QToolButton::clicked, this, [this]() { set_playing(!playing()); });
   connect(slider_, &QSlider::valueChanged, this, [this](int v) {

@@ -174,15 +174,21 @@ std::vector<Eigen::Vector3d> TakeScene::visible_points() const {
 
 void TakeScene::reset_camera() {
   vtkCamera* cam = renderer_->GetActiveCamera();
-  const Eigen::Vector3d centre = frames_ > 0 ? Eigen::Vector3d(0.5 * (lo_ + hi_)) : Eigen::Vector3d(0, 1, 0);
-  const double size = frames_ > 0 ? std::max((hi_ - lo_).norm(), 1.0) : 2.0;
-  // Look from the front-right and a little above, the way a supervisor stands at the volume.
-  const Eigen::Vector3d dir = Eigen::Vector3d(0.55, 0.35, 1.0).normalized();
-  const Eigen::Vector3d eye = centre + dir * size * 1.25;
+  Eigen::Vector3d lo = lo_, hi = hi_;
+  if (frames_ == 0 || (hi - lo).norm() < 1e-6) {
+    lo = Eigen::Vector3d(-0.5, 0, -0.5);
+    hi = Eigen::Vector3d(0.5, 1.8, 0.5);
+  }
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  // Look from the front-right and a little above, the way a supervisor stands at the volume;
+  // ResetCamera keeps that direction and moves back until the whole take fits.
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.45, 0.25, 1.0).normalized();
   cam->SetFocalPoint(centre.x(), centre.y(), centre.z());
-  cam->SetPosition(eye.x(), eye.y(), eye.z());
+  cam->SetPosition(centre.x() + dir.x(), centre.y() + dir.y(), centre.z() + dir.z());
   cam->SetViewUp(0, 1, 0);
   cam->SetViewAngle(30);
+  double bounds[6] = {lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z()};
+  renderer_->ResetCamera(bounds);
   renderer_->ResetCameraClippingRange();
 }
 

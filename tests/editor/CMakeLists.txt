@@ -1,1 +1,23 @@
-# GUI tests are added below.
+# GUI and rendering tests: they need an X server (run under xvfb-run, see README) and Mesa.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(mg_editor_tests test_viewport.cpp)
+target_link_libraries(mg_editor_tests PRIVATE mg_editor mg_test_support Qt6::Test GTest::gtest mg_options)
+target_compile_definitions(mg_editor_tests PRIVATE
+  MG_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
+  MG_ACTUAL_DIR="${CMAKE_CURRENT_BINARY_DIR}/actual")
+vtk_module_autoinit(TARGETS mg_editor_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(mg_editor_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
+# The Qt 5 runtime is on the machine (libvtk9.1 pulls it in) but must never be loaded by us.
+add_test(NAME mgstudio_links_no_qt5
+         COMMAND sh -c "ldd \"$<TARGET_FILE:mgstudio>\" | grep -E 'libQt5|GUISupportQt|RenderingQt' && exit 1 || exit 0")
+set_tests_properties(mgstudio_links_no_qt5 PROPERTIES LABELS gui)
+
+# The command users run to make a picture of a take.
+add_test(NAME mgstudio_screenshot_cli
+         COMMAND ${CMAKE_COMMAND} -DMGSTUDIO=$<TARGET_FILE:mgstudio> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/actual/cli_shot.png
+                 -DINPUT=${PROJECT_SOURCE_DIR}/tests/fixtures/t_pose.bvh -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_cli.cmake)
+set_tests_properties(mgstudio_screenshot_cli PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb")
