@@ -1,12 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(mg_test_support INTERFACE)
-target_include_directories(mg_test_support INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(mg_test_support INTERFACE
-  MG_SHARED_DATA_DIR="${MG_SHARED_DIR}/data"
-  MG_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
-
 # One executable for the core tests keeps link time low; tests are listed per case in CTest.
 add_executable(mg_core_tests
   test_text.cpp test_rotation.cpp test_bvh.cpp test_asf_amc.cpp test_c3d.cpp test_nexus_csv.cpp

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# One entry point for developers and CI. Each command installs what is missing first.
+#   ./build.sh studio [FILE]   build and start mgstudio (on FILE, or an empty window)
+#   ./build.sh test            build and run the whole test suite (unit, CLI, GUI under Xvfb,
+#                              then core tests and bounded fuzzing under ASan + UBSan)
+#   ./build.sh bench           build and run the reader benchmark
+#   ./build.sh build           just build the dev preset
+set -euo pipefail
+cd "$(dirname "$0")"
+cmd="${1:-build}"
+[ $# -gt 0 ] && shift
+
+jobs="$(nproc)"
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON   # warnings are errors in CI
+export CCACHE_DIR="${CCACHE_DIR:-$PWD/build/.ccache}"
+
+configure_and_build() {  # preset [targets...]
+  local preset="$1"; shift
+  cmake --preset "$preset" -DMG_WERROR="$werror" > "build/configure-$preset.log" 2>&1 \
+    || { cat "build/configure-$preset.log"; exit 1; }
+  cmake --build --preset "$preset" -j "$jobs" "$@"
+}
+
+packaging/install-deps.sh
+mkdir -p build
+case "$cmd" in
+  build)
+    configure_and_build dev ;;
+  studio)
+    configure_and_build dev --target mgstudio
+    exec build/dev/app/mgstudio/mgstudio "$@" ;;
+  test)
+    configure_and_build dev
+    # GUI tests need an X server: one Xvfb for the whole run.
+    xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset dev
+    configure_and_build asan
+    ctest --preset asan ;;
+  bench)
+    configure_and_build dev --target bench_readers
+    build/dev/tests/bench/bench_readers "$@" ;;
+  *)
+    echo "usage: ./build.sh studio [FILE] | test | bench | build" >&2
+    exit 2 ;;
+esac

@@ -1,0 +1,17 @@
+// libFuzzer target: any input must be read or refused with a ParseError; anything else
+// (a crash, a sanitizer report, another exception) is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "core/base/error.h"
+#include "core/database/manifest.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    (void)mg::parse_manifest(text, "fuzz.csv", "/nonexistent");
+  } catch (const mg::ParseError&) {
+  }
+  return 0;
+}
