@@ -2,7 +2,8 @@
 add_library(mg_options INTERFACE)
 target_compile_options(mg_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+  -Woverloaded-virtual -Wimplicit-fallthrough)
+# Not -Wnull-dereference: GCC 12 reports false positives inside inlined libstdc++ (via CLI11) at -O2.
 if(MG_WERROR)
   target_compile_options(mg_options INTERFACE -Werror)
 endif()

@@ -215,8 +215,8 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
     int parent_joint;
   };
   std::vector<Pending> stack;
-  auto push_children = [&](const std::string& bone, int joint) {
-    const auto it = kids.find(bone);
+  auto push_children = [&](const std::string& parent_bone, int joint) {
+    const auto it = kids.find(parent_bone);
     if (it == kids.end()) return false;
     for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) stack.push_back({*c, joint});
     return !it->second.empty();

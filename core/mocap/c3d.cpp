@@ -188,6 +188,15 @@ const C3dParameter* find(const C3dData& d, const char* key) {
   const auto it = d.parameters.find(key);
   return it == d.parameters.end() ? nullptr : &it->second;
 }
+// A count stored in a 16-bit parameter: C3D writers store counts above 32767 in int16 words,
+// so a negative value is read back as unsigned. Anything that is no 16-bit whole number
+// (a float parameter with a huge value, say) is not a count: nullopt.
+std::optional<std::uint16_t> as_u16(std::optional<double> v) {
+  if (!v || !std::isfinite(*v) || *v < -32768.0 || *v > 65535.0 || *v != std::floor(*v)) return std::nullopt;
+  const double u = *v < 0 ? *v + 65536.0 : *v;
+  return static_cast<std::uint16_t>(u);
+}
+
 std::optional<double> number(const C3dData& d, const char* key) {
   const C3dParameter* p = find(d, key);
   if (!p || p->numbers.empty()) return std::nullopt;
@@ -227,22 +236,22 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   double scale = b.f32(12);
   std::size_t data_block = b.u16(16);
   double rate = b.f32(20);
-  if (auto v = number(out, "POINT:USED")) points = static_cast<std::uint16_t>(*v);
+  if (auto v = as_u16(number(out, "POINT:USED"))) points = *v;
   if (auto v = number(out, "POINT:SCALE")) scale = *v;
   if (auto v = number(out, "POINT:RATE"); v && *v > 0) rate = *v;
-  if (auto v = number(out, "POINT:DATA_START"); v && *v >= 2) data_block = static_cast<std::uint16_t>(*v);
+  if (auto v = as_u16(number(out, "POINT:DATA_START")); v && *v >= 2) data_block = *v;
   std::int64_t frames = last >= first ? last - first + 1 : 0;
-  if (auto v = number(out, "POINT:FRAMES"); v && *v > 0) frames = static_cast<std::uint16_t>(*v);
+  if (auto v = as_u16(number(out, "POINT:FRAMES")); v && *v > 0) frames = *v;
   if (const C3dParameter* s = find(out, "TRIAL:ACTUAL_START_FIELD"); s && s->numbers.size() >= 2) {
     const C3dParameter* e = find(out, "TRIAL:ACTUAL_END_FIELD");
     auto field = [](const C3dParameter* p) {
-      return static_cast<std::int64_t>(static_cast<std::uint16_t>(p->numbers[0])) |
-             static_cast<std::int64_t>(static_cast<std::uint16_t>(p->numbers[1])) << 16;
+      const auto lo = as_u16(p->numbers[0]), hi = as_u16(p->numbers[1]);
+      return static_cast<std::int64_t>(lo.value_or(0)) | static_cast<std::int64_t>(hi.value_or(0)) << 16;
     };
     first = field(s);
     if (e && e->numbers.size() >= 2 && field(e) >= first) frames = field(e) - first + 1;
   }
-  if (auto v = number(out, "ANALOG:USED")) out.analog_channels = static_cast<int>(static_cast<std::uint16_t>(*v));
+  if (auto v = as_u16(number(out, "ANALOG:USED"))) out.analog_channels = *v;
   if (auto v = number(out, "ANALOG:RATE")) out.analog_rate_hz = *v;
   if (out.analog_channels == 0 && b.u16(18) > 0) out.analog_channels = static_cast<int>(analog_per_frame / b.u16(18));
   if (!(rate > 0 && rate < 1e6)) b.fail(20, fmt::format("point rate {} Hz is not plausible", rate));

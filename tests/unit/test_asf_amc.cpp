@@ -178,8 +178,8 @@ INSTANTIATE_TEST_SUITE_P(
                       AcclaimCase{"cmu-asf-amc/131-dance.asf", "cmu-asf-amc/131_04-dance.amc", 1086},
                       AcclaimCase{"cmu-asf-amc/135-martialArts.asf", "cmu-asf-amc/135_06-martialArts.amc", 3261},
                       AcclaimCase{"hdm05/HDM_dg.asf", "hdm05/HDM_dg_06-03_03_120.amc", 202}),
-    [](const auto& info) {
-      std::string n = std::filesystem::path(info.param.amc).stem().string();
+    [](const auto& p) {
+      std::string n = std::filesystem::path(p.param.amc).stem().string();
       for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return n;
     });

@@ -101,7 +101,7 @@ TEST_P(CmuBvhTest, RoundTripIsExactToFloatPrecision) {
 
 INSTANTIATE_TEST_SUITE_P(Cmu, CmuBvhTest,
                          ::testing::Values(CmuBvh{"131_01.bvh", 994}, CmuBvh{"131_02.bvh", 1247}, CmuBvh{"131_03.bvh", 1102}),
-                         [](const auto& info) { return std::string(info.param.file).substr(0, 6); });
+                         [](const auto& p) { return std::string(p.param.file).substr(0, 6); });
 
 TEST(Bvh, AnyChannelOrderAndPartialChannels) {
   const std::string text =

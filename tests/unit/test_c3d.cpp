@@ -146,5 +146,14 @@ TEST(C3d, AbsurdFrameCountIsRefusedWithoutAllocating) {
   EXPECT_NE(error_of(bytes).find("frames its header announces"), std::string::npos) << error_of(bytes);
 }
 
+TEST(C3d, CountsAbove32767AreReadAsUnsigned) {
+  // Found by fuzz_c3d: POINT:FRAMES = -19456 as an int16 word is 46080 frames, not UB.
+  std::string bytes = test::make_c3d(two_marker_spec());
+  const auto at = bytes.find("FRAMES") + 6 + 2 + 2;
+  bytes[at] = static_cast<char>(0x00);
+  bytes[at + 1] = static_cast<char>(0xB4);  // 0xB400 = -19456
+  EXPECT_NE(error_of(bytes).find("of the 46080 frames its header announces"), std::string::npos) << error_of(bytes);
+}
+
 }  // namespace
 }  // namespace mg
