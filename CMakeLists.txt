@@ -37,6 +37,11 @@ if(MG_BUILD_TESTS OR MG_BUILD_FUZZ OR MG_BUILD_BENCH)
   add_subdirectory(tests)
 endif()
 
+install(FILES resources/mgstudio.desktop DESTINATION share/applications)
+install(FILES resources/io.github.motiongraphstudio.mgstudio.metainfo.xml DESTINATION share/metainfo)
+install(FILES resources/icons/mgstudio.svg DESTINATION share/icons/hicolor/scalable/apps)
+include(packaging/CPackConfig.cmake)
+
 message(STATUS "Motion Graph Studio ${PROJECT_VERSION}: GUI=${MG_BUILD_GUI} tests=${MG_BUILD_TESTS} "
                "bench=${MG_BUILD_BENCH} fuzz=${MG_BUILD_FUZZ} werror=${MG_WERROR} "
                "sanitize='${MG_SANITIZE}' shared=${MG_SHARED_DIR}")

@@ -12,3 +12,8 @@ if(MG_SANITIZE)
                          -fno-sanitize-recover=all)
   target_link_options(mg_options INTERFACE -fsanitize=${MG_SANITIZE})
 endif()
+if(MG_BUILD_FUZZ)
+  # Coverage instrumentation in every library, so libFuzzer is guided through the readers and
+  # not only through the small fuzz entry points.
+  target_compile_options(mg_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

@@ -2,8 +2,11 @@
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QIcon>
 #include <QImage>
+#include <QLocale>
 #include <QTimer>
+#include <QTranslator>
 #include <cstdio>
 
 #include "editor/main_window.h"
@@ -16,6 +19,10 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName(QStringLiteral("Motion Graph Studio"));
   QApplication::setOrganizationName(QStringLiteral("Motion Graph Studio"));
   QApplication::setApplicationVersion(QStringLiteral(MG_VERSION));
+  QApplication::setWindowIcon(QIcon(QStringLiteral(":/mgstudio/icon.svg")));
+  QTranslator translator;  // compiled from translations/mgstudio_<lang>.ts into :/i18n
+  if (translator.load(QLocale(), QStringLiteral("mgstudio"), QStringLiteral("_"), QStringLiteral(":/i18n")))
+    QApplication::installTranslator(&translator);
 
   QCommandLineParser cli;
   cli.setApplicationDescription(QStringLiteral("Build, inspect and test motion graphs from studio recordings."));
