@@ -15,6 +15,10 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+std::string_view strip_utf8_bom(std::string_view s) {
+  return s.substr(0, 3) == "\xEF\xBB\xBF" ? s.substr(3) : s;
+}
+
 std::optional<double> to_double(std::string_view s) {
   s = trim(s);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);

@@ -15,6 +15,8 @@ std::optional<double> to_double(std::string_view s);
 std::optional<std::int64_t> to_int(std::string_view s);
 
 std::string_view trim(std::string_view s);
+/// The text without a leading UTF-8 byte order mark (spreadsheet exports start with one).
+std::string_view strip_utf8_bom(std::string_view s);
 bool iequals(std::string_view a, std::string_view b);
 bool istarts_with(std::string_view s, std::string_view prefix);
 std::string to_lower(std::string_view s);

@@ -35,8 +35,7 @@ FileFormat detect_format(const std::filesystem::path& path, std::string_view hea
   text::LineReader r(head);
   std::string_view line;
   while (r.next(line)) {
-    std::string_view t = text::trim(line);
-    if (t.size() >= 3 && t.substr(0, 3) == "\xEF\xBB\xBF") t.remove_prefix(3);
+    const std::string_view t = text::trim(text::strip_utf8_bom(line));
     if (t.empty()) continue;
     if (text::iequals(t, "HIERARCHY")) return FileFormat::bvh;
     if (text::istarts_with(t, ":FULLY-SPECIFIED") || text::istarts_with(t, ":DEGREES") || text::istarts_with(t, ":RADIANS"))

@@ -33,13 +33,12 @@ bool looks_like_nexus_csv(std::string_view t) {
   if (!r.next(line)) return false;
   const auto cells = text::split_csv(line);
   if (cells.empty()) return false;
-  std::string first = cells[0];
-  if (first.size() >= 3 && static_cast<unsigned char>(first[0]) == 0xEF) first = first.substr(3);  // BOM
+  const std::string_view first = text::strip_utf8_bom(cells[0]);
   return text::iequals(first, "Trajectories") || text::iequals(first, "Devices");
 }
 
 NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
-  if (text_in.size() >= 3 && text_in.substr(0, 3) == "\xEF\xBB\xBF") text_in.remove_prefix(3);
+  text_in = text::strip_utf8_bom(text_in);
   text::LineReader lines(text_in);
   std::string_view line;
   auto fail = [&](const std::string& msg) {

@@ -121,7 +121,7 @@ bool looks_like_accel_csv(std::string_view t) {
 
 std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::string& file,
                                           const AccelCsvOptions& options) {
-  if (text_in.size() >= 3 && text_in.substr(0, 3) == "\xEF\xBB\xBF") text_in.remove_prefix(3);
+  text_in = text::strip_utf8_bom(text_in);
   text::LineReader lines(text_in);
   std::string_view line;
   auto fail = [&](const std::string& msg) {

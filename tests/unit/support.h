@@ -6,11 +6,24 @@
 
 #include <gtest/gtest.h>
 
+#include "core/base/error.h"
+
 namespace mg::test {
 
 inline std::filesystem::path shared_data() { return MG_SHARED_DATA_DIR; }
 
 inline std::filesystem::path data_file(const std::string& rel) { return shared_data() / rel; }
+
+/// The message of the ParseError that `parse` throws, or "no error".
+template <typename Parse>
+std::string parse_error_of(Parse&& parse) {
+  try {
+    parse();
+  } catch (const ::mg::ParseError& e) {
+    return e.what();
+  }
+  return "no error";
+}
 
 /// A scratch folder for one test, emptied first. Unique per test case and process, since CTest
 /// runs cases of one executable in parallel.

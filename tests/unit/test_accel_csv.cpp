@@ -71,14 +71,7 @@ TEST(AccelCsv, NoTimeColumnNeedsARate) {
 }
 
 TEST(AccelCsv, ErrorsNameTheLine) {
-  auto err = [](const std::string& t) -> std::string {
-    try {
-      parse_accel_csv(t, "f.csv");
-    } catch (const ParseError& e) {
-      return e.what();
-    }
-    return "no error";
-  };
+  auto err = [](const std::string& t) { return test::parse_error_of([&] { parse_accel_csv(t, "f.csv"); }); };
   EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0.01,1,2\n"), "f.csv:line 3: row has 3 cells, the header names 4 columns");
   EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0,1,2,3\n"), "f.csv:line 3: sample time 0 s does not increase (previous 0 s)");
   EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,?,3\n"), "f.csv:line 2: column 'acc_y': expected a number, found '?'");

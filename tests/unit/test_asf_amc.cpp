@@ -205,14 +205,7 @@ TEST(Acclaim, RadiansUnitsAndRootOrder) {
 
 TEST(Acclaim, ErrorsNameTheLine) {
   const AsfData asf = parse_asf(kAsf, "t.asf");
-  auto err = [&](const std::string& amc) -> std::string {
-    try {
-      parse_amc(amc, "t.amc", asf);
-    } catch (const ParseError& e) {
-      return e.what();
-    }
-    return "no error";
-  };
+  auto err = [&](const std::string& amc) { return test::parse_error_of([&] { parse_amc(amc, "t.amc", asf); }); };
   EXPECT_EQ(err("1\nroot 1 2 3 0 0 0\nup 1 2\n"), "t.amc:line 3: bone 'up' has 1 dofs in the ASF but 2 values here");
   EXPECT_EQ(err("1\nroot 1 2 3 0 0 0\nleg 1\n"), "t.amc:line 3: bone 'leg' is not in the skeleton");
   EXPECT_EQ(err("1\nroot 1 2 3 0 0 x\n"), "t.amc:line 2: expected a number for 'root', found 'x'");

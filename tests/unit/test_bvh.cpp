@@ -129,14 +129,7 @@ TEST(Bvh, AnyChannelOrderAndPartialChannels) {
 
 TEST(Bvh, ErrorsNameTheLine) {
   const std::string head = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n";
-  auto error_of = [](const std::string& t) -> std::string {
-    try {
-      parse_bvh(t, "t.bvh");
-    } catch (const ParseError& e) {
-      return e.what();
-    }
-    return "no error";
-  };
+  auto error_of = [](const std::string& t) { return test::parse_error_of([&] { parse_bvh(t, "t.bvh"); }); };
   EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n4 5\n"), "t.bvh:line 11: the file ends in frame 2 of 2 (expected 3 values per frame)");
   EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n"), "t.bvh:line 8: the header claims 2 frames of 3 channels, more than the file holds");
   EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0.01\n1 x 3\n"), "t.bvh:line 10: expected a channel value (a finite number), found 'x'");

@@ -111,12 +111,7 @@ TEST(C3d, MetreUnits) {
 }
 
 std::string error_of(const std::string& bytes) {
-  try {
-    parse_c3d(bytes, "bad.c3d");
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::parse_error_of([&] { parse_c3d(bytes, "bad.c3d"); });
 }
 
 TEST(C3d, BadInputNamesTheByte) {

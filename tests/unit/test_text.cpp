@@ -45,6 +45,12 @@ TEST(Text, TokenizerTracksLines) {
   EXPECT_EQ(t.next(), "");
 }
 
+TEST(Text, ByteOrderMarkIsDropped) {
+  EXPECT_EQ(strip_utf8_bom("\xEF\xBB\xBFtime_s,acc_x"), "time_s,acc_x");
+  EXPECT_EQ(strip_utf8_bom("time_s"), "time_s");
+  EXPECT_EQ(strip_utf8_bom("\xEF"), "\xEF");
+}
+
 TEST(Text, SanitizeReplacesInvalidUtf8) {
   EXPECT_EQ(sanitize_utf8("Gr\xC3\xBC\xC3\x9F"), "Gr\xC3\xBC\xC3\x9F");
   EXPECT_EQ(sanitize_utf8("a\xFF\xC3z"), "a??z");
