@@ -1,6 +1,6 @@
 # mg_add_core_library(NAME SOURCES... [DEPS targets...])
 # Creates one target per core folder. Core must stay free of Qt and VTK: the link
-# interface is checked when the project is generated, and every source is scanned
+# interface is checked when the project is generated, and every source and header is scanned
 # for Qt or VTK includes at configure time, so either mistake fails the build.
 function(mg_add_core_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
@@ -8,7 +8,8 @@ function(mg_add_core_library name)
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE mg_options)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  foreach(src IN LISTS ARG_SOURCES)
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  foreach(src IN LISTS ARG_SOURCES headers)
     file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${src} text)
     if(text MATCHES "#[ \t]*include[ \t]*[<\"](Q[A-Z][A-Za-z]*|vtk[A-Za-z0-9_]*|qt[a-z]*/)")
       message(FATAL_ERROR "core target ${name}: ${src} includes Qt or VTK (${CMAKE_MATCH_1}); core must not")
