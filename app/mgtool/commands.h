@@ -10,5 +10,8 @@ namespace mgtool {
 using Action = std::function<int()>;
 
 Action add_info_command(CLI::App& app);
+Action add_project_commands(CLI::App& app);
+Action add_sync_command(CLI::App& app);
+Action add_bench_commands(CLI::App& app);
 
 }  // namespace mgtool

@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::pair<std::string, mgtool::Action>> commands;
   commands.emplace_back("info", mgtool::add_info_command(app));
+  commands.emplace_back("project", mgtool::add_project_commands(app));
+  commands.emplace_back("sync", mgtool::add_sync_command(app));
+  commands.emplace_back("bench", mgtool::add_bench_commands(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -78,7 +78,7 @@ struct LagScore {
 };
 
 // Best offset for one rate ratio.
-LagScore score_ratio(const Signal& m, const Signal& v, double ratio, const SyncOptions& o) {
+LagScore score_ratio(const Signal& m, const Signal& v, double ratio, double cutoff, const SyncOptions& o) {
   const double h = o.grid_hz;
   const double tv0 = v.t.front(), tv1 = v.t.back();
   const double wm0 = ratio * m.t.front(), wm1 = ratio * m.t.back();
@@ -116,7 +116,18 @@ LagScore score_ratio(const Signal& m, const Signal& v, double ratio, const SyncO
     r[static_cast<std::size_t>(lag + inm - 1)] = (dn * SVM - SV * SM) / std::sqrt(den);
     over[static_cast<std::size_t>(lag + inm - 1)] = static_cast<int>(n);
   }
-  const auto best = static_cast<std::size_t>(std::max_element(r.begin(), r.end()) - r.begin());
+  // Choose the lag by a lower confidence bound of r rather than r itself: Pearson r over a short
+  // overlap is noisy, and on short takes spurious peaks at large offsets (half overlapping)
+  // would otherwise win. Fisher's z = atanh(r) has standard error 1/sqrt(n_eff - 3), where
+  // n_eff counts independent samples: the grid oversamples a signal band-limited to `cutoff`.
+  const double independent_per_sample = std::min(1.0, 2.0 * cutoff / h);
+  std::vector<double> score(r.size(), -1e300);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (r[i] < -1.5) continue;
+    const double n_eff = std::max(4.0, over[i] * independent_per_sample);
+    score[i] = std::atanh(std::clamp(r[i], -0.999999, 0.999999)) - 1.0 / std::sqrt(n_eff - 3.0);
+  }
+  const auto best = static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
   LagScore s;
   if (r[best] < -1.5) return s;
   double delta = 0;
@@ -159,7 +170,7 @@ SyncResult estimate_sync(const SensorStream& measured, const SensorStream& refer
   const double cutoff = o.cutoff_hz > 0 ? o.cutoff_hz : std::min(8.0, 0.35 * slower);
   const Signal m = prepared(measured, cutoff), v = prepared(reference, cutoff);
 
-  LagScore best = score_ratio(m, v, 1.0, o);
+  LagScore best = score_ratio(m, v, 1.0, cutoff, o);
   double best_ratio = 1.0;
   const double span = std::min(v.t.back() - v.t.front(), m.t.back() - m.t.front());
   const bool drift = o.estimate_drift && o.max_drift > 0 && span >= o.min_drift_duration_s;
@@ -169,7 +180,7 @@ SyncResult estimate_sync(const SensorStream& measured, const SensorStream& refer
       for (int i = -n; i <= n; ++i) {
         const double r = centre + i * step;
         if (std::abs(r - 1.0) > o.max_drift + 1e-12) continue;
-        const LagScore s = score_ratio(m, v, r, o);
+        const LagScore s = score_ratio(m, v, r, cutoff, o);
         if (s.r > best.r) {
           best = s;
           best_ratio = r;
@@ -180,12 +191,12 @@ SyncResult estimate_sync(const SensorStream& measured, const SensorStream& refer
     search(1.0, o.max_drift, coarse);
     const double fine = coarse / 10.0;
     search(best_ratio, coarse, fine);
-    const LagScore lo = score_ratio(m, v, best_ratio - fine, o), hi = score_ratio(m, v, best_ratio + fine, o);
+    const LagScore lo = score_ratio(m, v, best_ratio - fine, cutoff, o), hi = score_ratio(m, v, best_ratio + fine, cutoff, o);
     const double den = lo.r - 2 * best.r + hi.r;
     if (lo.r > -1.5 && hi.r > -1.5 && den < 0) {
       const double delta = std::clamp(0.5 * (lo.r - hi.r) / den, -0.5, 0.5);
       const double refined = best_ratio + delta * fine;
-      const LagScore s = score_ratio(m, v, refined, o);
+      const LagScore s = score_ratio(m, v, refined, cutoff, o);
       if (s.r >= best.r - 1e-9) {
         best = s;
         best_ratio = refined;

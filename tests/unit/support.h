@@ -1,7 +1,10 @@
 #pragma once
 // Helpers shared by the tests: where the real recordings are, and skipping without them.
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -36,6 +39,26 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+/// A manifest of the first `rows` UTD-MHAD trials, written in `dir` with absolute paths.
+inline std::filesystem::path small_utd_manifest(const std::filesystem::path& dir, int rows) {
+  const auto data = data_file("utd-mhad");
+  std::ifstream in(data / "manifest.csv");
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  for (int i = 0; i < rows && std::getline(in, line); ++i) {
+    std::vector<std::string> c;  // take,action,motion,sensor,...
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    c[2] = (data / c[2]).string();
+    c[3] = (data / c[3]).string();
+    for (std::size_t k = 0; k < c.size(); ++k) out += (k ? "," : "") + c[k];
+    out += "\n";
+  }
+  std::ofstream(dir / "manifest.csv") << out;
+  return dir / "manifest.csv";
 }
 
 }  // namespace mg::test

@@ -1,7 +1,10 @@
 // mgtool as users run it: real files in, JSON or a one-line error out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <fstream>
+#include <set>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -103,6 +106,50 @@ TEST(Mgtool, BadInputIsOneLineAndExitStatusOne) {
   r = run("info " + (dir / "junk.dat").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("junk.dat:byte 0: unknown format"), std::string::npos) << r.out;
+}
+
+TEST(Mgtool, ProjectCreateInfoAndSync) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = mg::test::scratch_dir("mgtool_project");
+  const auto manifest = mg::test::small_utd_manifest(dir, 12);
+  const std::string proj = (dir / "p.mgproj").string();
+  ToolRun r = run("project create " + proj + " --manifest " + manifest.string() + " --rate 30");
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run("project info --json " + proj);
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["takes"], 12);
+  EXPECT_DOUBLE_EQ(j["rate_hz"].get<double>(), 30.0);
+  EXPECT_EQ(j["sensors"], 12);
+  std::set<std::string> actions;  // counted from the manifest itself
+  {
+    std::ifstream in(manifest);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) actions.insert(line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1));
+  }
+  EXPECT_EQ(j["labels"], actions.size());
+  EXPECT_GT(j["frames"].get<int>(), 12 * 60);  // about 3 s per trial at 30 Hz
+  r = run("sync --json " + proj);
+  ASSERT_EQ(r.status, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["takes"].size(), 12u);
+  for (const auto& t : j["takes"]) {
+    for (const char* key : {"take", "offset_s", "rate_ratio", "confidence"}) EXPECT_TRUE(t.contains(key)) << key;
+    EXPECT_LT(std::abs(t["offset_s"].get<double>()), 2.01);
+  }
+  // The offsets are stored: info now counts every sensor as synchronised.
+  r = run("project info --json " + proj);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["synchronised_sensors"], 12);
+}
+
+TEST(Mgtool, CorruptProjectIsOneLineAndExitStatusOne) {
+  const auto dir = mg::test::scratch_dir("mgtool_corrupt");
+  { std::ofstream(dir / "bad.mgproj") << "{\"format_version\": 1, \"takes\": ["; }
+  const ToolRun r = run("project info " + (dir / "bad.mgproj").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("bad.mgproj:byte"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -1,0 +1,109 @@
+// mgtool bench sync: virtual accelerometers and synchronisation over every take of a manifest,
+// timed stage by stage, with the distribution of the estimated offsets and, per action, the
+// correlation of measured and virtual acceleration magnitudes after synchronisation.
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "app/mgtool/commands.h"
+#include "core/database/manifest.h"
+#include "core/database/take_sync.h"
+
+namespace mgtool {
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+struct BenchArgs {
+  std::string manifest;
+  bool json = false;
+};
+
+int bench_sync(const BenchArgs& a) {
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  const auto rows = mg::read_manifest(a.manifest);
+  std::vector<mg::Take> takes;
+  const auto t0 = clock::now();
+  for (const auto& r : rows) takes.push_back(mg::import_manifest_row(r));
+  const auto t1 = clock::now();
+  std::vector<mg::SensorStream> virt;
+  for (std::size_t i = 0; i < takes.size(); ++i) virt.push_back(mg::virtual_sensor(takes[i], rows[i].sensor_site));
+  const auto t2 = clock::now();
+  std::vector<mg::SyncResult> res;
+  for (std::size_t i = 0; i < takes.size(); ++i) res.push_back(mg::estimate_sync(takes[i].sensors.at(0), virt[i]));
+  const auto t3 = clock::now();
+
+  std::vector<double> offsets, confidence;
+  std::map<std::string, std::vector<double>> r_by_action;
+  int far = 0;
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    offsets.push_back(res[i].offset_s);
+    confidence.push_back(res[i].confidence);
+    r_by_action[rows[i].action].push_back(res[i].correlation);
+    far += std::abs(res[i].offset_s) > 0.5;
+  }
+  const double n = static_cast<double>(takes.size());
+  nlohmann::json j;
+  j["machine"] = {{"cpu", cpu_model()}, {"threads", std::thread::hardware_concurrency()}};
+  j["trials"] = takes.size();
+  j["seconds"] = {{"import", secs(t1 - t0)}, {"virtual", secs(t2 - t1)}, {"sync", secs(t3 - t2)}};
+  j["ms_per_trial"] = {{"import", 1e3 * secs(t1 - t0) / n}, {"virtual", 1e3 * secs(t2 - t1) / n}, {"sync", 1e3 * secs(t3 - t2) / n}};
+  j["offset_s"] = {{"p10", quantile(offsets, 0.1)}, {"median", quantile(offsets, 0.5)}, {"p90", quantile(offsets, 0.9)},
+                   {"min", quantile(offsets, 0)}, {"max", quantile(offsets, 1)}, {"beyond_0_5_s", far}};
+  j["confidence"] = {{"p10", quantile(confidence, 0.1)}, {"median", quantile(confidence, 0.5)}, {"p90", quantile(confidence, 0.9)}};
+  nlohmann::json per_action;
+  for (const auto& [action, rs] : r_by_action) per_action[action] = {{"n", rs.size()}, {"median_r", quantile(rs, 0.5)}};
+  j["magnitude_correlation_by_action"] = per_action;
+  nlohmann::json trials = nlohmann::json::array();
+  for (std::size_t i = 0; i < res.size(); ++i)
+    trials.push_back({{"take", rows[i].take}, {"action", rows[i].action}, {"offset_s", res[i].offset_s},
+                      {"correlation", res[i].correlation}, {"confidence", res[i].confidence}});
+  j["per_trial"] = trials;
+  if (a.json) {
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("machine: {}, {} hardware threads (single-threaded run)\n", cpu_model(), std::thread::hardware_concurrency());
+  fmt::print("{} trials from {}\n", takes.size(), a.manifest);
+  fmt::print("  import   {:7.3f} s  {:6.3f} ms/trial  (baseline: reading the files)\n", secs(t1 - t0), 1e3 * secs(t1 - t0) / n);
+  fmt::print("  virtual  {:7.3f} s  {:6.3f} ms/trial\n", secs(t2 - t1), 1e3 * secs(t2 - t1) / n);
+  fmt::print("  sync     {:7.3f} s  {:6.3f} ms/trial\n", secs(t3 - t2), 1e3 * secs(t3 - t2) / n);
+  fmt::print("offsets: p10 {:+.3f}  median {:+.3f}  p90 {:+.3f}  min {:+.3f}  max {:+.3f} s; {} beyond 0.5 s\n",
+             quantile(offsets, 0.1), quantile(offsets, 0.5), quantile(offsets, 0.9), quantile(offsets, 0), quantile(offsets, 1), far);
+  fmt::print("confidence: p10 {:.2f}  median {:.2f}  p90 {:.2f}\n", quantile(confidence, 0.1), quantile(confidence, 0.5),
+             quantile(confidence, 0.9));
+  fmt::print("median correlation of |a| (measured vs virtual, after sync) by action:\n");
+  for (const auto& [action, rs] : r_by_action) fmt::print("  {:<18} {:3} trials  r {:.2f}\n", action, rs.size(), quantile(rs, 0.5));
+  return 0;
+}
+
+}  // namespace
+
+Action add_bench_commands(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks on real data");
+  bench->require_subcommand(1);
+  CLI::App* s = bench->add_subcommand("sync", "Virtual accelerometers and synchronisation on every take of a manifest");
+  s->add_option("--manifest", a->manifest, "manifest CSV")->required()->check(CLI::ExistingFile);
+  s->add_flag("--json", a->json, "print JSON");
+  return [a]() { return bench_sync(*a); };
+}
+
+}  // namespace mgtool

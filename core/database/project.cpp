@@ -1,0 +1,221 @@
+#include "core/database/project.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/base/error.h"
+#include "core/base/file.h"
+#include "core/database/manifest.h"
+
+namespace mg {
+namespace {
+
+using nlohmann::json;
+
+std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& base) {
+  if (p.empty()) return {};
+  const auto rel = std::filesystem::absolute(p).lexically_normal().lexically_relative(base.lexically_normal());
+  return (rel.empty() ? p : rel).generic_string();
+}
+
+std::filesystem::path resolve(const std::string& s, const std::filesystem::path& base) {
+  if (s.empty()) return {};
+  const std::filesystem::path p(s);
+  return std::filesystem::absolute(p.is_absolute() ? p : base / p).lexically_normal();
+}
+
+const char* source_name(SensorSync::Source s) {
+  switch (s) {
+    case SensorSync::Source::automatic: return "automatic";
+    case SensorSync::Source::manual: return "manual";
+    case SensorSync::Source::none: break;
+  }
+  return "none";
+}
+
+SensorSync::Source source_from(const std::string& s) {
+  if (s == "automatic") return SensorSync::Source::automatic;
+  if (s == "manual") return SensorSync::Source::manual;
+  if (s == "none") return SensorSync::Source::none;
+  throw std::invalid_argument("unknown sync source '" + s + "' (expected none, automatic or manual)");
+}
+
+// Older project layouts are brought up to the current one here, one version step at a time.
+// Version 1 is the first released layout, so there is nothing to migrate yet; a future version 2
+// adds `if (version == 1) { ...; version = 2; }`.
+void migrate(json& j, int& version) {
+  (void)j;
+  if (version < 1) throw std::invalid_argument(fmt::format("format_version {} was never written by Motion Graph Studio", version));
+}
+
+}  // namespace
+
+const TakeEntry* Project::find(const std::string& take) const {
+  for (const auto& t : takes)
+    if (t.name == take) return &t;
+  return nullptr;
+}
+
+TakeEntry* Project::find(const std::string& take) {
+  return const_cast<TakeEntry*>(static_cast<const Project*>(this)->find(take));
+}
+
+Take load_take(const TakeEntry& e) {
+  ImportOptions o;
+  if (!e.skeleton.empty()) o.skeleton = e.skeleton;
+  o.amc_rate_hz = e.amc_rate_hz;
+  o.bvh_metres_per_unit = e.bvh_metres_per_unit;
+  Take t = import_take(e.motion, o);
+  t.name = e.name;
+  if (!e.sensor.empty()) attach_sensor_file(t, e.sensor, o);
+  for (auto& s : t.sensors) {
+    for (const auto& se : e.sensors)
+      if (se.name == s.name) s.site = se.site;
+  }
+  t.labels = e.labels;
+  t.metadata.insert(e.metadata.begin(), e.metadata.end());
+  return t;
+}
+
+Project project_from_manifest(const std::filesystem::path& manifest) {
+  Project p;
+  for (const ManifestRow& row : read_manifest(manifest)) {
+    TakeEntry e;
+    e.name = row.take;
+    e.motion = std::filesystem::absolute(row.motion).lexically_normal();
+    if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
+    e.metadata = row.metadata;
+    Take t;
+    try {
+      t = import_manifest_row(row);
+    } catch (const ParseError& err) {
+      throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
+    }
+    if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
+    e.labels = t.labels;
+    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+    p.takes.push_back(std::move(e));
+  }
+  return p;
+}
+
+std::string project_to_json(const Project& p, const std::filesystem::path& base) {
+  json j;
+  j["format_version"] = kProjectFormatVersion;
+  j["application"] = "Motion Graph Studio";
+  j["database"] = {{"rate_hz", p.database.rate_hz},
+                   {"points", p.database.points},
+                   {"point_weights", p.database.point_weights},
+                   {"fill_missing_sensors", p.database.fill_missing_sensors}};
+  j["graph"] = relative_to(p.graph, base);
+  json takes = json::array();
+  for (const TakeEntry& t : p.takes) {
+    json e;
+    e["name"] = t.name;
+    e["motion"] = relative_to(t.motion, base);
+    if (!t.skeleton.empty()) e["skeleton"] = relative_to(t.skeleton, base);
+    if (!t.sensor.empty()) e["sensor"] = relative_to(t.sensor, base);
+    if (t.amc_rate_hz) e["amc_rate_hz"] = *t.amc_rate_hz;
+    if (t.bvh_metres_per_unit) e["bvh_metres_per_unit"] = *t.bvh_metres_per_unit;
+    e["metadata"] = t.metadata;
+    json labels = json::array();
+    for (const Label& l : t.labels) labels.push_back({{"name", l.name}, {"begin", l.begin}, {"end", l.end}});
+    e["labels"] = labels;
+    json sensors = json::array();
+    for (const SensorEntry& s : t.sensors) {
+      const auto& q = s.orientation;
+      sensors.push_back({{"name", s.name},
+                         {"site", s.site},
+                         {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                         {"sync",
+                          {{"source", source_name(s.sync.source)},
+                           {"offset_s", s.sync.offset_s},
+                           {"rate_ratio", s.sync.rate_ratio},
+                           {"confidence", s.sync.confidence}}}});
+    }
+    e["sensors"] = sensors;
+    takes.push_back(std::move(e));
+  }
+  j["takes"] = std::move(takes);
+  return j.dump(2) + "\n";
+}
+
+Project project_from_json(const std::string& text, const std::string& file, const std::filesystem::path& base) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)), "not valid JSON: " + std::string(e.what()));
+  }
+  Project p;
+  try {
+    if (!j.is_object() || !j.contains("format_version"))
+      throw std::invalid_argument("not a Motion Graph Studio project (no format_version)");
+    int version = j.at("format_version").get<int>();
+    if (version > kProjectFormatVersion)
+      throw std::invalid_argument(fmt::format("written by a newer Motion Graph Studio (format_version {}, this one reads up to {})",
+                                              version, kProjectFormatVersion));
+    migrate(j, version);
+    const json& d = j.at("database");
+    p.database.rate_hz = d.at("rate_hz").get<double>();
+    if (!(p.database.rate_hz > 0 && p.database.rate_hz <= 1000)) throw std::invalid_argument("database rate_hz must lie in (0, 1000]");
+    p.database.points = d.value("points", std::vector<std::string>{});
+    p.database.point_weights = d.value("point_weights", std::vector<double>{});
+    p.database.fill_missing_sensors = d.value("fill_missing_sensors", true);
+    p.graph = resolve(j.value("graph", std::string()), base);
+    for (const json& e : j.at("takes")) {
+      TakeEntry t;
+      t.name = e.at("name").get<std::string>();
+      if (t.name.empty()) throw std::invalid_argument("a take without a name");
+      if (p.find(t.name)) throw std::invalid_argument("take '" + t.name + "' is listed twice");
+      t.motion = resolve(e.at("motion").get<std::string>(), base);
+      t.skeleton = resolve(e.value("skeleton", std::string()), base);
+      t.sensor = resolve(e.value("sensor", std::string()), base);
+      if (e.contains("amc_rate_hz")) t.amc_rate_hz = e.at("amc_rate_hz").get<double>();
+      if (e.contains("bvh_metres_per_unit")) t.bvh_metres_per_unit = e.at("bvh_metres_per_unit").get<double>();
+      t.metadata = e.value("metadata", std::map<std::string, std::string>{});
+      for (const json& l : e.value("labels", json::array()))
+        t.labels.push_back({l.at("name").get<std::string>(), l.at("begin").get<int>(), l.at("end").get<int>()});
+      for (const json& s : e.value("sensors", json::array())) {
+        SensorEntry se;
+        se.name = s.at("name").get<std::string>();
+        se.site = s.value("site", std::string());
+        const auto q = s.value("orientation_wxyz", std::vector<double>{1, 0, 0, 0});
+        if (q.size() != 4) throw std::invalid_argument("orientation_wxyz needs 4 numbers");
+        se.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+        const double norm = se.orientation.norm();
+        if (!(norm > 0.5 && norm < 2.0)) throw std::invalid_argument("orientation_wxyz is not a rotation");
+        if (std::abs(norm - 1.0) > 1e-9) se.orientation.normalize();  // keep stored values bit for bit
+        const json& sy = s.at("sync");
+        se.sync.source = source_from(sy.value("source", std::string("none")));
+        se.sync.offset_s = sy.value("offset_s", 0.0);
+        se.sync.rate_ratio = sy.value("rate_ratio", 1.0);
+        se.sync.confidence = sy.value("confidence", 0.0);
+        if (!(se.sync.rate_ratio > 0.5 && se.sync.rate_ratio < 2.0)) throw std::invalid_argument("rate_ratio out of range");
+        t.sensors.push_back(se);
+      }
+      p.takes.push_back(std::move(t));
+    }
+  } catch (const json::exception& e) {
+    throw ParseError(file, {}, std::string("project content: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ParseError(file, {}, e.what());
+  }
+  return p;
+}
+
+Project load_project(const std::filesystem::path& path) {
+  const auto base = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  Project p = project_from_json(read_file(path), path.string(), std::filesystem::absolute(base));
+  p.path = path;
+  return p;
+}
+
+void save_project(Project& project, const std::filesystem::path& path) {
+  const auto base = std::filesystem::absolute(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
+  write_file_atomic(path, project_to_json(project, base));
+  project.path = path;
+}
+
+}  // namespace mg

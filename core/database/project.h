@@ -1,0 +1,82 @@
+#pragma once
+// The project: which takes make up the database and every decision the user made about them
+// (sensor sites, synchronisation, labels, parameters). Stored as versioned JSON (.mgproj) with
+// paths relative to the project file, saved atomically.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/database/import.h"
+#include "core/database/take.h"
+
+namespace mg {
+
+inline constexpr int kProjectFormatVersion = 1;
+
+/// How a sensor of a take lines up with its motion: t_motion = rate_ratio * t_sensor + offset_s.
+struct SensorSync {
+  enum class Source { none, automatic, manual };
+  Source source = Source::none;
+  double offset_s = 0;
+  double rate_ratio = 1;
+  double confidence = 0;  ///< of the automatic estimate (kept when the user overrides it)
+};
+
+/// One sensor stream of a take: where it was worn and how it is synchronised.
+struct SensorEntry {
+  std::string name;   ///< stream name as imported
+  std::string site;   ///< joint or marker name
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< on its segment (calibration)
+  SensorSync sync;
+};
+
+struct TakeEntry {
+  std::string name;
+  std::filesystem::path motion;    ///< absolute in memory, relative to the project on disk
+  std::filesystem::path skeleton;  ///< ASF for AMC takes (optional)
+  std::filesystem::path sensor;    ///< accelerometer CSV (optional)
+  std::vector<SensorEntry> sensors;
+  std::vector<Label> labels;
+  std::map<std::string, std::string> metadata;
+  std::optional<double> amc_rate_hz;
+  std::optional<double> bvh_metres_per_unit;
+};
+
+struct DatabaseParams {
+  double rate_hz = 60.0;             ///< common frame rate of the database
+  std::vector<std::string> points;   ///< joints or markers of the distance metric; empty: all shared
+  std::vector<double> point_weights; ///< parallel to points; empty: all 1
+  bool fill_missing_sensors = true;  ///< use the virtual signal where a take has no sensor
+};
+
+struct Project {
+  std::filesystem::path path;  ///< where it was loaded from or saved to
+  std::vector<TakeEntry> takes;
+  DatabaseParams database;
+  std::filesystem::path graph;  ///< the motion graph file, if built
+
+  const TakeEntry* find(const std::string& take) const;
+  TakeEntry* find(const std::string& take);
+};
+
+/// One entry per manifest row (metadata, action label over the whole take, sensor site).
+Project project_from_manifest(const std::filesystem::path& manifest);
+
+/// Imports a take of the project with its sensor streams (names and sites from the entry).
+Take load_take(const TakeEntry& entry);
+
+/// Reads a project. Throws ParseError naming the file (and the JSON position) when it is not
+/// valid, and when its format_version is newer than this program's. Older versions are migrated.
+Project load_project(const std::filesystem::path& path);
+/// Writes atomically: a crash or a full disk leaves the previous file intact.
+void save_project(Project& project, const std::filesystem::path& path);
+
+/// Project JSON as stored (paths relative to `base_dir`), and back.
+std::string project_to_json(const Project& project, const std::filesystem::path& base_dir);
+Project project_from_json(const std::string& text, const std::string& file, const std::filesystem::path& base_dir);
+
+}  // namespace mg

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/base/error.h"
+#include "core/base/file.h"
+#include "core/database/project.h"
+#include "core/database/take_sync.h"
+#include "tests/unit/support.h"
+
+namespace mg {
+namespace {
+
+TEST(Project, SavedProjectsReopenIdentically) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = test::scratch_dir("project_roundtrip");
+  Project p = project_from_manifest(test::small_utd_manifest(dir, 8));
+  ASSERT_EQ(p.takes.size(), 8u);
+  p.database.rate_hz = 30;
+  p.database.points = {"right_wrist", "head"};
+  p.database.point_weights = {2.0, 1.0};
+  p.takes[0].sensors[0].sync = {SensorSync::Source::manual, -0.125, 1.001, 0.4};
+  p.takes[1].labels.push_back({"wave_peak", 10, 20});
+  p.takes[2].sensors[0].orientation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+  save_project(p, dir / "a.mgproj");
+  const Project q = load_project(dir / "a.mgproj");
+  save_project(const_cast<Project&>(q), dir / "b.mgproj");
+  EXPECT_EQ(read_file(dir / "a.mgproj"), read_file(dir / "b.mgproj"));
+  EXPECT_EQ(q.takes[0].motion, p.takes[0].motion);
+  EXPECT_EQ(q.takes[0].sensors[0].sync.source, SensorSync::Source::manual);
+  EXPECT_DOUBLE_EQ(q.takes[0].sensors[0].sync.offset_s, -0.125);
+  EXPECT_EQ(q.takes[1].labels.back().name, "wave_peak");
+  EXPECT_NEAR(Eigen::AngleAxisd(q.takes[2].sensors[0].orientation).angle(), 0.3, 1e-12);
+  EXPECT_EQ(q.database.points, p.database.points);
+  // Paths are stored relative to the project file.
+  const std::string text = read_file(dir / "a.mgproj");
+  EXPECT_EQ(text.find(dir.string()), std::string::npos);
+  EXPECT_NE(text.find("\"format_version\": 1"), std::string::npos);
+}
+
+TEST(Project, MovingTheFolderKeepsItWorking) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = test::scratch_dir("project_move");
+  Project p = project_from_manifest(test::small_utd_manifest(dir, 2));
+  std::filesystem::create_directories(dir / "sub");
+  save_project(p, dir / "sub" / "p.mgproj");
+  const Project q = load_project(dir / "sub" / "p.mgproj");
+  EXPECT_TRUE(std::filesystem::exists(q.takes[0].motion)) << q.takes[0].motion;
+  EXPECT_EQ(load_take(q.takes[1]).sensors.size(), 1u);
+}
+
+TEST(Project, CorruptFilesGetAClearErrorAndAreLeftAlone) {
+  const auto dir = test::scratch_dir("project_corrupt");
+  const std::string broken = "{\"format_version\": 1, \"takes\": [ {\"name\": \"x\",";
+  write_file_atomic(dir / "broken.mgproj", broken);
+  const std::string msg = test::parse_error_of([&] { load_project(dir / "broken.mgproj"); });
+  EXPECT_NE(msg.find("broken.mgproj:byte"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not valid JSON"), std::string::npos) << msg;
+  EXPECT_EQ(read_file(dir / "broken.mgproj"), broken);
+
+  write_file_atomic(dir / "newer.mgproj", "{\"format_version\": 99, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
+  EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "newer.mgproj"); }),
+            (dir / "newer.mgproj").string() + ": written by a newer Motion Graph Studio (format_version 99, this one reads up to 1)");
+  write_file_atomic(dir / "other.mgproj", "[1, 2, 3]");
+  EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "other.mgproj"); }),
+            (dir / "other.mgproj").string() + ": not a Motion Graph Studio project (no format_version)");
+  write_file_atomic(dir / "types.mgproj", "{\"format_version\": 1, \"database\": {\"rate_hz\": \"fast\"}, \"takes\": []}");
+  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "types.mgproj"); }).find("project content"), std::string::npos);
+  write_file_atomic(dir / "rate.mgproj", "{\"format_version\": 1, \"database\": {\"rate_hz\": -5}, \"takes\": []}");
+  EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "rate.mgproj"); }),
+            (dir / "rate.mgproj").string() + ": database rate_hz must lie in (0, 1000]");
+}
+
+TEST(Project, SynchronisationKeepsManualOffsetsAndReplacesUnsureOnes) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = test::scratch_dir("project_sync");
+  Project p = project_from_manifest(test::small_utd_manifest(dir, 24));
+  p.takes[3].sensors[0].sync = {SensorSync::Source::manual, 0.2, 1.0, 0.0};
+  const auto reports = synchronise_project(p, {}, false, 2);
+  ASSERT_EQ(reports.size(), 24u);
+  int confident = 0;
+  for (const auto& r : reports) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    confident += r.result.confidence >= kMinSyncConfidence;
+  }
+  EXPECT_GT(confident, 3);
+  EXPECT_TRUE(reports[3].kept_manual);
+  EXPECT_DOUBLE_EQ(p.takes[3].sensors[0].sync.offset_s, 0.2);
+  for (std::size_t i = 0; i < p.takes.size(); ++i) {
+    if (i == 3) continue;
+    EXPECT_EQ(p.takes[i].sensors[0].sync.source, SensorSync::Source::automatic);
+    // Unsure estimates take the confident ones' median: all land within half a second.
+    EXPECT_LT(std::abs(p.takes[i].sensors[0].sync.offset_s), 0.5) << p.takes[i].name;
+  }
+  // Parallel and serial runs agree.
+  Project serial = project_from_manifest(dir / "manifest.csv");
+  serial.takes[3].sensors[0].sync = {SensorSync::Source::manual, 0.2, 1.0, 0.0};
+  synchronise_project(serial, {}, false, 1);
+  for (std::size_t i = 0; i < p.takes.size(); ++i)
+    EXPECT_DOUBLE_EQ(serial.takes[i].sensors[0].sync.offset_s, p.takes[i].sensors[0].sync.offset_s);
+}
+
+}  // namespace
+}  // namespace mg
