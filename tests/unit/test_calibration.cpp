@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/math/rotation.h"
+#include "core/mocap/bvh.h"
+#include "core/sensors/calibration.h"
+#include "core/sensors/virtual_accel.h"
+#include "tests/unit/support.h"
+
+namespace mg {
+namespace {
+
+// A sensor strapped on the right forearm of a real CMU take, turned by a known rotation, with
+// Wii-Remote-like noise (0.02 g): the calibration from motion must find the rotation again.
+TEST(Calibration, FromMotionRecoversAKnownMountingOnARealTake) {
+  MG_REQUIRE_SHARED_DATA();
+  const BvhData d = read_bvh(test::data_file("cmu-bvh/131_02.bvh"));
+  VirtualSensorSpec spec;
+  spec.site = "RightElbow";
+  const SensorStream segment = virtual_accelerometer(d.skeleton, d.motion, spec);  // in the segment frame
+  const Eigen::Quaterniond mount(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()));
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Eigen::Vector3d> measured;
+  for (const auto& v : segment.acc_g)
+    measured.push_back(mount.conjugate() * v + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));  // what the sensor reads
+  const Calibration c = calibrate_motion(measured, segment.acc_g);
+  EXPECT_LT(angular_distance(c.orientation, mount) * kRadToDeg, 1.0);
+  EXPECT_NEAR(c.residual_g, 0.02 * std::sqrt(3.0), 0.01);
+}
+
+TEST(Calibration, StillPoseFixesTheTiltButNotTheHeading) {
+  const Eigen::Quaterniond mount(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()));
+  const std::vector<Eigen::Vector3d> expected(50, Eigen::Vector3d(0, 1, 0));
+  std::vector<Eigen::Vector3d> measured;
+  for (const auto& v : expected) measured.push_back(mount.conjugate() * v);
+  const Calibration c = calibrate_still(measured, expected);
+  EXPECT_LT((c.orientation * measured[0] - expected[0]).norm(), 1e-12);
+  EXPECT_NEAR(angular_distance(c.orientation, mount), 0.0, 1e-9);  // a pure tilt is recovered fully
+  EXPECT_LT(c.residual_g, 1e-12);
+  // A turn about gravity is invisible to a still sensor: the calibration leaves it out.
+  const Eigen::Quaterniond heading(Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitY()));
+  std::vector<Eigen::Vector3d> turned;
+  for (const auto& v : expected) turned.push_back(heading.conjugate() * v);
+  EXPECT_NEAR(angular_distance(calibrate_still(turned, expected).orientation, Eigen::Quaterniond::Identity()), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace mg
