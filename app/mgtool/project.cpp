@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "app/mgtool/commands.h"
+#include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/database/take_sync.h"
 
@@ -32,25 +34,24 @@ int create(const ProjectArgs& a) {
 
 int info(const ProjectArgs& a) {
   const mg::Project p = mg::load_project(a.project);
-  long frames = 0;
+  // Frames as the graph will see them: the database at its common rate.
+  const mg::Database db = mg::build_database(p);
   int sensors = 0, synced = 0;
   std::set<std::string> labels;
   for (const auto& e : p.takes) {
-    const mg::Take t = mg::load_take(e);
-    // Frames at the database rate, as the graph will see them.
-    frames += std::lround(t.duration_s() * p.database.rate_hz);
     sensors += static_cast<int>(e.sensors.size());
     for (const auto& s : e.sensors) synced += s.sync.source != mg::SensorSync::Source::none;
     for (const auto& l : e.labels) labels.insert(l.name);
   }
-  const nlohmann::json j{{"takes", p.takes.size()}, {"frames", frames}, {"rate_hz", p.database.rate_hz},
+  const nlohmann::json j{{"takes", p.takes.size()}, {"frames", db.frames}, {"rate_hz", p.database.rate_hz},
                          {"sensors", sensors}, {"synchronised_sensors", synced}, {"labels", labels.size()},
-                         {"label_names", labels}};
+                         {"label_names", labels}, {"points", db.points}, {"sensor_sites", db.sensor_sites}};
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
   } else {
-    fmt::print("{}\n  takes    {}\n  frames   {} at {} Hz\n  sensors  {} ({} synchronised)\n  labels   {}\n", a.project,
-               p.takes.size(), frames, p.database.rate_hz, sensors, synced, labels.size());
+    fmt::print("{}\n  takes    {}\n  frames   {} at {} Hz ({:.1f} s)\n  points   {}\n  sensors  {} ({} synchronised) at {}\n  labels   {}\n",
+               a.project, p.takes.size(), db.frames, p.database.rate_hz, db.frames / p.database.rate_hz, db.points.size(),
+               sensors, synced, fmt::join(db.sensor_sites, ", "), labels.size());
   }
   return 0;
 }

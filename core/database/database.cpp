@@ -1,0 +1,174 @@
+#include "core/database/database.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/base/error.h"
+#include "core/database/take_sync.h"
+#include "core/sensors/filter.h"
+#include "core/sensors/resample.h"
+
+namespace mg {
+namespace {
+
+std::vector<std::string> point_names_of(const Take& t) {
+  std::vector<std::string> names;
+  if (t.skeleton) {
+    for (const Joint& j : t.skeleton->joints)
+      if (!j.end_site) names.push_back(j.name);
+  } else if (t.markers) {
+    for (const auto& n : t.markers->names) {
+      const auto colon = n.rfind(':');
+      names.push_back(colon == std::string::npos ? n : n.substr(colon + 1));
+    }
+  }
+  return names;
+}
+
+bool has_point(const Take& t, const std::string& name) {
+  return (t.skeleton && t.skeleton->find(name) >= 0) || (t.markers && t.markers->find(name) >= 0);
+}
+
+// Positions of the named points at the given times (seconds from the take's start).
+std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, const std::vector<std::string>& points, double rate) {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(static_cast<std::size_t>(dt.frames) * points.size());
+  if (dt.motion) {
+    std::vector<int> idx;
+    for (const auto& p : points) idx.push_back(dt.skeleton->find(p));
+    for (int f = 0; f < dt.frames; ++f) {
+      const WorldPose pose = forward_kinematics(*dt.skeleton, *dt.motion, f);
+      for (int j : idx) out.push_back(pose.positions[static_cast<std::size_t>(j)].cast<float>());
+    }
+    return out;
+  }
+  const MarkerSet& ms = *t.markers;
+  std::vector<std::vector<Eigen::Vector3d>> tracks;
+  std::vector<double> times(static_cast<std::size_t>(dt.frames));
+  for (int f = 0; f < dt.frames; ++f) times[static_cast<std::size_t>(f)] = f / rate;
+  for (const auto& p : points) {
+    const int m = ms.find(p);
+    std::vector<double> tt, x, y, z;
+    for (int f = 0; f < ms.frames; ++f) {
+      if (!ms.valid(f, m)) continue;  // gaps are bridged by the interpolation
+      tt.push_back(f / ms.rate_hz);
+      x.push_back(ms.at(f, m).x());
+      y.push_back(ms.at(f, m).y());
+      z.push_back(ms.at(f, m).z());
+    }
+    if (tt.empty()) throw InvalidArgument("take '" + t.name + "': marker '" + p + "' has no valid sample");
+    const auto X = interpolate(tt, x, times), Y = interpolate(tt, y, times), Z = interpolate(tt, z, times);
+    std::vector<Eigen::Vector3d> track;
+    for (std::size_t k = 0; k < times.size(); ++k) track.emplace_back(X[k], Y[k], Z[k]);
+    tracks.push_back(std::move(track));
+  }
+  for (int f = 0; f < dt.frames; ++f)
+    for (const auto& tr : tracks) out.push_back(tr[static_cast<std::size_t>(f)].cast<float>());
+  return out;
+}
+
+}  // namespace
+
+int Database::take_of(int frame) const {
+  const auto it = std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const DatabaseTake& t) { return f < t.first; });
+  return static_cast<int>(it - takes.begin()) - 1;
+}
+
+Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries, const DatabaseParams& params,
+                        const std::function<bool(std::size_t, std::size_t)>& progress) {
+  if (takes.size() != entries.size()) throw InvalidArgument("takes and project entries differ in number");
+  if (!(params.rate_hz > 0)) throw InvalidArgument("database rate must be positive");
+  Database db;
+  db.rate_hz = params.rate_hz;
+  if (takes.empty()) return db;
+
+  // The point cloud: the user's choice, or every joint/marker name all takes share.
+  db.points = params.points;
+  if (db.points.empty()) {
+    for (const auto& n : point_names_of(takes.front()))
+      if (std::all_of(takes.begin(), takes.end(), [&](const Take& t) { return has_point(t, n); })) db.points.push_back(n);
+    if (db.points.empty()) throw InvalidArgument("the takes share no joint or marker name for the point cloud");
+  }
+  for (const auto& t : takes)
+    for (const auto& p : db.points)
+      if (!has_point(t, p)) throw InvalidArgument("take '" + t.name + "' has no joint or marker '" + p + "'");
+  db.weights.assign(db.points.size(), 1.0f);
+  if (!params.point_weights.empty()) {
+    if (params.point_weights.size() != db.points.size()) throw InvalidArgument("point_weights must match points");
+    for (std::size_t i = 0; i < db.points.size(); ++i) db.weights[i] = static_cast<float>(params.point_weights[i]);
+  }
+  for (const auto& e : entries)
+    for (const auto& s : e.sensors)
+      if (!s.site.empty() && std::find(db.sensor_sites.begin(), db.sensor_sites.end(), s.site) == db.sensor_sites.end())
+        db.sensor_sites.push_back(s.site);
+
+  for (std::size_t ti = 0; ti < takes.size(); ++ti) {
+    const Take& t = takes[ti];
+    const TakeEntry& e = entries[ti];
+    DatabaseTake dt;
+    dt.name = t.name;
+    dt.first = db.frames;
+    dt.frames = std::max(1, static_cast<int>(std::floor(t.duration_s() * params.rate_hz + 1e-9)));
+    if (t.skeleton && t.motion) {
+      dt.skeleton = *t.skeleton;
+      dt.motion = resample(*t.motion, params.rate_hz);
+      dt.frames = std::min(dt.frames, dt.motion->frames);
+    }
+    const auto cloud = cloud_at(t, dt, db.points, params.rate_hz);
+    db.clouds.insert(db.clouds.end(), cloud.begin(), cloud.end());
+
+    std::vector<double> times(static_cast<std::size_t>(dt.frames));
+    for (int f = 0; f < dt.frames; ++f) times[static_cast<std::size_t>(f)] = f / params.rate_hz;
+    const std::size_t ns = db.sensor_sites.size();
+    std::vector<Eigen::Vector3f> frames(static_cast<std::size_t>(dt.frames) * ns, Eigen::Vector3f::Zero());
+    std::vector<SensorSource> source(frames.size(), SensorSource::missing);
+    for (std::size_t si = 0; si < ns; ++si) {
+      const std::string& site = db.sensor_sites[si];
+      const SensorEntry* se = nullptr;
+      for (const auto& s : e.sensors)
+        if (s.site == site) se = &s;
+      const SensorStream* measured = nullptr;
+      if (se)
+        for (const auto& s : t.sensors)
+          if (s.name == se->name) measured = &s;
+      SensorStream values;
+      SensorSource src = SensorSource::missing;
+      if (measured && measured->samples() > 1) {
+        SensorStream m = apply_sync(*measured, se->sync.offset_s, se->sync.rate_ratio);
+        const double cutoff = std::min(kDefaultCutoffHz, 0.45 * params.rate_hz);
+        if (m.rate_hz > 2.0 * cutoff && m.samples() > 3) m.acc_g = filter_zero_phase(butterworth_lowpass(cutoff, m.rate_hz, kDefaultOrder), m.acc_g);
+        values = resample(m, times);
+        src = SensorSource::measured;
+      } else if (params.fill_missing_sensors && has_point(t, site)) {
+        values = resample(virtual_sensor(t, site), times);
+        src = SensorSource::virtual_signal;
+      }
+      if (src == SensorSource::missing) continue;
+      for (int f = 0; f < dt.frames; ++f) {
+        frames[static_cast<std::size_t>(f) * ns + si] = values.acc_g[static_cast<std::size_t>(f)].cast<float>();
+        source[static_cast<std::size_t>(f) * ns + si] = src;
+      }
+    }
+    db.sensor_frames.insert(db.sensor_frames.end(), frames.begin(), frames.end());
+    db.sensor_source.insert(db.sensor_source.end(), source.begin(), source.end());
+    const double scale = t.rate_hz() > 0 ? params.rate_hz / t.rate_hz() : 1.0;
+    for (const Label& l : e.labels) {
+      const int b = std::clamp(static_cast<int>(std::lround(l.begin * scale)), 0, dt.frames);
+      const int en = std::clamp(static_cast<int>(std::lround(l.end * scale)), b, dt.frames);
+      db.labels.push_back({l.name, dt.first + b, dt.first + en});
+    }
+    db.frames += dt.frames;
+    db.takes.push_back(std::move(dt));
+    if (progress && !progress(ti + 1, takes.size())) break;
+  }
+  return db;
+}
+
+Database build_database(const Project& project, const std::function<bool(std::size_t, std::size_t)>& progress) {
+  std::vector<Take> takes;
+  takes.reserve(project.takes.size());
+  for (const auto& e : project.takes) takes.push_back(load_take(e));
+  return build_database(takes, project.takes, project.database, progress);
+}
+
+}  // namespace mg

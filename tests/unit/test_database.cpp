@@ -1,0 +1,136 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/base/error.h"
+#include "core/database/database.h"
+#include "core/database/take_sync.h"
+#include "core/sensors/resample.h"
+#include "tests/unit/support.h"
+
+namespace mg {
+namespace {
+
+TEST(Database, UtdTakesAtOneRateWithMeasuredSensors) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = test::scratch_dir("db_utd");
+  Project p = project_from_manifest(test::small_utd_manifest(dir, 8));
+  synchronise_project(p, {}, false, 2);
+  std::vector<Take> takes;
+  for (const auto& e : p.takes) takes.push_back(load_take(e));
+  const Database db = build_database(takes, p.takes, p.database);
+  EXPECT_DOUBLE_EQ(db.rate_hz, 60.0);
+  ASSERT_EQ(db.takes.size(), 8u);
+  int expected_frames = 0;
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    EXPECT_EQ(db.takes[i].first, expected_frames);
+    EXPECT_EQ(db.takes[i].frames, static_cast<int>(std::floor(takes[i].duration_s() * 60 + 1e-9)));
+    expected_frames += db.takes[i].frames;
+  }
+  EXPECT_EQ(db.frames, expected_frames);
+  EXPECT_EQ(db.point_count(), 20);  // the Kinect joints, shared by all takes
+  EXPECT_EQ(db.points[10], "right_wrist");
+  ASSERT_EQ(db.sensor_sites, std::vector<std::string>{"right_wrist"});
+  EXPECT_EQ(db.clouds.size(), static_cast<std::size_t>(db.frames) * 20);
+  EXPECT_EQ(db.take_of(0), 0);
+  EXPECT_EQ(db.take_of(db.takes[3].first), 3);
+  EXPECT_EQ(db.take_of(db.frames - 1), 7);
+
+  // Point cloud: our own linear interpolation of the markers at t = f / 60.
+  const MarkerSet& ms = *takes[2].markers;
+  const int wrist = ms.find("right_wrist");
+  for (int f = 0; f < db.takes[2].frames; f += 13) {
+    const double src = f / 60.0 * ms.rate_hz;
+    const int a = static_cast<int>(std::floor(src));
+    const int b = std::min(a + 1, ms.frames - 1);
+    const Eigen::Vector3d expect = ms.at(a, wrist) + (src - a) * (ms.at(b, wrist) - ms.at(a, wrist));
+    EXPECT_LT((db.point(db.takes[2].first + f, 10).cast<double>() - expect).norm(), 1e-5) << f;
+  }
+  // Sensor frames: measured, and the mean acceleration of the take is kept by filtering and
+  // resampling (a low-pass keeps the mean).
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    Eigen::Vector3d raw = Eigen::Vector3d::Zero(), ours = Eigen::Vector3d::Zero();
+    for (const auto& a : takes[i].sensors[0].acc_g) raw += a;
+    raw /= takes[i].sensors[0].samples();
+    for (int f = 0; f < db.takes[i].frames; ++f) {
+      ours += db.sensor(db.takes[i].first + f, 0).cast<double>();
+      EXPECT_EQ(db.sensor_source[static_cast<std::size_t>(db.takes[i].first + f)], SensorSource::measured);
+    }
+    ours /= db.takes[i].frames;
+    EXPECT_LT((raw - ours).norm(), 0.05) << p.takes[i].name;
+  }
+  // Labels in global frames: each take's action covers the take.
+  ASSERT_EQ(db.labels.size(), 8u);
+  EXPECT_EQ(db.labels[3].begin, db.takes[3].first);
+  EXPECT_EQ(db.labels[3].end, db.takes[3].first + db.takes[3].frames);
+}
+
+TEST(Database, MissingSensorsAreFilledWithTheVirtualSignalAndFlagged) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = test::scratch_dir("db_fill");
+  Project p = project_from_manifest(test::small_utd_manifest(dir, 3));
+  p.takes[1].sensor.clear();
+  p.takes[1].sensors.clear();
+  std::vector<Take> takes;
+  for (const auto& e : p.takes) takes.push_back(load_take(e));
+  const Database db = build_database(takes, p.takes, p.database);
+  const DatabaseTake& t1 = db.takes[1];
+  std::vector<double> times;
+  for (int f = 0; f < t1.frames; ++f) times.push_back(f / 60.0);
+  const SensorStream v = resample(virtual_sensor(takes[1], "right_wrist"), times);
+  for (int f = 0; f < t1.frames; ++f) {
+    EXPECT_EQ(db.sensor_source[static_cast<std::size_t>(t1.first + f)], SensorSource::virtual_signal);
+    EXPECT_LT((db.sensor(t1.first + f, 0).cast<double>() - v.acc_g[static_cast<std::size_t>(f)]).norm(), 1e-5);
+  }
+  DatabaseParams no_fill = p.database;
+  no_fill.fill_missing_sensors = false;
+  const Database db2 = build_database(takes, p.takes, no_fill);
+  EXPECT_EQ(db2.sensor_source[static_cast<std::size_t>(db2.takes[1].first)], SensorSource::missing);
+  EXPECT_EQ(db2.sensor_source[0], SensorSource::measured);
+}
+
+TEST(Database, SkeletalTakesGiveJointCloudsFromTheResampledMotion) {
+  MG_REQUIRE_SHARED_DATA();
+  Project p;
+  for (const char* f : {"cmu-bvh/131_01.bvh", "cmu-bvh/131_03.bvh"}) {
+    TakeEntry e;
+    e.name = std::filesystem::path(f).stem().string();
+    e.motion = test::data_file(f);
+    p.takes.push_back(e);
+  }
+  const Database db = build_database(p);
+  EXPECT_EQ(db.point_count(), 31);
+  // "Frame Time: .0083333" is 120.0005 Hz: 994 frames last 8.28330 s, 496 whole frames at 60 Hz.
+  EXPECT_EQ(db.takes[0].frames, 496);
+  EXPECT_TRUE(db.sensor_sites.empty());
+  // Frame f at 60 Hz lies at source frame f * 120.0005 / 60, just past 2f: the expected joint
+  // positions interpolate the original take's forward kinematics between its two frames.
+  const Take orig = load_take(p.takes[1]);
+  for (int f = 0; f < db.takes[1].frames; f += 50) {
+    const double src = f * orig.motion->rate_hz / 60.0;
+    const int a = static_cast<int>(std::floor(src));
+    const double w = src - a;
+    const WorldPose pa = forward_kinematics(*orig.skeleton, *orig.motion, a);
+    const WorldPose pb = forward_kinematics(*orig.skeleton, *orig.motion, std::min(a + 1, orig.motion->frames - 1));
+    for (int j = 0; j < 31; ++j) {
+      const auto ji = static_cast<std::size_t>(orig.skeleton->find(db.points[static_cast<std::size_t>(j)]));
+      const Eigen::Vector3d expect = (1 - w) * pa.positions[ji] + w * pb.positions[ji];
+      EXPECT_LT((db.point(db.takes[1].first + f, j).cast<double>() - expect).norm(), 2e-5) << f << " " << j;
+    }
+  }
+}
+
+TEST(Database, TakesWithoutSharedPointsAreRefused) {
+  MG_REQUIRE_SHARED_DATA();
+  Project p;
+  TakeEntry a, b;
+  a.name = "bvh";
+  a.motion = test::data_file("cmu-bvh/131_01.bvh");
+  b.name = "c3d";
+  b.motion = test::data_file("hdm05/HDM_dg_06-03_03_120.c3d");
+  p.takes = {a, b};
+  EXPECT_THROW(build_database(p), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace mg
