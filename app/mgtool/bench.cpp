@@ -50,7 +50,7 @@ int bench_sync(const BenchArgs& a) {
   for (std::size_t i = 0; i < takes.size(); ++i) res.push_back(mg::estimate_sync(takes[i].sensors.at(0), virt[i]));
   const auto t3 = clock::now();
 
-  std::vector<double> offsets, confidence;
+  std::vector<double> offsets, confidence, sure;
   std::map<std::string, std::vector<double>> r_by_action;
   int far = 0;
   for (std::size_t i = 0; i < res.size(); ++i) {
@@ -58,6 +58,7 @@ int bench_sync(const BenchArgs& a) {
     confidence.push_back(res[i].confidence);
     r_by_action[rows[i].action].push_back(res[i].correlation);
     far += std::abs(res[i].offset_s) > 0.5;
+    if (res[i].confidence >= mg::kMinSyncConfidence) sure.push_back(res[i].offset_s);
   }
   const double n = static_cast<double>(takes.size());
   nlohmann::json j;
@@ -67,6 +68,7 @@ int bench_sync(const BenchArgs& a) {
   j["ms_per_trial"] = {{"import", 1e3 * secs(t1 - t0) / n}, {"virtual", 1e3 * secs(t2 - t1) / n}, {"sync", 1e3 * secs(t3 - t2) / n}};
   j["offset_s"] = {{"p10", quantile(offsets, 0.1)}, {"median", quantile(offsets, 0.5)}, {"p90", quantile(offsets, 0.9)},
                    {"min", quantile(offsets, 0)}, {"max", quantile(offsets, 1)}, {"beyond_0_5_s", far}};
+  j["confident_offset_s"] = {{"n", sure.size()}, {"p10", quantile(sure, 0.1)}, {"median", quantile(sure, 0.5)}, {"p90", quantile(sure, 0.9)}};
   j["confidence"] = {{"p10", quantile(confidence, 0.1)}, {"median", quantile(confidence, 0.5)}, {"p90", quantile(confidence, 0.9)}};
   nlohmann::json per_action;
   for (const auto& [action, rs] : r_by_action) per_action[action] = {{"n", rs.size()}, {"median_r", quantile(rs, 0.5)}};
@@ -87,6 +89,8 @@ int bench_sync(const BenchArgs& a) {
   fmt::print("  sync     {:7.3f} s  {:6.3f} ms/trial\n", secs(t3 - t2), 1e3 * secs(t3 - t2) / n);
   fmt::print("offsets: p10 {:+.3f}  median {:+.3f}  p90 {:+.3f}  min {:+.3f}  max {:+.3f} s; {} beyond 0.5 s\n",
              quantile(offsets, 0.1), quantile(offsets, 0.5), quantile(offsets, 0.9), quantile(offsets, 0), quantile(offsets, 1), far);
+  fmt::print("offsets with confidence >= {}: {} trials, p10 {:+.3f}  median {:+.3f}  p90 {:+.3f} s\n", mg::kMinSyncConfidence,
+             sure.size(), quantile(sure, 0.1), quantile(sure, 0.5), quantile(sure, 0.9));
   fmt::print("confidence: p10 {:.2f}  median {:.2f}  p90 {:.2f}\n", quantile(confidence, 0.1), quantile(confidence, 0.5),
              quantile(confidence, 0.9));
   fmt::print("median correlation of |a| (measured vs virtual, after sync) by action:\n");

@@ -104,10 +104,10 @@ Action add_project_commands(CLI::App& app) {
   c->add_option("--manifest", a->manifest, "manifest CSV: take, action, motion, sensor, sensor_site, ...")->required();
   c->add_option("--rate", a->rate, "database frame rate in Hz (default 60)")->check(CLI::Range(1.0, 1000.0));
   c->add_flag("--json", a->json, "print JSON");
-  CLI::App* i = project->add_subcommand("info", "Summarise a project");
+  CLI::App* i = project->add_subcommand("info", "Summarise a project");  // chosen when create is not
   i->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   i->add_flag("--json", a->json, "print JSON");
-  return [a, c, i]() { return c->parsed() ? create(*a) : info(*a); };
+  return [a, c]() { return c->parsed() ? create(*a) : info(*a); };  // else `info` was chosen
 }
 
 Action add_sync_command(CLI::App& app) {

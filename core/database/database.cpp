@@ -108,7 +108,9 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
     DatabaseTake dt;
     dt.name = t.name;
     dt.first = db.frames;
-    dt.frames = std::max(1, static_cast<int>(std::floor(t.duration_s() * params.rate_hz + 1e-9)));
+    // Whole frames in the duration; the 1e-3 absorbs rates read from rounded frame times
+    // ("Frame Time: .0333333"), which would otherwise lose the last frame.
+    dt.frames = std::max(1, static_cast<int>(std::floor(t.duration_s() * params.rate_hz + 1e-3)));
     if (t.skeleton && t.motion) {
       dt.skeleton = *t.skeleton;
       dt.motion = resample(*t.motion, params.rate_hz);

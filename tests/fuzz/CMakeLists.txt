@@ -26,3 +26,4 @@ mg_fuzz_target(fuzz_c3d SEEDS ${DATA}/hdm05/HDM_dg_06-03_03_120.c3d ${DATA}/gear
 mg_fuzz_target(fuzz_nexus_csv SEEDS ${DATA}/utd-mhad/a01_s1_t1.trajectories.csv)
 mg_fuzz_target(fuzz_accel_csv SEEDS ${DATA}/utd-mhad/a01_s1_t1.accel.csv)
 mg_fuzz_target(fuzz_manifest SEEDS ${DATA}/utd-mhad/manifest.csv)
+mg_fuzz_target(fuzz_project SEEDS ${FIX}/t_pose.mgproj)

@@ -24,7 +24,7 @@ TEST(Database, UtdTakesAtOneRateWithMeasuredSensors) {
   int expected_frames = 0;
   for (std::size_t i = 0; i < takes.size(); ++i) {
     EXPECT_EQ(db.takes[i].first, expected_frames);
-    EXPECT_EQ(db.takes[i].frames, static_cast<int>(std::floor(takes[i].duration_s() * 60 + 1e-9)));
+    EXPECT_EQ(db.takes[i].frames, static_cast<int>(std::floor(takes[i].duration_s() * 60 + 1e-3)));
     expected_frames += db.takes[i].frames;
   }
   EXPECT_EQ(db.frames, expected_frames);

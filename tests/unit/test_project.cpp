@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/database/take_sync.h"
 #include "tests/unit/support.h"
@@ -48,6 +49,18 @@ TEST(Project, MovingTheFolderKeepsItWorking) {
   const Project q = load_project(dir / "sub" / "p.mgproj");
   EXPECT_TRUE(std::filesystem::exists(q.takes[0].motion)) << q.takes[0].motion;
   EXPECT_EQ(load_take(q.takes[1]).sensors.size(), 1u);
+}
+
+TEST(Project, FixtureProjectLoadsItsTake) {
+  const Project p = load_project(std::string(MG_FIXTURES_DIR) + "/t_pose.mgproj");
+  ASSERT_EQ(p.takes.size(), 1u);
+  const Take t = load_take(p.takes[0]);
+  EXPECT_EQ(t.frames(), 3);
+  EXPECT_EQ(t.labels.at(0).name, "t_pose");
+  EXPECT_EQ(t.metadata.at("performer"), "fixture");
+  const Database db = build_database(p);
+  EXPECT_EQ(db.point_count(), 19);
+  EXPECT_EQ(db.frames, 6);  // 0.1 s at 60 Hz
 }
 
 TEST(Project, CorruptFilesGetAClearErrorAndAreLeftAlone) {
