@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for developers and CI. Each command installs what is missing first.
-#   ./build.sh studio [FILE]   build and start mgstudio (on FILE, or an empty window)
+#   ./build.sh studio [FILE]   build and start mgstudio on FILE, or on the built-in demo
+#                              performer (written to build/demo by `mgtool demo`)
 #   ./build.sh test            build and run the whole test suite (unit, CLI, GUI under Xvfb,
 #                              then core tests and bounded fuzzing under ASan + UBSan)
 #   ./build.sh bench           build and run the reader benchmark
@@ -28,7 +29,11 @@ case "$cmd" in
   build)
     configure_and_build dev ;;
   studio)
-    configure_and_build dev --target mgstudio
+    configure_and_build dev --target mgstudio --target mgtool
+    if [ $# -eq 0 ]; then
+      build/dev/app/mgtool/mgtool demo build/demo
+      set -- build/demo/demo_tennis_serve.bvh
+    fi
     exec build/dev/app/mgstudio/mgstudio "$@" ;;
   test)
     configure_and_build dev

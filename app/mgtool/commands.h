@@ -13,5 +13,6 @@ Action add_info_command(CLI::App& app);
 Action add_project_commands(CLI::App& app);
 Action add_sync_command(CLI::App& app);
 Action add_bench_commands(CLI::App& app);
+Action add_demo_command(CLI::App& app);
 
 }  // namespace mgtool

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   commands.emplace_back("project", mgtool::add_project_commands(app));
   commands.emplace_back("sync", mgtool::add_sync_command(app));
   commands.emplace_back("bench", mgtool::add_bench_commands(app));
+  commands.emplace_back("demo", mgtool::add_demo_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

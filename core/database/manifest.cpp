@@ -26,7 +26,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
     return -1;
   };
   const int c_take = col("take"), c_motion = col("motion"), c_action = col("action"), c_sensor = col("sensor"),
-            c_site = col("sensor_site");
+            c_site = col("sensor_site"), c_labels = col("labels");
   if (c_take < 0 || c_motion < 0) fail("manifest header must name the columns 'take' and 'motion'");
   std::vector<ManifestRow> rows;
   std::set<std::string> names;
@@ -48,9 +48,24 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
     const std::string sensor = get(c_sensor);
     if (!sensor.empty()) r.sensor = base_dir / sensor;
     r.sensor_site = get(c_site);
+    const std::string labels = get(c_labels);
+    for (std::size_t pos = 0; pos < labels.size();) {
+      std::size_t end = labels.find(';', pos);
+      if (end == std::string::npos) end = labels.size();
+      const std::string item = labels.substr(pos, end - pos);
+      pos = end + 1;
+      if (text::trim(item).empty()) continue;
+      const auto colon = item.rfind(':'), dash = item.rfind('-');
+      const auto b = colon != std::string::npos && dash != std::string::npos && dash > colon
+                         ? text::to_int(std::string_view(item).substr(colon + 1, dash - colon - 1)) : std::nullopt;
+      const auto e = b ? text::to_int(std::string_view(item).substr(dash + 1)) : std::nullopt;
+      if (!b || !e || *b < 0 || *e < *b || *e > 100'000'000 || colon == 0)
+        fail(fmt::format("label '{}': expected name:begin-end with frames begin <= end", item));
+      r.labels.push_back({item.substr(0, colon), static_cast<int>(*b), static_cast<int>(*e)});
+    }
     for (std::size_t i = 0; i < header.size(); ++i) {
       const int ii = static_cast<int>(i);
-      if (ii == c_take || ii == c_motion || ii == c_action || ii == c_sensor || ii == c_site) continue;
+      if (ii == c_take || ii == c_motion || ii == c_action || ii == c_sensor || ii == c_site || ii == c_labels) continue;
       r.metadata[header[i]] = text::sanitize_utf8(cells[i]);
     }
     rows.push_back(std::move(r));
@@ -71,7 +86,15 @@ Take import_manifest_row(const ManifestRow& row, const ImportOptions& options) {
     so.sensor_site = row.sensor_site;
     attach_sensor_file(t, row.sensor, so);
   }
-  if (!row.action.empty()) t.labels.push_back({row.action, 0, t.frames()});
+  if (!row.labels.empty()) {
+    for (const Label& l : row.labels) {
+      if (l.end > t.frames())
+        throw ParseError(row.motion.string(), {}, fmt::format("label '{}' ends at frame {}, the take has {}", l.name, l.end, t.frames()));
+      t.labels.push_back(l);
+    }
+  } else if (!row.action.empty()) {
+    t.labels.push_back({row.action, 0, t.frames()});
+  }
   t.metadata.insert(row.metadata.begin(), row.metadata.end());
   if (!row.action.empty()) t.metadata["action"] = row.action;
   return t;

@@ -1,7 +1,9 @@
 #pragma once
 // Batch import: a CSV manifest with one take per row. Required columns: take, motion; optional:
-// action (labels the whole take), sensor, sensor_site. Every other column (subject, trial, ...)
-// is kept as take metadata. Paths are relative to the manifest's folder.
+// action (labels the whole take), labels (frame ranges instead, "name:begin-end;..." in the
+// motion file's frames, end exclusive), sensor, sensor_site (empty: each sensor's column prefix).
+// Every other column (subject, trial, ...) is kept as take metadata. Paths are relative to the
+// manifest's folder.
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -19,6 +21,7 @@ struct ManifestRow {
   std::filesystem::path motion;   ///< resolved against the manifest folder
   std::filesystem::path sensor;   ///< empty if none
   std::string sensor_site;
+  std::vector<Label> labels;  ///< from the labels column; empty: the action covers the take
   std::map<std::string, std::string> metadata;
 };
 

@@ -147,6 +147,8 @@ Project project_from_json(const std::string& text, const std::string& file, cons
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)), "not valid JSON: " + std::string(e.what()));
+  } catch (const json::exception& e) {  // e.g. a number too large for any type (found by fuzz_project)
+    throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
   }
   Project p;
   try {

@@ -77,6 +77,23 @@ TEST(Manifest, RelativePathsAndErrorsNameTheRow) {
   }
 }
 
+TEST(Manifest, LabelsColumnGivesFrameRanges) {
+  const auto dir = test::scratch_dir("manifest_labels");
+  const std::string bvh = std::string(MG_FIXTURES_DIR) + "/t_pose.bvh";
+  write_file_atomic(dir / "m.csv", "take,action,motion,labels\nt,pose," + bvh + ",raise:0-2;hold:2-3\n");
+  const auto takes = import_manifest(dir / "m.csv");
+  ASSERT_EQ(takes[0].labels.size(), 2u);
+  EXPECT_EQ(takes[0].labels[0].name, "raise");
+  EXPECT_EQ(takes[0].labels[0].end, 2);
+  EXPECT_EQ(takes[0].labels[1].begin, 2);
+  write_file_atomic(dir / "bad.csv", "take,motion,labels\nt," + bvh + ",raise:5-2\n");
+  EXPECT_EQ(test::parse_error_of([&] { read_manifest(dir / "bad.csv"); }),
+            (dir / "bad.csv").string() + ":line 2: label 'raise:5-2': expected name:begin-end with frames begin <= end");
+  write_file_atomic(dir / "long.csv", "take,motion,labels\nt," + bvh + ",raise:0-9\n");
+  const std::string msg = test::parse_error_of([&] { import_manifest(dir / "long.csv"); });
+  EXPECT_NE(msg.find("label 'raise' ends at frame 9, the take has 3"), std::string::npos) << msg;
+}
+
 TEST(Manifest, ProgressCanCancel) {
   MG_REQUIRE_SHARED_DATA();
   std::size_t calls = 0;
