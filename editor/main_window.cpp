@@ -52,7 +52,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->showMessage(tr("Could not open the file"));
     emit load_failed(message);
     // Window-modal but not blocking: the take already open stays usable behind it.
-    if (isVisible() && !QApplication::arguments().contains(QStringLiteral("--screenshot"))) {
+    if (isVisible() && error_dialogs_) {
       auto* box = new QMessageBox(QMessageBox::Warning, tr("Open take"), message, QMessageBox::Ok, this);
       box->setAttribute(Qt::WA_DeleteOnClose);
       box->open();

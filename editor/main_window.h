@@ -28,6 +28,8 @@ class MainWindow : public QMainWindow {
   void set_frame(int frame);
   void set_playing(bool playing);
   bool playing() const { return timer_.isActive(); }
+  /// Whether load errors also open a (non-blocking) message box; off for --screenshot runs.
+  void set_error_dialogs(bool on) { error_dialogs_ = on; }
 
   VtkViewport* viewport() const { return viewport_; }
   TakeScene* scene() const { return scene_.get(); }
@@ -54,6 +56,7 @@ class MainWindow : public QMainWindow {
   QTimer timer_;
   QElapsedTimer clock_;
   int play_start_frame_ = 0;
+  bool error_dialogs_ = true;
 };
 
 }  // namespace mg::editor

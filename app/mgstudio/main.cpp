@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   window.show();
 
   const QString out = cli.value(shot);
+  window.set_error_dialogs(out.isEmpty());
   const int first_frame = cli.value(frame).toInt();
   auto save_and_quit = [&]() {
     window.set_frame(first_frame);
