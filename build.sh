@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for developers and CI. Each command installs what is missing first.
 #   ./build.sh studio [FILE]   build and start mgstudio on FILE, or on the built-in demo
-#                              performer (written to build/demo by `mgtool demo`)
+#                              project (written to build/demo by `mgtool demo`, synchronised)
 #   ./build.sh test            build and run the whole test suite (unit, CLI, GUI under Xvfb,
 #                              then core tests and bounded fuzzing under ASan + UBSan)
 #   ./build.sh bench           build and run the reader benchmark
@@ -31,8 +31,13 @@ case "$cmd" in
   studio)
     configure_and_build dev --target mgstudio --target mgtool
     if [ $# -eq 0 ]; then
-      build/dev/app/mgtool/mgtool demo build/demo
-      set -- build/demo/demo_tennis_serve.bvh
+      # The built-in demo project: written, made a project and synchronised once.
+      if [ ! -f build/demo/demo.mgproj ]; then
+        build/dev/app/mgtool/mgtool demo build/demo
+        build/dev/app/mgtool/mgtool project create build/demo/demo.mgproj --manifest build/demo/manifest.csv
+        build/dev/app/mgtool/mgtool sync build/demo/demo.mgproj > /dev/null
+      fi
+      set -- build/demo/demo.mgproj
     fi
     exec build/dev/app/mgstudio/mgstudio "$@" ;;
   test)

@@ -7,6 +7,8 @@ add_library(mg_editor STATIC
   viewport/vtk_viewport.cpp viewport/vtk_viewport.h viewport/gl_setup.cpp viewport/gl_setup.h
   viewport/take_scene.cpp viewport/take_scene.h
   jobs/load_take_job.cpp jobs/load_take_job.h
+  document/document.cpp document/document.h
+  views/signal_plot.cpp views/signal_plot.h
   main_window.cpp main_window.h)
 target_include_directories(mg_editor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mg_editor

@@ -14,7 +14,14 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <QDockWidget>
+#include <QHeaderView>
+#include <QTreeWidget>
+#include <QUndoStack>
+
+#include "editor/document/document.h"
 #include "editor/jobs/load_take_job.h"
+#include "editor/views/signal_plot.h"
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
 
@@ -46,6 +53,30 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(central);
 
   scene_ = std::make_unique<TakeScene>(viewport_->renderer());
+
+  // Project views: the take browser on the left, the signal plot below the timeline.
+  doc_ = new Document(this);
+  browser_ = new QTreeWidget(this);
+  browser_->setHeaderLabels({tr("Take / sensor"), tr("Sync")});
+  browser_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  auto* browser_dock = new QDockWidget(tr("Takes"), this);
+  browser_dock->setObjectName(QStringLiteral("takes"));
+  browser_dock->setWidget(browser_);
+  addDockWidget(Qt::LeftDockWidgetArea, browser_dock);
+  plot_ = new SignalPlot(this);
+  auto* plot_dock = new QDockWidget(tr("Sensor signal"), this);
+  plot_dock->setObjectName(QStringLiteral("signal"));
+  plot_dock->setWidget(plot_);
+  addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+  connect(browser_, &QTreeWidget::itemSelectionChanged, this, &MainWindow::on_browser_selection);
+  connect(plot_, &SignalPlot::offset_dragged, this, [this](double o) {
+    if (current_take_ >= 0 && current_sensor_ >= 0) doc_->set_sync_offset(current_take_, current_sensor_, o);
+  });
+  connect(doc_, &Document::sync_changed, this, [this](int t, int s) {
+    update_sensor_item(t, s);
+    if (t == current_take_ && s == current_sensor_)
+      plot_->set_offset(doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)].sync.offset_s);
+  });
   loader_ = new LoadTakeJob(this);
   connect(loader_, &LoadTakeJob::loaded, this, &MainWindow::on_loaded);
   connect(loader_, &LoadTakeJob::failed, this, [this](const QString& message, const QString&) {
@@ -66,11 +97,25 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(viewport_, &VtkViewport::gl_failed, this, [this](const QString& m) { statusBar()->showMessage(m); });
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  QAction* open = file->addAction(tr("&Open take..."), this, &MainWindow::choose_file);
+  QAction* open = file->addAction(tr("&Open take or project..."), this, &MainWindow::choose_file);
   open->setShortcut(QKeySequence::Open);
+  QAction* save = file->addAction(tr("&Save project"), this, [this]() {
+    QString error;
+    if (!doc_->is_open()) return;
+    if (doc_->save(&error)) statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(doc_->project().path.string())));
+    else QMessageBox::warning(this, tr("Save project"), error);
+  });
+  save->setShortcut(QKeySequence::Save);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), qApp, &QApplication::quit);
   quit->setShortcut(QKeySequence::Quit);
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = doc_->undo_stack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_->undo_stack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* reset = view->addAction(tr("&Reset camera"), this, [this]() {
     scene_->reset_camera();
@@ -85,17 +130,26 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::choose_file() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Open take"), {},
-                                                    tr("Takes (*.bvh *.amc *.asf *.c3d *.csv);;All files (*)"));
+                                                    tr("Takes and projects (*.mgproj *.bvh *.amc *.asf *.c3d *.csv);;All files (*)"));
   if (!path.isEmpty()) open_file(path);
 }
 
 void MainWindow::open_file(const QString& path) {
   set_playing(false);
+  if (path.endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive)) {
+    open_project(path);
+    return;
+  }
   statusBar()->showMessage(tr("Loading %1...").arg(QFileInfo(path).fileName()));
   loader_->start(path);
 }
 
 void MainWindow::on_loaded(std::shared_ptr<const Take> take, const QString& path) {
+  show_take(std::move(take), QFileInfo(path).fileName());
+}
+
+void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& title) {
+  const QString path = title;
   take_ = std::move(take);
   scene_->set_take(*take_);
   {
@@ -116,6 +170,99 @@ void MainWindow::on_loaded(std::shared_ptr<const Take> take, const QString& path
   emit take_loaded();
 }
 
+void MainWindow::open_project(const QString& path) {
+  QString error;
+  if (!doc_->open(path, &error)) {
+    statusBar()->showMessage(tr("Could not open the project"));
+    emit load_failed(error);
+    if (isVisible() && error_dialogs_) {
+      auto* box = new QMessageBox(QMessageBox::Warning, tr("Open project"), error, QMessageBox::Ok, this);
+      box->setAttribute(Qt::WA_DeleteOnClose);
+      box->open();
+    }
+    return;
+  }
+  setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
+  fill_browser();
+  emit project_opened();
+  if (!doc_->project().takes.empty()) select(0, 0);
+}
+
+void MainWindow::fill_browser() {
+  const QSignalBlocker block(browser_);
+  browser_->clear();
+  const Project& p = doc_->project();
+  for (std::size_t t = 0; t < p.takes.size(); ++t) {
+    auto* item = new QTreeWidgetItem(browser_, {QString::fromStdString(p.takes[t].name)});
+    QStringList labels;
+    for (const auto& l : p.takes[t].labels)
+      if (!labels.contains(QString::fromStdString(l.name))) labels << QString::fromStdString(l.name);
+    item->setText(1, labels.join(QStringLiteral(", ")));
+    item->setData(0, Qt::UserRole, static_cast<int>(t));
+    item->setData(0, Qt::UserRole + 1, -1);
+    for (std::size_t s = 0; s < p.takes[t].sensors.size(); ++s) {
+      auto* child = new QTreeWidgetItem(item);
+      child->setData(0, Qt::UserRole, static_cast<int>(t));
+      child->setData(0, Qt::UserRole + 1, static_cast<int>(s));
+    }
+    for (std::size_t s = 0; s < p.takes[t].sensors.size(); ++s) update_sensor_item(static_cast<int>(t), static_cast<int>(s));
+  }
+  browser_->expandAll();
+}
+
+void MainWindow::update_sensor_item(int t, int s) {
+  QTreeWidgetItem* take_item = browser_->topLevelItem(t);
+  if (!take_item || s < 0 || s >= take_item->childCount()) return;
+  const SensorEntry& e = doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)];
+  QTreeWidgetItem* item = take_item->child(s);
+  item->setText(0, QStringLiteral("%1 @ %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
+  const char* source = e.sync.source == SensorSync::Source::manual ? "manual"
+                       : e.sync.source == SensorSync::Source::automatic ? "auto" : "not synchronised";
+  item->setText(1, tr("%1 s (%2, confidence %3)").arg(e.sync.offset_s, 0, 'f', 3).arg(QString::fromLatin1(source))
+                       .arg(e.sync.confidence, 0, 'f', 2));
+}
+
+void MainWindow::on_browser_selection() {
+  const auto items = browser_->selectedItems();
+  if (items.isEmpty()) return;
+  const int t = items.front()->data(0, Qt::UserRole).toInt();
+  const int s = items.front()->data(0, Qt::UserRole + 1).toInt();
+  select(t, s < 0 ? 0 : s);
+}
+
+void MainWindow::select(int t, int s) {
+  if (!doc_->is_open()) return;
+  std::shared_ptr<const Take> take;
+  try {
+    take = doc_->take(t);
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(QString::fromUtf8(e.what()));
+    emit load_failed(QString::fromUtf8(e.what()));
+    return;
+  }
+  if (!take) return;
+  if (t != current_take_) show_take(take, QString::fromStdString(take->name));
+  current_take_ = t;
+  const TakeEntry& entry = doc_->project().takes[static_cast<std::size_t>(t)];
+  current_sensor_ = s >= 0 && s < static_cast<int>(entry.sensors.size()) ? s : -1;
+  if (current_sensor_ < 0) {
+    plot_->clear();
+    return;
+  }
+  const SensorEntry& se = entry.sensors[static_cast<std::size_t>(current_sensor_)];
+  const SensorStream* measured = nullptr;
+  for (const auto& stream : take->sensors)
+    if (stream.name == se.name) measured = &stream;
+  try {
+    const auto reference = doc_->virtual_sensor(t, current_sensor_);
+    if (measured && reference) plot_->set_signals(*measured, *reference, se.sync.offset_s, se.sync.rate_ratio);
+    else plot_->clear();
+  } catch (const std::exception& e) {
+    plot_->clear();
+    statusBar()->showMessage(QString::fromUtf8(e.what()));
+  }
+}
+
 void MainWindow::set_frame(int frame) {
   if (!take_) return;
   scene_->set_frame(frame);
@@ -125,6 +272,7 @@ void MainWindow::set_frame(int frame) {
   }
   update_frame_label();
   viewport_->update();
+  if (take_->rate_hz() > 0) plot_->set_cursor(scene_->frame() / take_->rate_hz());
 }
 
 void MainWindow::set_playing(bool on) {

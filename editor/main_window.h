@@ -10,10 +10,14 @@
 class QLabel;
 class QSlider;
 class QToolButton;
+class QTreeWidget;
+class QTreeWidgetItem;
 
 namespace mg::editor {
 
+class Document;
 class LoadTakeJob;
+class SignalPlot;
 class TakeScene;
 class VtkViewport;
 
@@ -23,8 +27,11 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Loads a take in the background; emits take_loaded or load_failed.
+  /// Loads a take in the background (emits take_loaded or load_failed), or opens a project
+  /// (.mgproj: emits project_opened or load_failed).
   void open_file(const QString& path);
+  /// Shows take `take` of the open project, and its sensor `sensor` in the signal plot.
+  void select(int take, int sensor = 0);
   void set_frame(int frame);
   void set_playing(bool playing);
   bool playing() const { return timer_.isActive(); }
@@ -35,13 +42,22 @@ class MainWindow : public QMainWindow {
   TakeScene* scene() const { return scene_.get(); }
   const Take* take() const { return take_.get(); }
   QSlider* frame_slider() const { return slider_; }
+  Document* document() const { return doc_; }
+  QTreeWidget* take_browser() const { return browser_; }
+  SignalPlot* signal_plot() const { return plot_; }
 
  signals:
   void take_loaded();
+  void project_opened();
   void load_failed(const QString& message);
 
  private:
   void on_loaded(std::shared_ptr<const Take> take, const QString& path);
+  void show_take(std::shared_ptr<const Take> take, const QString& title);
+  void open_project(const QString& path);
+  void fill_browser();
+  void update_sensor_item(int take, int sensor);
+  void on_browser_selection();
   void on_tick();
   void update_frame_label();
   void choose_file();
@@ -57,6 +73,10 @@ class MainWindow : public QMainWindow {
   QElapsedTimer clock_;
   int play_start_frame_ = 0;
   bool error_dialogs_ = true;
+  Document* doc_ = nullptr;
+  QTreeWidget* browser_ = nullptr;
+  SignalPlot* plot_ = nullptr;
+  int current_take_ = -1, current_sensor_ = -1;
 };
 
 }  // namespace mg::editor

@@ -3,13 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <fstream>
 #include <QDir>
 #include <QImage>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
 
+#include <QTreeWidget>
+#include <QUndoStack>
+
+#include "core/database/project.h"
+#include "core/demo/demo.h"
+#include "editor/document/document.h"
 #include "editor/main_window.h"
+#include "editor/views/signal_plot.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
@@ -167,6 +175,92 @@ TEST(MainWindow, AFailedLoadKeepsTheTakeAlreadyOpen) {
   ASSERT_NE(l.window->take(), nullptr);
   EXPECT_EQ(l.window->take()->frames(), 3);
   EXPECT_EQ(l.window->scene()->frames(), 3);
+}
+
+// A synchronised project around the built-in demo, written once for the project tests.
+QString demo_project() {
+  static const QString path = [] {
+    const auto dir = test::scratch_dir("editor_demo_project");
+    demo::DemoOptions o;
+    o.repetitions = 2;
+    Project p = project_from_manifest(demo::write_demo(dir, o));
+    for (auto& t : p.takes)
+      for (auto& s : t.sensors) s.sync = {SensorSync::Source::automatic, 0.05, 1.0, 0.6};
+    save_project(p, dir / "demo.mgproj");
+    return QString::fromStdString((dir / "demo.mgproj").string());
+  }();
+  return path;
+}
+
+TEST(Document, UndoingEveryEditRestoresTheSavedStateAndRedoTheEdited) {
+  Document doc;
+  QString error;
+  ASSERT_TRUE(doc.open(demo_project(), &error)) << error.toStdString();
+  const std::string start = doc.serialised();
+  doc.set_sync_offset(0, 0, 0.10);
+  doc.set_sync_offset(0, 0, 0.12);  // a drag: merges with the previous step
+  doc.set_sync_offset(0, 0, 0.13);
+  doc.set_sync_offset(1, 1, -0.20);
+  doc.set_sync_offset(2, 0, 0.30);
+  doc.set_sync_offset(2, 0, 0.31);
+  EXPECT_EQ(doc.undo_stack()->count(), 3);
+  const std::string end = doc.serialised();
+  EXPECT_NE(end, start);
+  EXPECT_EQ(doc.project().takes[0].sensors[0].sync.source, SensorSync::Source::manual);
+  while (doc.undo_stack()->canUndo()) doc.undo_stack()->undo();
+  EXPECT_EQ(doc.serialised(), start);
+  while (doc.undo_stack()->canRedo()) doc.undo_stack()->redo();
+  EXPECT_EQ(doc.serialised(), end);
+  // Saved and reopened, the edits are there.
+  ASSERT_TRUE(doc.save(&error)) << error.toStdString();
+  Document again;
+  ASSERT_TRUE(again.open(demo_project(), &error));
+  EXPECT_EQ(again.serialised(), end);
+  EXPECT_DOUBLE_EQ(again.project().takes[2].sensors[0].sync.offset_s, 0.31);
+}
+
+TEST(Document, ACorruptProjectLeavesTheOpenOneAlone) {
+  Document doc;
+  QString error;
+  ASSERT_TRUE(doc.open(demo_project(), &error));
+  const std::string before = doc.serialised();
+  const auto bad = test::scratch_dir("editor_bad_project") / "bad.mgproj";
+  { std::ofstream(bad) << "{\"format_version\": 1, \"takes\": ["; }
+  EXPECT_FALSE(doc.open(QString::fromStdString(bad.string()), &error));
+  EXPECT_NE(error.toStdString().find("bad.mgproj:byte"), std::string::npos) << error.toStdString();
+  EXPECT_EQ(doc.serialised(), before);
+}
+
+TEST(MainWindow, ProjectBrowserAndDraggingTheSignalChangesTheOffsetUndoably) {
+  MainWindow w;
+  w.resize(1100, 700);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QSignalSpy opened(&w, &MainWindow::project_opened);
+  w.open_file(demo_project());
+  ASSERT_EQ(opened.count(), 1);
+  EXPECT_EQ(w.take_browser()->topLevelItemCount(), 12);
+  EXPECT_EQ(w.take_browser()->topLevelItem(5)->childCount(), 2);
+  w.select(5, 1);  // tennis serve, right forearm
+  ASSERT_NE(w.take(), nullptr);
+  EXPECT_EQ(w.take()->name, "demo_tennis_serve");
+  SignalPlot* plot = w.signal_plot();
+  const double before = w.document()->project().takes[5].sensors[1].sync.offset_s;
+  EXPECT_DOUBLE_EQ(plot->offset(), before);
+  const QPoint a(plot->width() / 2, plot->height() / 2), b = a + QPoint(60, 0);
+  QTest::mousePress(plot, Qt::LeftButton, Qt::NoModifier, a);
+  QTest::mouseMove(plot, a + QPoint(30, 0));
+  QTest::mouseMove(plot, b);
+  QTest::mouseRelease(plot, Qt::LeftButton, Qt::NoModifier, b);
+  const double after = w.document()->project().takes[5].sensors[1].sync.offset_s;
+  EXPECT_NEAR(after - before, 60 * plot->seconds_per_pixel(), 1e-9);
+  EXPECT_EQ(w.document()->project().takes[5].sensors[1].sync.source, SensorSync::Source::manual);
+  EXPECT_EQ(w.document()->undo_stack()->count(), 1) << "one drag is one undo step";
+  EXPECT_NE(w.take_browser()->topLevelItem(5)->child(1)->text(1).indexOf(QStringLiteral("manual")), -1);
+  w.document()->undo_stack()->undo();
+  EXPECT_DOUBLE_EQ(w.document()->project().takes[5].sensors[1].sync.offset_s, before);
+  EXPECT_DOUBLE_EQ(plot->offset(), before);
+  EXPECT_EQ(w.document()->project().takes[5].sensors[1].sync.source, SensorSync::Source::automatic);
 }
 
 }  // namespace
