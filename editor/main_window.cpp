@@ -74,6 +74,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(doc_, &Document::sync_changed, this, [this](int t, int s) {
     update_sensor_item(t, s);
+    if (t == current_take_ && take_) show_sensors(*take_, &doc_->project().takes[static_cast<std::size_t>(t)]);
     if (t == current_take_ && s == current_sensor_)
       plot_->set_offset(doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)].sync.offset_s);
   });
@@ -145,7 +146,8 @@ void MainWindow::open_file(const QString& path) {
 }
 
 void MainWindow::on_loaded(std::shared_ptr<const Take> take, const QString& path) {
-  show_take(std::move(take), QFileInfo(path).fileName());
+  show_take(take, QFileInfo(path).fileName());
+  show_sensors(*take, nullptr);
 }
 
 void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& title) {
@@ -168,6 +170,28 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   update_frame_label();
   viewport_->update();
   emit take_loaded();
+}
+
+void MainWindow::show_sensors(const Take& take, const TakeEntry* entry) {
+  std::vector<SceneSensor> sensors;
+  if (take.skeleton) {
+    for (const auto& stream : take.sensors) {
+      SceneSensor s;
+      s.joint = take.skeleton->find(stream.site);
+      s.stream = stream;
+      if (entry)
+        for (const auto& e : entry->sensors)
+          if (e.name == stream.name) {
+            s.joint = take.skeleton->find(e.site);
+            s.orientation = e.orientation;
+            s.offset_s = e.sync.offset_s;
+            s.rate_ratio = e.sync.rate_ratio;
+          }
+      if (s.joint >= 0) sensors.push_back(std::move(s));
+    }
+  }
+  scene_->set_sensors(std::move(sensors));
+  viewport_->update();
 }
 
 void MainWindow::open_project(const QString& path) {
@@ -241,9 +265,12 @@ void MainWindow::select(int t, int s) {
     return;
   }
   if (!take) return;
-  if (t != current_take_) show_take(take, QString::fromStdString(take->name));
-  current_take_ = t;
   const TakeEntry& entry = doc_->project().takes[static_cast<std::size_t>(t)];
+  if (t != current_take_) {
+    show_take(take, QString::fromStdString(take->name));
+    show_sensors(*take, &entry);
+  }
+  current_take_ = t;
   current_sensor_ = s >= 0 && s < static_cast<int>(entry.sensors.size()) ? s : -1;
   if (current_sensor_ < 0) {
     plot_->clear();

@@ -5,6 +5,7 @@
 #include <QTimer>
 #include <memory>
 
+#include "core/database/project.h"
 #include "core/database/take.h"
 
 class QLabel;
@@ -55,6 +56,7 @@ class MainWindow : public QMainWindow {
   void on_loaded(std::shared_ptr<const Take> take, const QString& path);
   void show_take(std::shared_ptr<const Take> take, const QString& title);
   void open_project(const QString& path);
+  void show_sensors(const Take& take, const TakeEntry* entry);
   void fill_browser();
   void update_sensor_item(int take, int sensor);
   void on_browser_selection();

@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include <vtkActor.h>
+#include <vtkArrowSource.h>
+#include <vtkCubeSource.h>
+#include <vtkMatrix4x4.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkGlyph3D.h>
@@ -76,6 +79,11 @@ void TakeScene::build_grid() {
 void TakeScene::clear() {
   for (auto& a : actors_) renderer_->RemoveActor(a);
   actors_.clear();
+  for (auto& a : sensor_actors_) renderer_->RemoveActor(a);
+  sensor_actors_.clear();
+  sensors_.clear();
+  arrows_.clear();
+  joint_rotations_.clear();
   joint_positions_.clear();
   marker_positions_.clear();
   bones_.clear();
@@ -85,6 +93,7 @@ void TakeScene::clear() {
 void TakeScene::set_take(const Take& take) {
   clear();
   frames_ = std::max(take.frames(), 1);
+  frame_rate_ = take.rate_hz() > 0 ? take.rate_hz() : 1.0;
   bool any = false;
   auto grow = [&](const Eigen::Vector3d& p) {
     if (std::isnan(p.x())) return;
@@ -94,7 +103,13 @@ void TakeScene::set_take(const Take& take) {
   };
   if (take.skeleton && take.motion && take.motion->frames > 0) {
     joints_ = take.skeleton->size();
-    joint_positions_ = world_positions(*take.skeleton, *take.motion);
+    joint_positions_.reserve(static_cast<std::size_t>(take.motion->frames) * static_cast<std::size_t>(joints_));
+    joint_rotations_.reserve(joint_positions_.capacity());
+    for (int f = 0; f < take.motion->frames; ++f) {
+      const WorldPose pose = forward_kinematics(*take.skeleton, *take.motion, f);
+      joint_positions_.insert(joint_positions_.end(), pose.positions.begin(), pose.positions.end());
+      joint_rotations_.insert(joint_rotations_.end(), pose.rotations.begin(), pose.rotations.end());
+    }
     for (const auto& p : joint_positions_) grow(p);
     for (int j = 0; j < joints_; ++j) {
       const int parent = take.skeleton->joints[static_cast<std::size_t>(j)].parent;
@@ -143,6 +158,40 @@ void TakeScene::set_frame(int frame) {
     }
     joint_points_->Modified();
   }
+  arrows_.clear();
+  for (std::size_t i = 0; i < sensors_.size() && joints_ > 0; ++i) {
+    const SceneSensor& s = sensors_[i];
+    const auto idx = static_cast<std::size_t>(frame_) * static_cast<std::size_t>(joints_) + static_cast<std::size_t>(s.joint);
+    if (idx >= joint_rotations_.size()) continue;
+    const Eigen::Vector3d at = joint_positions_[idx];
+    const Eigen::Quaterniond sensor_rot = joint_rotations_[idx] * s.orientation;
+    // The sample measured at this frame's time on the sensor's own clock (nearest sample).
+    const double t_sensor = (frame_ / frame_rate_ - s.offset_s) / s.rate_ratio;
+    const auto& ts = s.stream.times_s;
+    const auto it = std::lower_bound(ts.begin(), ts.end(), t_sensor);
+    std::size_t k = static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - ts.begin(), static_cast<std::ptrdiff_t>(ts.size()) - 1));
+    if (k > 0 && std::abs(ts[k - 1] - t_sensor) < std::abs(ts[k] - t_sensor)) --k;
+    const Eigen::Vector3d force = sensor_rot * s.stream.acc_g[k];
+    const Eigen::Vector3d tip = at + 0.1 * force;
+    arrows_.emplace_back(at, tip);
+    // Box: at the joint, turned with the sensor.
+    vtkNew<vtkMatrix4x4> mb;
+    const Eigen::Matrix3d r = sensor_rot.toRotationMatrix();
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) mb->SetElement(a, b, r(a, b));
+      mb->SetElement(a, 3, at[a]);
+    }
+    sensor_actors_[2 * i]->SetUserMatrix(mb);
+    // Arrow: VTK's arrow runs along +X from 0 to 1; turn X onto the force and scale to its length.
+    const double len = std::max(1e-6, (tip - at).norm());
+    const Eigen::Matrix3d turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), force.normalized()).toRotationMatrix() * len;
+    vtkNew<vtkMatrix4x4> ma;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) ma->SetElement(a, b, turn(a, b));
+      ma->SetElement(a, 3, at[a]);
+    }
+    sensor_actors_[2 * i + 1]->SetUserMatrix(ma);
+  }
   if (markers_ > 0) {
     // Gaps are left out of this frame's points.
     marker_points_->Reset();
@@ -154,6 +203,28 @@ void TakeScene::set_frame(int frame) {
     marker_points_->Modified();
     marker_poly_->Modified();
   }
+}
+
+void TakeScene::set_sensors(std::vector<SceneSensor> sensors) {
+  for (auto& a : sensor_actors_) renderer_->RemoveActor(a);
+  sensor_actors_.clear();
+  sensors_.clear();
+  for (auto& s : sensors)
+    if (s.joint >= 0 && s.joint < joints_ && s.stream.samples() > 1) sensors_.push_back(std::move(s));
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    vtkNew<vtkCubeSource> box;
+    box->SetXLength(0.07);
+    box->SetYLength(0.035);
+    box->SetZLength(0.05);
+    vtkNew<vtkArrowSource> arrow;
+    arrow->SetShaftRadius(0.04);
+    arrow->SetTipRadius(0.1);
+    arrow->SetTipLength(0.25);
+    sensor_actors_.push_back(make_actor(box->GetOutputPort(), 0.35, 0.55, 1.0));
+    sensor_actors_.push_back(make_actor(arrow->GetOutputPort(), 0.95, 0.25, 0.45));
+  }
+  for (auto& a : sensor_actors_) renderer_->AddActor(a);
+  set_frame(frame_);
 }
 
 std::vector<Eigen::Vector3d> TakeScene::visible_points() const {

@@ -17,6 +17,15 @@ class vtkRenderer;
 
 namespace mg::editor {
 
+/// A worn sensor to draw: a small box on its joint and an arrow along the measured specific
+/// force (0.1 m per g), looked up at the synchronised time of each frame.
+struct SceneSensor {
+  int joint = -1;
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< sensor frame in the joint frame
+  double offset_s = 0, rate_ratio = 1;  ///< t_motion = rate_ratio * t_sensor + offset_s
+  SensorStream stream;
+};
+
 class TakeScene {
  public:
   explicit TakeScene(vtkRenderer* renderer);
@@ -27,7 +36,11 @@ class TakeScene {
   /// Shows a take (replacing the previous one) and frames the camera on its whole motion.
   void set_take(const Take& take);
   void clear();
+  /// Sensors of the take shown (replacing earlier ones); call after set_take.
+  void set_sensors(std::vector<SceneSensor> sensors);
   void set_frame(int frame);
+  /// Start and end (world, metres) of each sensor's arrow in the current frame.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> sensor_arrows() const { return arrows_; }
   int frames() const { return frames_; }
   int frame() const { return frame_; }
 
@@ -42,6 +55,7 @@ class TakeScene {
   vtkRenderer* renderer_;
   int frames_ = 0;
   int frame_ = 0;
+  double frame_rate_ = 1.0;
   int joints_ = 0;
   int markers_ = 0;
   std::vector<Eigen::Vector3d> joint_positions_;   ///< frames * joints
@@ -54,6 +68,10 @@ class TakeScene {
   vtkSmartPointer<vtkPoints> marker_points_;
   vtkSmartPointer<vtkPolyData> marker_poly_;
   std::vector<vtkSmartPointer<vtkActor>> actors_;
+  std::vector<SceneSensor> sensors_;
+  std::vector<vtkSmartPointer<vtkActor>> sensor_actors_;  ///< box and arrow per sensor
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> arrows_;
+  std::vector<Eigen::Quaterniond> joint_rotations_;       ///< frames * joints (world)
   vtkSmartPointer<vtkActor> grid_;
 };
 

@@ -263,6 +263,44 @@ TEST(MainWindow, ProjectBrowserAndDraggingTheSignalChangesTheOffsetUndoably) {
   EXPECT_EQ(w.document()->project().takes[5].sensors[1].sync.source, SensorSync::Source::automatic);
 }
 
+TEST(MainWindow, SensorsAreDrawnOnTheirSegmentsWithTheForceArrow) {
+  MainWindow w;
+  w.resize(1100, 700);
+  w.viewport()->setFixedSize(640, 480);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.open_file(demo_project());
+  w.select(9, 0);  // default pose, arms down: still, so each sensor reads about 1 g up
+  ASSERT_EQ(w.take()->name, "demo_default_arms_down");
+  w.set_frame(120);
+  const auto arrows = w.scene()->sensor_arrows();
+  ASSERT_EQ(arrows.size(), 2u);
+  for (const auto& [from, to] : arrows) {
+    const Eigen::Vector3d g = (to - from) / 0.1;  // 0.1 m per g
+    EXPECT_NEAR(g.norm(), 1.0, 0.08);
+    EXPECT_GT(g.normalized().y(), 0.95) << g.transpose();
+  }
+  // The arrows are on the forearms: their start is the forearm joint.
+  const int forearm = w.take()->skeleton->find("left_forearm");
+  const auto pose = forward_kinematics(*w.take()->skeleton, *w.take()->motion, 120);
+  EXPECT_LT((arrows[0].first - pose.positions[static_cast<std::size_t>(forearm)]).norm(), 1e-9);
+  // And they are drawn: the pixel just below each arrow's tip is not background.
+  const QImage img = w.viewport()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  for (const auto& [from, to] : arrows) {
+    const Eigen::Vector3d inside = from + 0.8 * (to - from);
+    EXPECT_TRUE(differs_from_background(img, w.viewport()->project(inside.x(), inside.y(), inside.z())));
+  }
+  // A moving take: the tennis serve's right-forearm arrow changes with the frame.
+  w.select(5, 1);
+  w.set_frame(60);
+  const auto a = w.scene()->sensor_arrows().at(1);
+  w.set_frame(130);
+  const auto b = w.scene()->sensor_arrows().at(1);
+  EXPECT_GT(((a.second - a.first) - (b.second - b.first)).norm(), 0.02);
+  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
+  w.viewport()->grabFramebuffer().save(QStringLiteral(MG_ACTUAL_DIR "/sensors_tennis_serve.png"));
+}
+
 }  // namespace
 }  // namespace mg::editor
 
