@@ -80,16 +80,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   loader_ = new LoadTakeJob(this);
   connect(loader_, &LoadTakeJob::loaded, this, &MainWindow::on_loaded);
-  connect(loader_, &LoadTakeJob::failed, this, [this](const QString& message, const QString&) {
-    statusBar()->showMessage(tr("Could not open the file"));
-    emit load_failed(message);
-    // Window-modal but not blocking: the take already open stays usable behind it.
-    if (isVisible() && error_dialogs_) {
-      auto* box = new QMessageBox(QMessageBox::Warning, tr("Open take"), message, QMessageBox::Ok, this);
-      box->setAttribute(Qt::WA_DeleteOnClose);
-      box->open();
-    }
-  });
+  connect(loader_, &LoadTakeJob::failed, this,
+          [this](const QString& message, const QString&) { report_load_error(tr("Open take"), message); });
   connect(play_, &QToolButton::clicked, this, [this]() { set_playing(!playing()); });
   connect(slider_, &QSlider::valueChanged, this, [this](int v) {
     if (!playing()) set_frame(v);
@@ -172,6 +164,17 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   emit take_loaded();
 }
 
+void MainWindow::report_load_error(const QString& title, const QString& message) {
+  statusBar()->showMessage(tr("Could not open the file"));
+  emit load_failed(message);
+  // Window-modal but not blocking: what is already open stays usable behind it.
+  if (isVisible() && error_dialogs_) {
+    auto* box = new QMessageBox(QMessageBox::Warning, title, message, QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+  }
+}
+
 void MainWindow::show_sensors(const Take& take, const TakeEntry* entry) {
   std::vector<SceneSensor> sensors;
   if (take.skeleton) {
@@ -197,13 +200,7 @@ void MainWindow::show_sensors(const Take& take, const TakeEntry* entry) {
 void MainWindow::open_project(const QString& path) {
   QString error;
   if (!doc_->open(path, &error)) {
-    statusBar()->showMessage(tr("Could not open the project"));
-    emit load_failed(error);
-    if (isVisible() && error_dialogs_) {
-      auto* box = new QMessageBox(QMessageBox::Warning, tr("Open project"), error, QMessageBox::Ok, this);
-      box->setAttribute(Qt::WA_DeleteOnClose);
-      box->open();
-    }
+    report_load_error(tr("Open project"), error);
     return;
   }
   setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));

@@ -57,6 +57,7 @@ class MainWindow : public QMainWindow {
   void show_take(std::shared_ptr<const Take> take, const QString& title);
   void open_project(const QString& path);
   void show_sensors(const Take& take, const TakeEntry* entry);
+  void report_load_error(const QString& title, const QString& message);
   void fill_browser();
   void update_sensor_item(int take, int sensor);
   void on_browser_selection();
