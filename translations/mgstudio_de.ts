@@ -16,24 +16,44 @@
         <translation>%1 Marker</translation>
     </message>
     <message>
+        <source>%1 s (%2, confidence %3)</source>
+        <translation>%1 s (%2, Konfidenz %3)</translation>
+    </message>
+    <message>
         <source>%1: %2 frames at %3 Hz, %4</source>
         <translation>%1: %2 Bilder mit %3 Hz, %4</translation>
+    </message>
+    <message>
+        <source>&amp;Edit</source>
+        <translation>&amp;Bearbeiten</translation>
     </message>
     <message>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <source>&amp;Open take...</source>
-        <translation>Aufnahme &amp;öffnen...</translation>
+        <source>&amp;Open take or project...</source>
+        <translation>Aufnahme oder Projekt &amp;öffnen...</translation>
     </message>
     <message>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
+        <source>&amp;Redo</source>
+        <translation>&amp;Wiederholen</translation>
+    </message>
+    <message>
         <source>&amp;Reset camera</source>
         <translation>Kamera &amp;zurücksetzen</translation>
+    </message>
+    <message>
+        <source>&amp;Save project</source>
+        <translation>Projekt &amp;speichern</translation>
+    </message>
+    <message>
+        <source>&amp;Undo</source>
+        <translation>&amp;Rückgängig</translation>
     </message>
     <message>
         <source>&amp;View</source>
@@ -56,6 +76,10 @@
         <translation>Öffnen Sie eine Aufnahme: BVH, ASF/AMC, C3D oder Vicon-Nexus-CSV (Datei &gt; Öffnen)</translation>
     </message>
     <message>
+        <source>Open project</source>
+        <translation>Projekt öffnen</translation>
+    </message>
+    <message>
         <source>Open take</source>
         <translation>Aufnahme öffnen</translation>
     </message>
@@ -64,8 +88,32 @@
         <translation>Abspielen / Pause (Leertaste)</translation>
     </message>
     <message>
-        <source>Takes (*.bvh *.amc *.asf *.c3d *.csv);;All files (*)</source>
-        <translation>Aufnahmen (*.bvh *.amc *.asf *.c3d *.csv);;Alle Dateien (*)</translation>
+        <source>Save project</source>
+        <translation>Projekt speichern</translation>
+    </message>
+    <message>
+        <source>Saved %1</source>
+        <translation>%1 gespeichert</translation>
+    </message>
+    <message>
+        <source>Sensor signal</source>
+        <translation>Sensorsignal</translation>
+    </message>
+    <message>
+        <source>Sync</source>
+        <translation>Synchronisation</translation>
+    </message>
+    <message>
+        <source>Take / sensor</source>
+        <translation>Aufnahme / Sensor</translation>
+    </message>
+    <message>
+        <source>Takes and projects (*.mgproj *.bvh *.amc *.asf *.c3d *.csv);;All files (*)</source>
+        <translation>Aufnahmen und Projekte (*.mgproj *.bvh *.amc *.asf *.c3d *.csv);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Takes</source>
+        <translation>Aufnahmen</translation>
     </message>
     <message>
         <source>frame %1 / %2   %3 s</source>
@@ -81,6 +129,24 @@
     <message>
         <source>The 3-D view needs OpenGL 3.2 or newer; this display offers %1.</source>
         <translation>Die 3D-Ansicht braucht OpenGL 3.2 oder neuer; diese Anzeige bietet %1.</translation>
+    </message>
+</context>
+<context>
+    <name>mg::editor::SignalPlot</name>
+    <message>
+        <source>Drag sideways to move the measured signal (changes the sync offset; Ctrl+Z undoes)</source>
+        <translation>Zur Seite ziehen, um das gemessene Signal zu verschieben (ändert den Zeitversatz; Strg+Z macht es rückgängig)</translation>
+    </message>
+    <message>
+        <source>measured |a| (blue, offset %1 s)   virtual |a| (orange)</source>
+        <translation>gemessen |a| (blau, Versatz %1 s)   virtuell |a| (orange)</translation>
+    </message>
+</context>
+<context>
+    <name>QObject</name>
+    <message>
+        <source>Change sync offset</source>
+        <translation>Zeitversatz ändern</translation>
     </message>
 </context>
 </TS>
