@@ -12,13 +12,15 @@ cmd="${1:-build}"
 [ $# -gt 0 ] && shift
 
 jobs="$(nproc)"
-werror=OFF
-[ "${CI:-}" = "true" ] && werror=ON   # warnings are errors in CI
+# Warnings are errors in CI. Locally the cached setting is kept, so switching between the two
+# does not flip the compile flags (and rebuild everything) on every call.
+werror_arg=()
+[ "${CI:-}" = "true" ] && werror_arg=(-DMG_WERROR=ON)
 export CCACHE_DIR="${CCACHE_DIR:-$PWD/build/.ccache}"
 
 configure_and_build() {  # preset [targets...]
   local preset="$1"; shift
-  cmake --preset "$preset" -DMG_WERROR="$werror" > "build/configure-$preset.log" 2>&1 \
+  cmake --preset "$preset" "${werror_arg[@]}" > "build/configure-$preset.log" 2>&1 \
     || { cat "build/configure-$preset.log"; exit 1; }
   cmake --build --preset "$preset" -j "$jobs" "$@"
 }
