@@ -143,7 +143,6 @@ void MainWindow::on_loaded(std::shared_ptr<const Take> take, const QString& path
 }
 
 void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& title) {
-  const QString path = title;
   take_ = std::move(take);
   scene_->set_take(*take_);
   {
@@ -153,11 +152,11 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   }
   slider_->setEnabled(scene_->frames() > 1);
   play_->setEnabled(scene_->frames() > 1);
-  setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
+  setWindowTitle(tr("%1 - Motion Graph Studio").arg(title));
   QString what;
   if (take_->skeleton) what = tr("%1 joints").arg(take_->skeleton->joint_count());
   if (take_->markers) what += (what.isEmpty() ? QString() : QStringLiteral(", ")) + tr("%1 markers").arg(take_->markers->markers());
-  statusBar()->showMessage(tr("%1: %2 frames at %3 Hz, %4").arg(QFileInfo(path).fileName()).arg(take_->frames())
+  statusBar()->showMessage(tr("%1: %2 frames at %3 Hz, %4").arg(title).arg(take_->frames())
                                .arg(take_->rate_hz(), 0, 'g', 4).arg(what));
   update_frame_label();
   viewport_->update();

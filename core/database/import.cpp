@@ -114,7 +114,8 @@ void attach_sensor_file(Take& take, const std::filesystem::path& path, const Imp
   ao.site = options.sensor_site;
   auto streams = read_accel_csv(path, ao);
   for (auto& s : streams) {
-    if (s.name == path.stem().string()) s.name = streams.size() == 1 ? stem_of(path) : s.name;
+    // A file with one unprefixed sensor names it after the take: "a01_s1_t1", not "a01_s1_t1.accel".
+    if (streams.size() == 1 && s.name == path.stem().string()) s.name = stem_of(path);
     take.sensors.push_back(std::move(s));
   }
   take.sensor_paths.push_back(path);

@@ -10,13 +10,11 @@ LoadTakeJob::LoadTakeJob(QObject* parent) : QObject(parent) {}
 
 void LoadTakeJob::start(const QString& path, const ImportOptions& options) {
   const quint64 gen = ++generation_;
-  running_ = true;
   auto* watcher = new QFutureWatcher<Result>(this);
   connect(watcher, &QFutureWatcher<Result>::finished, this, [this, watcher, gen, path]() {
     const Result r = watcher->result();
     watcher->deleteLater();
     if (gen != generation_) return;  // superseded by a later start()
-    running_ = false;
     if (r.take) emit loaded(r.take, path);
     else emit failed(r.error, path);
   });

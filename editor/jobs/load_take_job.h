@@ -16,7 +16,6 @@ class LoadTakeJob : public QObject {
   explicit LoadTakeJob(QObject* parent = nullptr);
   /// Starts loading; a job already running is left to finish but its result is dropped.
   void start(const QString& path, const ImportOptions& options = {});
-  bool running() const { return running_; }
 
  signals:
   void loaded(std::shared_ptr<const mg::Take> take, const QString& path);
@@ -29,7 +28,6 @@ class LoadTakeJob : public QObject {
   };
   QFutureWatcher<Result>* watcher_ = nullptr;
   quint64 generation_ = 0;
-  bool running_ = false;
 };
 
 }  // namespace mg::editor
