@@ -9,20 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "app/mgtool/bench_common.h"
 #include "app/mgtool/commands.h"
 #include "core/database/manifest.h"
 #include "core/database/take_sync.h"
 
 namespace mgtool {
 namespace {
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -62,7 +55,7 @@ int bench_sync(const BenchArgs& a) {
   }
   const double n = static_cast<double>(takes.size());
   nlohmann::json j;
-  j["machine"] = {{"cpu", cpu_model()}, {"threads", std::thread::hardware_concurrency()}};
+  j["machine"] = machine_json();
   j["trials"] = takes.size();
   j["seconds"] = {{"import", secs(t1 - t0)}, {"virtual", secs(t2 - t1)}, {"sync", secs(t3 - t2)}};
   j["ms_per_trial"] = {{"import", 1e3 * secs(t1 - t0) / n}, {"virtual", 1e3 * secs(t2 - t1) / n}, {"sync", 1e3 * secs(t3 - t2) / n}};
@@ -102,12 +95,26 @@ int bench_sync(const BenchArgs& a) {
 
 Action add_bench_commands(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
+  auto d = std::make_shared<DistanceBenchArgs>();
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks on real data");
   bench->require_subcommand(1);
   CLI::App* s = bench->add_subcommand("sync", "Virtual accelerometers and synchronisation on every take of a manifest");
   s->add_option("--manifest", a->manifest, "manifest CSV")->required()->check(CLI::ExistingFile);
   s->add_flag("--json", a->json, "print JSON");
-  return [a]() { return bench_sync(*a); };
+  CLI::App* dist = bench->add_subcommand("distance", "All-pairs frame distance: fast path, naive reference and GEMM throughput");
+  dist->add_option("--takes", d->takes, "motion files of the database (default: the CMU 131 BVH takes in ../shared/data)")
+      ->check(CLI::ExistingFile);
+  dist->add_option("--frames", d->frames, "database frames (beyond the takes: re-timed, turned copies of them)")
+      ->check(CLI::Range(16, 200000));
+  dist->add_option("--window", d->window, "window k in frames")->check(CLI::Range(1, 240));
+  dist->add_option("--threads", d->threads, "threads (0: all)")->check(CLI::Range(0, 256));
+  dist->add_option("--rate", d->rate, "database frame rate, Hz")->check(CLI::Range(10.0, 480.0));
+  dist->add_option("--naive-rows", d->naive_rows, "rows of the matrix the naive reference computes")->check(CLI::Range(1, 100000));
+  dist->add_option("--table", d->table, "database sizes of the table (each in a fresh process)");
+  dist->add_flag("--no-table", d->no_table, "skip the table");
+  dist->add_flag("--single", d->single, "measure one size only and print it as one JSON line");
+  dist->add_flag("--json", d->json, "print JSON");
+  return [a, d, s, dist]() { return dist->parsed() ? bench_distance(*d) : bench_sync(*a); };
 }
 
 }  // namespace mgtool

@@ -1,0 +1,45 @@
+#include "app/mgtool/bench_common.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace mgtool {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+namespace {
+double status_kb(const std::string& file, const std::string& key) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size()));
+  return 0;
+}
+}  // namespace
+
+nlohmann::json machine_json() {
+  return {{"cpu", cpu_model()},
+          {"hardware_threads", std::thread::hardware_concurrency()},
+          {"memory_gb", status_kb("/proc/meminfo", "MemTotal:") / (1024.0 * 1024.0)}};
+}
+
+double peak_rss_mb() { return status_kb("/proc/self/status", "VmHWM:") / 1024.0; }
+
+std::string self_executable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+std::string env_or_unset(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "(unset)";
+}
+
+}  // namespace mgtool

@@ -1,0 +1,35 @@
+#pragma once
+// What every benchmark command prints about the machine it ran on, and the benchmarks' options.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mgtool {
+
+std::string cpu_model();
+/// {"cpu", "hardware_threads", "memory_gb"}
+nlohmann::json machine_json();
+/// Peak resident memory of this process so far (VmHWM), MB.
+double peak_rss_mb();
+/// The running executable (for benchmarks that measure in child processes).
+std::string self_executable();
+std::string env_or_unset(const char* name);
+
+struct DistanceBenchArgs {
+  std::vector<std::string> takes{"../shared/data/cmu-bvh/131_01.bvh", "../shared/data/cmu-bvh/131_02.bvh",
+                                 "../shared/data/cmu-bvh/131_03.bvh"};
+  int frames = 3343;
+  int window = 10;
+  int threads = 0;
+  double rate = 120;
+  int naive_rows = 40;
+  std::vector<int> table{2000, 5000, 10000, 20000, 40000};
+  bool no_table = false;
+  bool single = false;  ///< one size only, as JSON (used for the table rows)
+  bool json = false;
+};
+
+int bench_distance(const DistanceBenchArgs& a);
+
+}  // namespace mgtool
