@@ -14,5 +14,6 @@ Action add_project_commands(CLI::App& app);
 Action add_sync_command(CLI::App& app);
 Action add_bench_commands(CLI::App& app);
 Action add_demo_command(CLI::App& app);
+Action add_build_commands(CLI::App& app);
 
 }  // namespace mgtool

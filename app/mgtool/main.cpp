@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   commands.emplace_back("sync", mgtool::add_sync_command(app));
   commands.emplace_back("bench", mgtool::add_bench_commands(app));
   commands.emplace_back("demo", mgtool::add_demo_command(app));
+  const auto build = mgtool::add_build_commands(app);  // build and distance
+  commands.emplace_back("build", build);
+  commands.emplace_back("distance", build);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -23,6 +26,9 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : commands)
       if (app.got_subcommand(sub)) return action();
+  } catch (const mg::Cancelled&) {
+    std::fprintf(stderr, "cancelled: nothing was written\n");
+    return 130;
   } catch (const mg::ParseError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

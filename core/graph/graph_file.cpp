@@ -1,0 +1,216 @@
+#include "core/graph/graph_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include "core/base/error.h"
+#include "core/base/file.h"
+
+namespace mg {
+
+using nlohmann::json;
+using ordered = nlohmann::ordered_json;
+
+namespace {
+
+ordered alignment_json(const Alignment& a) { return {{"theta", a.theta}, {"dx", a.dx}, {"dz", a.dz}}; }
+
+// One element per line: readable, and a diff shows which node or edge changed.
+void append_list(std::string& out, const char* key, const std::vector<ordered>& items, bool last) {
+  out += "  \"";
+  out += key;
+  out += "\": [";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += i ? ",\n    " : "\n    ";
+    out += items[i].dump();
+  }
+  out += items.empty() ? "]" : "\n  ]";
+  out += last ? "\n" : ",\n";
+}
+
+}  // namespace
+
+std::string graph_to_json(const MotionGraph& g) {
+  ordered j;
+  j["format"] = "motion-graph-studio.graph";
+  j["format_version"] = kGraphFormatVersion;
+  j["rate_hz"] = g.rate_hz;
+  j["points"] = g.points;
+  ordered takes = ordered::array();
+  for (const auto& t : g.takes) takes.push_back({{"name", t.name}, {"first", t.first}, {"frames", t.frames}});
+  j["takes"] = takes;
+  const auto& p = g.params;
+  j["params"] = {{"window", p.window},
+                 {"threshold", p.threshold},
+                 {"threshold_quantile", p.threshold_quantile},
+                 {"trivial_gap_s", p.trivial_gap_s},
+                 {"candidate_spacing", p.candidate_spacing},
+                 {"prune_per_label", p.prune_per_label},
+                 {"merge_radius", p.merge_radius},
+                 {"merge_tolerance", p.merge_tolerance},
+                 {"default_run_s", p.default_run_s},
+                 {"default_tolerance_m", p.default_tolerance_m},
+                 {"default_poses", p.default_poses}};
+  j["threshold"] = g.threshold;
+  std::vector<ordered> nodes;
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    const auto& n = g.nodes[i];
+    ordered o = {{"id", i}, {"take", n.take}, {"frame", n.frame}};
+    if (n.ring >= 0) o["ring"] = n.ring;
+    if (n.gateway) o["gateway"] = true;
+    if (n.merged_frames.size() > 1) o["merged_frames"] = n.merged_frames;
+    if (!n.alive()) o["removed"] = to_string(n.removed);
+    if (n.merged_into >= 0) o["merged_into"] = n.merged_into;
+    nodes.push_back(std::move(o));
+  }
+  std::vector<ordered> edges;
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    const auto& e = g.edges[i];
+    ordered o = {{"id", i}, {"kind", to_string(e.kind)}, {"from", e.from}, {"to", e.to}};
+    if (e.kind == EdgeKind::clip) {
+      o["first"] = e.first;
+      o["last"] = e.last;
+      o["labels"] = e.labels;
+    } else if (e.kind == EdgeKind::transition) {
+      o["source"] = e.source;
+      o["target"] = e.target;
+      o["blend"] = e.blend;
+      o["distance"] = e.distance;
+      o["alignment"] = alignment_json(e.alignment);
+    }
+    if (e.ring) o["ring"] = true;
+    if (!e.alive()) o["removed"] = to_string(e.removed);
+    edges.push_back(std::move(o));
+  }
+  std::vector<ordered> rings;
+  for (const auto& r : g.rings)
+    rings.push_back({{"pose", r.pose}, {"first", r.first}, {"length", r.length}, {"worst_distance", r.worst_distance}, {"nodes", r.nodes}});
+  // The header as indented JSON, then the three lists one element per line.
+  std::string out = j.dump(2);
+  out.pop_back();  // the closing brace
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  out += ",\n";
+  append_list(out, "nodes", nodes, false);
+  append_list(out, "edges", edges, false);
+  append_list(out, "rings", rings, true);
+  return out + "}\n";
+}
+
+MotionGraph graph_from_json(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)), "not valid JSON: " + std::string(e.what()));
+  } catch (const json::exception& e) {
+    throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
+  }
+  MotionGraph g;
+  std::string where = "header";
+  try {
+    if (!j.is_object() || j.value("format", std::string()) != "motion-graph-studio.graph")
+      throw std::invalid_argument("not a Motion Graph Studio graph (format is not motion-graph-studio.graph)");
+    const int version = j.at("format_version").get<int>();
+    if (version < 1 || version > kGraphFormatVersion)
+      throw std::invalid_argument("format_version " + std::to_string(version) + " (this build reads 1 to " +
+                                  std::to_string(kGraphFormatVersion) + ")");
+    g.rate_hz = j.at("rate_hz").get<double>();
+    if (!(g.rate_hz > 0 && g.rate_hz <= 1000)) throw std::invalid_argument("rate_hz must lie in (0, 1000]");
+    g.points = j.at("points").get<std::vector<std::string>>();
+    int frames = 0;
+    for (const json& t : j.at("takes")) {
+      GraphTake gt{t.at("name").get<std::string>(), t.at("first").get<int>(), t.at("frames").get<int>()};
+      if (gt.first != frames || gt.frames < 1) throw std::invalid_argument("take '" + gt.name + "' does not follow the previous one");
+      frames += gt.frames;
+      g.takes.push_back(std::move(gt));
+    }
+    where = "params";
+    const json& p = j.at("params");
+    g.params.window = p.at("window").get<int>();
+    if (g.params.window < 1 || g.params.window > 1000) throw std::invalid_argument("window out of range");
+    g.params.threshold = p.at("threshold").get<double>();
+    g.params.threshold_quantile = p.at("threshold_quantile").get<double>();
+    g.params.trivial_gap_s = p.at("trivial_gap_s").get<double>();
+    g.params.candidate_spacing = p.at("candidate_spacing").get<int>();
+    g.params.prune_per_label = p.at("prune_per_label").get<bool>();
+    g.params.merge_radius = p.at("merge_radius").get<int>();
+    g.params.merge_tolerance = p.at("merge_tolerance").get<double>();
+    g.params.default_run_s = p.at("default_run_s").get<double>();
+    g.params.default_tolerance_m = p.at("default_tolerance_m").get<double>();
+    g.params.default_poses = p.at("default_poses").get<std::vector<int>>();
+    g.threshold = j.at("threshold").get<double>();
+    const json& nodes = j.at("nodes");
+    const json& edges = j.at("edges");
+    const auto n_nodes = static_cast<int>(nodes.size());
+    auto check_frame = [&](int f, const char* what) {
+      if (f < 0 || f > frames) throw std::invalid_argument(std::string(what) + " " + std::to_string(f) + " outside the takes");
+    };
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      where = "node " + std::to_string(i);
+      const json& o = nodes[i];
+      if (o.at("id").get<std::size_t>() != i) throw std::invalid_argument("id is not its position in the list");
+      GraphNode n;
+      n.take = o.at("take").get<int>();
+      if (n.take < 0 || n.take >= static_cast<int>(g.takes.size())) throw std::invalid_argument("take index out of range");
+      n.frame = o.at("frame").get<int>();
+      const auto& t = g.takes[static_cast<std::size_t>(n.take)];
+      if (n.frame < t.first || n.frame > t.first + t.frames) throw std::invalid_argument("frame outside its take");
+      n.ring = o.value("ring", -1);
+      n.gateway = o.value("gateway", false);
+      n.merged_frames = o.value("merged_frames", std::vector<int>{n.frame});
+      n.removed = removal_from_string(o.value("removed", std::string()));
+      n.merged_into = o.value("merged_into", -1);
+      if (n.merged_into < -1 || n.merged_into >= n_nodes) throw std::invalid_argument("merged_into out of range");
+      g.nodes.push_back(std::move(n));
+    }
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      where = "edge " + std::to_string(i);
+      const json& o = edges[i];
+      if (o.at("id").get<std::size_t>() != i) throw std::invalid_argument("id is not its position in the list");
+      GraphEdge e;
+      e.kind = edge_kind_from_string(o.at("kind").get<std::string>());
+      e.from = o.at("from").get<int>();
+      e.to = o.at("to").get<int>();
+      if (e.from < 0 || e.from >= n_nodes || e.to < 0 || e.to >= n_nodes) throw std::invalid_argument("node id out of range");
+      if (e.kind == EdgeKind::clip) {
+        e.first = o.at("first").get<int>();
+        e.last = o.at("last").get<int>();
+        check_frame(e.first, "first");
+        check_frame(e.last, "last");
+        if (e.last <= e.first) throw std::invalid_argument("clip is empty");
+        e.labels = o.at("labels").get<std::vector<std::string>>();
+      } else if (e.kind == EdgeKind::transition) {
+        e.source = o.at("source").get<int>();
+        e.target = o.at("target").get<int>();
+        e.blend = o.at("blend").get<int>();
+        if (e.blend < 1 || e.blend > 1000) throw std::invalid_argument("blend out of range");
+        check_frame(e.source, "source");
+        check_frame(e.target + e.blend, "target");
+        e.distance = o.at("distance").get<double>();
+        const json& a = o.at("alignment");
+        e.alignment = {a.at("theta").get<double>(), a.at("dx").get<double>(), a.at("dz").get<double>(), e.distance};
+      }
+      e.ring = o.value("ring", false);
+      e.removed = removal_from_string(o.value("removed", std::string()));
+      g.edges.push_back(std::move(e));
+    }
+    where = "rings";
+    for (const json& r : j.at("rings")) {
+      DefaultRing ring{r.at("pose").get<int>(), r.at("first").get<int>(), r.at("length").get<int>(),
+                       r.at("worst_distance").get<double>(), r.at("nodes").get<std::vector<int>>()};
+      for (int v : ring.nodes)
+        if (v < 0 || v >= n_nodes) throw std::invalid_argument("ring node out of range");
+      g.rings.push_back(std::move(ring));
+    }
+  } catch (const ParseError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ParseError(file, {}, where + ": " + e.what());
+  }
+  return g;
+}
+
+MotionGraph load_graph(const std::filesystem::path& path) { return graph_from_json(read_file(path), path.string()); }
+
+void save_graph(const MotionGraph& g, const std::filesystem::path& path) { write_file_atomic(path, graph_to_json(g)); }
+
+}  // namespace mg

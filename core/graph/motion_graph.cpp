@@ -1,0 +1,101 @@
+#include "core/graph/motion_graph.h"
+
+#include <algorithm>
+
+#include "core/base/error.h"
+
+namespace mg {
+
+const char* to_string(EdgeKind k) {
+  switch (k) {
+    case EdgeKind::clip: return "clip";
+    case EdgeKind::transition: return "transition";
+    case EdgeKind::self_loop: return "self_loop";
+  }
+  return "clip";
+}
+
+const char* to_string(Removal r) {
+  switch (r) {
+    case Removal::none: return "";
+    case Removal::above_threshold: return "above_threshold";
+    case Removal::dead_end: return "dead_end";
+    case Removal::outside_scc: return "outside_scc";
+    case Removal::merged: return "merged";
+    case Removal::user: return "user";
+  }
+  return "";
+}
+
+EdgeKind edge_kind_from_string(const std::string& s) {
+  for (EdgeKind k : {EdgeKind::clip, EdgeKind::transition, EdgeKind::self_loop})
+    if (s == to_string(k)) return k;
+  throw InvalidArgument("unknown edge kind '" + s + "'");
+}
+
+Removal removal_from_string(const std::string& s) {
+  for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged, Removal::user})
+    if (s == to_string(r)) return r;
+  throw InvalidArgument("unknown removal reason '" + s + "'");
+}
+
+int MotionGraph::add_node(int take, int frame) {
+  GraphNode n;
+  n.take = take;
+  n.frame = frame;
+  n.merged_frames = {frame};
+  nodes.push_back(std::move(n));
+  return static_cast<int>(nodes.size()) - 1;
+}
+
+int MotionGraph::add_edge(GraphEdge e) {
+  edges.push_back(std::move(e));
+  return static_cast<int>(edges.size()) - 1;
+}
+
+std::vector<int> MotionGraph::out_edges(int node) const {
+  std::vector<int> out;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& g = edges[e];
+    if (g.alive() && g.from == node && nodes[static_cast<std::size_t>(g.to)].alive()) out.push_back(static_cast<int>(e));
+  }
+  return out;
+}
+
+std::vector<int> MotionGraph::in_edges(int node) const {
+  std::vector<int> out;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& g = edges[e];
+    if (g.alive() && g.to == node && nodes[static_cast<std::size_t>(g.from)].alive()) out.push_back(static_cast<int>(e));
+  }
+  return out;
+}
+
+int MotionGraph::alive_nodes() const {
+  return static_cast<int>(std::count_if(nodes.begin(), nodes.end(), [](const GraphNode& n) { return n.alive(); }));
+}
+
+int MotionGraph::alive_edges() const {
+  return static_cast<int>(std::count_if(edges.begin(), edges.end(), [](const GraphEdge& e) { return e.alive(); }));
+}
+
+int MotionGraph::alive_edges(EdgeKind k) const {
+  return static_cast<int>(std::count_if(edges.begin(), edges.end(), [k](const GraphEdge& e) { return e.alive() && e.kind == k; }));
+}
+
+int MotionGraph::take_of(int frame) const {
+  const auto it = std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const GraphTake& t) { return f < t.first; });
+  return static_cast<int>(it - takes.begin()) - 1;
+}
+
+int MotionGraph::representative(int node) const {
+  int n = node;
+  for (std::size_t guard = 0; guard <= nodes.size(); ++guard) {
+    const auto& g = nodes[static_cast<std::size_t>(n)];
+    if (g.removed != Removal::merged || g.merged_into < 0) return n;
+    n = g.merged_into;
+  }
+  throw InvalidArgument("merge chain of node " + std::to_string(node) + " is a cycle");
+}
+
+}  // namespace mg

@@ -1,0 +1,372 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <queue>
+#include <set>
+
+#include "core/base/error.h"
+#include "core/base/file.h"
+#include "core/database/database.h"
+#include "core/demo/demo.h"
+#include "core/graph/graph_build.h"
+#include "core/graph/graph_file.h"
+#include "tests/unit/support.h"
+
+namespace mg {
+namespace {
+
+// The built-in demo performer as a database (no files): 9 actions x 5 repetitions and three
+// still default-pose takes, labels per repetition.
+const Database& demo_database(double rate = 60) {
+  static std::map<double, Database> cache;
+  auto it = cache.find(rate);
+  if (it != cache.end()) return it->second;
+  std::vector<Take> takes;
+  std::vector<TakeEntry> entries;
+  for (auto& t : demo::generate()) {
+    TakeEntry e;
+    e.name = t.take.name;
+    e.labels = t.take.labels;
+    entries.push_back(e);
+    takes.push_back(std::move(t.take));
+  }
+  DatabaseParams p;
+  p.rate_hz = rate;
+  return cache.emplace(rate, build_database(takes, entries, p)).first->second;
+}
+
+const BuildResult& demo_build() {
+  static const BuildResult r = build_motion_graph(demo_database(), GraphParams{});
+  return r;
+}
+
+// Independent strong-connectivity check: forward and backward reachability from one node.
+std::set<int> reach(const MotionGraph& g, int start, bool forward) {
+  std::set<int> seen{start};
+  std::queue<int> q;
+  q.push(start);
+  while (!q.empty()) {
+    const int v = q.front();
+    q.pop();
+    for (const auto& e : g.edges) {
+      if (!e.alive() || e.kind == EdgeKind::self_loop) continue;
+      if (!g.nodes[static_cast<std::size_t>(e.from)].alive() || !g.nodes[static_cast<std::size_t>(e.to)].alive()) continue;
+      const int a = forward ? e.from : e.to, b = forward ? e.to : e.from;
+      if (a == v && seen.insert(b).second) q.push(b);
+    }
+  }
+  return seen;
+}
+
+TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
+  const Database& db = demo_database();
+  GraphParams params;
+  const DistanceEngine engine(db, params.window);
+  ScanParams sp;
+  sp.trivial_gap = 30;
+  const auto scan = scan_distances(engine, sp);
+  const double threshold = scan.histogram.quantile(0.05);
+  const auto candidates = select_candidates(engine, scan, threshold, params.window);
+  ASSERT_GT(candidates.size(), 200u);
+  for (std::size_t a = 0; a < candidates.size(); ++a) {
+    EXPECT_LE(candidates[a].alignment.distance, threshold);
+    EXPECT_LT(candidates[a].i, candidates[a].j);
+    if (a % 50 == 0)  // thinned: no other candidate inside the spacing in both frames
+      for (const auto& c : candidates)
+        if (&c != &candidates[a]) {
+          EXPECT_FALSE(std::abs(c.i - candidates[a].i) < params.window && std::abs(c.j - candidates[a].j) < params.window);
+        }
+  }
+  const MotionGraph g = make_graph(db, candidates, params, threshold);
+  EXPECT_EQ(g.alive_edges(EdgeKind::transition), static_cast<int>(2 * candidates.size()));
+
+  // Every take is covered by its clips, in order, without gaps.
+  std::vector<int> covered(static_cast<std::size_t>(db.frames), 0);
+  for (const auto& e : g.edges) {
+    const auto& from = g.nodes[static_cast<std::size_t>(e.from)];
+    const auto& to = g.nodes[static_cast<std::size_t>(e.to)];
+    if (e.kind == EdgeKind::clip) {
+      EXPECT_EQ(from.frame, e.first);
+      EXPECT_EQ(to.frame, e.last);
+      EXPECT_EQ(from.take, to.take);
+      EXPECT_LT(e.first, e.last);
+      for (int f = e.first; f < e.last; ++f) ++covered[static_cast<std::size_t>(f)];
+      // Labels: exactly those of the database overlapping the clip.
+      std::set<std::string> expected;
+      for (const auto& l : db.labels)
+        if (l.begin < e.last && l.end > e.first) expected.insert(l.name);
+      EXPECT_EQ(std::set<std::string>(e.labels.begin(), e.labels.end()), expected);
+    } else if (e.kind == EdgeKind::transition) {
+      // Leaves at the source cut, arrives where the blend ends; both windows real and exact.
+      EXPECT_EQ(from.frame, e.source);
+      EXPECT_EQ(to.frame, e.target + e.blend);
+      EXPECT_TRUE(engine.valid(e.source) && engine.valid(e.target));
+      EXPECT_NEAR(e.distance, engine.pair(e.source, e.target).distance, 1e-9 * (1 + e.distance));
+      EXPECT_LE(e.distance, threshold);
+    } else {
+      EXPECT_EQ(e.from, e.to);
+    }
+  }
+  for (int f = 0; f < db.frames; ++f) ASSERT_EQ(covered[static_cast<std::size_t>(f)], 1) << "frame " << f;
+  // A self loop at exactly the nodes with an outgoing clip.
+  std::set<int> with_clip, with_loop;
+  for (const auto& e : g.edges) {
+    if (e.kind == EdgeKind::clip) with_clip.insert(e.from);
+    if (e.kind == EdgeKind::self_loop) {
+      EXPECT_TRUE(with_loop.insert(e.from).second);
+    }
+  }
+  EXPECT_EQ(with_clip, with_loop);
+  // The reverse transition of a pair carries the inverse alignment: composing both is identity.
+  const auto& fwd = g.edges[static_cast<std::size_t>(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop))];
+  const auto& back = g.edges[static_cast<std::size_t>(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop) + 1)];
+  ASSERT_EQ(fwd.source, back.target);
+  const Eigen::Vector3d p(0.3, 1.0, -0.7);
+  const Eigen::Vector3d round_trip = apply_alignment(back.alignment, apply_alignment(fwd.alignment, p));
+  EXPECT_NEAR((round_trip - p).norm(), 0, 1e-9);
+}
+
+TEST(Graph, PruningLeavesOneStronglyConnectedGraphWithoutDeadEnds) {
+  const BuildResult& r = demo_build();
+  MotionGraph g = r.graph;
+  // Look at the main graph as pruning left it (rings are added after).
+  for (auto& n : g.nodes)
+    if (n.ring >= 0) n.removed = Removal::user;
+  for (auto& e : g.edges)
+    if (e.ring || (e.alive() && (g.nodes[static_cast<std::size_t>(e.from)].ring >= 0 || g.nodes[static_cast<std::size_t>(e.to)].ring >= 0)))
+      e.removed = Removal::user;
+  int start = -1;
+  for (std::size_t v = 0; v < g.nodes.size() && start < 0; ++v)
+    if (g.nodes[v].alive()) start = static_cast<int>(v);
+  ASSERT_GE(start, 0);
+  const auto fwd = reach(g, start, true), back = reach(g, start, false);
+  EXPECT_EQ(static_cast<int>(fwd.size()), g.alive_nodes());
+  EXPECT_EQ(static_cast<int>(back.size()), g.alive_nodes());
+  for (std::size_t v = 0; v < g.nodes.size(); ++v)
+    if (g.nodes[v].alive()) {
+      int out = 0;
+      for (const auto& e : g.edges) out += e.alive() && e.from == static_cast<int>(v) && e.kind != EdgeKind::self_loop;
+      EXPECT_GT(out, 0) << "node " << v;
+    }
+  // What pruning removed is marked with its reason, and counted.
+  int dead = 0, outside = 0;
+  for (const auto& n : r.graph.nodes) {
+    dead += n.removed == Removal::dead_end;
+    outside += n.removed == Removal::outside_scc;
+  }
+  EXPECT_EQ(dead, r.stats.dead_ends_removed);
+  EXPECT_EQ(outside, r.stats.prune.outside_scc_nodes);
+  EXPECT_GT(dead + outside, 0);
+  for (const auto& e : r.graph.edges)
+    if (!e.alive()) {
+      EXPECT_NE(e.removed, Removal::none);
+    }
+}
+
+TEST(Graph, TarjanNeedsNoRecursionOnALongChain) {
+  MotionGraph g;
+  g.takes.push_back({"chain", 0, 200001});
+  constexpr int n = 200000;
+  for (int i = 0; i <= n; ++i) g.add_node(0, i);
+  for (int i = 0; i < n; ++i) {
+    GraphEdge e;
+    e.from = i;
+    e.to = i + 1;
+    e.first = i;
+    e.last = i + 1;
+    g.add_edge(e);
+  }
+  GraphEdge back;
+  back.kind = EdgeKind::transition;
+  back.from = n;
+  back.to = 0;
+  g.add_edge(back);
+  int count = 0;
+  const auto comp = strongly_connected_components(g, &count);
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(comp.front(), comp.back());
+  // Cut the back edge: 200001 components of one node, and pruning removes every one as a dead end.
+  g.edges.back().removed = Removal::user;
+  strongly_connected_components(g, &count);
+  EXPECT_EQ(count, n + 1);
+  const PruneReport pr = prune_graph(g, 1.0, false);
+  EXPECT_EQ(pr.dead_end_nodes, n + 1);
+  EXPECT_EQ(g.alive_nodes(), 0);
+}
+
+TEST(Graph, MergingKeepsEveryTransitionChoice) {
+  const Database& db = demo_database();
+  GraphParams params;
+  const DistanceEngine engine(db, params.window);
+  ScanParams sp;
+  sp.trivial_gap = 30;
+  const auto scan = scan_distances(engine, sp);
+  const double threshold = scan.histogram.quantile(0.05);
+  MotionGraph g = make_graph(db, select_candidates(engine, scan, threshold, params.window), params, threshold);
+  prune_graph(g, threshold, false);
+  struct Choice {
+    int from, to, target_take, target_frame;
+  };
+  std::vector<Choice> before;
+  for (const auto& e : g.edges)
+    if (e.alive() && e.kind == EdgeKind::transition)
+      before.push_back({e.from, e.to, g.nodes[static_cast<std::size_t>(e.to)].take, e.target});
+  const MergeReport m = merge_similar_nodes(g, engine, params.window / 2, threshold / 2);
+  EXPECT_GT(m.merged_nodes, 0);
+  EXPECT_EQ(m.nodes_after, m.nodes_before - m.merged_nodes);
+  EXPECT_LT(m.edges_after, m.edges_before);
+  for (const auto& c : before) {
+    const int a = g.representative(c.from), b = g.representative(c.to);
+    ASSERT_TRUE(g.nodes[static_cast<std::size_t>(a)].alive());
+    bool found = false;
+    if (a == b) {  // the jump now stays in place: the self loop plays on
+      for (const auto& e : g.edges) found |= e.alive() && e.kind == EdgeKind::self_loop && e.from == a;
+    } else {
+      for (const auto& e : g.edges)
+        found |= e.alive() && e.kind == EdgeKind::transition && e.from == a && e.to == b &&
+                 std::abs(e.target - c.target_frame) <= params.window / 2 + 1;
+    }
+    EXPECT_TRUE(found) << "choice " << c.from << " -> " << c.to << " lost";
+  }
+  // The alive clips of every take still run end to end.
+  std::map<int, std::vector<std::pair<int, int>>> clips;
+  for (const auto& e : g.edges)
+    if (e.alive() && e.kind == EdgeKind::clip) clips[g.nodes[static_cast<std::size_t>(e.from)].take].push_back({e.first, e.last});
+  for (auto& [take, list] : clips) {
+    std::sort(list.begin(), list.end());
+    for (std::size_t i = 1; i < list.size(); ++i)
+      if (list[i].first != list[i - 1].second) {
+        // A gap is only allowed where pruning removed the clip in between.
+        bool pruned = false;
+        for (const auto& e : g.edges)
+          pruned |= e.kind == EdgeKind::clip && !e.alive() && e.removed != Removal::merged && e.first >= list[i - 1].second &&
+                    e.last <= list[i].first;
+        EXPECT_TRUE(pruned) << "take " << take << " gap " << list[i - 1].second << "-" << list[i].first;
+      }
+  }
+  // Transition distances after merging are exact for the new cuts.
+  for (const auto& e : g.edges)
+    if (e.alive() && e.kind == EdgeKind::transition) {
+      EXPECT_NEAR(e.distance, engine.pair(e.source, e.target).distance, 1e-9 * (1 + e.distance));
+    }
+}
+
+void check_ring(const MotionGraph& g, const DefaultRing& ring, double tolerance) {
+  const int gateway = ring.nodes[0];
+  ASSERT_TRUE(g.nodes[static_cast<std::size_t>(gateway)].gateway);
+  std::set<int> members(ring.nodes.begin(), ring.nodes.end());
+  // A cycle: ring edges from each node lead to the next, the last back to the gateway.
+  int v = gateway;
+  for (std::size_t step = 0; step < ring.nodes.size(); ++step) {
+    int next = -1;
+    for (const auto& e : g.edges)
+      if (e.alive() && e.ring && e.kind != EdgeKind::self_loop && e.from == v) next = e.to;
+    ASSERT_EQ(next, ring.nodes[(step + 1) % ring.nodes.size()]) << "step " << step;
+    v = next;
+  }
+  EXPECT_EQ(v, gateway);
+  for (const auto& e : g.edges) {
+    if (!e.alive() || e.kind != EdgeKind::transition) continue;
+    // Only the gateway is entered from outside the ring.
+    if (members.count(e.to) && !members.count(e.from)) {
+      EXPECT_EQ(e.to, gateway);
+    }
+  }
+  for (int r : ring.nodes) {
+    int exits = 0;
+    for (const auto& e : g.edges) exits += e.alive() && e.kind == EdgeKind::transition && e.from == r && !members.count(e.to);
+    EXPECT_GT(exits, 0) << "ring node " << r << " cannot leave";
+  }
+  EXPECT_LE(ring.worst_distance, tolerance);
+}
+
+TEST(Graph, DefaultRingIsACycleWithOneGatewayAndEveryNodeCanLeave) {
+  const BuildResult& r = demo_build();
+  const Database& db = demo_database();
+  ASSERT_FALSE(r.graph.rings.empty());
+  const double tol = pose_tolerance(db, GraphParams{}.default_tolerance_m);
+  for (const auto& ring : r.graph.rings) {
+    EXPECT_EQ(ring.length, 30);  // 0.5 s at 60 Hz
+    check_ring(r.graph, ring, tol);
+  }
+  // The automatic poses are the demo's three held poses: each still default-pose take has one
+  // automatic pose close to it.
+  const PoseDistance pose(db);
+  ASSERT_EQ(r.graph.params.default_poses.size(), 3u);
+  for (const auto& name : demo::default_pose_names()) {
+    const auto t = std::find_if(db.takes.begin(), db.takes.end(), [&](const DatabaseTake& d) { return d.name == "demo_" + name; });
+    ASSERT_NE(t, db.takes.end());
+    int close = 0;
+    for (int p : r.graph.params.default_poses) close += pose(p, t->first + t->frames / 2) <= tol;
+    EXPECT_EQ(close, 1) << name;
+  }
+  EXPECT_EQ(r.graph.rings.size(), 3u);
+  EXPECT_EQ(r.stats.default_nodes, 90);
+}
+
+TEST(Graph, DefaultRingLengthScalesWithTheRate) {
+  const Database& db = demo_database(30);
+  GraphParams params;
+  params.window = 5;
+  const auto& t = db.takes.back();  // a still default-pose take
+  params.default_poses = {t.first + t.frames / 2};
+  const BuildResult r = build_motion_graph(db, params);
+  ASSERT_EQ(r.graph.rings.size(), 1u);
+  EXPECT_EQ(r.graph.rings[0].length, 15);
+  check_ring(r.graph, r.graph.rings[0], pose_tolerance(db, params.default_tolerance_m));
+}
+
+TEST(GraphFile, SavedGraphReloadsIdentically) {
+  const BuildResult& r = demo_build();
+  const auto dir = test::scratch_dir("graph_file");
+  save_graph(r.graph, dir / "g.mggraph");
+  const MotionGraph back = load_graph(dir / "g.mggraph");
+  EXPECT_EQ(graph_to_json(back), read_file(dir / "g.mggraph"));
+  ASSERT_EQ(back.nodes.size(), r.graph.nodes.size());
+  ASSERT_EQ(back.edges.size(), r.graph.edges.size());
+  for (std::size_t e = 0; e < back.edges.size(); ++e) {
+    EXPECT_EQ(back.edges[e].distance, r.graph.edges[e].distance);
+    EXPECT_EQ(back.edges[e].alignment.theta, r.graph.edges[e].alignment.theta);
+    EXPECT_EQ(back.edges[e].removed, r.graph.edges[e].removed);
+  }
+  EXPECT_EQ(back.rings.size(), r.graph.rings.size());
+}
+
+TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
+  const BuildResult& r = demo_build();
+  const auto dir = test::scratch_dir("graph_bad");
+  const std::string good = graph_to_json(r.graph);
+  auto error_of = [&](const std::string& text) {
+    write_file_atomic(dir / "bad.mggraph", text);
+    return test::parse_error_of([&] { load_graph(dir / "bad.mggraph"); });
+  };
+  EXPECT_NE(error_of(good.substr(0, good.size() / 2)).find("bad.mggraph:byte"), std::string::npos);
+  std::string wrong_node = good;
+  const auto at = wrong_node.find("\"from\":", wrong_node.find("\"edges\""));
+  ASSERT_EQ(wrong_node.substr(at, 9), "\"from\":0,");
+  wrong_node.replace(at, 8, "\"from\":9999999");
+  EXPECT_NE(error_of(wrong_node).find("edge 0: node id out of range"), std::string::npos) << error_of(wrong_node);
+  EXPECT_NE(error_of("{\"format\": \"something else\"}").find("not a Motion Graph Studio graph"), std::string::npos);
+  EXPECT_NE(test::parse_error_of([&] { load_graph(dir / "missing.mggraph"); }).find("missing.mggraph"), std::string::npos);
+  // A failed load leaves an existing file alone, and a save replaces it whole.
+  save_graph(r.graph, dir / "kept.mggraph");
+  EXPECT_EQ(read_file(dir / "kept.mggraph"), good);
+}
+
+TEST(GraphBuild, CancelThrowsAndStatsAddUp) {
+  const Database& db = demo_database();
+  EXPECT_THROW(build_motion_graph(db, GraphParams{}, [](std::string_view stage, double) { return stage != "merge"; }), Cancelled);
+  const BuildResult& r = demo_build();
+  const auto& s = r.stats;
+  EXPECT_EQ(s.nodes, r.graph.alive_nodes());
+  EXPECT_EQ(s.edges, r.graph.alive_edges());
+  EXPECT_EQ(s.merge.nodes_after + s.default_nodes, s.nodes);
+  EXPECT_EQ(s.scc_nodes, s.merge.nodes_before);
+  EXPECT_GE(s.seconds.total, s.seconds.distance + s.seconds.merge);
+  EXPECT_EQ(s.frames, db.frames);
+  EXPECT_EQ(s.pairs, r.scan.histogram.total);
+}
+
+}  // namespace
+}  // namespace mg
