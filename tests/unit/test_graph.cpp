@@ -354,6 +354,17 @@ TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
   EXPECT_EQ(read_file(dir / "kept.mggraph"), good);
 }
 
+TEST(GraphFile, TheFuzzSeedIsAValidGraph) {
+  const MotionGraph g = load_graph(std::filesystem::path(MG_FIXTURES_DIR) / "small.mggraph");
+  EXPECT_EQ(g.nodes.size(), 8u);
+  EXPECT_EQ(g.alive_nodes(), 6);
+  EXPECT_EQ(g.representative(3), 2);
+  EXPECT_EQ(g.alive_edges(EdgeKind::transition), 6);
+  ASSERT_EQ(g.rings.size(), 1u);
+  check_ring(g, g.rings[0], 1.0);
+  EXPECT_EQ(graph_to_json(graph_from_json(graph_to_json(g), "again")), graph_to_json(g));
+}
+
 TEST(GraphBuild, CancelThrowsAndStatsAddUp) {
   const Database& db = demo_database();
   EXPECT_THROW(build_motion_graph(db, GraphParams{}, [](std::string_view stage, double) { return stage != "merge"; }), Cancelled);

@@ -8,7 +8,14 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+
 #include "tests/unit/support.h"
+
+extern char** environ;
 
 namespace {
 
@@ -150,6 +157,129 @@ TEST(Mgtool, CorruptProjectIsOneLineAndExitStatusOne) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_NE(r.out.find("bad.mgproj:byte"), std::string::npos) << r.out;
+}
+
+// The demo performer as a project (no shared data needed).
+std::string demo_project(const std::filesystem::path& dir) {
+  EXPECT_EQ(run("demo " + (dir / "demo").string()).status, 0);
+  const std::string proj = (dir / "demo.mgproj").string();
+  EXPECT_EQ(run("project create " + proj + " --manifest " + (dir / "demo" / "manifest.csv").string()).status, 0);
+  return proj;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
+  const auto dir = mg::test::scratch_dir("mgtool_build");
+  const std::string proj = demo_project(dir);
+  const auto graph = dir / "demo.mggraph";
+  ToolRun r = run("build " + proj + " -o " + graph.string() + " --json --threshold 4%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"frames", "joints", "window", "pairs", "candidates", "transitions", "nodes", "edges", "dead_ends_removed",
+                          "scc_nodes", "merged_nodes", "default_nodes", "seconds", "peak_rss_mb"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"distance", "candidates", "graph", "prune", "merge", "default", "total"}) EXPECT_TRUE(j["seconds"].contains(key)) << key;
+  EXPECT_EQ(j["joints"], 21);
+  EXPECT_EQ(j["window"], 10);
+  EXPECT_EQ(j["default_nodes"], 90);  // three held poses, 30-frame rings
+  EXPECT_GT(j["candidates"].get<int>(), 100);
+  EXPECT_EQ(j["nodes"].get<int>(), j["scc_nodes"].get<int>() - j["merged_nodes"].get<int>() + j["default_nodes"].get<int>());
+  const auto file = nlohmann::json::parse(slurp(graph));
+  EXPECT_EQ(file["format_version"], 1);
+  int alive = 0;
+  for (const auto& n : file["nodes"]) alive += !n.contains("removed");
+  EXPECT_EQ(alive, j["nodes"].get<int>());
+  // The project now refers to the graph.
+  EXPECT_EQ(nlohmann::json::parse(slurp(proj))["graph"], "demo.mggraph");
+  // Building again gives the same file byte for byte (threads do not change the result).
+  const std::string first = slurp(graph);
+  r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(slurp(graph), first);
+  // A default pose by name and time; a bad one is a one-line error.
+  r = run("build " + proj + " -o " + (dir / "b.mggraph").string() + " --json --default-pose demo_default_arms_forward:2.5s");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["default_nodes"], 30);
+  r = run("build " + proj + " -o " + (dir / "c.mggraph").string() + " --default-pose nosuchtake:3");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("no take named nosuchtake"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.mggraph"));
+}
+
+TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
+  const auto dir = mg::test::scratch_dir("mgtool_distance");
+  const std::string proj = demo_project(dir);
+  const ToolRun r = run("distance " + proj + " 100 2500 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["k"], 10);
+  const auto& a = j["points_i"];
+  const auto& b = j["points_j"];
+  const auto& w = j["weights"];
+  ASSERT_EQ(a.size(), 210u);
+  ASSERT_EQ(w.size(), 210u);
+  // Our own evaluation: move window j by the printed alignment and sum the weighted squares.
+  const double th = j["theta"], dx = j["dx"], dz = j["dz"], c = std::cos(th), s = std::sin(th);
+  double d = 0;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    const double x = c * b[p][0].get<double>() + s * b[p][2].get<double>() + dx;
+    const double z = -s * b[p][0].get<double>() + c * b[p][2].get<double>() + dz;
+    const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(), ez = a[p][2].get<double>() - z;
+    d += w[p].get<double>() * (ex * ex + ey * ey + ez * ez);
+  }
+  EXPECT_NEAR(d, j["distance"].get<double>(), 1e-6 * d);
+  // ... and no other turn does better (the printed one is the optimum).
+  for (double dt : {-0.01, 0.01}) {
+    const double c2 = std::cos(th + dt), s2 = std::sin(th + dt);
+    double mx = 0, mz = 0, bx = 0, bz = 0, ws = 0;
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      const double x = c2 * b[p][0].get<double>() + s2 * b[p][2].get<double>(), z = -s2 * b[p][0].get<double>() + c2 * b[p][2].get<double>();
+      mx += w[p].get<double>() * a[p][0].get<double>(), mz += w[p].get<double>() * a[p][2].get<double>();
+      bx += w[p].get<double>() * x, bz += w[p].get<double>() * z, ws += w[p].get<double>();
+    }
+    double d2 = 0;
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      const double x = c2 * b[p][0].get<double>() + s2 * b[p][2].get<double>() + (mx - bx) / ws;
+      const double z = -s2 * b[p][0].get<double>() + c2 * b[p][2].get<double>() + (mz - bz) / ws;
+      const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(), ez = a[p][2].get<double>() - z;
+      d2 += w[p].get<double>() * (ex * ex + ey * ey + ez * ez);
+    }
+    EXPECT_GT(d2, d);
+  }
+  const ToolRun bad = run("distance " + proj + " 100 99999999");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("does not start a window"), std::string::npos) << bad.out;
+}
+
+TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto dir = mg::test::scratch_dir("mgtool_sigint");
+  // Every UTD-MHAD trial: long enough a build to interrupt.
+  const std::string proj = (dir / "utd.mgproj").string();
+  ASSERT_EQ(run("project create " + proj + " --manifest " + mg::test::data_file("utd-mhad/manifest.csv").string()).status, 0);
+  const auto graph = dir / "utd.mggraph";
+  { std::ofstream(graph) << "the previous graph"; }
+  const std::string tool = MGTOOL_PATH, out = graph.string();
+  std::vector<std::string> args{tool, "build", proj, "-o", out};
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(slurp(graph), "the previous graph");
+  EXPECT_EQ(nlohmann::json::parse(slurp(proj)).value("graph", std::string()), "");
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary left behind
+    EXPECT_TRUE(e.path().extension() == ".mgproj" || e.path().extension() == ".mggraph") << e.path();
 }
 
 }  // namespace
