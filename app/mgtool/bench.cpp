@@ -114,7 +114,7 @@ Action add_bench_commands(CLI::App& app) {
   dist->add_flag("--no-table", d->no_table, "skip the table");
   dist->add_flag("--single", d->single, "measure one size only and print it as one JSON line");
   dist->add_flag("--json", d->json, "print JSON");
-  return [a, d, s, dist]() { return dist->parsed() ? bench_distance(*d) : bench_sync(*a); };
+  return [a, d, dist]() { return dist->parsed() ? bench_distance(*d) : bench_sync(*a); };
 }
 
 }  // namespace mgtool

@@ -297,104 +297,83 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
   return r;
 }
 
-MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, int radius, double tolerance) {
-  MergeReport r;
-  r.nodes_before = g.alive_nodes();
-  r.edges_before = g.alive_edges();
-  const int k = engine.window();
-  std::vector<std::vector<int>> by_take(g.takes.size());
-  for (std::size_t v = 0; v < g.nodes.size(); ++v)
-    if (g.nodes[v].alive() && g.nodes[v].ring < 0) by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
-  std::vector<char> departs(g.nodes.size(), 0), arrives(g.nodes.size(), 0);
+namespace {
+
+// Which nodes have transitions leaving or arriving (their cuts must keep windows valid).
+void transition_ends(const MotionGraph& g, std::vector<char>& departs, std::vector<char>& arrives) {
+  departs.assign(g.nodes.size(), 0);
+  arrives.assign(g.nodes.size(), 0);
   for (const auto& e : g.edges)
     if (e.alive() && e.kind == EdgeKind::transition) {
       departs[static_cast<std::size_t>(e.from)] = 1;
       arrives[static_cast<std::size_t>(e.to)] = 1;
     }
+}
 
-  for (std::size_t t = 0; t < g.takes.size(); ++t) {
-    auto& nodes = by_take[t];
-    std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
-    const int first = g.takes[t].first, end = g.takes[t].first + g.takes[t].frames;
-    auto frame = [&](int v) { return g.nodes[static_cast<std::size_t>(v)].frame; };
-    // Take boundaries stay where they are; only interior cuts merge.
-    std::size_t a = 0;
-    while (a < nodes.size()) {
-      if (frame(nodes[a]) == first || frame(nodes[a]) == end) {
-        ++a;
+// The node of a run to keep: nearest the middle among those whose cut keeps every window valid.
+int pick_representative(const MotionGraph& g, const std::vector<int>& run, const std::vector<char>& departs,
+                        const std::vector<char>& arrives, int k) {
+  const auto& take = g.takes[static_cast<std::size_t>(g.nodes[static_cast<std::size_t>(run[0])].take)];
+  bool any_departs = false, any_arrives = false;
+  for (int v : run) {
+    any_departs |= departs[static_cast<std::size_t>(v)] != 0;
+    any_arrives |= arrives[static_cast<std::size_t>(v)] != 0;
+  }
+  const int mid = static_cast<int>(run.size()) / 2;
+  for (int off = 0; off <= mid + 1; ++off)
+    for (int q : {mid - off, mid + off}) {
+      if (q < 0 || q >= static_cast<int>(run.size())) continue;
+      const int f = g.nodes[static_cast<std::size_t>(run[static_cast<std::size_t>(q)])].frame;
+      if ((!any_departs || f + k <= take.first + take.frames) && (!any_arrives || f - k >= take.first))
+        return run[static_cast<std::size_t>(q)];
+    }
+  return -1;
+}
+
+// Folds a run of consecutive alive nodes of one take into `rep`: the run's inner clips go, the
+// clips into and out of the run meet at rep, every transition moves to rep with its distance
+// recomputed for the new cut; jumps inside the run become "stay" (the self loop).
+void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<int>& run, int rep) {
+  const int k = engine.window();
+  const int rf = g.nodes[static_cast<std::size_t>(rep)].frame;
+  const std::set<int> group(run.begin(), run.end());
+  for (int v : run) {
+    if (v == rep) continue;
+    auto& n = g.nodes[static_cast<std::size_t>(v)];
+    n.removed = Removal::merged;
+    n.merged_into = rep;
+    g.nodes[static_cast<std::size_t>(rep)].merged_frames.push_back(n.frame);
+  }
+  const int gfirst = run.front(), glast = run.back();
+  for (auto& e : g.edges) {
+    if (!e.alive()) continue;
+    const bool from_in = group.count(e.from) != 0, to_in = group.count(e.to) != 0;
+    if (!from_in && !to_in) continue;
+    if (e.kind == EdgeKind::clip) {
+      if (from_in && to_in) e.removed = Removal::merged;               // inside the run
+      else if (to_in && e.to == gfirst) e.to = rep, e.last = rf;       // into the run
+      else if (from_in && e.from == glast) e.from = rep, e.first = rf;  // out of the run
+    } else if (e.kind == EdgeKind::self_loop) {
+      if (e.from != rep) e.removed = Removal::merged;
+    } else {
+      if (from_in) e.from = rep, e.source = rf;
+      if (to_in) e.to = rep, e.target = rf - k;
+      if (e.from == e.to && from_in && to_in) {
+        e.removed = Removal::merged;
         continue;
       }
-      std::size_t b = a + 1;
-      while (b < nodes.size() && frame(nodes[b]) != end && frame(nodes[b]) - frame(nodes[a]) <= radius &&
-             frame(nodes[b]) + k <= end && frame(nodes[a]) + k <= end &&
-             engine.pair(frame(nodes[a]), frame(nodes[b])).distance <= tolerance)
-        ++b;
-      if (b - a < 2) {
-        a = b;
-        continue;
+      if (!e.ring && engine.valid(e.source) && engine.valid(e.target)) {
+        e.alignment = engine.pair(e.source, e.target);
+        e.distance = e.alignment.distance;
       }
-      // The representative: the middle of the run among those that keep every window valid.
-      bool any_departs = false, any_arrives = false;
-      for (std::size_t q = a; q < b; ++q) {
-        any_departs |= departs[static_cast<std::size_t>(nodes[q])] != 0;
-        any_arrives |= arrives[static_cast<std::size_t>(nodes[q])] != 0;
-      }
-      int rep = -1;
-      for (std::size_t off = 0; off < b - a && rep < 0; ++off)
-        for (std::size_t q : {a + (b - a) / 2 - std::min(off, (b - a) / 2), a + (b - a) / 2 + off}) {
-          if (q < a || q >= b) continue;
-          const int f = frame(nodes[q]);
-          if ((!any_departs || f + k <= end) && (!any_arrives || f - k >= first)) {
-            rep = nodes[q];
-            break;
-          }
-        }
-      if (rep < 0) {
-        a = b;
-        continue;
-      }
-      const int rf = frame(rep);
-      std::set<int> group(nodes.begin() + static_cast<std::ptrdiff_t>(a), nodes.begin() + static_cast<std::ptrdiff_t>(b));
-      for (int v : group) {
-        if (v == rep) continue;
-        auto& n = g.nodes[static_cast<std::size_t>(v)];
-        n.removed = Removal::merged;
-        n.merged_into = rep;
-        g.nodes[static_cast<std::size_t>(rep)].merged_frames.push_back(n.frame);
-        ++r.merged_nodes;
-      }
-      const int gfirst = nodes[a], glast = nodes[b - 1];
-      for (auto& e : g.edges) {
-        if (!e.alive()) continue;
-        const bool from_in = group.count(e.from) != 0, to_in = group.count(e.to) != 0;
-        if (!from_in && !to_in) continue;
-        if (e.kind == EdgeKind::clip) {
-          if (from_in && to_in) e.removed = Removal::merged;               // inside the run
-          else if (to_in && e.to == gfirst) e.to = rep, e.last = rf;       // into the run
-          else if (from_in && e.from == glast) e.from = rep, e.first = rf;  // out of the run
-        } else if (e.kind == EdgeKind::self_loop) {
-          if (e.from != rep) e.removed = Removal::merged;
-        } else {
-          if (from_in) e.from = rep, e.source = rf;
-          if (to_in) e.to = rep, e.target = rf - k;
-          if (e.from == e.to && from_in && to_in) {
-            e.removed = Removal::merged;  // a jump inside the run: now "stay"
-            continue;
-          }
-          if (!e.ring) {
-            e.alignment = engine.pair(e.source, e.target);
-            e.distance = e.alignment.distance;
-          }
-        }
-      }
-      // The representative keeps playing on through the run's outgoing clip.
-      bool has_loop = false;
-      for (const auto& e : g.edges) has_loop |= e.alive() && e.kind == EdgeKind::self_loop && e.from == rep;
-      if (!has_loop) add_self_loop(g, rep);
-      a = b;
     }
   }
-  // Duplicate transitions (same nodes) keep the best.
+  bool has_loop = false;
+  for (const auto& e : g.edges) has_loop |= e.alive() && e.kind == EdgeKind::self_loop && e.from == rep;
+  if (!has_loop) add_self_loop(g, rep);
+}
+
+void drop_duplicate_transitions(MotionGraph& g) {
   std::map<std::pair<int, int>, int> best;
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     auto& e = g.edges[i];
@@ -410,9 +389,96 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
       e.removed = Removal::merged;
     }
   }
+}
+
+// Alive, non-ring nodes of each take in frame order.
+std::vector<std::vector<int>> nodes_by_take(const MotionGraph& g) {
+  std::vector<std::vector<int>> by_take(g.takes.size());
+  for (std::size_t v = 0; v < g.nodes.size(); ++v)
+    if (g.nodes[v].alive() && g.nodes[v].ring < 0) by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
+  for (auto& list : by_take)
+    std::sort(list.begin(), list.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+  return by_take;
+}
+
+}  // namespace
+
+MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, int radius, double tolerance) {
+  MergeReport r;
+  r.nodes_before = g.alive_nodes();
+  r.edges_before = g.alive_edges();
+  const int k = engine.window();
+  std::vector<char> departs, arrives;
+  transition_ends(g, departs, arrives);
+  const auto by_take = nodes_by_take(g);
+  for (std::size_t t = 0; t < g.takes.size(); ++t) {
+    const auto& nodes = by_take[t];
+    const int first = g.takes[t].first, end = g.takes[t].first + g.takes[t].frames;
+    auto frame = [&](int v) { return g.nodes[static_cast<std::size_t>(v)].frame; };
+    // Take boundaries stay where they are; only interior cuts merge.
+    std::size_t a = 0;
+    while (a < nodes.size()) {
+      if (frame(nodes[a]) == first || frame(nodes[a]) == end) {
+        ++a;
+        continue;
+      }
+      std::size_t b = a + 1;
+      while (b < nodes.size() && frame(nodes[b]) != end && frame(nodes[b]) - frame(nodes[a]) <= radius &&
+             frame(nodes[b]) + k <= end && frame(nodes[a]) + k <= end &&
+             engine.pair(frame(nodes[a]), frame(nodes[b])).distance <= tolerance)
+        ++b;
+      if (b - a >= 2) {
+        const std::vector<int> run(nodes.begin() + static_cast<std::ptrdiff_t>(a), nodes.begin() + static_cast<std::ptrdiff_t>(b));
+        const int rep = pick_representative(g, run, departs, arrives, k);
+        if (rep >= 0) {
+          fold_run(g, engine, run, rep);
+          r.merged_nodes += static_cast<int>(run.size()) - 1;
+        }
+      }
+      a = b;
+    }
+  }
+  drop_duplicate_transitions(g);
   r.nodes_after = g.alive_nodes();
   r.edges_after = g.alive_edges();
   return r;
+}
+
+int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> nodes) {
+  if (nodes.size() < 2) throw InvalidArgument("select at least two nodes to merge");
+  for (int v : nodes) {
+    if (v < 0 || v >= static_cast<int>(g.nodes.size()) || !g.nodes[static_cast<std::size_t>(v)].alive())
+      throw InvalidArgument("node " + std::to_string(v) + " is not in the graph");
+    if (g.nodes[static_cast<std::size_t>(v)].ring >= 0) throw InvalidArgument("default-ring nodes do not merge");
+  }
+  const int take = g.nodes[static_cast<std::size_t>(nodes[0])].take;
+  for (int v : nodes)
+    if (g.nodes[static_cast<std::size_t>(v)].take != take) throw InvalidArgument("nodes to merge must lie in one take");
+  const auto by_take = nodes_by_take(g);
+  const auto& order = by_take[static_cast<std::size_t>(take)];
+  std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+  const auto at = std::find(order.begin(), order.end(), nodes[0]);
+  if (at == order.end() || static_cast<std::size_t>(order.end() - at) < nodes.size() || !std::equal(nodes.begin(), nodes.end(), at))
+    throw InvalidArgument("nodes to merge must follow one another in their take");
+  const auto& t = g.takes[static_cast<std::size_t>(take)];
+  for (int v : nodes) {
+    const int f = g.nodes[static_cast<std::size_t>(v)].frame;
+    if (f == t.first || f == t.first + t.frames) throw InvalidArgument("the first and last node of a take stay where they are");
+  }
+  std::vector<char> departs, arrives;
+  transition_ends(g, departs, arrives);
+  const int rep = pick_representative(g, nodes, departs, arrives, engine.window());
+  if (rep < 0) throw InvalidArgument("no node of the selection keeps every transition window inside the take");
+  fold_run(g, engine, nodes, rep);
+  drop_duplicate_transitions(g);
+  return rep;
+}
+
+void delete_transition(MotionGraph& g, int edge) {
+  if (edge < 0 || edge >= static_cast<int>(g.edges.size())) throw InvalidArgument("no edge " + std::to_string(edge));
+  auto& e = g.edges[static_cast<std::size_t>(edge)];
+  if (e.kind != EdgeKind::transition || !e.alive()) throw InvalidArgument("edge " + std::to_string(edge) + " is not a transition in the graph");
+  e.removed = Removal::user;
 }
 
 double pose_tolerance(const Database& db, double rms_m) {
@@ -579,6 +645,19 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     }
   g.rings.push_back(ring);
   return ring;
+}
+
+void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistance& pose, const std::vector<int>& poses) {
+  for (auto& n : g.nodes)
+    if (n.ring >= 0 && n.alive()) n.removed = Removal::replaced;
+  for (auto& e : g.edges)
+    if (e.alive() && (e.ring || !g.nodes[static_cast<std::size_t>(e.from)].alive() || !g.nodes[static_cast<std::size_t>(e.to)].alive()))
+      e.removed = Removal::replaced;
+  for (auto& n : g.nodes) n.ring = n.removed == Removal::replaced ? -2 : n.ring;  // old rings keep no index
+  g.rings.clear();
+  g.params.default_poses = poses;
+  const double tol = pose_tolerance(db, g.params.default_tolerance_m);
+  for (int p : poses) add_default_ring(g, db, pose, p, g.params.default_run_s, tol);
 }
 
 BuildResult build_motion_graph(const Database& db, const GraphParams& params, const std::function<bool(std::string_view, double)>& progress) {

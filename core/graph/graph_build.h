@@ -56,6 +56,14 @@ struct MergeReport {
 /// marked merged.
 MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, int radius, double tolerance);
 
+/// Folds the given nodes (consecutive alive nodes of one take, not its first or last, not in a
+/// ring) into one, as merge_similar_nodes does for a run. Returns the node kept. Throws
+/// InvalidArgument saying why a selection cannot merge.
+int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> nodes);
+
+/// Marks an alive transition removed by the user. Throws InvalidArgument for other edges.
+void delete_transition(MotionGraph& g, int edge);
+
 /// Single-frame pose distance (k = 1), the measure of "close to the default pose".
 class PoseDistance {
  public:
@@ -87,6 +95,9 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
 /// to every ring node. Throws InvalidArgument when no take is long enough.
 DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose, double run_s,
                              double tolerance);
+
+/// Replaces every default ring (old ring elements are marked replaced) by rings for `poses`.
+void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistance& pose, const std::vector<int>& poses);
 
 struct BuildStats {
   int frames = 0, joints = 0, window = 0;

@@ -23,6 +23,7 @@ const char* to_string(Removal r) {
     case Removal::outside_scc: return "outside_scc";
     case Removal::merged: return "merged";
     case Removal::user: return "user";
+    case Removal::replaced: return "replaced";
   }
   return "";
 }
@@ -34,7 +35,7 @@ EdgeKind edge_kind_from_string(const std::string& s) {
 }
 
 Removal removal_from_string(const std::string& s) {
-  for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged, Removal::user})
+  for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged, Removal::user, Removal::replaced})
     if (s == to_string(r)) return r;
   throw InvalidArgument("unknown removal reason '" + s + "'");
 }

@@ -33,6 +33,7 @@ enum class Removal : std::uint8_t {
   outside_scc,      ///< not in a kept strongly connected part
   merged,           ///< node folded into a neighbour, or clip / transition made redundant by that
   user,             ///< deleted in the editor
+  replaced,         ///< part of a default ring that was rebuilt
 };
 
 const char* to_string(EdgeKind k);
@@ -43,7 +44,7 @@ Removal removal_from_string(const std::string& s);
 struct GraphNode {
   int take = 0;   ///< index into MotionGraph::takes
   int frame = 0;  ///< global cut frame
-  int ring = -1;  ///< default-pose ring it belongs to, or -1
+  int ring = -1;  ///< default-pose ring it belongs to, -1 for none, -2 for a replaced ring
   bool gateway = false;
   Removal removed = Removal::none;
   int merged_into = -1;          ///< when removed == merged

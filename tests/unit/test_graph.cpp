@@ -381,3 +381,53 @@ TEST(GraphBuild, CancelThrowsAndStatsAddUp) {
 
 }  // namespace
 }  // namespace mg
+
+namespace mg {
+namespace {
+
+TEST(GraphEdit, DeleteMergeAndRebuildTheRings) {
+  const Database& db = demo_database();
+  MotionGraph g = demo_build().graph;
+  const DistanceEngine engine(db, g.params.window);
+  // Delete: only alive transitions.
+  int t = -1;
+  for (std::size_t e = 0; e < g.edges.size() && t < 0; ++e)
+    if (g.edges[e].alive() && g.edges[e].kind == EdgeKind::transition && !g.edges[e].ring) t = static_cast<int>(e);
+  const int before = g.alive_edges(EdgeKind::transition);
+  delete_transition(g, t);
+  EXPECT_EQ(g.alive_edges(EdgeKind::transition), before - 1);
+  EXPECT_EQ(g.edges[static_cast<std::size_t>(t)].removed, Removal::user);
+  EXPECT_THROW(delete_transition(g, t), InvalidArgument);
+  EXPECT_THROW(delete_transition(g, 0), InvalidArgument);  // a clip
+
+  // Merge two neighbouring interior nodes of a take.
+  std::vector<int> take0;
+  for (std::size_t v = 0; v < g.nodes.size(); ++v)
+    if (g.nodes[v].alive() && g.nodes[v].ring < 0 && g.nodes[v].take == 4) take0.push_back(static_cast<int>(v));
+  std::sort(take0.begin(), take0.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+  ASSERT_GE(take0.size(), 4u);
+  const int nodes_before = g.alive_nodes();
+  EXPECT_THROW(merge_nodes(g, engine, {take0[1], take0[3]}), InvalidArgument);  // not neighbours
+  // A take's first node stays where it is (the fixture graph still has it).
+  {
+    MotionGraph small = load_graph(std::filesystem::path(MG_FIXTURES_DIR) / "small.mggraph");
+    EXPECT_THROW(merge_nodes(small, engine, {0, 1}), InvalidArgument);
+  }
+  const int rep = merge_nodes(g, engine, {take0[1], take0[2]});
+  EXPECT_TRUE(rep == take0[1] || rep == take0[2]);
+  EXPECT_EQ(g.alive_nodes(), nodes_before - 1);
+
+  // Rebuild the rings for one pose: the old ring elements are replaced, the new ring is proper.
+  const PoseDistance pose(db);
+  const auto& still = db.takes.back();
+  rebuild_default_rings(g, db, pose, {still.first + 100});
+  ASSERT_EQ(g.rings.size(), 1u);
+  check_ring(g, g.rings[0], pose_tolerance(db, g.params.default_tolerance_m));
+  int replaced = 0;
+  for (const auto& n : g.nodes) replaced += n.removed == Removal::replaced;
+  EXPECT_EQ(replaced, 90);
+  EXPECT_EQ(graph_to_json(graph_from_json(graph_to_json(g), "x")), graph_to_json(g));
+}
+
+}  // namespace
+}  // namespace mg
