@@ -13,13 +13,19 @@
 #include <QStyle>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <cmath>
+#include <map>
 
 #include <QDockWidget>
 #include <QHeaderView>
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "core/graph/graph_build.h"
 #include "editor/document/document.h"
+#include "editor/views/build_dialog.h"
+#include "editor/views/distance_view.h"
+#include "editor/views/graph_view.h"
 #include "editor/jobs/load_take_job.h"
 #include "editor/views/signal_plot.h"
 #include "editor/viewport/take_scene.h"
@@ -68,6 +74,63 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   plot_dock->setObjectName(QStringLiteral("signal"));
   plot_dock->setWidget(plot_);
   addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+  // Graph views: the graph on the timelines beside the signal plot, the distance matrix right.
+  graph_view_ = new GraphView(this);
+  auto* graph_dock = new QDockWidget(tr("Motion graph"), this);
+  graph_dock->setObjectName(QStringLiteral("graph"));
+  graph_dock->setWidget(graph_view_);
+  addDockWidget(Qt::BottomDockWidgetArea, graph_dock);
+  tabifyDockWidget(plot_dock, graph_dock);
+  distance_view_ = new DistanceView(this);
+  auto* distance_dock = new QDockWidget(tr("Distance matrix"), this);
+  distance_dock->setObjectName(QStringLiteral("distance"));
+  distance_dock->setWidget(distance_view_);
+  addDockWidget(Qt::RightDockWidgetArea, distance_dock);
+  connect(doc_, &Document::graph_changed, this, &MainWindow::on_graph_changed);
+  connect(doc_, &Document::graph_error, this, [this](const QString& m) { report_load_error(tr("Motion graph"), m); });
+  connect(doc_, &Document::database_ready, this, [this]() { statusBar()->showMessage(tr("Graph ready for editing")); });
+  connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this, [this](int i, int j) { show_pair(i, j); });
+  connect(graph_view_, &GraphView::node_selected, this, [this](int v) {
+    const auto g = doc_->graph();
+    if (!g || v < 0) return;
+    scene_->clear_overlay();
+    select_global_frame(g->nodes[static_cast<std::size_t>(v)].frame);
+    statusBar()->showMessage(graph_view_->describe_node(v));
+  });
+  connect(graph_view_, &GraphView::edge_selected, this, [this](int e) {
+    const auto g = doc_->graph();
+    if (!g || e < 0) return;
+    const auto& edge = g->edges[static_cast<std::size_t>(e)];
+    statusBar()->showMessage(graph_view_->describe_edge(e));
+    if (edge.kind == EdgeKind::transition) {
+      show_pair(edge.source, edge.target);
+    } else {
+      scene_->clear_overlay();
+      select_global_frame(edge.kind == EdgeKind::clip ? edge.first : g->nodes[static_cast<std::size_t>(edge.from)].frame);
+    }
+  });
+  connect(graph_view_, &GraphView::delete_requested, this, [this](int e) {
+    QString error;
+    if (!doc_->delete_transition(e, &error)) graph_edit_failed(error);
+  });
+  connect(graph_view_, &GraphView::merge_requested, this, [this](std::vector<int> nodes) {
+    QString error;
+    if (!doc_->merge_nodes(nodes, &error)) graph_edit_failed(error);
+  });
+  connect(graph_view_, &GraphView::default_pose_requested, this, [this]() {
+    const auto g = doc_->graph();
+    const int f = global_frame();
+    if (!g || f < 0) return graph_edit_failed(tr("Show a take of the graph first."));
+    auto poses = g->params.default_poses;
+    poses.push_back(f);
+    QString error;
+    if (!doc_->set_default_poses(poses, &error)) graph_edit_failed(error);
+  });
+  connect(graph_view_, &GraphView::rebuild_rings_requested, this, [this]() {
+    const auto g = doc_->graph();
+    QString error;
+    if (g && !doc_->set_default_poses(g->params.default_poses, &error)) graph_edit_failed(error);
+  });
   connect(browser_, &QTreeWidget::itemSelectionChanged, this, &MainWindow::on_browser_selection);
   connect(plot_, &SignalPlot::offset_dragged, this, [this](double o) {
     if (current_take_ >= 0 && current_sensor_ >= 0) doc_->set_sync_offset(current_take_, current_sensor_, o);
@@ -109,6 +172,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  QMenu* graph = menuBar()->addMenu(tr("&Graph"));
+  QAction* build = graph->addAction(tr("&Build motion graph..."), this, [this]() { open_build_dialog(); });
+  build->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_B));
+  QAction* removed = graph->addAction(tr("Show &removed elements"), this, [this](bool on) { graph_view_->set_show_removed(on); });
+  removed->setCheckable(true);
+  removed->setChecked(true);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* reset = view->addAction(tr("&Reset camera"), this, [this]() {
     scene_->reset_camera();
@@ -286,6 +355,113 @@ void MainWindow::select(int t, int s) {
   }
 }
 
+BuildDialog* MainWindow::open_build_dialog() {
+  if (!doc_->is_open()) {
+    statusBar()->showMessage(tr("Open a project first (File > Open)"));
+    return nullptr;
+  }
+  if (!build_dialog_) {
+    build_dialog_ = new BuildDialog(doc_, this);
+    build_dialog_->setAttribute(Qt::WA_DeleteOnClose);
+    connect(build_dialog_, &QObject::destroyed, this, [this]() { build_dialog_ = nullptr; });
+  }
+  build_dialog_->set_quantile(distance_view_->quantile());
+  build_dialog_->show();
+  build_dialog_->raise();
+  return build_dialog_;
+}
+
+void MainWindow::graph_edit_failed(const QString& message) {
+  statusBar()->showMessage(message);
+  emit load_failed(message);
+}
+
+void MainWindow::on_graph_changed() {
+  graph_view_->set_graph(doc_->graph());
+  const auto& b = doc_->built();
+  if (b.scan.get() != shown_scan_) {
+    shown_scan_ = b.scan.get();
+    if (b.scan && b.database) {
+      std::vector<int> starts;
+      for (const auto& t : b.database->takes) starts.push_back(t.first);
+      distance_view_->set_data(b.scan, b.engine, starts);
+    } else {
+      distance_view_->clear();
+    }
+  }
+  graph_view_->set_cursor(global_frame());
+}
+
+int MainWindow::global_frame() const {
+  const auto g = doc_->graph();
+  if (!g || !take_ || current_take_ < 0) return -1;
+  const std::string& name = doc_->project().takes[static_cast<std::size_t>(current_take_)].name;
+  for (const auto& t : g->takes)
+    if (t.name == name) {
+      const double rate = take_->rate_hz() > 0 ? take_->rate_hz() : g->rate_hz;
+      return t.first + std::clamp(static_cast<int>(std::lround(scene_->frame() * g->rate_hz / rate)), 0, t.frames - 1);
+    }
+  return -1;
+}
+
+void MainWindow::select_global_frame(int frame) {
+  const auto g = doc_->graph();
+  if (!g) return;
+  const int t = g->take_of(std::clamp(frame, 0, std::max(0, g->takes.back().first + g->takes.back().frames - 1)));
+  if (t < 0) return;
+  const auto& gt = g->takes[static_cast<std::size_t>(t)];
+  const auto& takes = doc_->project().takes;
+  for (std::size_t i = 0; i < takes.size(); ++i)
+    if (takes[i].name == gt.name) {
+      set_playing(false);
+      select(static_cast<int>(i), current_sensor_ < 0 ? 0 : current_sensor_);
+      if (!take_) return;
+      const double rate = take_->rate_hz() > 0 ? take_->rate_hz() : g->rate_hz;
+      set_frame(static_cast<int>(std::lround((frame - gt.first) * rate / g->rate_hz)));
+      return;
+    }
+}
+
+bool MainWindow::show_pair(int i, int j) {
+  const auto& b = doc_->built();
+  if (!b.database || !b.engine) {
+    statusBar()->showMessage(tr("The takes of the graph are still loading"));
+    return false;
+  }
+  const Database& db = *b.database;
+  if (!b.engine->valid(i) || !b.engine->valid(j)) return false;
+  select_global_frame(i);
+  const Alignment t = b.engine->pair(i, j);
+  std::vector<Eigen::Vector3d> pa, pb;
+  for (int p = 0; p < db.point_count(); ++p) {
+    pa.push_back(db.point(i, p).cast<double>());
+    pb.push_back(apply_alignment(t, db.point(j, p).cast<double>()));
+  }
+  // Bones between the distance points: each point joins its nearest ancestor that is one.
+  std::vector<std::pair<int, int>> bones;
+  const auto& take = db.takes[static_cast<std::size_t>(db.take_of(i))];
+  if (take.skeleton) {
+    std::map<int, int> point_of_joint;
+    for (int p = 0; p < db.point_count(); ++p) {
+      const int jnt = take.skeleton->find(db.points[static_cast<std::size_t>(p)]);
+      if (jnt >= 0) point_of_joint[jnt] = p;
+    }
+    for (const auto& [jnt, p] : point_of_joint) {
+      for (int up = take.skeleton->joints[static_cast<std::size_t>(jnt)].parent; up >= 0;
+           up = take.skeleton->joints[static_cast<std::size_t>(up)].parent)
+        if (point_of_joint.count(up)) {
+          bones.emplace_back(point_of_joint[up], p);
+          break;
+        }
+    }
+  }
+  scene_->set_overlay(pa, pb, bones);
+  viewport_->update();
+  statusBar()->showMessage(tr("Frames %1 and %2: D = %3, window %4 aligned by %5 deg")
+                               .arg(i).arg(j).arg(t.distance, 0, 'g', 4).arg(b.engine->window()).arg(t.theta * 180 / M_PI, 0, 'f', 1));
+  return true;
+}
+
 void MainWindow::set_frame(int frame) {
   if (!take_) return;
   scene_->set_frame(frame);
@@ -296,11 +472,13 @@ void MainWindow::set_frame(int frame) {
   update_frame_label();
   viewport_->update();
   if (take_->rate_hz() > 0) plot_->set_cursor(scene_->frame() / take_->rate_hz());
+  graph_view_->set_cursor(global_frame());
 }
 
 void MainWindow::set_playing(bool on) {
   if (on == playing() || (on && (!take_ || scene_->frames() < 2))) return;
   if (on) {
+    scene_->clear_overlay();
     if (scene_->frame() >= scene_->frames() - 1) set_frame(0);
     play_start_frame_ = scene_->frame();
     clock_.start();

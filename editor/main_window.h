@@ -16,7 +16,10 @@ class QTreeWidgetItem;
 
 namespace mg::editor {
 
+class BuildDialog;
+class DistanceView;
 class Document;
+class GraphView;
 class LoadTakeJob;
 class SignalPlot;
 class TakeScene;
@@ -46,6 +49,16 @@ class MainWindow : public QMainWindow {
   Document* document() const { return doc_; }
   QTreeWidget* take_browser() const { return browser_; }
   SignalPlot* signal_plot() const { return plot_; }
+  GraphView* graph_view() const { return graph_view_; }
+  DistanceView* distance_view() const { return distance_view_; }
+  /// Opens the build dialog (not modal); returns it.
+  BuildDialog* open_build_dialog();
+  /// Shows the pair of windows starting at global frames i and j: the take of i at i, and both
+  /// first poses overlaid with j aligned onto i. False (with a status message) before the
+  /// database of the graph is loaded.
+  bool show_pair(int i, int j);
+  /// The global database frame shown in the viewport, or -1.
+  int global_frame() const;
 
  signals:
   void take_loaded();
@@ -64,6 +77,9 @@ class MainWindow : public QMainWindow {
   void on_tick();
   void update_frame_label();
   void choose_file();
+  void on_graph_changed();
+  void select_global_frame(int frame);
+  void graph_edit_failed(const QString& message);
 
   VtkViewport* viewport_ = nullptr;
   std::unique_ptr<TakeScene> scene_;
@@ -79,6 +95,10 @@ class MainWindow : public QMainWindow {
   Document* doc_ = nullptr;
   QTreeWidget* browser_ = nullptr;
   SignalPlot* plot_ = nullptr;
+  GraphView* graph_view_ = nullptr;
+  DistanceView* distance_view_ = nullptr;
+  BuildDialog* build_dialog_ = nullptr;
+  const void* shown_scan_ = nullptr;
   int current_take_ = -1, current_sensor_ = -1;
 };
 

@@ -4,6 +4,8 @@
 
 #include "core/base/error.h"
 #include "core/database/take_sync.h"
+#include "core/graph/graph_build.h"
+#include "core/graph/graph_file.h"
 
 namespace mg::editor {
 namespace {
@@ -30,9 +32,37 @@ class SetSyncCommand : public QUndoCommand {
   SensorSync before_, after_;
 };
 
+// Graph changes keep both versions: undo and redo swap them whole, so an undone edit is the
+// graph as it was, byte for byte.
+class GraphCommand : public QUndoCommand {
+ public:
+  GraphCommand(Document* doc, const QString& text, std::shared_ptr<const MotionGraph> before, std::shared_ptr<const MotionGraph> after)
+      : doc_(doc), before_(std::move(before)), after_(std::move(after)) {
+    setText(text);
+  }
+  void redo() override { doc_->apply_graph(after_); }
+  void undo() override { doc_->apply_graph(before_); }
+
+ private:
+  Document* doc_;
+  std::shared_ptr<const MotionGraph> before_, after_;
+};
+
 }  // namespace
 
 Document::Document(QObject* parent) : QObject(parent) {}
+
+void Document::prepare_database(const GraphParams& params) {
+  delete prepare_;  // a preparation for an earlier project is cancelled and waited for
+  prepare_ = new BuildGraphJob(this);
+  connect(prepare_, &BuildGraphJob::finished, this, [this](std::shared_ptr<BuiltGraph> b) {
+    built_.database = b->database;
+    built_.engine = b->engine;
+    emit database_ready();
+  });
+  connect(prepare_, &BuildGraphJob::failed, this, &Document::graph_error);
+  prepare_->start(project_, params, false);
+}
 
 bool Document::open(const QString& path, QString* error) {
   try {
@@ -46,12 +76,31 @@ bool Document::open(const QString& path, QString* error) {
   takes_.clear();
   virtual_.clear();
   undo_.clear();
+  graph_.reset();
+  built_ = {};
+  QString graph_error_text;
+  if (!project_.graph.empty()) {
+    try {
+      graph_ = std::make_shared<const MotionGraph>(load_graph(project_.graph));
+      // Edits need the database the graph was built from: prepared in the background.
+      prepare_database(graph_->params);
+    } catch (const std::exception& e) {
+      graph_error_text = QString::fromUtf8(e.what());
+    }
+  }
   emit project_opened();
+  emit graph_changed();
+  if (!graph_error_text.isEmpty()) emit graph_error(graph_error_text);
   return true;
 }
 
 bool Document::save(QString* error) {
   try {
+    if (graph_) {
+      const auto path = graph_path();
+      save_graph(*graph_, path);
+      project_.graph = std::filesystem::absolute(path);
+    }
     save_project(project_, project_.path);
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
@@ -90,6 +139,60 @@ void Document::set_sync_offset(int take_index, int sensor, double offset_s) {
 void Document::apply_sync(int take_index, int sensor, const SensorSync& sync) {
   project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).sync = sync;
   emit sync_changed(take_index, sensor);
+}
+
+std::filesystem::path Document::graph_path() const {
+  if (!project_.graph.empty()) return project_.graph;
+  auto p = project_.path;
+  return p.replace_extension(".mggraph");
+}
+
+std::string Document::serialised_graph() const { return graph_ ? graph_to_json(*graph_) : std::string(); }
+
+void Document::apply_graph(std::shared_ptr<const MotionGraph> graph) {
+  graph_ = std::move(graph);
+  emit graph_changed();
+}
+
+void Document::take_build(const std::shared_ptr<BuiltGraph>& built) {
+  if (!built || !built->graph) return;
+  built_ = *built;
+  undo_.push(new GraphCommand(this, tr("Build motion graph"), graph_, built->graph));
+}
+
+bool Document::edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error) {
+  if (!graph_) {
+    if (error) *error = tr("There is no motion graph yet: build one first.");
+    return false;
+  }
+  if (!built_.database || !built_.engine) {
+    if (error) *error = tr("The takes of the graph are still loading; try again in a moment.");
+    return false;
+  }
+  auto next = std::make_shared<MotionGraph>(*graph_);
+  try {
+    change(*next);
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  undo_.push(new GraphCommand(this, text, graph_, next));
+  return true;
+}
+
+bool Document::delete_transition(int edge, QString* error) {
+  return edit(tr("Delete transition"), [&](MotionGraph& g) { mg::delete_transition(g, edge); }, error);
+}
+
+bool Document::merge_nodes(const std::vector<int>& nodes, QString* error) {
+  return edit(tr("Merge nodes"), [&](MotionGraph& g) { mg::merge_nodes(g, *built_.engine, nodes); }, error);
+}
+
+bool Document::set_default_poses(const std::vector<int>& poses, QString* error) {
+  return edit(tr("Set default poses"), [&](MotionGraph& g) {
+    const PoseDistance pose(*built_.database);
+    rebuild_default_rings(g, *built_.database, pose, poses);
+  }, error);
 }
 
 std::string Document::serialised() const {

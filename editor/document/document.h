@@ -4,11 +4,14 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
+#include <functional>
 #include <map>
 #include <memory>
 
 #include "core/database/project.h"
+#include "core/graph/motion_graph.h"
 #include "core/sensors/sensor_stream.h"
+#include "editor/jobs/build_graph_job.h"
 
 namespace mg::editor {
 
@@ -38,12 +41,36 @@ class Document : public QObject {
   /// The project as it would be saved: what undo tests compare.
   std::string serialised() const;
 
+  // ---- the motion graph ----
+  /// The graph, or null before one is built or loaded.
+  std::shared_ptr<const MotionGraph> graph() const { return graph_; }
+  /// The graph as it would be saved ("" without one).
+  std::string serialised_graph() const;
+  /// The database, distance engine and scan of the last build (or of the database prepared
+  /// for a loaded graph); null fields until then.
+  const BuiltGraph& built() const { return built_; }
+  /// Takes a finished build: its database and scan are kept, its graph replaces the current one
+  /// through an undoable command.
+  void take_build(const std::shared_ptr<BuiltGraph>& built);
+  /// Undoable graph edits; false with a message when the edit does not apply (nothing changes).
+  bool delete_transition(int edge, QString* error);
+  bool merge_nodes(const std::vector<int>& nodes, QString* error);
+  /// Sets the default poses (global frames) and rebuilds the default rings.
+  bool set_default_poses(const std::vector<int>& poses, QString* error);
+  /// Where the graph is saved: the project's graph file, or PROJECT.mggraph beside the project.
+  std::filesystem::path graph_path() const;
+
   /// Used by commands only.
   void apply_sync(int take, int sensor, const SensorSync& sync);
+  void apply_graph(std::shared_ptr<const MotionGraph> graph);
 
  signals:
   void project_opened();
   void sync_changed(int take, int sensor);
+  void graph_changed();
+  /// The database of a loaded graph is ready: graph edits are possible.
+  void database_ready();
+  void graph_error(const QString& message);
 
  private:
   Project project_;
@@ -51,6 +78,11 @@ class Document : public QObject {
   QUndoStack undo_;
   std::map<int, std::shared_ptr<const Take>> takes_;
   std::map<std::pair<int, int>, std::shared_ptr<const SensorStream>> virtual_;
+  std::shared_ptr<const MotionGraph> graph_;
+  BuiltGraph built_;
+  BuildGraphJob* prepare_ = nullptr;  ///< builds the database for a graph loaded from a file
+  bool edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error);
+  void prepare_database(const GraphParams& params);
 };
 
 }  // namespace mg::editor

@@ -76,7 +76,44 @@ void TakeScene::build_grid() {
   renderer_->AddActor(grid_);
 }
 
+void TakeScene::set_overlay(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                            const std::vector<std::pair<int, int>>& bones) {
+  clear_overlay();
+  for (int side = 0; side < 2; ++side) {
+    const auto& pts = side == 0 ? a : b;
+    const double* c = side == 0 ? kOverlayA : kOverlayB;
+    vtkNew<vtkPoints> points;
+    for (const auto& p : pts) points->InsertNextPoint(p.x(), p.y(), p.z());
+    vtkNew<vtkCellArray> lines;
+    for (const auto& [u, v] : bones) {
+      if (u < 0 || v < 0 || u >= static_cast<int>(pts.size()) || v >= static_cast<int>(pts.size())) continue;
+      const vtkIdType ids[2] = {u, v};
+      lines->InsertNextCell(2, ids);
+    }
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->SetPoints(points);
+    poly->SetLines(lines);
+    vtkNew<vtkTubeFilter> tubes;
+    tubes->SetInputData(poly);
+    tubes->SetRadius(0.012);
+    tubes->SetNumberOfSides(8);
+    overlay_actors_.push_back(make_actor(tubes->GetOutputPort(), c[0], c[1], c[2]));
+    overlay_actors_.push_back(spheres_at(poly, 0.022, c[0], c[1], c[2]));
+  }
+  for (auto& act : actors_) act->SetVisibility(false);
+  for (auto& act : sensor_actors_) act->SetVisibility(false);
+  for (auto& act : overlay_actors_) renderer_->AddActor(act);
+}
+
+void TakeScene::clear_overlay() {
+  for (auto& a : overlay_actors_) renderer_->RemoveActor(a);
+  overlay_actors_.clear();
+  for (auto& act : actors_) act->SetVisibility(true);
+  for (auto& act : sensor_actors_) act->SetVisibility(true);
+}
+
 void TakeScene::clear() {
+  clear_overlay();
   for (auto& a : actors_) renderer_->RemoveActor(a);
   actors_.clear();
   for (auto& a : sensor_actors_) renderer_->RemoveActor(a);

@@ -44,6 +44,15 @@ class TakeScene {
   int frames() const { return frames_; }
   int frame() const { return frame_; }
 
+  /// Two poses drawn instead of the take (a candidate or transition: both windows' first
+  /// frames, b already aligned onto a): a in cyan, b in magenta, with bones between the listed
+  /// point pairs. Replaces an earlier overlay; clear_overlay() shows the take again.
+  void set_overlay(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                   const std::vector<std::pair<int, int>>& bones);
+  void clear_overlay();
+  bool has_overlay() const { return !overlay_actors_.empty(); }
+  static constexpr double kOverlayA[3] = {0.2, 0.85, 0.95}, kOverlayB[3] = {0.95, 0.3, 0.85};
+
   /// World positions drawn in the current frame: joints (end sites included), then valid markers.
   std::vector<Eigen::Vector3d> visible_points() const;
   void reset_camera();
@@ -73,6 +82,7 @@ class TakeScene {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> arrows_;
   std::vector<Eigen::Quaterniond> joint_rotations_;       ///< frames * joints (world)
   vtkSmartPointer<vtkActor> grid_;
+  std::vector<vtkSmartPointer<vtkActor>> overlay_actors_;
 };
 
 }  // namespace mg::editor

@@ -1,0 +1,329 @@
+#include "editor/views/graph_view.h"
+
+#include <QContextMenuEvent>
+#include <QHelpEvent>
+#include <QKeyEvent>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QToolTip>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace mg::editor {
+namespace {
+
+double distance_to_segment(const QPointF& p, const QPointF& a, const QPointF& b) {
+  const QPointF ab = b - a;
+  const double len2 = QPointF::dotProduct(ab, ab);
+  const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  const QPointF q = a + t * ab - p;
+  return std::hypot(q.x(), q.y());
+}
+
+const QColor kClip(120, 180, 255), kTransition(255, 170, 60, 70), kRing(90, 230, 140), kRemoved(130, 130, 130, 120),
+    kSelected(255, 255, 255);
+
+}  // namespace
+
+GraphView::GraphView(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(300, 160);
+  setFocusPolicy(Qt::ClickFocus);
+  setMouseTracking(false);
+}
+
+void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
+  graph_ = std::move(graph);
+  max_frames_ = 1;
+  if (graph_)
+    for (const auto& t : graph_->takes) max_frames_ = std::max(max_frames_, t.frames);
+  // Selections of elements that are gone are dropped.
+  std::set<int> keep;
+  for (int v : selected_nodes_)
+    if (graph_ && v < static_cast<int>(graph_->nodes.size()) && graph_->nodes[static_cast<std::size_t>(v)].alive()) keep.insert(v);
+  selected_nodes_ = keep;
+  if (!graph_ || selected_edge_ >= static_cast<int>(graph_->edges.size()) ||
+      (selected_edge_ >= 0 && !graph_->edges[static_cast<std::size_t>(selected_edge_)].alive()))
+    selected_edge_ = -1;
+  update();
+}
+
+void GraphView::set_show_removed(bool on) {
+  show_removed_ = on;
+  update();
+}
+
+void GraphView::set_cursor(int frame) {
+  cursor_ = frame;
+  update();
+}
+
+void GraphView::select_node(int node, bool add) {
+  if (!add) selected_nodes_.clear();
+  selected_edge_ = -1;
+  if (node >= 0) selected_nodes_.insert(node);
+  update();
+  emit node_selected(node);
+}
+
+void GraphView::select_edge(int edge) {
+  selected_nodes_.clear();
+  selected_edge_ = edge;
+  update();
+  emit edge_selected(edge);
+}
+
+double GraphView::lane_y(int take) const { return kTop + pan_y_ + (take + 0.5) * kLane; }
+
+double GraphView::frame_x(int take, int frame) const {
+  const auto& t = graph_->takes[static_cast<std::size_t>(take)];
+  const double span = std::max(50.0, width() - kLeft - kRingSpace - 10);
+  return kLeft + pan_x_ + (frame - t.first) / static_cast<double>(max_frames_) * span * zoom_;
+}
+
+QPointF GraphView::ring_position(int node) const {
+  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  const auto& ring = graph_->rings[static_cast<std::size_t>(n.ring)];
+  const auto at = std::find(ring.nodes.begin(), ring.nodes.end(), node) - ring.nodes.begin();
+  const double r = 40, a = -M_PI / 2 + 2 * M_PI * static_cast<double>(at) / static_cast<double>(ring.nodes.size());
+  const QPointF centre(width() - kRingSpace / 2, kTop + 55 + n.ring * 110);
+  return centre + QPointF(r * std::cos(a), r * std::sin(a));
+}
+
+QPointF GraphView::node_position(int node) const {
+  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  if (n.ring >= 0 && n.ring < static_cast<int>(graph_->rings.size())) return ring_position(node);
+  return {frame_x(n.take, n.frame), lane_y(n.take)};
+}
+
+std::vector<QPointF> GraphView::edge_polyline(int edge) const {
+  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  const QPointF a = node_position(e.from), b = node_position(e.to);
+  if (e.kind == EdgeKind::self_loop) {
+    std::vector<QPointF> loop;
+    for (int s = 0; s <= 12; ++s) {
+      const double t = 2 * M_PI * s / 12;
+      loop.push_back(a + QPointF(5 * std::sin(t), -6 - 6 * std::cos(t) + 6));
+    }
+    return loop;
+  }
+  if (e.kind == EdgeKind::clip) return {a, b};
+  // Transitions bow away from the lanes so that arcs between neighbours stay visible.
+  const QPointF mid = (a + b) / 2, d = b - a;
+  const double len = std::hypot(d.x(), d.y());
+  const QPointF normal = len > 0 ? QPointF(-d.y() / len, d.x() / len) : QPointF(0, -1);
+  const QPointF c = mid + normal * std::min(60.0, 12 + 0.25 * len);
+  std::vector<QPointF> pts;
+  for (int s = 0; s <= 16; ++s) {
+    const double t = s / 16.0;
+    pts.push_back((1 - t) * (1 - t) * a + 2 * (1 - t) * t * c + t * t * b);
+  }
+  return pts;
+}
+
+bool GraphView::drawn(int edge) const {
+  // Jumps into and out of a default ring would cover everything (every ring node leaves to
+  // every node near the pose): drawn only when one of their nodes is selected.
+  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  const bool touches_ring = e.kind == EdgeKind::transition && !e.ring &&
+                            (graph_->nodes[static_cast<std::size_t>(e.from)].ring >= 0 || graph_->nodes[static_cast<std::size_t>(e.to)].ring >= 0);
+  return !touches_ring || selected_nodes_.count(e.from) || selected_nodes_.count(e.to) || edge == selected_edge_;
+}
+
+QPointF GraphView::edge_point(int edge) const {
+  const auto pts = edge_polyline(edge);
+  return pts[pts.size() / 2];
+}
+
+std::pair<int, int> GraphView::hit(const QPointF& pos) const {
+  if (!graph_) return {-1, -1};
+  double best = 6.0;
+  int node = -1;
+  for (std::size_t v = 0; v < graph_->nodes.size(); ++v) {
+    const auto& n = graph_->nodes[v];
+    if (!visible(n.alive()) || n.ring < -1) continue;
+    const QPointF p = node_position(static_cast<int>(v));
+    const double d = std::hypot(p.x() - pos.x(), p.y() - pos.y());
+    if (d < best) best = d, node = static_cast<int>(v);
+  }
+  if (node >= 0) return {node, -1};
+  best = 5.0;
+  int edge = -1;
+  for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
+    const auto& e = graph_->edges[i];
+    if (!visible(e.alive()) || graph_->nodes[static_cast<std::size_t>(e.from)].ring < -1 || !drawn(static_cast<int>(i))) continue;
+    const auto pts = edge_polyline(static_cast<int>(i));
+    for (std::size_t s = 1; s < pts.size(); ++s) {
+      const double d = distance_to_segment(pos, pts[s - 1], pts[s]);
+      if (d < best) best = d, edge = static_cast<int>(i);
+    }
+  }
+  return {-1, edge};
+}
+
+QString GraphView::describe_node(int node) const {
+  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  const auto& t = graph_->takes[static_cast<std::size_t>(n.take)];
+  QString s = tr("node %1: %2, frame %3").arg(node).arg(QString::fromStdString(t.name)).arg(n.frame - t.first);
+  if (n.ring >= 0) s += n.gateway ? tr(", gateway of default ring %1").arg(n.ring) : tr(", default ring %1").arg(n.ring);
+  if (n.merged_frames.size() > 1) s += tr(", %1 cuts merged").arg(n.merged_frames.size());
+  if (!n.alive()) s += tr(" (removed: %1)").arg(QString::fromLatin1(to_string(n.removed)));
+  return s;
+}
+
+QString GraphView::describe_edge(int edge) const {
+  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  QString s;
+  if (e.kind == EdgeKind::clip) {
+    const auto& t = graph_->takes[static_cast<std::size_t>(graph_->nodes[static_cast<std::size_t>(e.from)].take)];
+    QStringList labels;
+    for (const auto& l : e.labels) labels << QString::fromStdString(l);
+    s = tr("clip %1: %2 frames %3-%4").arg(edge).arg(QString::fromStdString(t.name)).arg(e.first - t.first).arg(e.last - t.first);
+    if (!labels.isEmpty()) s += QStringLiteral(" [") + labels.join(QStringLiteral(", ")) + QStringLiteral("]");
+  } else if (e.kind == EdgeKind::transition) {
+    s = tr("transition %1: node %2 -> node %3, D = %4, blend %5 frames, turn %6 deg")
+            .arg(edge).arg(e.from).arg(e.to).arg(e.distance, 0, 'g', 4).arg(e.blend).arg(e.alignment.theta * 180 / M_PI, 0, 'f', 1);
+    if (!e.alive() && e.removed == Removal::above_threshold) s += tr(" (threshold %1)").arg(graph_->threshold, 0, 'g', 4);
+  } else {
+    s = tr("self loop %1 at node %2: play on").arg(edge).arg(e.from);
+  }
+  if (!e.alive()) s += tr(" (removed: %1)").arg(QString::fromLatin1(to_string(e.removed)));
+  return s;
+}
+
+void GraphView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(32, 34, 40));
+  if (!graph_) {
+    p.setPen(Qt::lightGray);
+    p.drawText(rect(), Qt::AlignCenter, tr("No motion graph: Graph > Build motion graph"));
+    return;
+  }
+  p.setRenderHint(QPainter::Antialiasing);
+  // Lanes and their names.
+  for (std::size_t t = 0; t < graph_->takes.size(); ++t) {
+    const double y = lane_y(static_cast<int>(t));
+    if (y < -kLane || y > height() + kLane) continue;
+    p.setPen(QColor(70, 72, 80));
+    p.drawLine(QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first), y),
+               QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first + graph_->takes[t].frames), y));
+    p.setPen(Qt::lightGray);
+    p.drawText(QRectF(4, y - kLane / 2, kLeft - 8, kLane), Qt::AlignVCenter | Qt::AlignLeft, QString::fromStdString(graph_->takes[t].name));
+  }
+  // Edges: removed first (underneath), then transitions, clips and loops.
+  auto draw_edge = [&](std::size_t i) {
+    const auto& e = graph_->edges[i];
+    const bool selected = static_cast<int>(i) == selected_edge_ || selected_nodes_.count(e.from) || selected_nodes_.count(e.to);
+    QColor c = !e.alive() ? kRemoved : e.ring ? kRing : e.kind == EdgeKind::clip ? kClip : kTransition;
+    if (selected && e.alive()) c = kSelected;
+    QPen pen(c, e.kind == EdgeKind::clip ? 3.0 : (static_cast<int>(i) == selected_edge_ ? 2.5 : 1.0));
+    if (!e.alive()) pen.setStyle(Qt::DashLine);
+    p.setPen(pen);
+    const auto pts = edge_polyline(static_cast<int>(i));
+    p.drawPolyline(pts.data(), static_cast<int>(pts.size()));
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
+      const auto& e = graph_->edges[i];
+      if (graph_->nodes[static_cast<std::size_t>(e.from)].ring < -1 || graph_->nodes[static_cast<std::size_t>(e.to)].ring < -1) continue;
+      if ((pass == 0) == e.alive() || !visible(e.alive())) continue;
+      if (!drawn(static_cast<int>(i))) continue;
+      draw_edge(i);
+    }
+  // Nodes.
+  for (std::size_t v = 0; v < graph_->nodes.size(); ++v) {
+    const auto& n = graph_->nodes[v];
+    if (!visible(n.alive()) || n.ring < -1) continue;
+    const QPointF c = node_position(static_cast<int>(v));
+    const bool selected = selected_nodes_.count(static_cast<int>(v)) != 0;
+    p.setPen(QPen(selected ? kSelected : QColor(20, 20, 20), selected ? 2 : 1));
+    p.setBrush(!n.alive() ? kRemoved : n.gateway ? QColor(255, 230, 90) : n.ring >= 0 ? kRing : kClip);
+    const double r = n.gateway ? 6 : 4;
+    p.drawEllipse(c, r, r);
+  }
+  // Playback position.
+  if (cursor_ >= 0) {
+    const int t = graph_->take_of(cursor_);
+    if (t >= 0) {
+      const double x = frame_x(t, cursor_), y = lane_y(t);
+      p.setPen(QPen(QColor(255, 80, 80), 2));
+      p.drawLine(QPointF(x, y - kLane / 2 + 2), QPointF(x, y + kLane / 2 - 2));
+    }
+  }
+}
+
+void GraphView::mousePressEvent(QMouseEvent* e) {
+  press_ = e->position();
+  press_pan_x_ = pan_x_;
+  press_pan_y_ = pan_y_;
+  dragging_ = false;
+}
+
+void GraphView::mouseMoveEvent(QMouseEvent* e) {
+  if (!(e->buttons() & Qt::LeftButton)) return;
+  const QPointF d = e->position() - press_;
+  if (!dragging_ && std::hypot(d.x(), d.y()) < 4) return;
+  dragging_ = true;
+  pan_x_ = press_pan_x_ + d.x();
+  pan_y_ = press_pan_y_ + d.y();
+  update();
+}
+
+void GraphView::mouseReleaseEvent(QMouseEvent* e) {
+  if (dragging_ || e->button() != Qt::LeftButton) return;
+  const auto [node, edge] = hit(e->position());
+  if (node >= 0) select_node(node, e->modifiers() & Qt::ControlModifier);
+  else if (edge >= 0) select_edge(edge);
+}
+
+void GraphView::wheelEvent(QWheelEvent* e) {
+  if (e->modifiers() & Qt::ShiftModifier) {
+    pan_y_ += e->angleDelta().y() / 4.0;
+  } else {
+    const double factor = std::pow(1.25, e->angleDelta().y() / 120.0);
+    const double x = e->position().x() - kLeft;
+    pan_x_ = x - (x - pan_x_) * factor;
+    zoom_ = std::clamp(zoom_ * factor, 0.2, 500.0);
+  }
+  update();
+  e->accept();
+}
+
+void GraphView::keyPressEvent(QKeyEvent* e) {
+  if ((e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) && selected_edge_ >= 0) emit delete_requested(selected_edge_);
+  else if (e->key() == Qt::Key_M && selected_nodes_.size() >= 2) emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()});
+  else QWidget::keyPressEvent(e);
+}
+
+void GraphView::contextMenuEvent(QContextMenuEvent* e) {
+  QMenu menu(this);
+  QAction* del = menu.addAction(tr("Delete transition"), this, [this]() { emit delete_requested(selected_edge_); });
+  del->setEnabled(graph_ && selected_edge_ >= 0 && graph_->edges[static_cast<std::size_t>(selected_edge_)].kind == EdgeKind::transition);
+  QAction* merge = menu.addAction(tr("Merge selected nodes"), this,
+                                  [this]() { emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()}); });
+  merge->setEnabled(selected_nodes_.size() >= 2);
+  menu.addSeparator();
+  menu.addAction(tr("Mark current frame as a default pose"), this, &GraphView::default_pose_requested)->setEnabled(graph_ != nullptr);
+  menu.addAction(tr("Rebuild default sub-graph"), this, &GraphView::rebuild_rings_requested)->setEnabled(graph_ != nullptr);
+  menu.addSeparator();
+  QAction* removed = menu.addAction(tr("Show removed"), this, [this](bool on) { set_show_removed(on); });
+  removed->setCheckable(true);
+  removed->setChecked(show_removed_);
+  menu.exec(e->globalPos());
+}
+
+bool GraphView::event(QEvent* e) {
+  if (e->type() == QEvent::ToolTip && graph_) {
+    auto* h = static_cast<QHelpEvent*>(e);
+    const auto [node, edge] = hit(h->pos());
+    if (node >= 0) QToolTip::showText(h->globalPos(), describe_node(node), this);
+    else if (edge >= 0) QToolTip::showText(h->globalPos(), describe_edge(edge), this);
+    else QToolTip::hideText();
+    return true;
+  }
+  return QWidget::event(e);
+}
+
+}  // namespace mg::editor

@@ -1,0 +1,246 @@
+// The motion-graph side of the editor under Xvfb: building on a worker with progress and
+// cancel while the window keeps responding, the distance matrix (zoom to full resolution,
+// threshold slider, a click on a candidate shows both poses aligned), the graph view (clicks
+// select and move the timeline) and the edits (delete, merge, default poses), all undoable and
+// saved with the project.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTest>
+#include <QTimer>
+#include <QUndoStack>
+
+#include "core/database/project.h"
+#include "core/demo/demo.h"
+#include "core/graph/graph_file.h"
+#include "editor/document/document.h"
+#include "editor/main_window.h"
+#include "editor/views/build_dialog.h"
+#include "editor/views/distance_view.h"
+#include "editor/views/graph_view.h"
+#include "editor/viewport/take_scene.h"
+#include "editor/viewport/vtk_viewport.h"
+#include "tests/unit/support.h"
+
+namespace mg::editor {
+namespace {
+
+// The demo performer with two repetitions per action, as a project in its own folder.
+QString graph_demo_project(const std::string& name) {
+  const auto dir = test::scratch_dir(name);
+  demo::DemoOptions o;
+  o.repetitions = 2;
+  Project p = project_from_manifest(demo::write_demo(dir, o));
+  save_project(p, dir / "demo.mgproj");
+  return QString::fromStdString((dir / "demo.mgproj").string());
+}
+
+struct Window {
+  MainWindow w;
+  explicit Window(const QString& project) {
+    w.set_error_dialogs(false);
+    w.resize(1300, 860);
+    w.viewport()->setFixedSize(560, 420);
+    w.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&w));
+    w.open_file(project);
+  }
+  // Builds through the dialog and waits; returns the largest gap between 5 ms timer ticks.
+  qint64 build() {
+    BuildDialog* dlg = w.open_build_dialog();
+    EXPECT_NE(dlg, nullptr);
+    QSignalSpy done(dlg->job(), &BuildGraphJob::finished);
+    QTimer tick;
+    QElapsedTimer clock;
+    qint64 last = 0, worst = 0;
+    QObject::connect(&tick, &QTimer::timeout, [&]() {
+      const qint64 now = clock.elapsed();
+      worst = std::max(worst, now - last);
+      last = now;
+    });
+    clock.start();
+    tick.start(5);
+    dlg->start();
+    EXPECT_TRUE(done.wait(120000));
+    tick.stop();
+    return worst;
+  }
+};
+
+int first_alive(const MotionGraph& g, EdgeKind kind) {
+  for (std::size_t e = 0; e < g.edges.size(); ++e)
+    if (g.edges[e].alive() && g.edges[e].kind == kind && !g.edges[e].ring) return static_cast<int>(e);
+  return -1;
+}
+
+TEST(GraphEditor, BuildRunsOnAWorkerWithProgressAndTheWindowKeepsResponding) {
+  Window win(graph_demo_project("ge_build"));
+  Document* doc = win.w.document();
+  BuildDialog* dlg = win.w.open_build_dialog();
+  ASSERT_NE(dlg, nullptr);
+  QSignalSpy progress(dlg->job(), &BuildGraphJob::progress);
+  const qint64 worst_gap = win.build();
+  EXPECT_GT(progress.count(), 5);
+  // The event loop kept running: no tick waited long (the build takes seconds).
+  EXPECT_LT(worst_gap, 400) << "GUI thread blocked for " << worst_gap << " ms";
+  ASSERT_NE(doc->graph(), nullptr);
+  EXPECT_GT(doc->graph()->alive_nodes(), 50);
+  EXPECT_EQ(doc->undo_stack()->count(), 1);
+  EXPECT_EQ(win.w.graph_view()->graph(), doc->graph().get());
+  EXPECT_GT(win.w.distance_view()->canvas()->candidate_count(), 50);
+  // Undo takes the graph away again, redo brings the same one back.
+  const std::string built = doc->serialised_graph();
+  doc->undo_stack()->undo();
+  EXPECT_EQ(doc->graph(), nullptr);
+  doc->undo_stack()->redo();
+  EXPECT_EQ(doc->serialised_graph(), built);
+}
+
+TEST(GraphEditor, CancelStopsTheBuildAndKeepsTheGraph) {
+  Window win(graph_demo_project("ge_cancel"));
+  BuildDialog* dlg = win.w.open_build_dialog();
+  QSignalSpy cancelled(dlg->job(), &BuildGraphJob::cancelled);
+  QSignalSpy finished(dlg->job(), &BuildGraphJob::finished);
+  QObject::connect(dlg->job(), &BuildGraphJob::progress, dlg, [dlg](const QString& stage, double) {
+    if (stage == QStringLiteral("distance")) QTest::mouseClick(dlg->cancel_button(), Qt::LeftButton);
+  });
+  dlg->start();
+  ASSERT_TRUE(cancelled.wait(120000));
+  EXPECT_EQ(finished.count(), 0);
+  EXPECT_EQ(win.w.document()->graph(), nullptr);
+  EXPECT_EQ(win.w.document()->undo_stack()->count(), 0);
+  EXPECT_EQ(dlg->progress_bar()->value(), 0);
+}
+
+TEST(GraphEditor, DistanceMatrixZoomsToFullResolutionAndACandidateShowsBothPosesAligned) {
+  Window win(graph_demo_project("ge_distance"));
+  win.build();
+  DistanceView* view = win.w.distance_view();
+  DistanceCanvas* canvas = view->canvas();
+  const auto& scan = *win.w.document()->built().scan;
+  EXPECT_FALSE(canvas->full_resolution());
+  // The threshold slider: more pairs below it, more candidates, counted at once.
+  int previous = -1;
+  for (double q : {0.002, 0.01, 0.05, 0.15}) {
+    view->set_quantile(q);
+    EXPECT_GE(canvas->candidate_count(), previous);
+    previous = canvas->candidate_count();
+  }
+  EXPECT_GT(previous, 0);
+  view->set_quantile(0.05);
+  // Zoom on one candidate: the visible block is computed at full resolution.
+  const auto it = std::find_if(scan.minima.begin(), scan.minima.end(), [&](const LocalMinimum& m) { return m.distance <= canvas->threshold(); });
+  ASSERT_NE(it, scan.minima.end());
+  canvas->set_view(QRectF(it->j - 150, it->i - 150, 300, 300));
+  EXPECT_TRUE(canvas->full_resolution());
+  const QImage shot = canvas->grab().toImage();
+  std::set<QRgb> colours;
+  for (int y = 0; y < shot.height(); y += 7)
+    for (int x = 0; x < shot.width(); x += 7) colours.insert(shot.pixel(x, y));
+  EXPECT_GT(colours.size(), 20u) << "the heat map is drawn";
+  // Click the candidate marker: the viewport shows both windows' poses, j aligned onto i.
+  QSignalSpy activated(canvas, &DistanceCanvas::candidate_activated);
+  QTest::mouseClick(canvas, Qt::LeftButton, Qt::NoModifier, canvas->to_widget(it->i, it->j).toPoint());
+  ASSERT_EQ(activated.count(), 1);
+  EXPECT_TRUE(win.w.scene()->has_overlay());
+  EXPECT_EQ(win.w.global_frame(), it->i);
+  // Overlay pixels: the aligned pose is drawn in its colour where the first one's hips project.
+  const auto& db = *win.w.document()->built().database;
+  const Alignment t = win.w.document()->built().engine->pair(it->i, it->j);
+  const QImage img = win.w.viewport()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  int coloured = 0;
+  for (int p = 0; p < db.point_count(); ++p) {
+    const Eigen::Vector3d q = apply_alignment(t, db.point(it->j, p).cast<double>());
+    const QPointF px = win.w.viewport()->project(q.x(), q.y(), q.z());
+    const QColor c = img.pixelColor(std::clamp(static_cast<int>(px.x()), 0, img.width() - 1), std::clamp(static_cast<int>(px.y()), 0, img.height() - 1));
+    coloured += c.red() > 120 && c.blue() > 120 && c.green() < c.red();  // magenta or cyan-over-magenta mix
+  }
+  EXPECT_GT(coloured, db.point_count() / 3);
+  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
+  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/graph_editor_candidate.png"));
+}
+
+TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
+  const QString project = graph_demo_project("ge_edit");
+  Window win(project);
+  win.build();
+  Document* doc = win.w.document();
+  GraphView* view = win.w.graph_view();
+  const std::string built = doc->serialised_graph();
+  const auto g = doc->graph();
+
+  // A click on a node selects it and shows its take at its frame.
+  int node = -1;
+  for (std::size_t v = 0; v < g->nodes.size() && node < 0; ++v)
+    if (g->nodes[v].alive() && g->nodes[v].ring < 0 && g->nodes[v].take == 3) node = static_cast<int>(v);
+  ASSERT_GE(node, 0);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, view->node_position(node).toPoint());
+  ASSERT_EQ(view->selected_nodes(), std::set<int>{node});
+  EXPECT_EQ(win.w.take()->name, g->takes[3].name);
+  EXPECT_NEAR(win.w.global_frame(), g->nodes[static_cast<std::size_t>(node)].frame, 1);
+  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
+  view->grab().save(QStringLiteral(MG_ACTUAL_DIR "/graph_view.png"));
+
+  // Delete a transition with the keyboard.
+  const int t = first_alive(*g, EdgeKind::transition);
+  view->select_edge(t);
+  EXPECT_TRUE(win.w.scene()->has_overlay());
+  const int transitions = g->alive_edges(EdgeKind::transition);
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_Delete);
+  EXPECT_EQ(doc->graph()->alive_edges(EdgeKind::transition), transitions - 1);
+  EXPECT_EQ(doc->graph()->edges[static_cast<std::size_t>(t)].removed, Removal::user);
+
+  // Merge two neighbouring interior nodes (Ctrl+click, then M).
+  const auto cur = doc->graph();
+  std::vector<int> lane;
+  for (std::size_t v = 0; v < cur->nodes.size(); ++v)
+    if (cur->nodes[v].alive() && cur->nodes[v].ring < 0 && cur->nodes[v].take == 2) lane.push_back(static_cast<int>(v));
+  std::sort(lane.begin(), lane.end(), [&](int a, int b) { return cur->nodes[static_cast<std::size_t>(a)].frame < cur->nodes[static_cast<std::size_t>(b)].frame; });
+  ASSERT_GE(lane.size(), 4u);
+  view->select_node(lane[1]);
+  view->select_node(lane[2], true);
+  const int nodes = cur->alive_nodes();
+  QTest::keyClick(view, Qt::Key_M);
+  EXPECT_EQ(doc->graph()->alive_nodes(), nodes - 1);
+
+  // A default pose at the frame shown: the rings are rebuilt with one more.
+  const std::size_t rings = doc->graph()->rings.size();
+  win.w.select(static_cast<int>(doc->project().takes.size()) - 1, 0);  // a still default-pose take
+  win.w.set_frame(100);
+  emit view->default_pose_requested();
+  ASSERT_EQ(doc->graph()->rings.size(), rings + 1);
+  const std::string edited = doc->serialised_graph();
+  EXPECT_EQ(doc->undo_stack()->count(), 4);
+
+  // Undo everything: the graph as built; redo: as edited. Byte for byte.
+  for (int i = 0; i < 3; ++i) doc->undo_stack()->undo();
+  EXPECT_EQ(doc->serialised_graph(), built);
+  for (int i = 0; i < 3; ++i) doc->undo_stack()->redo();
+  EXPECT_EQ(doc->serialised_graph(), edited);
+
+  // Saved with the project and reopened: the same graph, editable once its takes are loaded.
+  QString error;
+  ASSERT_TRUE(doc->save(&error)) << error.toStdString();
+  Document again;
+  QSignalSpy ready(&again, &Document::database_ready);
+  ASSERT_TRUE(again.open(project, &error)) << error.toStdString();
+  EXPECT_EQ(again.serialised_graph(), edited);
+  ASSERT_TRUE(ready.wait(60000));
+  ASSERT_TRUE(again.delete_transition(first_alive(*again.graph(), EdgeKind::transition), &error)) << error.toStdString();
+  // An edit that does not apply says why and changes nothing.
+  const std::string before_bad = again.serialised_graph();
+  EXPECT_FALSE(again.merge_nodes({0}, &error));
+  EXPECT_FALSE(error.isEmpty());
+  EXPECT_EQ(again.serialised_graph(), before_bad);
+}
+
+}  // namespace
+}  // namespace mg::editor
