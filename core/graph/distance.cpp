@@ -211,6 +211,8 @@ DistanceEngine::DistanceEngine(const Database& db, int window) : db_(&db), frame
     pa_[i] = al + 0.5 * k * mean_norm;
     qb_[i] = be;
   }
+  for (std::size_t i = 0; i < N; ++i)
+    if (!valid_[i]) invalid_.push_back(static_cast<int>(i));
   limit_.assign(padded, -std::numeric_limits<float>::infinity());
   for (std::size_t i = 0; i < N; ++i)
     if (valid_[i]) limit_[i] = static_cast<float>(kRefineRatio * energy_[i]);
@@ -290,8 +292,9 @@ class DistanceTileWorker {
       const RowTerms t{e_.self_[i], e_.pa_[i], e_.qb_[i], e_.self_.data() + ca, e_.pa_.data() + ca, e_.qb_.data() + ca};
       combine_row(gp_.data() + g, gq_.data() + g, gy_.data() + g, fc, k, kp_.data() + static_cast<std::size_t>(a) * nc,
                   kq_.data() + static_cast<std::size_t>(a) * nc, t, nc, acc_.data(), wide_.data(), row);
-      for (int b = 0; b < nc; ++b)
-        if (!e_.valid_[static_cast<std::size_t>(ca + b)]) row[b] = kInf;
+      // Columns without a full window (the last k - 1 frames of each take): listed, not scanned.
+      for (auto it = std::lower_bound(e_.invalid_.begin(), e_.invalid_.end(), ca); it != e_.invalid_.end() && *it < cb; ++it)
+        row[*it - ca] = kInf;
     }
   }
 
@@ -440,13 +443,13 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   struct Local {
     std::vector<LocalMinimum> minima;
     DistanceHistogram histogram;
-    std::vector<float> image;
     std::uint64_t pairs = 0, refined = 0;
   };
   std::vector<Local> locals(static_cast<std::size_t>(threads));
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> cancelled{false};
-  std::mutex progress_mutex;
+  std::mutex progress_mutex, image_mutex;
+  scan.image.assign(static_cast<std::size_t>(S) * S, kInf);
 
   auto tile_of = [tiles](std::size_t index) {
     int ti = 0;
@@ -473,9 +476,18 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
     const int ld = T + 2;
     std::vector<float> d(static_cast<std::size_t>(ld) * ld);
     std::vector<std::uint8_t> flag(static_cast<std::size_t>(ld) + 8);
-    local.image.assign(static_cast<std::size_t>(S) * S, kInf);
-    local.histogram.counts.assign(kHistBins, 0);
-    std::uint64_t* counts = local.histogram.counts.data();
+    std::vector<float> block;  // this tile's part of the image, merged under a lock
+    std::vector<std::uint64_t> copies(4 * kHistBins, 0);
+    std::uint64_t* counts = copies.data();
+    struct Fold {  // the four copies into the thread's histogram, however the loop ends
+      std::vector<std::uint64_t>& copies;
+      DistanceHistogram& h;
+      ~Fold() {
+        h.counts.assign(kHistBins, 0);
+        for (std::size_t c = 0; c < 4; ++c)
+          for (std::size_t b = 0; b < kHistBins; ++b) h.counts[b] += copies[c * kHistBins + b];
+      }
+    } fold{copies, local.histogram};
     for (;;) {
       if (cancelled.load(std::memory_order_relaxed)) return;
       const std::size_t index = next.fetch_add(1);
@@ -495,6 +507,9 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
       local.refined += compute_tile(fast, exact, engine.limit_, ra, rb, ca, cb, at_row(ra) + ca, ld,
                                     [&](int i) { return std::pair{i, trivial_end[static_cast<std::size_t>(i)]}; });
       local.pairs += static_cast<std::uint64_t>(rb - ra) * static_cast<std::uint64_t>(cb - ca);
+      const int pr0 = pixel[static_cast<std::size_t>(r0)], pc0 = pixel[static_cast<std::size_t>(c0)];
+      const int bw = pixel[static_cast<std::size_t>(c1 - 1)] - pc0 + 1, bh = pixel[static_cast<std::size_t>(r1 - 1)] - pr0 + 1;
+      block.assign(static_cast<std::size_t>(bw) * bh, kInf);
       for (int i = r0; i < r1; ++i) {
         if (!engine.valid(i)) continue;
         const float* __restrict row = at_row(i);
@@ -505,7 +520,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         // Image: the minimum of each pixel's run of columns. Distances are >= 0 or +inf, whose
         // bit patterns order like the values, so the minimum is an integer one (which the
         // compiler vectorises; a float one it may not reorder).
-        float* img = local.image.data() + static_cast<std::size_t>(pixel[static_cast<std::size_t>(i)]) * S;
+        float* img = block.data() + static_cast<std::size_t>(pixel[static_cast<std::size_t>(i)] - pr0) * bw - pc0;
         for (int p = pixel[static_cast<std::size_t>(jb)], j = jb; j < c1; ++p) {
           const int je = std::min(c1, pixel_start[static_cast<std::size_t>(p) + 1]);
           std::uint32_t m = 0x7f800000u;
@@ -515,7 +530,18 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         const int jn = std::max(jb, trivial_end[static_cast<std::size_t>(i)]);
         if (jn >= c1) continue;
         // Histogram of the non-trivial pairs (invalid ones land in the +inf bin, dropped later).
-        for (int j = jn; j < c1; ++j) ++counts[bin_of(row[j])];
+        // Four interleaved copies: neighbouring distances often share a bin, and one copy would
+        // make every increment wait for the previous one.
+        {
+          int j = jn;
+          for (; j + 4 <= c1; j += 4) {
+            ++counts[bin_of(row[j])];
+            ++counts[kHistBins + bin_of(row[j + 1])];
+            ++counts[2 * kHistBins + bin_of(row[j + 2])];
+            ++counts[3 * kHistBins + bin_of(row[j + 3])];
+          }
+          for (; j < c1; ++j) ++counts[bin_of(row[j])];
+        }
         // Local minima: strictly below the neighbours before it in raster order, not above
         // those after; the border outside the database is +inf.
         const float keep = params.keep_below;
@@ -534,6 +560,14 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
             if (fl[q]) local.minima.push_back({i, q, row[q]});
         }
       }
+      {
+        std::lock_guard lock(image_mutex);
+        for (int a = 0; a < bh; ++a) {
+          float* dst = scan.image.data() + static_cast<std::size_t>(pr0 + a) * S + pc0;
+          const float* src = block.data() + static_cast<std::size_t>(a) * bw;
+          for (int b = 0; b < bw; ++b) dst[b] = std::min(dst[b], src[b]);
+        }
+      }
       const std::size_t finished = done.fetch_add(1) + 1;
       if (progress) {
         std::lock_guard lock(progress_mutex);
@@ -548,7 +582,6 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   for (auto& th : pool) th.join();
   if (cancelled) throw Cancelled();
 
-  scan.image.assign(static_cast<std::size_t>(S) * S, kInf);
   for (auto& local : locals) {
     // Pairs with an invalid window were counted in the +inf bin.
     auto& inf_bin = local.histogram.counts[bin_of(kInf)];
@@ -559,7 +592,6 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
     scan.histogram.merge(local.histogram);
     scan.pairs += local.pairs;
     scan.refined += local.refined;
-    for (std::size_t p = 0; p < scan.image.size(); ++p) scan.image[p] = std::min(scan.image[p], local.image[p]);
   }
   for (int a = 0; a < S; ++a)
     for (int b = a + 1; b < S; ++b) {

@@ -90,6 +90,7 @@ class DistanceEngine {
   int frames_ = 0, k_ = 0, points_ = 0;
   double weight_sum_ = 0;
   std::vector<std::uint8_t> valid_;
+  std::vector<int> invalid_;    ///< frames that start no full window, ascending
   std::vector<int> take_;
   Features<float> single_;
   Features<double> double_;
