@@ -25,58 +25,65 @@ void gemm_nt(int m, int n, int k, const double* a, int lda, const double* b, int
   cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, m, n, k, 1.0, a, lda, b, ldb, 0.0, c, ldc);
 }
 
-// Per window row: the diagonal sums of the three frame Gram matrices over the k window frames,
-// then the closed-form optimum D = S_i + S_j - 2 Y - 2 sqrt(P^2 + Q^2) (in double).
+// Per window row: the sums along the diagonal of the three frame Gram matrices over the k
+// window frames, kept in double and carried from row to row (row a + 1 is row a shifted by one
+// column, less the frame that leaves, plus the one that enters: two additions a value instead of
+// k), then the closed-form optimum D = S_i + S_j - 2 Y - 2 sqrt(P^2 + Q^2).
 struct RowTerms {
   double self, pa, qb;
   const double *self_cols, *pa_cols, *qb_cols;
 };
 
+// run[b] = sum over m < k of g[m][b + m], directly.
 template <typename T>
-inline __attribute__((always_inline)) void diagonal_sum(const T* __restrict g, int ldg, int k, int n, T* __restrict acc) {
+inline __attribute__((always_inline)) void diagonal_start(const T* __restrict g, int ldg, int k, int n, double* __restrict run) {
+  std::fill_n(run, n, 0.0);
   for (int m = 0; m < k; ++m) {
     const T* __restrict r = g + static_cast<std::ptrdiff_t>(m) * ldg + m;
-    for (int b = 0; b < n; ++b) acc[b] += r[b];
+    for (int b = 0; b < n; ++b) run[b] += static_cast<double>(r[b]);
   }
 }
 
-// Widens n values (a loop of its own: GCC 12 vectorises that, but not a loop mixing widths).
+// From the sums of row a (prev) to those of row a + 1 (next); g points at row a of the Gram.
 template <typename T>
-inline __attribute__((always_inline)) const double* widen(const T* __restrict a, int n, double* __restrict w) {
-  if constexpr (std::is_same_v<T, double>) {
-    return a;
-  } else {
-    for (int b = 0; b < n; ++b) w[b] = static_cast<double>(a[b]);
-    return w;
-  }
+inline __attribute__((always_inline)) void diagonal_step(const T* __restrict g, int ldg, int k, int n, const double* __restrict prev,
+                                                         double* __restrict next) {
+  const T* __restrict leave = g;                                     // g[a][b - 1]
+  const T* __restrict enter = g + static_cast<std::ptrdiff_t>(k) * ldg + (k - 1);  // g[a + k][b + k - 1]
+  for (int b = 1; b < n; ++b) next[b] = prev[b - 1] - static_cast<double>(leave[b - 1]) + static_cast<double>(enter[b]);
+  double first = 0;  // column 0 has no left neighbour: summed directly
+  for (int m = 0; m < k; ++m) first += static_cast<double>(g[static_cast<std::ptrdiff_t>(m + 1) * ldg + m]);
+  next[0] = first;
 }
 
 template <typename T>
-inline __attribute__((always_inline)) void combine_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int k, const T* kp,
-                                                            const T* kq, const RowTerms& t, int n, T* __restrict acc,
-                                                            double* __restrict wide, float* __restrict out) {
-  T* __restrict ap = acc;
-  T* __restrict aq = acc + n;
-  T* __restrict ay = acc + 2 * n;
-  std::copy_n(kp, n, ap);
-  std::copy_n(kq, n, aq);
-  std::fill_n(ay, n, T(0));
-  diagonal_sum(gp, ldg, k, n, ap);
-  diagonal_sum(gq, ldg, k, n, aq);
-  diagonal_sum(gy, ldg, k, n, ay);
-  const double* __restrict wp = widen(ap, n, wide);
-  const double* __restrict wq = widen(aq, n, wide + n);
-  const double* __restrict wy = widen(ay, n, wide + 2 * n);
-  const double* __restrict sc = t.self_cols;
-  const double* __restrict pc = t.pa_cols;
-  const double* __restrict qc = t.qb_cols;
-  const double self = t.self, pa = t.pa, qb = t.qb;
+inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int k, int n, bool start,
+                                                            const double* prev, double* next, const T* kp, const T* kq,
+                                                            const RowTerms* t, double* __restrict scratch, float* __restrict out) {
+  for (int c = 0; c < 3; ++c) {
+    const T* g = c == 0 ? gp : c == 1 ? gq : gy;
+    if (start) diagonal_start(g, ldg, k, n, next + c * n);
+    else diagonal_step(g - ldg, ldg, k, n, prev + c * n, next + c * n);  // g is row a + 1; the step starts at row a
+  }
+  if (!t) return;  // a row without a window: only the running sums matter
+  const double* __restrict wp = next;
+  const double* __restrict wq = next + n;
+  const double* __restrict wy = next + 2 * n;
+  const double* __restrict sc = t->self_cols;
+  const double* __restrict pc = t->pa_cols;
+  const double* __restrict qc = t->qb_cols;
+  const T* __restrict kpp = kp;
+  const T* __restrict kqq = kq;
+  double* __restrict wk = scratch;  // the centroid-path terms, widened in a loop of their own
+  for (int b = 0; b < n; ++b) wk[b] = static_cast<double>(kpp[b]);
+  for (int b = 0; b < n; ++b) wk[n + b] = static_cast<double>(kqq[b]);
+  const double self = t->self, pa = t->pa, qb = t->qb;
   // Written as GCC 12 vectorises it: all in double, the clamp as a conditional, then narrowed
   // in a loop of its own.
-  double* __restrict dd = wide + 3 * n;
+  double* __restrict dd = scratch + 2 * n;
   for (int b = 0; b < n; ++b) {
-    const double p = wp[b] + pa + pc[b];
-    const double q = wq[b] + qb - qc[b];
+    const double p = wp[b] + wk[b] + pa + pc[b];
+    const double q = wq[b] + wk[n + b] + qb - qc[b];
     const double d = self + sc[b] - 2.0 * wy[b] - 2.0 * __builtin_sqrt(p * p + q * q);
     dd[b] = d < 0.0 ? 0.0 : d;
   }
@@ -84,17 +91,17 @@ inline __attribute__((always_inline)) void combine_row_impl(const T* gp, const T
 }
 
 // Built for several instruction sets; the loader picks the best this processor has.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void combine_row(const float* gp, const float* gq, const float* gy,
-                                                                               int ldg, int k, const float* kp, const float* kq,
-                                                                               const RowTerms& t, int n, float* acc, double* wide,
-                                                                               float* out) {
-  combine_row_impl(gp, gq, gy, ldg, k, kp, kq, t, n, acc, wide, out);
+__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const float* gp, const float* gq, const float* gy, int ldg,
+                                                                               int k, int n, bool start, const double* prev,
+                                                                               double* next, const float* kp, const float* kq,
+                                                                               const RowTerms* t, double* scratch, float* out) {
+  advance_row_impl(gp, gq, gy, ldg, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
-__attribute__((target_clones("avx512f", "avx2", "default"))) void combine_row(const double* gp, const double* gq, const double* gy,
-                                                                               int ldg, int k, const double* kp, const double* kq,
-                                                                               const RowTerms& t, int n, double* acc, double* wide,
-                                                                               float* out) {
-  combine_row_impl(gp, gq, gy, ldg, k, kp, kq, t, n, acc, wide, out);
+__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const double* gp, const double* gq, const double* gy,
+                                                                               int ldg, int k, int n, bool start, const double* prev,
+                                                                               double* next, const double* kp, const double* kq,
+                                                                               const RowTerms* t, double* scratch, float* out) {
+  advance_row_impl(gp, gq, gy, ldg, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
 
 }  // namespace
@@ -266,8 +273,8 @@ class DistanceTileWorker {
     // Grow only: shrinking and regrowing would clear the buffers for every edge tile.
     for (auto* g : {&gp_, &gq_, &gy_}) grow(*g, static_cast<std::size_t>(fr) * fc);
     for (auto* g : {&kp_, &kq_}) grow(*g, static_cast<std::size_t>(nr) * nc);
-    grow(acc_, 3 * static_cast<std::size_t>(nc));
-    grow(wide_, 4 * static_cast<std::size_t>(nc));
+    grow(run_, 6 * static_cast<std::size_t>(nc));
+    grow(scratch_, 3 * static_cast<std::size_t>(nc));
     const T* xr = f_.xz.data() + static_cast<std::size_t>(ra) * 2 * J;
     const T* xc = f_.xz.data() + static_cast<std::size_t>(ca) * 2 * J;
     const T* vc = f_.v.data() + static_cast<std::size_t>(ca) * 2 * J;
@@ -281,17 +288,20 @@ class DistanceTileWorker {
     const T* fcw = f_.f.data() + static_cast<std::size_t>(ca) * 2 * k;
     gemm_nt(nr, nc, 2 * k, er, 2 * k, ec, 2 * k, kp_.data(), nc);
     gemm_nt(nr, nc, 2 * k, er, 2 * k, fcw, 2 * k, kq_.data(), nc);
+    double* run[2] = {run_.data(), run_.data() + 3 * static_cast<std::size_t>(nc)};
     for (int a = 0; a < nr; ++a) {
       float* row = out + static_cast<std::size_t>(a) * ldo;
       const auto i = static_cast<std::size_t>(ra + a);
-      if (!e_.valid_[i]) {
+      const std::size_t g = static_cast<std::size_t>(a) * fc;
+      const RowTerms t{e_.self_[i], e_.pa_[i], e_.qb_[i], e_.self_.data() + ca, e_.pa_.data() + ca, e_.qb_.data() + ca};
+      const bool valid = e_.valid_[i] != 0;
+      advance_row(gp_.data() + g, gq_.data() + g, gy_.data() + g, fc, k, nc, a == 0, run[(a + 1) % 2], run[a % 2],
+                  kp_.data() + static_cast<std::size_t>(a) * nc, kq_.data() + static_cast<std::size_t>(a) * nc, valid ? &t : nullptr,
+                  scratch_.data(), row);
+      if (!valid) {
         std::fill(row, row + nc, kInf);
         continue;
       }
-      const std::size_t g = static_cast<std::size_t>(a) * fc;
-      const RowTerms t{e_.self_[i], e_.pa_[i], e_.qb_[i], e_.self_.data() + ca, e_.pa_.data() + ca, e_.qb_.data() + ca};
-      combine_row(gp_.data() + g, gq_.data() + g, gy_.data() + g, fc, k, kp_.data() + static_cast<std::size_t>(a) * nc,
-                  kq_.data() + static_cast<std::size_t>(a) * nc, t, nc, acc_.data(), wide_.data(), row);
       // Columns without a full window (the last k - 1 frames of each take): listed, not scanned.
       for (auto it = std::lower_bound(e_.invalid_.begin(), e_.invalid_.end(), ca); it != e_.invalid_.end() && *it < cb; ++it)
         row[*it - ca] = kInf;
@@ -301,8 +311,8 @@ class DistanceTileWorker {
  private:
   const DistanceEngine& e_;
   const DistanceEngine::Features<T>& f_;
-  std::vector<T> gp_, gq_, gy_, kp_, kq_, acc_;
-  std::vector<double> wide_;
+  std::vector<T> gp_, gq_, gy_, kp_, kq_;
+  std::vector<double> run_, scratch_;
 };
 
 namespace {
