@@ -603,12 +603,17 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
     scan.pairs += local.pairs;
     scan.refined += local.refined;
   }
-  for (int a = 0; a < S; ++a)
-    for (int b = a + 1; b < S; ++b) {
-      float& upper = scan.image[static_cast<std::size_t>(a) * S + b];
-      float& lower = scan.image[static_cast<std::size_t>(b) * S + a];
-      upper = lower = std::min(upper, lower);
-    }
+  // Tiles wrote the upper triangle (i <= j); the lower one is its mirror, copied in blocks so
+  // that both sides stay in cache.
+  constexpr int kBlock = 32;
+  for (int a0 = 0; a0 < S; a0 += kBlock)
+    for (int b0 = a0; b0 < S; b0 += kBlock)
+      for (int a = a0; a < std::min(S, a0 + kBlock); ++a)
+        for (int b = std::max(b0, a + 1); b < std::min(S, b0 + kBlock); ++b) {
+          float& upper = scan.image[static_cast<std::size_t>(a) * S + b];
+          float& lower = scan.image[static_cast<std::size_t>(b) * S + a];
+          upper = lower = std::min(upper, lower);
+        }
   std::sort(scan.minima.begin(), scan.minima.end(),
             [](const LocalMinimum& x, const LocalMinimum& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   return scan;
