@@ -4,7 +4,7 @@
 #                              project (written to build/demo by `mgtool demo`, synchronised)
 #   ./build.sh test            build and run the whole test suite (unit, CLI, GUI under Xvfb,
 #                              then core tests and bounded fuzzing under ASan + UBSan)
-#   ./build.sh bench           build and run the reader benchmark
+#   ./build.sh bench           build and run the reader benchmark, then mgtool bench distance
 #   ./build.sh build           just build the dev preset
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -49,8 +49,9 @@ case "$cmd" in
     configure_and_build asan
     ctest --preset asan ;;
   bench)
-    configure_and_build dev --target bench_readers
-    build/dev/tests/bench/bench_readers "$@" ;;
+    configure_and_build dev --target bench_readers mgtool
+    build/dev/tests/bench/bench_readers "$@"
+    build/dev/app/mgtool/mgtool bench distance ;;
   *)
     echo "usage: ./build.sh studio [FILE] | test | bench | build" >&2
     exit 2 ;;

@@ -76,7 +76,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
   // Graph views: the graph on the timelines beside the signal plot, the distance matrix right.
   graph_view_ = new GraphView(this);
-  auto* graph_dock = new QDockWidget(tr("Motion graph"), this);
+  auto* graph_dock = graph_dock_ = new QDockWidget(tr("Motion graph"), this);
   graph_dock->setObjectName(QStringLiteral("graph"));
   graph_dock->setWidget(graph_view_);
   addDockWidget(Qt::BottomDockWidgetArea, graph_dock);
@@ -86,6 +86,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   distance_dock->setObjectName(QStringLiteral("distance"));
   distance_dock->setWidget(distance_view_);
   addDockWidget(Qt::RightDockWidgetArea, distance_dock);
+  // The graph views belong to projects: hidden until one is open.
+  graph_dock->hide();
+  distance_dock->hide();
+  connect(this, &MainWindow::project_opened, this, [graph_dock, distance_dock]() {
+    graph_dock->show();
+    distance_dock->show();
+  });
   connect(doc_, &Document::graph_changed, this, &MainWindow::on_graph_changed);
   connect(doc_, &Document::graph_error, this, [this](const QString& m) { report_load_error(tr("Motion graph"), m); });
   connect(doc_, &Document::database_ready, this, [this]() { statusBar()->showMessage(tr("Graph ready for editing")); });
@@ -364,6 +371,7 @@ BuildDialog* MainWindow::open_build_dialog() {
     build_dialog_ = new BuildDialog(doc_, this);
     build_dialog_->setAttribute(Qt::WA_DeleteOnClose);
     connect(build_dialog_, &QObject::destroyed, this, [this]() { build_dialog_ = nullptr; });
+    connect(build_dialog_, &BuildDialog::built, graph_dock_, &QDockWidget::raise);  // show what was built
   }
   build_dialog_->set_quantile(distance_view_->quantile());
   build_dialog_->show();

@@ -8,6 +8,7 @@
 #include "core/database/project.h"
 #include "core/database/take.h"
 
+class QDockWidget;
 class QLabel;
 class QSlider;
 class QToolButton;
@@ -96,6 +97,7 @@ class MainWindow : public QMainWindow {
   QTreeWidget* browser_ = nullptr;
   SignalPlot* plot_ = nullptr;
   GraphView* graph_view_ = nullptr;
+  QDockWidget* graph_dock_ = nullptr;
   DistanceView* distance_view_ = nullptr;
   BuildDialog* build_dialog_ = nullptr;
   const void* shown_scan_ = nullptr;

@@ -31,7 +31,7 @@ int quantile_to_slider(double q) { return static_cast<int>(std::lround(1000 * st
 }  // namespace
 
 DistanceCanvas::DistanceCanvas(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(240, 240);
+  setMinimumSize(120, 120);
   setMouseTracking(false);
 }
 

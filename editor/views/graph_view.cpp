@@ -29,7 +29,7 @@ const QColor kClip(120, 180, 255), kTransition(255, 170, 60, 70), kRing(90, 230,
 }  // namespace
 
 GraphView::GraphView(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(300, 160);
+  setMinimumSize(160, 80);
   setFocusPolicy(Qt::ClickFocus);
   setMouseTracking(false);
 }

@@ -177,10 +177,21 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   const auto g = doc->graph();
 
   // A click on a node selects it and shows its take at its frame.
+  // (the node of take 3 farthest from any other drawn node, so that the click is unambiguous)
   int node = -1;
-  for (std::size_t v = 0; v < g->nodes.size() && node < 0; ++v)
-    if (g->nodes[v].alive() && g->nodes[v].ring < 0 && g->nodes[v].take == 3) node = static_cast<int>(v);
+  double room = 0;
+  for (std::size_t v = 0; v < g->nodes.size(); ++v) {
+    if (!g->nodes[v].alive() || g->nodes[v].ring >= 0 || g->nodes[v].take != 3) continue;
+    double nearest = 1e9;
+    for (std::size_t u = 0; u < g->nodes.size(); ++u)
+      if (u != v && g->nodes[u].ring >= -1) {
+        const QPointF d = view->node_position(static_cast<int>(u)) - view->node_position(static_cast<int>(v));
+        nearest = std::min(nearest, std::hypot(d.x(), d.y()));
+      }
+    if (nearest > room) room = nearest, node = static_cast<int>(v);
+  }
   ASSERT_GE(node, 0);
+  ASSERT_GT(room, 3.0);
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, view->node_position(node).toPoint());
   ASSERT_EQ(view->selected_nodes(), std::set<int>{node});
   EXPECT_EQ(win.w.take()->name, g->takes[3].name);
