@@ -148,7 +148,7 @@ Run run_fast(const mg::Database& db, int window, int threads) {
   r.frames = db.frames;
   for (int i = 0; i < db.frames; ++i) r.valid += engine.valid(i);
   r.seconds = 1e30;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < 5; ++rep) {
     const auto t = Clock::now();
     const mg::DistanceScan scan = mg::scan_distances(engine, params);
     const double s = since(t);

@@ -315,6 +315,36 @@ class DistanceTileWorker {
   std::vector<double> run_, scratch_;
 };
 
+// What one thread of a scan works in; kept by the engine between scans.
+struct ScanScratch {
+  explicit ScanScratch(const DistanceEngine& e, const DistanceEngine::Features<float>& f, const DistanceEngine::Features<double>& g)
+      : fast(e, f), exact(e, g) {}
+  DistanceTileWorker<float> fast;
+  DistanceTileWorker<double> exact;
+  std::vector<float> tile, block;
+  std::vector<std::uint8_t> flag;
+  std::vector<std::uint64_t> copies;
+};
+
+std::unique_ptr<ScanScratch> DistanceEngine::take_scratch() const {
+  {
+    std::lock_guard lock(scratch_mutex_);
+    if (!scratch_.empty()) {
+      auto s = std::move(scratch_.back());
+      scratch_.pop_back();
+      return s;
+    }
+  }
+  return std::make_unique<ScanScratch>(*this, single_, double_);
+}
+
+void DistanceEngine::give_scratch(std::unique_ptr<ScanScratch> s) const {
+  std::lock_guard lock(scratch_mutex_);
+  scratch_.push_back(std::move(s));
+}
+
+DistanceEngine::~DistanceEngine() = default;
+
 namespace {
 
 // Computes a tile in single precision, then recomputes in double every run of rows holding a
@@ -480,14 +510,25 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   for (int i = 0; i < N; ++i) trivial_end[static_cast<std::size_t>(i)] = std::min(i + std::max(0, params.trivial_gap), engine.take_end(i));
 
   auto work = [&](Local& local) {
-    DistanceTileWorker<float> fast(engine, engine.single_);
-    DistanceTileWorker<double> exact(engine, engine.double_);
+    // Scratch from the engine's pool: a rebuild in a running program (the editor) reuses the
+    // buffers of the last scan instead of faulting fresh pages in.
+    std::unique_ptr<ScanScratch> scratch = engine.take_scratch();
+    struct Return {
+      const DistanceEngine& e;
+      std::unique_ptr<ScanScratch>& s;
+      ~Return() { e.give_scratch(std::move(s)); }
+    } give_back{engine, scratch};
+    DistanceTileWorker<float>& fast = scratch->fast;
+    DistanceTileWorker<double>& exact = scratch->exact;
     // The tile with a one-pair border on every side; the border outside the database is +inf.
     const int ld = T + 2;
-    std::vector<float> d(static_cast<std::size_t>(ld) * ld);
-    std::vector<std::uint8_t> flag(static_cast<std::size_t>(ld) + 8);
-    std::vector<float> block;  // this tile's part of the image, merged under a lock
-    std::vector<std::uint64_t> copies(4 * kHistBins, 0);
+    std::vector<float>& d = scratch->tile;
+    d.resize(static_cast<std::size_t>(ld) * ld);
+    std::vector<std::uint8_t>& flag = scratch->flag;
+    flag.resize(static_cast<std::size_t>(ld) + 8);
+    std::vector<float>& block = scratch->block;  // this tile's part of the image, merged under a lock
+    std::vector<std::uint64_t>& copies = scratch->copies;
+    copies.assign(4 * kHistBins, 0);
     std::uint64_t* counts = copies.data();
     struct Fold {  // the four copies into the thread's histogram, however the loop ends
       std::vector<std::uint64_t>& copies;

@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,6 +36,7 @@ namespace mg {
 
 struct ScanParams;
 struct DistanceScan;
+struct ScanScratch;
 class DistanceEngine;
 DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& params,
                             const std::function<bool(std::size_t, std::size_t)>& progress);
@@ -43,6 +46,9 @@ class DistanceEngine {
  public:
   /// Throws InvalidArgument when window < 1 or the database has no frames or points.
   DistanceEngine(const Database& db, int window);
+  ~DistanceEngine();
+  DistanceEngine(const DistanceEngine&) = delete;
+  DistanceEngine& operator=(const DistanceEngine&) = delete;
 
   int frames() const { return frames_; }
   int window() const { return k_; }
@@ -79,6 +85,7 @@ class DistanceEngine {
  private:
   template <typename T>
   friend class DistanceTileWorker;
+  friend struct ScanScratch;
   friend DistanceScan scan_distances(const DistanceEngine&, const ScanParams&,
                                      const std::function<bool(std::size_t, std::size_t)>&);
   /// Operands of the matrix products, in one precision.
@@ -99,6 +106,12 @@ class DistanceEngine {
   std::vector<double> energy_;  ///< per window: the squared size of its GEMM operands
   std::vector<double> pa_, qb_; ///< per window: the mean-pose terms of the dot and cross sums
   std::vector<float> limit_;    ///< per window: kRefineRatio * energy (-inf where invalid)
+  // Per-thread scan buffers kept between scans (scan_distances is const and may run on
+  // several threads at once, hence the lock).
+  std::unique_ptr<ScanScratch> take_scratch() const;
+  void give_scratch(std::unique_ptr<ScanScratch> s) const;
+  mutable std::mutex scratch_mutex_;
+  mutable std::vector<std::unique_ptr<ScanScratch>> scratch_;
 };
 
 struct LocalMinimum {
