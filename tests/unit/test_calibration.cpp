@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "core/math/rotation.h"
@@ -39,11 +41,20 @@ TEST(Calibration, StillPoseFixesTheTiltButNotTheHeading) {
   EXPECT_LT((c.orientation * measured[0] - expected[0]).norm(), 1e-12);
   EXPECT_NEAR(angular_distance(c.orientation, mount), 0.0, 1e-9);  // a pure tilt is recovered fully
   EXPECT_LT(c.residual_g, 1e-12);
-  // A turn about gravity is invisible to a still sensor: the calibration leaves it out.
+  // A mounting that also turns the sensor about the segment's vertical: gravity fixes the tilt,
+  // and what is left between the estimate and the true mounting is a turn about the measured
+  // gravity direction, which a still sensor cannot see; the estimate is the smallest rotation.
   const Eigen::Quaterniond heading(Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond both = mount * heading;
   std::vector<Eigen::Vector3d> turned;
-  for (const auto& v : expected) turned.push_back(heading.conjugate() * v);
-  EXPECT_NEAR(angular_distance(calibrate_still(turned, expected).orientation, Eigen::Quaterniond::Identity()), 0.0, 1e-9);
+  for (const auto& v : expected) turned.push_back(both.conjugate() * v);
+  const Calibration t = calibrate_still(turned, expected);
+  EXPECT_LT((t.orientation * turned[0] - expected[0]).norm(), 1e-12);  // the tilt is fixed
+  const Eigen::AngleAxisd left(t.orientation.conjugate() * both);
+  EXPECT_GT(std::abs(left.angle()), 0.3);                                // the heading is not recovered ...
+  EXPECT_LT(left.axis().cross(turned[0].normalized()).norm(), 1e-9);     // ... and is a turn about gravity
+  const double tilt = std::acos(std::clamp(turned[0].normalized().dot(expected[0]), -1.0, 1.0));
+  EXPECT_NEAR(Eigen::AngleAxisd(t.orientation).angle(), tilt, 1e-9);    // the smallest rotation
 }
 
 }  // namespace
