@@ -324,6 +324,7 @@ struct ScanScratch {
   std::vector<float> tile, block;
   std::vector<std::uint8_t> flag;
   std::vector<std::uint64_t> copies;
+  std::vector<std::uint32_t> rowmin;
 };
 
 std::unique_ptr<ScanScratch> DistanceEngine::take_scratch() const {
@@ -527,6 +528,8 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
     std::vector<std::uint8_t>& flag = scratch->flag;
     flag.resize(static_cast<std::size_t>(ld) + 8);
     std::vector<float>& block = scratch->block;  // this tile's part of the image, merged under a lock
+    std::vector<std::uint32_t>& rowmin = scratch->rowmin;
+    rowmin.resize(static_cast<std::size_t>(T));
     std::vector<std::uint64_t>& copies = scratch->copies;
     copies.assign(4 * kHistBins, 0);
     std::uint64_t* counts = copies.data();
@@ -561,23 +564,30 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
       const int pr0 = pixel[static_cast<std::size_t>(r0)], pc0 = pixel[static_cast<std::size_t>(c0)];
       const int bw = pixel[static_cast<std::size_t>(c1 - 1)] - pc0 + 1, bh = pixel[static_cast<std::size_t>(r1 - 1)] - pr0 + 1;
       block.assign(static_cast<std::size_t>(bw) * bh, kInf);
+      // Image: the rows of one pixel row are first reduced column by column (vectorised), then
+      // each pixel's run of columns once. Distances are >= 0 or +inf, whose bit patterns order
+      // like the values, so the minima are integer ones (which the compiler vectorises).
+      std::uint32_t* __restrict acc = rowmin.data() - c0;
+      std::fill(rowmin.begin(), rowmin.begin() + (c1 - c0), 0x7f800000u);
+      auto flush = [&](int pixel_row) {
+        float* img = block.data() + static_cast<std::size_t>(pixel_row - pr0) * bw - pc0;
+        for (int p = pc0, j = c0; j < c1; ++p) {
+          const int je = std::min(c1, pixel_start[static_cast<std::size_t>(p) + 1]);
+          std::uint32_t m = 0x7f800000u;
+          for (; j < je; ++j) m = std::min(m, acc[j]);
+          img[p] = std::min(img[p], std::bit_cast<float>(m));
+        }
+        std::fill(rowmin.begin(), rowmin.begin() + (c1 - c0), 0x7f800000u);
+      };
       for (int i = r0; i < r1; ++i) {
+        if (i > r0 && pixel[static_cast<std::size_t>(i)] != pixel[static_cast<std::size_t>(i - 1)]) flush(pixel[static_cast<std::size_t>(i - 1)]);
         if (!engine.valid(i)) continue;
         const float* __restrict row = at_row(i);
         const float* __restrict up = row - ld;
         const float* __restrict down = row + ld;
         const int jb = std::max(c0, i);
         if (jb >= c1) continue;
-        // Image: the minimum of each pixel's run of columns. Distances are >= 0 or +inf, whose
-        // bit patterns order like the values, so the minimum is an integer one (which the
-        // compiler vectorises; a float one it may not reorder).
-        float* img = block.data() + static_cast<std::size_t>(pixel[static_cast<std::size_t>(i)] - pr0) * bw - pc0;
-        for (int p = pixel[static_cast<std::size_t>(jb)], j = jb; j < c1; ++p) {
-          const int je = std::min(c1, pixel_start[static_cast<std::size_t>(p) + 1]);
-          std::uint32_t m = 0x7f800000u;
-          for (; j < je; ++j) m = std::min(m, std::bit_cast<std::uint32_t>(row[j]));
-          img[p] = std::min(img[p], std::bit_cast<float>(m));
-        }
+        for (int j = jb; j < c1; ++j) acc[j] = std::min(acc[j], std::bit_cast<std::uint32_t>(row[j]));
         const int jn = std::max(jb, trivial_end[static_cast<std::size_t>(i)]);
         if (jn >= c1) continue;
         // Histogram of the non-trivial pairs (invalid ones land in the +inf bin, dropped later).
@@ -611,12 +621,18 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
             if (fl[q]) local.minima.push_back({i, q, row[q]});
         }
       }
+      flush(pixel[static_cast<std::size_t>(r1 - 1)]);
       {
         std::lock_guard lock(image_mutex);
+        // The tile's pixels and their mirror (the image is symmetric; tiles cover i <= j).
         for (int a = 0; a < bh; ++a) {
           float* dst = scan.image.data() + static_cast<std::size_t>(pr0 + a) * S + pc0;
           const float* src = block.data() + static_cast<std::size_t>(a) * bw;
           for (int b = 0; b < bw; ++b) dst[b] = std::min(dst[b], src[b]);
+        }
+        for (int b = 0; b < bw; ++b) {
+          float* dst = scan.image.data() + static_cast<std::size_t>(pc0 + b) * S + pr0;
+          for (int a = 0; a < bh; ++a) dst[a] = std::min(dst[a], block[static_cast<std::size_t>(a) * bw + b]);
         }
       }
       const std::size_t finished = done.fetch_add(1) + 1;
@@ -644,17 +660,6 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
     scan.pairs += local.pairs;
     scan.refined += local.refined;
   }
-  // Tiles wrote the upper triangle (i <= j); the lower one is its mirror, copied in blocks so
-  // that both sides stay in cache.
-  constexpr int kBlock = 32;
-  for (int a0 = 0; a0 < S; a0 += kBlock)
-    for (int b0 = a0; b0 < S; b0 += kBlock)
-      for (int a = a0; a < std::min(S, a0 + kBlock); ++a)
-        for (int b = std::max(b0, a + 1); b < std::min(S, b0 + kBlock); ++b) {
-          float& upper = scan.image[static_cast<std::size_t>(a) * S + b];
-          float& lower = scan.image[static_cast<std::size_t>(b) * S + a];
-          upper = lower = std::min(upper, lower);
-        }
   std::sort(scan.minima.begin(), scan.minima.end(),
             [](const LocalMinimum& x, const LocalMinimum& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   return scan;

@@ -230,6 +230,20 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
   EXPECT_EQ(*std::min_element(scan.image.begin(), scan.image.end()), 0.f);
   for (int a = 0; a < 50; ++a)
     for (int b = 0; b < 50; ++b) EXPECT_EQ(scan.image[static_cast<std::size_t>(a) * 50 + b], scan.image[static_cast<std::size_t>(b) * 50 + a]);
+  // Each pixel is the minimum over its block of the full matrix (valid pairs, both halves).
+  std::vector<float> expected_image(2500, std::numeric_limits<float>::infinity());
+  for (int i = 0; i < db.frames; ++i)
+    for (int j = 0; j < db.frames; ++j) {
+      auto& px = expected_image[static_cast<std::size_t>(i * 50 / db.frames) * 50 + static_cast<std::size_t>(j * 50 / db.frames)];
+      px = std::min(px, full[static_cast<std::size_t>(i) * db.frames + j]);
+    }
+  for (std::size_t p = 0; p < expected_image.size(); ++p) {
+    if (std::isinf(expected_image[p])) {
+      EXPECT_TRUE(std::isinf(scan.image[p])) << p;
+    } else {
+      EXPECT_NEAR(scan.image[p], expected_image[p], 1e-4f * expected_image[p] + 1e-6f) << p;
+    }
+  }
 }
 
 TEST(DistanceScan, CancelStopsTheScan) {
