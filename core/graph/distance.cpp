@@ -57,13 +57,14 @@ inline __attribute__((always_inline)) void diagonal_step(const T* __restrict g, 
 }
 
 template <typename T>
-inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int k, int n, bool start,
-                                                            const double* prev, double* next, const T* kp, const T* kq,
+inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int ldy, int k, int n,
+                                                            bool start, const double* prev, double* next, const T* kp, const T* kq,
                                                             const RowTerms* t, double* __restrict scratch, float* __restrict out) {
   for (int c = 0; c < 3; ++c) {
     const T* g = c == 0 ? gp : c == 1 ? gq : gy;
-    if (start) diagonal_start(g, ldg, k, n, next + c * n);
-    else diagonal_step(g - ldg, ldg, k, n, prev + c * n, next + c * n);  // g is row a + 1; the step starts at row a
+    const int ld = c == 2 ? ldy : ldg;
+    if (start) diagonal_start(g, ld, k, n, next + c * n);
+    else diagonal_step(g - ld, ld, k, n, prev + c * n, next + c * n);  // g is row a + 1; the step starts at row a
   }
   if (!t) return;  // a row without a window: only the running sums matter
   const double* __restrict wp = next;
@@ -92,16 +93,16 @@ inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T
 
 // Built for several instruction sets; the loader picks the best this processor has.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const float* gp, const float* gq, const float* gy, int ldg,
-                                                                               int k, int n, bool start, const double* prev,
+                                                                               int ldy, int k, int n, bool start, const double* prev,
                                                                                double* next, const float* kp, const float* kq,
                                                                                const RowTerms* t, double* scratch, float* out) {
-  advance_row_impl(gp, gq, gy, ldg, k, n, start, prev, next, kp, kq, t, scratch, out);
+  advance_row_impl(gp, gq, gy, ldg, ldy, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
 __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const double* gp, const double* gq, const double* gy,
-                                                                               int ldg, int k, int n, bool start, const double* prev,
+                                                                               int ldg, int ldy, int k, int n, bool start, const double* prev,
                                                                                double* next, const double* kp, const double* kq,
                                                                                const RowTerms* t, double* scratch, float* out) {
-  advance_row_impl(gp, gq, gy, ldg, k, n, start, prev, next, kp, kq, t, scratch, out);
+  advance_row_impl(gp, gq, gy, ldg, ldy, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
 
 }  // namespace
@@ -271,8 +272,11 @@ class DistanceTileWorker {
     const int nr = rb - ra, nc = cb - ca;
     const int fr = nr + k - 1, fc = nc + k - 1;  // frames under the windows
     // Grow only: shrinking and regrowing would clear the buffers for every edge tile.
-    for (auto* g : {&gp_, &gq_, &gy_}) grow(*g, static_cast<std::size_t>(fr) * fc);
-    for (auto* g : {&kp_, &kq_}) grow(*g, static_cast<std::size_t>(nr) * nc);
+    grow(gpq_, 2 * static_cast<std::size_t>(fr) * fc);
+    grow(gy_, static_cast<std::size_t>(fr) * fc);
+    grow(kpq_, 2 * static_cast<std::size_t>(nr) * nc);
+    grow(bx_, 2 * static_cast<std::size_t>(fc) * 2 * J);
+    grow(be_, 2 * static_cast<std::size_t>(nc) * 2 * k);
     grow(run_, 6 * static_cast<std::size_t>(nc));
     grow(scratch_, 3 * static_cast<std::size_t>(nc));
     const T* xr = f_.xz.data() + static_cast<std::size_t>(ra) * 2 * J;
@@ -280,24 +284,28 @@ class DistanceTileWorker {
     const T* vc = f_.v.data() + static_cast<std::size_t>(ca) * 2 * J;
     const T* yr = f_.y.data() + static_cast<std::size_t>(ra) * J;
     const T* yc = f_.y.data() + static_cast<std::size_t>(ca) * J;
-    gemm_nt(fr, fc, 2 * J, xr, 2 * J, xc, 2 * J, gp_.data(), fc);
-    gemm_nt(fr, fc, 2 * J, xr, 2 * J, vc, 2 * J, gq_.data(), fc);
+    // The dot and cross products share their left operand: one GEMM against both right ones
+    // stacked (the left panel is packed once), P in the first fc columns, Q in the next.
+    std::copy_n(xc, static_cast<std::size_t>(fc) * 2 * J, bx_.data());
+    std::copy_n(vc, static_cast<std::size_t>(fc) * 2 * J, bx_.data() + static_cast<std::size_t>(fc) * 2 * J);
+    gemm_nt(fr, 2 * fc, 2 * J, xr, 2 * J, bx_.data(), 2 * J, gpq_.data(), 2 * fc);
     gemm_nt(fr, fc, J, yr, J, yc, J, gy_.data(), fc);
     const T* er = f_.e.data() + static_cast<std::size_t>(ra) * 2 * k;
     const T* ec = f_.e.data() + static_cast<std::size_t>(ca) * 2 * k;
     const T* fcw = f_.f.data() + static_cast<std::size_t>(ca) * 2 * k;
-    gemm_nt(nr, nc, 2 * k, er, 2 * k, ec, 2 * k, kp_.data(), nc);
-    gemm_nt(nr, nc, 2 * k, er, 2 * k, fcw, 2 * k, kq_.data(), nc);
+    std::copy_n(ec, static_cast<std::size_t>(nc) * 2 * k, be_.data());
+    std::copy_n(fcw, static_cast<std::size_t>(nc) * 2 * k, be_.data() + static_cast<std::size_t>(nc) * 2 * k);
+    gemm_nt(nr, 2 * nc, 2 * k, er, 2 * k, be_.data(), 2 * k, kpq_.data(), 2 * nc);
     double* run[2] = {run_.data(), run_.data() + 3 * static_cast<std::size_t>(nc)};
     for (int a = 0; a < nr; ++a) {
       float* row = out + static_cast<std::size_t>(a) * ldo;
       const auto i = static_cast<std::size_t>(ra + a);
-      const std::size_t g = static_cast<std::size_t>(a) * fc;
+      const std::size_t g = static_cast<std::size_t>(a) * 2 * fc, gy = static_cast<std::size_t>(a) * fc;
+      const std::size_t w = static_cast<std::size_t>(a) * 2 * nc;
       const RowTerms t{e_.self_[i], e_.pa_[i], e_.qb_[i], e_.self_.data() + ca, e_.pa_.data() + ca, e_.qb_.data() + ca};
       const bool valid = e_.valid_[i] != 0;
-      advance_row(gp_.data() + g, gq_.data() + g, gy_.data() + g, fc, k, nc, a == 0, run[(a + 1) % 2], run[a % 2],
-                  kp_.data() + static_cast<std::size_t>(a) * nc, kq_.data() + static_cast<std::size_t>(a) * nc, valid ? &t : nullptr,
-                  scratch_.data(), row);
+      advance_row(gpq_.data() + g, gpq_.data() + g + fc, gy_.data() + gy, 2 * fc, fc, k, nc, a == 0, run[(a + 1) % 2], run[a % 2],
+                  kpq_.data() + w, kpq_.data() + w + nc, valid ? &t : nullptr, scratch_.data(), row);
       if (!valid) {
         std::fill(row, row + nc, kInf);
         continue;
@@ -311,7 +319,7 @@ class DistanceTileWorker {
  private:
   const DistanceEngine& e_;
   const DistanceEngine::Features<T>& f_;
-  std::vector<T> gp_, gq_, gy_, kp_, kq_;
+  std::vector<T> gpq_, gy_, kpq_, bx_, be_;
   std::vector<double> run_, scratch_;
 };
 
