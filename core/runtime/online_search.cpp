@@ -1,0 +1,123 @@
+#include "core/runtime/online_search.h"
+
+#include "core/base/error.h"
+
+namespace mg {
+
+OnlineSearch::OnlineSearch(const MotionGraph& graph, const Database& db, SearchParams params) : g_(graph), db_(db), params_(params) {
+  if (params_.csw < 1) throw InvalidArgument("the search window must be at least one frame");
+  if (db_.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
+  int frames = 0;
+  for (const auto& t : g_.takes) frames = std::max(frames, t.first + t.frames);
+  if (frames != db_.frames || g_.takes.size() != db_.takes.size())
+    throw InvalidArgument("the graph was not built from this database (takes or frames differ)");
+  ways_.assign(g_.nodes.size(), {});
+  clip_out_.assign(g_.nodes.size(), -1);
+  for (std::size_t e = 0; e < g_.edges.size(); ++e) {
+    const auto& edge = g_.edges[e];
+    if (!edge.alive() || !g_.nodes[static_cast<std::size_t>(edge.from)].alive() || !g_.nodes[static_cast<std::size_t>(edge.to)].alive())
+      continue;
+    if (edge.kind == EdgeKind::clip) clip_out_[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
+    else ways_[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
+  }
+  window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()), Eigen::Vector3f::Zero());
+  reset();
+}
+
+int OnlineSearch::clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
+
+int OnlineSearch::destination_clip(int edge) const {
+  const auto& e = g_.edges[static_cast<std::size_t>(edge)];
+  return clip_leaving(e.kind == EdgeKind::self_loop ? e.from : e.to);
+}
+
+void OnlineSearch::reset(int node) {
+  filled_ = head_ = 0;
+  int clip = clip_leaving(node);
+  if (clip < 0 && !g_.rings.empty()) clip = clip_leaving(g_.rings.front().nodes.front());
+  for (std::size_t e = 0; clip < 0 && e < g_.edges.size(); ++e)
+    if (g_.edges[e].alive() && g_.edges[e].kind == EdgeKind::clip && g_.nodes[static_cast<std::size_t>(g_.edges[e].from)].alive())
+      clip = static_cast<int>(e);
+  if (clip < 0) throw InvalidArgument("the graph has no clip to play");
+  enter(clip);
+}
+
+void OnlineSearch::enter(int clip) {
+  clip_ = clip;
+  frame_ = g_.edges[static_cast<std::size_t>(clip)].first;
+  chosen_ = best_ = -1;
+  d_min_ = std::numeric_limits<double>::infinity();
+  decided_ = false;
+}
+
+double OnlineSearch::distance_to(int node) const {
+  const int clip = clip_leaving(node);
+  if (clip < 0 || filled_ == 0) return std::numeric_limits<double>::infinity();
+  const auto& c = g_.edges[static_cast<std::size_t>(clip)];
+  const int S = db_.sensor_count(), csw = params_.csw;
+  const int take_end = db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].first + db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].frames;
+  // The buffered frames, oldest first, against the destination's first frames (clamped to its take).
+  double d = 0;
+  for (int i = 0; i < filled_; ++i) {
+    const int slot = (head_ - filled_ + i + csw) % csw;
+    const int f = std::min(c.first + i, take_end - 1);
+    for (int s = 0; s < S; ++s)
+      d += (window_[static_cast<std::size_t>(slot) * S + s] - db_.sensor(f, s)).squaredNorm();
+  }
+  return d / csw;
+}
+
+SearchStep OnlineSearch::step(const Eigen::Vector3f* input) {
+  const int S = db_.sensor_count(), csw = params_.csw;
+  for (int s = 0; s < S; ++s) window_[static_cast<std::size_t>(head_) * S + s] = input[s];
+  head_ = (head_ + 1) % csw;
+  filled_ = std::min(filled_ + 1, csw);
+
+  SearchStep out;
+  const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
+  const int node = c.to;
+  const int middle = c.first + (c.last - c.first - 1) / 2;
+  // Search while the first half plays.
+  if (!decided_ && frame_ <= middle) {
+    for (int e : ways_[static_cast<std::size_t>(node)]) {
+      const int dest = destination_clip(e);
+      if (dest < 0) continue;
+      const double d = distance_to(g_.edges[static_cast<std::size_t>(dest)].from);
+      if (d < d_min_) d_min_ = d, best_ = e;
+    }
+    if (frame_ == middle) {
+      decided_ = true;
+      out.decided = true;
+      if (best_ >= 0 && d_min_ < params_.threshold) {
+        chosen_ = best_;
+      } else {
+        // Not recognised: into a default ring if this node has a way there, else play on.
+        for (int e : ways_[static_cast<std::size_t>(node)]) {
+          const auto& to = g_.nodes[static_cast<std::size_t>(g_.edges[static_cast<std::size_t>(e)].to)];
+          if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::transition && to.gateway && destination_clip(e) >= 0) chosen_ = e;
+        }
+        if (chosen_ < 0)
+          for (int e : ways_[static_cast<std::size_t>(node)])
+            if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::self_loop && destination_clip(e) >= 0) chosen_ = e;
+        if (chosen_ < 0 && best_ >= 0) chosen_ = best_;
+      }
+    }
+  }
+  out.clip = clip_;
+  out.frame = frame_;
+  out.node = node;
+  out.chosen = chosen_;
+  out.d_min = d_min_;
+  out.best = best_;
+  // Advance; at the clip's end follow the chosen way (or restart at the default ring).
+  if (++frame_ >= c.last) {
+    const int next = chosen_ >= 0 ? destination_clip(chosen_) : -1;
+    const bool jump = chosen_ >= 0 && g_.edges[static_cast<std::size_t>(chosen_)].kind == EdgeKind::transition;
+    if (next >= 0) enter(next);
+    else reset(-1);
+    out.transition = jump;
+  }
+  return out;
+}
+
+}  // namespace mg

@@ -1,0 +1,73 @@
+#pragma once
+// Cao and Kumar's online local search over a motion graph, as published (the `paper` mode):
+// a sliding window of the last CSW input sensor frames is compared, with weights 1/CSW, against
+// the first CSW stored sensor frames of the destination clip of every way out of the node the
+// current clip ends at (its transitions and its self loop). The search runs while the first
+// half of the current clip plays, keeping the minimum d_min; at the middle frame the best way
+// is taken if d_min is under the threshold, else a jump into a default ring if the node has
+// one, else the self loop. The chosen way is followed when the clip ends.
+//
+// Time runs in database frames: one input frame per step (sensor sites in the database's
+// order, g), one frame of the graph played per step.
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/database/database.h"
+#include "core/graph/motion_graph.h"
+
+namespace mg {
+
+struct SearchParams {
+  int csw = 30;            ///< sliding window, frames (0.5 s at 60 Hz)
+  double threshold = 0.5;  ///< on d = sum_i |cs_i - cs'_i|^2 / CSW, g^2 summed over the sensor sites
+};
+
+struct SearchStep {
+  int clip = -1;    ///< clip edge playing
+  int frame = -1;   ///< global database frame shown
+  int node = -1;    ///< node the clip ends at
+  bool decided = false;  ///< this step was the middle of the clip: `chosen` is the way on
+  int chosen = -1;       ///< edge to follow at the clip's end (transition or self loop)
+  double d_min = std::numeric_limits<double>::infinity();  ///< best of this clip's search so far
+  int best = -1;         ///< edge of d_min
+  bool transition = false;  ///< a new clip started this step through a transition
+};
+
+class OnlineSearch {
+ public:
+  /// The graph and the database it was built from (sensor frames per database frame).
+  /// Throws InvalidArgument when they do not match or the graph has no clip to play.
+  OnlineSearch(const MotionGraph& graph, const Database& db, SearchParams params = {});
+
+  /// Starts at a node (its outgoing clip plays from its first frame); -1: the first default
+  /// ring's gateway, or the first alive clip when there is no ring.
+  void reset(int node = -1);
+  /// Takes one input frame (db.sensor_count() vectors) and plays one frame.
+  SearchStep step(const Eigen::Vector3f* input);
+
+  /// d of the current input window against the start of the clip leaving `node`.
+  double distance_to(int node) const;
+  int current_clip() const { return clip_; }
+  const SearchParams& params() const { return params_; }
+
+ private:
+  int clip_leaving(int node) const;  ///< alive clip edge out of a node, or -1
+  int destination_clip(int edge) const;
+  void enter(int clip);
+
+  const MotionGraph& g_;
+  const Database& db_;
+  SearchParams params_;
+  std::vector<std::vector<int>> ways_;  ///< per node: alive transitions and self loops out of it
+  std::vector<int> clip_out_;           ///< per node: alive clip out of it, or -1
+  std::vector<Eigen::Vector3f> window_; ///< ring buffer, csw x sensor_count
+  int filled_ = 0, head_ = 0;
+  int clip_ = -1, frame_ = -1;
+  int chosen_ = -1, best_ = -1;
+  double d_min_ = std::numeric_limits<double>::infinity();
+  bool decided_ = false;
+};
+
+}  // namespace mg

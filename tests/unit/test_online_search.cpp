@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "core/database/database.h"
+#include "core/demo/demo.h"
+#include "core/graph/graph_build.h"
+#include "core/runtime/online_search.h"
+
+namespace mg {
+namespace {
+
+struct Demo {
+  Database db;
+  MotionGraph graph;
+};
+
+const Demo& demo() {
+  static const Demo d = [] {
+    std::vector<Take> takes;
+    std::vector<TakeEntry> entries;
+    for (auto& t : demo::generate()) {
+      TakeEntry e;
+      e.name = t.take.name;
+      e.labels = t.take.labels;
+      for (const auto& stream : t.take.sensors) {  // worn where the demo says, its true clock offset
+        SensorEntry se;
+        se.name = stream.name;
+        se.site = stream.site;
+        se.sync = {SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0};
+        e.sensors.push_back(se);
+      }
+      entries.push_back(e);
+      takes.push_back(std::move(t.take));
+    }
+    Demo out;
+    out.db = build_database(takes, entries, DatabaseParams{});
+    out.graph = build_motion_graph(out.db, GraphParams{}).graph;
+    return out;
+  }();
+  return d;
+}
+
+// Plays a take's own sensor frames through the search; returns the labels played per frame.
+std::vector<std::set<std::string>> play(OnlineSearch& search, const Database& db, const MotionGraph& g, int take) {
+  const auto& t = db.takes[static_cast<std::size_t>(take)];
+  std::vector<std::set<std::string>> played;
+  for (int f = t.first; f < t.first + t.frames; ++f) {
+    const SearchStep s = search.step(&db.sensor(f, 0));
+    const auto& labels = g.edges[static_cast<std::size_t>(s.clip)].labels;
+    played.emplace_back(labels.begin(), labels.end());
+  }
+  return played;
+}
+
+TEST(OnlineSearch, FollowsThePerformersOwnSensorsThroughTheirActions) {
+  const Demo& d = demo();
+  OnlineSearch search(d.graph, d.db);
+  int recognised = 0, repetitions = 0;
+  for (std::size_t t = 0; t < 9; ++t) {  // the nine action takes
+    search.reset();
+    const auto played = play(search, d.db, d.graph, static_cast<int>(t));
+    const auto& take = d.db.takes[t];
+    for (const auto& l : d.db.labels) {
+      if (l.begin < take.first || l.end > take.first + take.frames) continue;
+      ++repetitions;
+      // Recognised: a clip with the repetition's label plays before it ends plus one second.
+      bool hit = false;
+      for (int f = l.begin; f < std::min(take.first + take.frames, l.end + 60); ++f)
+        hit |= played[static_cast<std::size_t>(f - take.first)].count(l.name) > 0;
+      recognised += hit;
+    }
+  }
+  RecordProperty("recognised", recognised);
+  EXPECT_EQ(repetitions, 45);
+  EXPECT_GE(recognised, 40) << recognised << " of " << repetitions;
+}
+
+TEST(OnlineSearch, WhenNothingMatchesTheAvatarIdlesInTheDefaultRing) {
+  // Threshold 0: no way is ever good enough, so every decision falls back (gateway, else self
+  // loop); starting in a ring, the avatar must stay there whatever the input does.
+  const Demo& d = demo();
+  SearchParams p;
+  p.threshold = 0;
+  OnlineSearch search(d.graph, d.db, p);
+  const auto played = play(search, d.db, d.graph, 5);  // a tennis serve as input
+  int outside = 0;
+  search.reset();
+  const auto& take = d.db.takes[5];
+  for (int f = take.first; f < take.first + take.frames; ++f) {
+    const SearchStep s = search.step(&d.db.sensor(f, 0));
+    outside += d.graph.nodes[static_cast<std::size_t>(d.graph.edges[static_cast<std::size_t>(s.clip)].from)].ring < 0;
+  }
+  EXPECT_EQ(outside, 0);
+  for (const auto& labels : played)
+    for (const auto& name : demo::action_names()) EXPECT_EQ(labels.count(name), 0u);
+}
+
+TEST(OnlineSearch, DecidesAtTheMiddleOfEachClipAndTakesTheBestWayUnderTheThreshold) {
+  const Demo& d = demo();
+  OnlineSearch search(d.graph, d.db);
+  const auto& take = d.db.takes[5];
+  int decisions = 0;
+  for (int f = take.first; f < take.first + take.frames; ++f) {
+    const int clip = search.current_clip();
+    const auto& c = d.graph.edges[static_cast<std::size_t>(clip)];
+    const SearchStep s = search.step(&d.db.sensor(f, 0));
+    ASSERT_EQ(s.clip, clip);
+    if (!s.decided) continue;
+    ++decisions;
+    EXPECT_EQ(s.frame, c.first + (c.last - c.first - 1) / 2);  // the middle frame
+    ASSERT_GE(s.chosen, 0);
+    const auto& way = d.graph.edges[static_cast<std::size_t>(s.chosen)];
+    EXPECT_EQ(way.from, c.to);
+    if (s.d_min < search.params().threshold) {
+      EXPECT_EQ(s.chosen, s.best);
+    } else {  // not recognised: a ring gateway or the self loop
+      EXPECT_TRUE(way.kind == EdgeKind::self_loop || d.graph.nodes[static_cast<std::size_t>(way.to)].gateway);
+    }
+  }
+  EXPECT_GT(decisions, 20);
+}
+
+}  // namespace
+}  // namespace mg
