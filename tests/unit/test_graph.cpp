@@ -11,30 +11,13 @@
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
+#include "tests/unit/demo_support.h"
 #include "tests/unit/support.h"
 
 namespace mg {
 namespace {
 
-// The built-in demo performer as a database (no files): 9 actions x 5 repetitions and three
-// still default-pose takes, labels per repetition.
-const Database& demo_database(double rate = 60) {
-  static std::map<double, Database> cache;
-  auto it = cache.find(rate);
-  if (it != cache.end()) return it->second;
-  std::vector<Take> takes;
-  std::vector<TakeEntry> entries;
-  for (auto& t : demo::generate()) {
-    TakeEntry e;
-    e.name = t.take.name;
-    e.labels = t.take.labels;
-    entries.push_back(e);
-    takes.push_back(std::move(t.take));
-  }
-  DatabaseParams p;
-  p.rate_hz = rate;
-  return cache.emplace(rate, build_database(takes, entries, p)).first->second;
-}
+using test::demo_database;
 
 const BuildResult& demo_build() {
   static const BuildResult r = build_motion_graph(demo_database(), GraphParams{});

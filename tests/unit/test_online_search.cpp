@@ -7,6 +7,7 @@
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
 #include "core/runtime/online_search.h"
+#include "tests/unit/demo_support.h"
 
 namespace mg {
 namespace {
@@ -18,24 +19,8 @@ struct Demo {
 
 const Demo& demo() {
   static const Demo d = [] {
-    std::vector<Take> takes;
-    std::vector<TakeEntry> entries;
-    for (auto& t : demo::generate()) {
-      TakeEntry e;
-      e.name = t.take.name;
-      e.labels = t.take.labels;
-      for (const auto& stream : t.take.sensors) {  // worn where the demo says, its true clock offset
-        SensorEntry se;
-        se.name = stream.name;
-        se.site = stream.site;
-        se.sync = {SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0};
-        e.sensors.push_back(se);
-      }
-      entries.push_back(e);
-      takes.push_back(std::move(t.take));
-    }
     Demo out;
-    out.db = build_database(takes, entries, DatabaseParams{});
+    out.db = test::demo_database();
     out.graph = build_motion_graph(out.db, GraphParams{}).graph;
     return out;
   }();
