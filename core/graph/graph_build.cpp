@@ -609,19 +609,13 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   const int gateway = ring.nodes[0];
   transition(ring.nodes.back(), gateway, ring.first + L - 1, ring.first - k, true);  // closes the ring
 
-  // In: every clip whose last frame is close to the pose gets a jump to the gateway, when the
-  // blend after its end is close too (k frames of the take go on after the cut, and the arms may
-  // already be on their way somewhere else).
+  // In: every clip whose last frame is close to the pose gets a jump to the gateway.
   std::set<int> entered;
   const std::size_t edges_now = g.edges.size();
   for (std::size_t i = 0; i < edges_now; ++i) {
     const auto e = g.edges[i];
     if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.nodes[static_cast<std::size_t>(e.to)].alive()) continue;
-    if (row[static_cast<std::size_t>(e.last - 1)] > tolerance || entered.count(e.to)) continue;
-    const Alignment a = clamped_window(db, k, e.last, g.nodes[static_cast<std::size_t>(e.to)].take, ring.first - k,
-                                       g.nodes[static_cast<std::size_t>(gateway)].take);
-    if (a.distance > k * tolerance) continue;
-    entered.insert(e.to);
+    if (row[static_cast<std::size_t>(e.last - 1)] > tolerance || !entered.insert(e.to).second) continue;
     transition(e.to, gateway, e.last, ring.first - k, false);
   }
   // Out: to every node close to the pose with a clip on; the closest three if none is close.
