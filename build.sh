@@ -33,11 +33,15 @@ case "$cmd" in
   studio)
     configure_and_build dev --target mgstudio --target mgtool
     if [ $# -eq 0 ]; then
-      # The built-in demo project: written, made a project and synchronised once.
+      # The built-in demo project: written, made a project, synchronised and its motion graph
+      # built once.
       if [ ! -f build/demo/demo.mgproj ]; then
         build/dev/app/mgtool/mgtool demo build/demo
         build/dev/app/mgtool/mgtool project create build/demo/demo.mgproj --manifest build/demo/manifest.csv
         build/dev/app/mgtool/mgtool sync build/demo/demo.mgproj > /dev/null
+      fi
+      if [ ! -f build/demo/demo.mggraph ]; then
+        build/dev/app/mgtool/mgtool build build/demo/demo.mgproj -o build/demo/demo.mggraph > /dev/null
       fi
       set -- build/demo/demo.mgproj
     fi

@@ -58,7 +58,9 @@ void Document::prepare_database(const GraphParams& params) {
   connect(prepare_, &BuildGraphJob::finished, this, [this](std::shared_ptr<BuiltGraph> b) {
     built_.database = b->database;
     built_.engine = b->engine;
+    built_.scan = b->scan;
     emit database_ready();
+    emit graph_changed();  // the views pick up the distances
   });
   connect(prepare_, &BuildGraphJob::failed, this, &Document::graph_error);
   prepare_->start(project_, params, false);

@@ -2,6 +2,7 @@
 
 #include <QFutureWatcher>
 #include <QtConcurrent/QtConcurrentRun>
+#include <cmath>
 
 #include "core/base/error.h"
 
@@ -65,6 +66,17 @@ BuildGraphJob::Outcome BuildGraphJob::run(const Project& project, const GraphPar
       built->graph = std::make_shared<MotionGraph>(std::move(r.graph));
     }
     built->engine = std::make_shared<DistanceEngine>(*db, params.window);
+    if (!graph_too) {
+      // A graph loaded from its file: the distances are not stored, so scan them again for the
+      // distance view (the same parameters give the same matrix as the build's).
+      report(QStringLiteral("distance"), 0);
+      ScanParams sp;
+      sp.trivial_gap = std::max(0, static_cast<int>(std::lround(params.trivial_gap_s * db->rate_hz)));
+      built->scan = std::make_shared<DistanceScan>(scan_distances(*built->engine, sp, [&](std::size_t done, std::size_t total) {
+        report(QStringLiteral("distance"), static_cast<double>(done) / static_cast<double>(total));
+        return !cancel_;
+      }));
+    }
     return {built, {}, false};
   } catch (const Cancelled&) {
     return {nullptr, {}, true};

@@ -29,8 +29,9 @@ class BuildGraphJob : public QObject {
   /// Cancels a running build and waits for it (at most one tile of work).
   ~BuildGraphJob() override;
 
-  /// Starts a build of `project` with `params` (both copied). `graph_too` false: the database and
-  /// its distance engine only (to edit a graph loaded from a file). Ignored while running.
+  /// Starts a build of `project` with `params` (both copied). `graph_too` false: the database, its
+  /// distance engine and the distance scan only (for a graph loaded from a file: to edit it and to
+  /// show its distance matrix). Ignored while running.
   void start(const Project& project, const GraphParams& params, bool graph_too = true);
   void cancel();
   bool running() const { return running_; }

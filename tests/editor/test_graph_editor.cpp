@@ -245,6 +245,10 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   ASSERT_TRUE(again.open(project, &error)) << error.toStdString();
   EXPECT_EQ(again.serialised_graph(), edited);
   ASSERT_TRUE(ready.wait(60000));
+  // The distances were scanned again for the distance view: the same candidates as the build's.
+  ASSERT_NE(again.built().scan, nullptr);
+  EXPECT_EQ(again.built().scan->minima.size(), doc->built().scan->minima.size());
+  EXPECT_EQ(again.built().scan->histogram.total, doc->built().scan->histogram.total);
   ASSERT_TRUE(again.delete_transition(first_alive(*again.graph(), EdgeKind::transition), &error)) << error.toStdString();
   // An edit that does not apply says why and changes nothing.
   const std::string before_bad = again.serialised_graph();
