@@ -1,5 +1,7 @@
 #include "core/graph/graph_file.h"
 
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
@@ -11,6 +13,25 @@ using nlohmann::json;
 using ordered = nlohmann::ordered_json;
 
 namespace {
+
+// Integers as the file must hold them: JSON integers within range. (A float or a huge number
+// read as int would be undefined behaviour; the fuzzer found format_version 4.4e19.)
+int to_int(const json& v, const char* what) {
+  if (!v.is_number_integer()) throw std::invalid_argument(std::string(what) + " must be an integer");
+  if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                             : (v.get<std::int64_t>() < std::numeric_limits<int>::min() || v.get<std::int64_t>() > std::numeric_limits<int>::max()))
+    throw std::invalid_argument(std::string(what) + " is out of range");
+  return static_cast<int>(v.get<std::int64_t>());
+}
+int int_at(const json& o, const char* key) { return to_int(o.at(key), key); }
+int int_or(const json& o, const char* key, int fallback) { return o.contains(key) ? to_int(o.at(key), key) : fallback; }
+std::vector<int> ints_at(const json& o, const char* key) {
+  const json& a = o.at(key);
+  if (!a.is_array()) throw std::invalid_argument(std::string(key) + " must be a list");
+  std::vector<int> out;
+  for (const json& v : a) out.push_back(to_int(v, key));
+  return out;
+}
 
 ordered alignment_json(const Alignment& a) { return {{"theta", a.theta}, {"dx", a.dx}, {"dz", a.dz}}; }
 
@@ -109,7 +130,7 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
   try {
     if (!j.is_object() || j.value("format", std::string()) != "motion-graph-studio.graph")
       throw std::invalid_argument("not a Motion Graph Studio graph (format is not motion-graph-studio.graph)");
-    const int version = j.at("format_version").get<int>();
+    const int version = int_at(j, "format_version");
     if (version < 1 || version > kGraphFormatVersion)
       throw std::invalid_argument("format_version " + std::to_string(version) + " (this build reads 1 to " +
                                   std::to_string(kGraphFormatVersion) + ")");
@@ -118,25 +139,25 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     g.points = j.at("points").get<std::vector<std::string>>();
     int frames = 0;
     for (const json& t : j.at("takes")) {
-      GraphTake gt{t.at("name").get<std::string>(), t.at("first").get<int>(), t.at("frames").get<int>()};
+      GraphTake gt{t.at("name").get<std::string>(), int_at(t, "first"), int_at(t, "frames")};
       if (gt.first != frames || gt.frames < 1) throw std::invalid_argument("take '" + gt.name + "' does not follow the previous one");
       frames += gt.frames;
       g.takes.push_back(std::move(gt));
     }
     where = "params";
     const json& p = j.at("params");
-    g.params.window = p.at("window").get<int>();
+    g.params.window = int_at(p, "window");
     if (g.params.window < 1 || g.params.window > 1000) throw std::invalid_argument("window out of range");
     g.params.threshold = p.at("threshold").get<double>();
     g.params.threshold_quantile = p.at("threshold_quantile").get<double>();
     g.params.trivial_gap_s = p.at("trivial_gap_s").get<double>();
-    g.params.candidate_spacing = p.at("candidate_spacing").get<int>();
+    g.params.candidate_spacing = int_at(p, "candidate_spacing");
     g.params.prune_per_label = p.at("prune_per_label").get<bool>();
-    g.params.merge_radius = p.at("merge_radius").get<int>();
+    g.params.merge_radius = int_at(p, "merge_radius");
     g.params.merge_tolerance = p.at("merge_tolerance").get<double>();
     g.params.default_run_s = p.at("default_run_s").get<double>();
     g.params.default_tolerance_m = p.at("default_tolerance_m").get<double>();
-    g.params.default_poses = p.at("default_poses").get<std::vector<int>>();
+    g.params.default_poses = ints_at(p, "default_poses");
     g.threshold = j.at("threshold").get<double>();
     const json& nodes = j.at("nodes");
     const json& edges = j.at("edges");
@@ -147,41 +168,41 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       where = "node " + std::to_string(i);
       const json& o = nodes[i];
-      if (o.at("id").get<std::size_t>() != i) throw std::invalid_argument("id is not its position in the list");
+      if (int_at(o, "id") != static_cast<int>(i)) throw std::invalid_argument("id is not its position in the list");
       GraphNode n;
-      n.take = o.at("take").get<int>();
+      n.take = int_at(o, "take");
       if (n.take < 0 || n.take >= static_cast<int>(g.takes.size())) throw std::invalid_argument("take index out of range");
-      n.frame = o.at("frame").get<int>();
+      n.frame = int_at(o, "frame");
       const auto& t = g.takes[static_cast<std::size_t>(n.take)];
       if (n.frame < t.first || n.frame > t.first + t.frames) throw std::invalid_argument("frame outside its take");
-      n.ring = o.value("ring", -1);
+      n.ring = int_or(o, "ring", -1);
       n.gateway = o.value("gateway", false);
-      n.merged_frames = o.value("merged_frames", std::vector<int>{n.frame});
+      n.merged_frames = o.contains("merged_frames") ? ints_at(o, "merged_frames") : std::vector<int>{n.frame};
       n.removed = removal_from_string(o.value("removed", std::string()));
-      n.merged_into = o.value("merged_into", -1);
+      n.merged_into = int_or(o, "merged_into", -1);
       if (n.merged_into < -1 || n.merged_into >= n_nodes) throw std::invalid_argument("merged_into out of range");
       g.nodes.push_back(std::move(n));
     }
     for (std::size_t i = 0; i < edges.size(); ++i) {
       where = "edge " + std::to_string(i);
       const json& o = edges[i];
-      if (o.at("id").get<std::size_t>() != i) throw std::invalid_argument("id is not its position in the list");
+      if (int_at(o, "id") != static_cast<int>(i)) throw std::invalid_argument("id is not its position in the list");
       GraphEdge e;
       e.kind = edge_kind_from_string(o.at("kind").get<std::string>());
-      e.from = o.at("from").get<int>();
-      e.to = o.at("to").get<int>();
+      e.from = int_at(o, "from");
+      e.to = int_at(o, "to");
       if (e.from < 0 || e.from >= n_nodes || e.to < 0 || e.to >= n_nodes) throw std::invalid_argument("node id out of range");
       if (e.kind == EdgeKind::clip) {
-        e.first = o.at("first").get<int>();
-        e.last = o.at("last").get<int>();
+        e.first = int_at(o, "first");
+        e.last = int_at(o, "last");
         check_frame(e.first, "first");
         check_frame(e.last, "last");
         if (e.last <= e.first) throw std::invalid_argument("clip is empty");
         e.labels = o.at("labels").get<std::vector<std::string>>();
       } else if (e.kind == EdgeKind::transition) {
-        e.source = o.at("source").get<int>();
-        e.target = o.at("target").get<int>();
-        e.blend = o.at("blend").get<int>();
+        e.source = int_at(o, "source");
+        e.target = int_at(o, "target");
+        e.blend = int_at(o, "blend");
         if (e.blend < 1 || e.blend > 1000) throw std::invalid_argument("blend out of range");
         check_frame(e.source, "source");
         check_frame(e.target + e.blend, "target");
@@ -195,8 +216,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     }
     where = "rings";
     for (const json& r : j.at("rings")) {
-      DefaultRing ring{r.at("pose").get<int>(), r.at("first").get<int>(), r.at("length").get<int>(),
-                       r.at("worst_distance").get<double>(), r.at("nodes").get<std::vector<int>>()};
+      DefaultRing ring{int_at(r, "pose"), int_at(r, "first"), int_at(r, "length"), r.at("worst_distance").get<double>(),
+                       ints_at(r, "nodes")};
       for (int v : ring.nodes)
         if (v < 0 || v >= n_nodes) throw std::invalid_argument("ring node out of range");
       g.rings.push_back(std::move(ring));

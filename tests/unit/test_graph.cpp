@@ -331,6 +331,13 @@ TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
   wrong_node.replace(at, 8, "\"from\":9999999");
   EXPECT_NE(error_of(wrong_node).find("edge 0: node id out of range"), std::string::npos) << error_of(wrong_node);
   EXPECT_NE(error_of("{\"format\": \"something else\"}").find("not a Motion Graph Studio graph"), std::string::npos);
+  // Numbers that are not integers in range (found by fuzz_graph: converting them was undefined).
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 44444444444444444441}").find("format_version must be an integer"),
+            std::string::npos);  // beyond 64 bits JSON holds it as a float
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 4444444444}").find("format_version is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 1.5}").find("format_version must be an integer"),
+            std::string::npos);
   EXPECT_NE(test::parse_error_of([&] { load_graph(dir / "missing.mggraph"); }).find("missing.mggraph"), std::string::npos);
   // A failed load leaves an existing file alone, and a save replaces it whole.
   save_graph(r.graph, dir / "kept.mggraph");
