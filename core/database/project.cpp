@@ -154,7 +154,11 @@ Project project_from_json(const std::string& text, const std::string& file, cons
   try {
     if (!j.is_object() || !j.contains("format_version"))
       throw std::invalid_argument("not a Motion Graph Studio project (no format_version)");
-    int version = j.at("format_version").get<int>();
+    const json& fv = j.at("format_version");
+    // A JSON integer in range: converting a float or a huge number to int is undefined.
+    if (!fv.is_number_integer() || (fv.is_number_unsigned() ? fv.get<std::uint64_t>() > 1000000 : (fv.get<std::int64_t>() < 0 || fv.get<std::int64_t>() > 1000000)))
+      throw std::invalid_argument("format_version must be a small whole number");
+    int version = static_cast<int>(fv.get<std::int64_t>());
     if (version > kProjectFormatVersion)
       throw std::invalid_argument(fmt::format("written by a newer Motion Graph Studio (format_version {}, this one reads up to {})",
                                               version, kProjectFormatVersion));

@@ -75,6 +75,9 @@ TEST(Project, CorruptFilesGetAClearErrorAndAreLeftAlone) {
   // Found by fuzz_project: a number beyond every JSON number type.
   write_file_atomic(dir / "huge.mgproj", "{\"format_version\": 4440444E4444}");
   EXPECT_NE(test::parse_error_of([&] { load_project(dir / "huge.mgproj"); }).find("not valid JSON"), std::string::npos);
+  write_file_atomic(dir / "float.mgproj", "{\"format_version\": 4.4e19, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
+  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "float.mgproj"); }).find("format_version must be a small whole number"),
+            std::string::npos);
   write_file_atomic(dir / "newer.mgproj", "{\"format_version\": 99, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
   EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "newer.mgproj"); }),
             (dir / "newer.mgproj").string() + ": written by a newer Motion Graph Studio (format_version 99, this one reads up to 1)");
