@@ -432,12 +432,6 @@ double bin_low(std::size_t b) {
 }
 }  // namespace
 
-void DistanceHistogram::add(float d) {
-  if (counts.empty()) counts.assign(kHistBins, 0);
-  ++counts[bin_of(d)];
-  ++total;
-}
-
 void DistanceHistogram::merge(const DistanceHistogram& o) {
   if (o.counts.empty()) return;
   if (counts.empty()) counts.assign(kHistBins, 0);
@@ -460,13 +454,6 @@ double DistanceHistogram::quantile(double q) const {
   return bin_low(counts.size() - 1);
 }
 
-std::uint64_t DistanceHistogram::count_below(double d) const {
-  if (counts.empty()) return 0;
-  const std::size_t last = bin_of(static_cast<float>(d));
-  std::uint64_t n = 0;
-  for (std::size_t b = 0; b < last && b < counts.size(); ++b) n += counts[b];
-  return n;
-}
 
 // ---- the scan ----
 

@@ -123,12 +123,9 @@ struct LocalMinimum {
 struct DistanceHistogram {
   std::vector<std::uint64_t> counts;
   std::uint64_t total = 0;
-  void add(float d);
   void merge(const DistanceHistogram& o);
   /// The distance below which a fraction q of the counted pairs lie (to within 1/32 octave).
   double quantile(double q) const;
-  /// Counted pairs below d (to within the bin holding d).
-  std::uint64_t count_below(double d) const;
 };
 
 struct ScanParams {

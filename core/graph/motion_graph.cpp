@@ -54,24 +54,6 @@ int MotionGraph::add_edge(GraphEdge e) {
   return static_cast<int>(edges.size()) - 1;
 }
 
-std::vector<int> MotionGraph::out_edges(int node) const {
-  std::vector<int> out;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto& g = edges[e];
-    if (g.alive() && g.from == node && nodes[static_cast<std::size_t>(g.to)].alive()) out.push_back(static_cast<int>(e));
-  }
-  return out;
-}
-
-std::vector<int> MotionGraph::in_edges(int node) const {
-  std::vector<int> out;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto& g = edges[e];
-    if (g.alive() && g.to == node && nodes[static_cast<std::size_t>(g.from)].alive()) out.push_back(static_cast<int>(e));
-  }
-  return out;
-}
-
 int MotionGraph::alive_nodes() const {
   return static_cast<int>(std::count_if(nodes.begin(), nodes.end(), [](const GraphNode& n) { return n.alive(); }));
 }

@@ -106,9 +106,6 @@ struct MotionGraph {
 
   int add_node(int take, int frame);
   int add_edge(GraphEdge e);
-  /// Alive edges leaving / entering a node (alive endpoints too).
-  std::vector<int> out_edges(int node) const;
-  std::vector<int> in_edges(int node) const;
   int alive_nodes() const;
   int alive_edges() const;
   int alive_edges(EdgeKind k) const;
