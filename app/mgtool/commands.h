@@ -15,5 +15,6 @@ Action add_sync_command(CLI::App& app);
 Action add_bench_commands(CLI::App& app);
 Action add_demo_command(CLI::App& app);
 Action add_build_commands(CLI::App& app);
+Action add_eval_command(CLI::App& app);
 
 }  // namespace mgtool

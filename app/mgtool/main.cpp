@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   const auto build = mgtool::add_build_commands(app);  // build and distance
   commands.emplace_back("build", build);
   commands.emplace_back("distance", build);
+  commands.emplace_back("eval", mgtool::add_eval_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

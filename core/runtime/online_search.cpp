@@ -74,6 +74,7 @@ SearchStep OnlineSearch::step(const Eigen::Vector3f* input) {
   filled_ = std::min(filled_ + 1, csw);
 
   SearchStep out;
+  out.threshold = params_.threshold;
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
   const int node = c.to;
   const int middle = c.first + (c.last - c.first - 1) / 2;

@@ -14,8 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "core/database/database.h"
-#include "core/graph/motion_graph.h"
+#include "core/runtime/local_search.h"
 
 namespace mg {
 
@@ -24,18 +23,8 @@ struct SearchParams {
   double threshold = 0.5;  ///< on d = sum_i |cs_i - cs'_i|^2 / CSW, g^2 summed over the sensor sites
 };
 
-struct SearchStep {
-  int clip = -1;    ///< clip edge playing
-  int frame = -1;   ///< global database frame shown
-  int node = -1;    ///< node the clip ends at
-  bool decided = false;  ///< this step was the middle of the clip: `chosen` is the way on
-  int chosen = -1;       ///< edge to follow at the clip's end (transition or self loop)
-  double d_min = std::numeric_limits<double>::infinity();  ///< best of this clip's search so far
-  int best = -1;         ///< edge of d_min
-  bool transition = false;  ///< a new clip started this step through a transition
-};
 
-class OnlineSearch {
+class OnlineSearch final : public LocalSearch {
  public:
   /// The graph and the database it was built from (sensor frames per database frame).
   /// Throws InvalidArgument when they do not match or the graph has no clip to play.
@@ -43,9 +32,10 @@ class OnlineSearch {
 
   /// Starts at a node (its outgoing clip plays from its first frame); -1: the first default
   /// ring's gateway, or the first alive clip when there is no ring.
-  void reset(int node = -1);
+  void reset(int node = -1) override;
   /// Takes one input frame (db.sensor_count() vectors) and plays one frame.
-  SearchStep step(const Eigen::Vector3f* input);
+  SearchStep step(const Eigen::Vector3f* input) override;
+  std::string_view mode() const override { return "paper"; }
 
   /// d of the current input window against the start of the clip leaving `node`.
   double distance_to(int node) const;

@@ -1,0 +1,112 @@
+// mgtool eval: the recognition protocol (docs/evaluation-protocol.md) on a manifest.
+#include <unistd.h>
+
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/mgtool/commands.h"
+#include "core/eval/evaluation.h"
+#include "core/runtime/local_search.h"
+
+namespace mgtool {
+namespace {
+
+struct EvalArgs {
+  std::string manifest, train, test, actions, unknown, mode = "paper";
+  std::uint64_t seed = 1;
+  double rest_s = 3.0;
+  bool json = false;
+};
+
+std::vector<std::string> list(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const std::size_t b = std::min(s.find(',', a), s.size());
+    if (b > a) out.push_back(s.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
+const char* outcome_name(mg::Outcome o) { return o == mg::Outcome::cr ? "cr" : o == mg::Outcome::ir ? "ir" : "nr"; }
+
+nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p) {
+  nlohmann::ordered_json actions = nlohmann::ordered_json::object();
+  for (const auto& a : r.actions) actions[a.action] = {{"n", a.n}, {"cr", a.cr}, {"ir", a.ir}, {"nr", a.nr}};
+  nlohmann::ordered_json takes = nlohmann::ordered_json::array();
+  for (const auto& t : r.takes)
+    takes.push_back({{"take", t.take}, {"label", t.label}, {"unknown", t.kind == mg::SegmentKind::unknown},
+                     {"outcome", outcome_name(t.outcome)}, {"shown", t.shown}, {"lag_s", t.lag_s}, {"start_s", t.first / r.rate_hz}});
+  nlohmann::ordered_json j;
+  j["mode"] = r.mode;
+  j["actions"] = actions;
+  j["accuracy"] = r.accuracy;
+  j["type1_error"] = r.type1_error;
+  j["rest_segments"] = r.rest_segments;
+  j["type2_error"] = r.type2_error;
+  j["lag_s"] = {{"median", r.lag_median_s}, {"p90", r.lag_p90_s}};
+  j["search_us_per_frame"] = r.search_us_per_frame;
+  j["frames"] = r.frames;
+  j["rate_hz"] = r.rate_hz;
+  j["database_frames"] = p.db.frames;
+  j["graph"] = {{"nodes", p.build.nodes}, {"edges", p.build.edges}, {"transitions", p.build.transitions},
+                {"default_nodes", p.build.default_nodes}, {"threshold", p.build.threshold}};
+  j["train_takes"] = p.train_takes.size();
+  j["test_takes"] = p.test_takes.size();
+  j["takes"] = takes;
+  return j;
+}
+
+int eval(const EvalArgs& a) {
+  mg::EvalOptions o;
+  o.actions = list(a.actions);
+  o.unknown = list(a.unknown);
+  o.mode = a.mode;
+  o.seed = a.seed;
+  o.rest_s = a.rest_s;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const mg::Protocol p = mg::prepare_protocol(a.manifest, mg::parse_row_filter(a.train), mg::parse_row_filter(a.test), o,
+                                              [&](std::string_view stage, double f) {
+                                                if (tty) fmt::print(stderr, "\r{:<12} {:3.0f} %", stage, 100 * f);
+                                                return true;
+                                              });
+  if (tty) fmt::print(stderr, "\r{:<20}\r", "");
+  const mg::EvalResult r = mg::run_evaluation(p.graph, p.db, p.stream, o.mode, o.actions, o.grace_s);
+  if (a.json) {
+    fmt::print("{}\n", to_json(r, p).dump(2));
+    return 0;
+  }
+  fmt::print("mode {}: {} train takes ({} frames), {} test takes, stream {:.1f} s\n", r.mode, p.train_takes.size(), p.db.frames,
+             p.test_takes.size(), r.frames / r.rate_hz);
+  fmt::print("{:<20} {:>3} {:>6} {:>6} {:>6}\n", "action", "n", "CR", "IR", "NR");
+  for (const auto& s : r.actions) fmt::print("{:<20} {:>3} {:>6.2f} {:>6.2f} {:>6.2f}\n", s.action, s.n, s.cr, s.ir, s.nr);
+  fmt::print("accuracy {:.3f}   Type I {:.3f} ({} rest segments)", r.accuracy, r.type1_error, r.rest_segments);
+  for (const auto& [u, e] : r.type2_error) fmt::print("   Type II {} {:.2f}", u, e);
+  fmt::print("\nlag median {:.2f} s, p90 {:.2f} s   search {:.1f} us/frame\n", r.lag_median_s, r.lag_p90_s, r.search_us_per_frame);
+  return 0;
+}
+
+}  // namespace
+
+Action add_eval_command(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  CLI::App* e = app.add_subcommand("eval", "Recognition, stability and lag of a search mode on a manifest's takes");
+  e->add_option("--manifest", a->manifest, "manifest CSV (take, action, motion, sensor, ... and columns to filter on)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  e->add_option("--train", a->train, "rows of the database, e.g. 'subject=1;trial=1,2'")->required();
+  e->add_option("--test", a->test, "rows played as the live stream, e.g. 'subject=1;trial=3,4'")->required();
+  e->add_option("--actions", a->actions, "comma-separated actions of the database")->required();
+  e->add_option("--unknown", a->unknown, "comma-separated actions not in the database (Type II error)");
+  e->add_option("--mode", a->mode, "search mode: paper (Cao and Kumar as published) or match (ours)")
+      ->check(CLI::IsMember(mg::search_modes()));
+  e->add_option("--seed", a->seed, "order of the test takes and of the rest pieces (default 1)");
+  e->add_option("--rest", a->rest_s, "seconds of rest before each test take (default 3)")->check(CLI::Range(0.5, 60.0));
+  e->add_flag("--json", a->json, "print JSON");
+  return [a]() { return eval(*a); };
+}
+
+}  // namespace mgtool

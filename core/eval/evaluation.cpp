@@ -1,0 +1,346 @@
+#include "core/eval/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/base/error.h"
+#include "core/base/text.h"
+#include "core/database/take_sync.h"
+#include "core/runtime/local_search.h"
+
+namespace mg {
+
+namespace {
+
+std::string trimmed(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return std::string(s);
+}
+
+std::vector<std::string> split(std::string_view s, char sep) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (true) {
+    const std::size_t b = s.find(sep, a);
+    out.push_back(trimmed(s.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a)));
+    if (b == std::string_view::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char* ea = nullptr;
+  char* eb = nullptr;
+  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+  return !a.empty() && !b.empty() && *ea == 0 && *eb == 0 && x == y;
+}
+
+std::string column(const ManifestRow& row, const std::string& name) {
+  if (name == "take") return row.take;
+  if (name == "action") return row.action;
+  if (name == "sensor_site") return row.sensor_site;
+  const auto it = row.metadata.find(name);
+  return it == row.metadata.end() ? std::string() : it->second;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return -1;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(v.size() - 1, i + 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+}  // namespace
+
+bool RowFilter::matches(const ManifestRow& row) const {
+  for (const auto& [name, values] : terms) {
+    const std::string v = column(row, name);
+    if (std::none_of(values.begin(), values.end(), [&](const std::string& w) { return same_value(v, w); })) return false;
+  }
+  return true;
+}
+
+RowFilter parse_row_filter(std::string_view text) {
+  RowFilter f;
+  if (trimmed(text).empty()) return f;  // every row
+  for (const std::string& term : split(text, ';')) {
+    if (term.empty()) continue;
+    const auto eq = term.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == term.size())
+      throw InvalidArgument(fmt::format("filter term '{}' is not COLUMN=VALUE[,VALUE...]", term));
+    auto values = split(std::string_view(term).substr(eq + 1), ',');
+    if (std::any_of(values.begin(), values.end(), [](const std::string& v) { return v.empty(); }))
+      throw InvalidArgument(fmt::format("filter term '{}' has an empty value", term));
+    f.terms.emplace_back(trimmed(std::string_view(term).substr(0, eq)), std::move(values));
+  }
+  return f;
+}
+
+EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestStream& stream, const Walk& walk,
+                      const std::vector<std::string>& actions, double grace_s) {
+  if (static_cast<int>(walk.frame.size()) != stream.frames) throw InvalidArgument("the walk does not cover the stream");
+  // Label shown per stream frame: index into actions, -1 rest.
+  std::vector<int> frame_label(static_cast<std::size_t>(db.frames), -1);
+  for (const auto& l : db.labels) {
+    const auto it = std::find(actions.begin(), actions.end(), l.name);
+    if (it == actions.end()) continue;
+    for (int f = std::max(0, l.begin); f < std::min(db.frames, l.end); ++f) frame_label[static_cast<std::size_t>(f)] = static_cast<int>(it - actions.begin());
+  }
+  const int T = stream.frames;
+  std::vector<int> shown(static_cast<std::size_t>(T), -1), onset(static_cast<std::size_t>(T), -1);
+  for (int t = 0; t < T; ++t) {
+    const int clip = walk.clip[static_cast<std::size_t>(t)];
+    const bool ring = clip >= 0 && graph.edges[static_cast<std::size_t>(clip)].ring;
+    const int f = walk.frame[static_cast<std::size_t>(t)];
+    shown[static_cast<std::size_t>(t)] = ring || f < 0 ? -1 : frame_label[static_cast<std::size_t>(f)];
+    // A stretch begins where the label changes.
+    const bool starts = t == 0 || shown[static_cast<std::size_t>(t - 1)] != shown[static_cast<std::size_t>(t)];
+    onset[static_cast<std::size_t>(t)] = starts ? t : onset[static_cast<std::size_t>(t - 1)];
+  }
+  const int grace = static_cast<int>(std::lround(grace_s * stream.rate_hz));
+
+  EvalResult r;
+  r.frames = T;
+  r.rate_hz = stream.rate_hz;
+  std::map<std::string, ActionScore> per_action;
+  for (const auto& a : actions) per_action[a].action = a;
+  std::vector<double> lags;
+  std::map<std::string, std::pair<int, int>> type2;  // unknown action -> errors, takes
+  int rest_errors = 0;
+  int previous_end = -1;  // end of the last take before a rest segment
+  for (const auto& seg : stream.segments) {
+    const int s = seg.first, e = seg.first + seg.frames;
+    if (seg.kind == SegmentKind::rest) {
+      const int from = previous_end < 0 ? s : std::max(s, previous_end + grace);
+      bool error = false;
+      for (int t = from; t < e && !error; ++t)
+        error = shown[static_cast<std::size_t>(t)] >= 0 && onset[static_cast<std::size_t>(t)] == t;
+      ++r.rest_segments;
+      rest_errors += error;
+      continue;
+    }
+    previous_end = e;
+    std::vector<int> count(actions.size(), 0);
+    int first_own = -1;
+    const int own = static_cast<int>(std::find(actions.begin(), actions.end(), seg.label) - actions.begin());
+    for (int t = s; t < std::min(T, e + grace); ++t) {
+      const int l = shown[static_cast<std::size_t>(t)];
+      if (l < 0 || onset[static_cast<std::size_t>(t)] < s || onset[static_cast<std::size_t>(t)] >= e + grace) continue;
+      ++count[static_cast<std::size_t>(l)];
+      if (l == own && first_own < 0) first_own = t;
+    }
+    TakeResult tr;
+    tr.take = seg.take;
+    tr.label = seg.label;
+    tr.kind = seg.kind;
+    tr.first = s;
+    tr.frames = seg.frames;
+    const auto most = std::max_element(count.begin(), count.end());
+    if (most != count.end() && *most > 0) tr.shown = actions[static_cast<std::size_t>(most - count.begin())];
+    if (seg.kind == SegmentKind::unknown) {
+      auto& u = type2[seg.label];
+      ++u.second;
+      u.first += !tr.shown.empty();
+      tr.outcome = tr.shown.empty() ? Outcome::nr : Outcome::ir;
+    } else {
+      tr.outcome = tr.shown.empty() ? Outcome::nr : tr.shown == seg.label ? Outcome::cr : Outcome::ir;
+      auto& a = per_action[seg.label];
+      a.action = seg.label;
+      ++a.n;
+      a.cr += tr.outcome == Outcome::cr;
+      a.ir += tr.outcome == Outcome::ir;
+      a.nr += tr.outcome == Outcome::nr;
+      if (tr.outcome == Outcome::cr && first_own >= 0) {
+        tr.lag_s = (first_own - s) / stream.rate_hz;
+        lags.push_back(tr.lag_s);
+      }
+    }
+    ++r.confusion[seg.label][tr.shown];
+    r.takes.push_back(tr);
+  }
+  double sum = 0;
+  int counted = 0;
+  for (const auto& a : actions) {
+    auto sc = per_action[a];
+    if (sc.n > 0) {
+      sc.cr /= sc.n, sc.ir /= sc.n, sc.nr /= sc.n;
+      sum += sc.cr;
+      ++counted;
+    }
+    r.actions.push_back(sc);
+  }
+  r.accuracy = counted ? sum / counted : 0;
+  r.type1_error = r.rest_segments ? static_cast<double>(rest_errors) / r.rest_segments : 0;
+  for (const auto& [a, v] : type2) r.type2_error[a] = v.second ? static_cast<double>(v.first) / v.second : 0;
+  r.lag_median_s = quantile(lags, 0.5);
+  r.lag_p90_s = quantile(lags, 0.9);
+  return r;
+}
+
+EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const std::string& mode,
+                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out) {
+  if (stream.sites != db.sensor_count())
+    throw InvalidArgument(fmt::format("the stream has {} sensor sites, the database {}", stream.sites, db.sensor_count()));
+  auto search = make_search(mode, graph, db);
+  Walk walk;
+  const auto T = static_cast<std::size_t>(stream.frames);
+  walk.clip.resize(T), walk.frame.resize(T), walk.d_min.resize(T), walk.threshold.resize(T), walk.transition.resize(T);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int t = 0; t < stream.frames; ++t) {
+    const SearchStep s = search->step(stream.frame(t));
+    const auto i = static_cast<std::size_t>(t);
+    walk.clip[i] = s.clip, walk.frame[i] = s.frame, walk.d_min[i] = s.d_min, walk.threshold[i] = s.threshold;
+    walk.transition[i] = s.transition;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EvalResult r = score_walk(graph, db, stream, walk, actions, grace_s);
+  r.mode = mode;
+  r.search_us_per_frame = stream.frames ? seconds * 1e6 / stream.frames : 0;
+  if (walk_out) *walk_out = std::move(walk);
+  return r;
+}
+
+namespace {
+
+// The still start of each train take (the middle of its still head, else its first frame), and
+// of those the one closest to all others: the pose the performer rests in.
+int choose_default_pose(const Database& db, const std::vector<int>& heads) {
+  const PoseDistance pose(db);
+  int best = heads.front();
+  double best_sum = std::numeric_limits<double>::infinity();
+  for (int a : heads) {
+    double sum = 0;
+    for (int b : heads) sum += a == b ? 0 : pose(a, b);
+    if (sum < best_sum) best_sum = sum, best = a;
+  }
+  return best;
+}
+
+}  // namespace
+
+Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
+                          const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
+  auto report = [&](std::string_view stage, double f) {
+    if (progress && !progress(stage, f)) throw Cancelled();
+  };
+  if (options.actions.empty()) throw InvalidArgument("no actions to evaluate");
+  const std::set<std::string> actions(options.actions.begin(), options.actions.end());
+  const std::set<std::string> unknown(options.unknown.begin(), options.unknown.end());
+  for (const auto& u : unknown)
+    if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
+  const auto rows = read_manifest(manifest);
+  std::vector<const ManifestRow*> train_rows, test_rows;
+  for (const auto& row : rows) {
+    if (train.matches(row) && actions.count(row.action)) train_rows.push_back(&row);
+    if (test.matches(row) && (actions.count(row.action) || unknown.count(row.action))) test_rows.push_back(&row);
+  }
+  if (train_rows.empty()) throw InvalidArgument(fmt::format("{}: no row matches the train filter with one of the actions", manifest.string()));
+  if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no row matches the test filter with one of the actions", manifest.string()));
+  for (const auto* a : train_rows)
+    for (const auto* b : test_rows)
+      if (a->take == b->take) throw InvalidArgument(fmt::format("take '{}' is in both the train and the test set", a->take));
+
+  auto import_row = [&](const ManifestRow& row) {
+    try {
+      return import_manifest_row(row);
+    } catch (const ParseError& err) {
+      throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
+    }
+  };
+  Protocol p;
+  // Train takes: import, synchronise, cut the labels to the motion.
+  Project project;
+  std::vector<Take> takes;
+  for (std::size_t i = 0; i < train_rows.size(); ++i) {
+    report("import", static_cast<double>(i) / static_cast<double>(train_rows.size() + test_rows.size()));
+    const ManifestRow& row = *train_rows[i];
+    Take t = import_row(row);
+    TakeEntry e;
+    e.name = row.take;
+    e.motion = std::filesystem::absolute(row.motion).lexically_normal();
+    if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
+    if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
+    e.metadata = row.metadata;
+    e.labels = t.labels;
+    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+    project.takes.push_back(std::move(e));
+    takes.push_back(std::move(t));
+    p.train_takes.push_back(row.take);
+  }
+  report("synchronise", 0);
+  synchronise_project(project, {}, false, 0, [&](std::size_t d, std::size_t n) {
+    return !progress || progress("synchronise", static_cast<double>(d) / static_cast<double>(n));
+  });
+  std::vector<int> head_frames(takes.size(), 0);  // motion frame in the middle of the still start
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    auto& e = project.takes[i];
+    const Take& t = takes[i];
+    if (t.sensors.empty() || e.sensors.empty() || t.rate_hz() <= 0) continue;
+    const SensorStream& s = t.sensors.front();
+    const StillEnds still = still_ends(s, options.still);
+    if (still.head >= s.samples()) continue;  // never moves: keep the label as it is
+    const auto& sync = e.sensors.front().sync;
+    auto to_frame = [&](double ts) { return static_cast<int>(std::lround((sync.rate_ratio * ts + sync.offset_s) * t.rate_hz())); };
+    const int n = t.frames();
+    const int begin = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head)]), 0, n);
+    const int end = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(s.samples() - 1 - still.tail)]) + 1, begin, n);
+    head_frames[i] = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head / 2)]), 0, std::max(0, n - 1));
+    for (auto& l : e.labels) l.begin = std::max(l.begin, begin), l.end = std::min(l.end, end);
+    e.labels.erase(std::remove_if(e.labels.begin(), e.labels.end(), [](const Label& l) { return l.end <= l.begin; }), e.labels.end());
+  }
+  report("database", 0);
+  DatabaseParams dp;
+  dp.rate_hz = options.rate_hz;
+  p.db = build_database(takes, project.takes, dp);
+
+  report("graph", 0);
+  GraphParams gp;
+  std::vector<int> heads;
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    const auto& dt = p.db.takes[i];
+    const int f = static_cast<int>(std::lround(head_frames[i] / takes[i].rate_hz() * p.db.rate_hz));
+    heads.push_back(dt.first + std::clamp(f, 0, dt.frames - 1));
+  }
+  gp.default_poses = {choose_default_pose(p.db, heads)};
+  BuildResult built = build_motion_graph(p.db, gp, [&](std::string_view, double f) { return !progress || progress("graph", f); });
+  p.graph = std::move(built.graph);
+  p.build = built.stats;
+
+  report("stream", 0);
+  std::vector<TestTake> tests;
+  for (std::size_t i = 0; i < test_rows.size(); ++i) {
+    report("import", static_cast<double>(train_rows.size() + i) / static_cast<double>(train_rows.size() + test_rows.size()));
+    const ManifestRow& row = *test_rows[i];
+    Take t = import_row(row);
+    TestTake tt;
+    tt.name = row.take;
+    tt.label = row.action;
+    tt.unknown = unknown.count(row.action) > 0;
+    for (const auto& site : p.db.sensor_sites) {
+      const auto it = std::find_if(t.sensors.begin(), t.sensors.end(), [&](const SensorStream& s) { return s.site == site; });
+      if (it != t.sensors.end()) tt.sensors.push_back(*it);
+      else if (t.sensors.size() == 1 && p.db.sensor_sites.size() == 1) tt.sensors.push_back(t.sensors.front());  // worn elsewhere: fed as is
+      else throw InvalidArgument(fmt::format("{}: test take '{}' has no sensor at site '{}'", manifest.string(), row.take, site));
+    }
+    tests.push_back(std::move(tt));
+    p.test_takes.push_back(row.take);
+  }
+  StreamParams sp;
+  sp.rate_hz = p.db.rate_hz;
+  sp.rest_s = options.rest_s;
+  sp.seed = options.seed;
+  sp.still = options.still;
+  p.stream = make_test_stream(tests, sp);
+  return p;
+}
+
+}  // namespace mg

@@ -1,0 +1,160 @@
+#include "core/eval/test_stream.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "core/base/error.h"
+#include "core/sensors/filter.h"
+#include "core/sensors/resample.h"
+
+namespace mg {
+
+std::uint64_t SeededRandom::next() {
+  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+namespace {
+
+bool still_at(const SensorStream& s, int i, int half, const StillParams& p) {
+  const int n = s.samples();
+  const int a = std::max(0, i - half), b = std::min(n, i + half + 1);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k = a; k < b; ++k) mean += s.acc_g[static_cast<std::size_t>(k)];
+  mean /= b - a;
+  for (int k = a; k < b; ++k) {
+    if (((s.acc_g[static_cast<std::size_t>(k)] - mean).cwiseAbs().array() > p.acc_range_g).any()) return false;
+    if (s.has_gyro() && s.gyro_dps[static_cast<std::size_t>(k)].norm() > p.gyro_dps) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+StillEnds still_ends(const SensorStream& s, const StillParams& p) {
+  StillEnds e;
+  const int n = s.samples();
+  if (n == 0 || s.rate_hz <= 0) return e;
+  const int half = std::max(1, static_cast<int>(std::lround(p.window_s * s.rate_hz / 2)));
+  while (e.head < n && still_at(s, e.head, half, p)) ++e.head;
+  if (e.head == n) return {n, n};
+  while (e.tail < n && still_at(s, n - 1 - e.tail, half, p)) ++e.tail;
+  return e;
+}
+
+TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamParams& params) {
+  if (takes.empty()) throw InvalidArgument("no test takes");
+  const std::size_t sites = takes.front().sensors.size();
+  if (sites == 0) throw InvalidArgument(fmt::format("test take {} has no sensor", takes.front().name));
+  const double rate = takes.front().sensors.front().rate_hz;
+  for (const auto& t : takes) {
+    if (t.sensors.size() != sites) throw InvalidArgument(fmt::format("test take {} has {} sensors, the others {}", t.name, t.sensors.size(), sites));
+    for (const auto& s : t.sensors)
+      if (s.samples() < 2 || std::abs(s.rate_hz - rate) > 1e-6 * rate)
+        throw InvalidArgument(fmt::format("test take {}: sensor {} is not at {} Hz like the first take's", t.name, s.name, rate));
+  }
+  // Still pieces, per site the same samples (sites of a take are worn together).
+  struct Piece { std::size_t take; int first, count; };
+  std::vector<Piece> pieces;
+  const int min_piece = std::max(2, static_cast<int>(std::ceil(kMinStillPiece_s * rate)));
+  for (std::size_t t = 0; t < takes.size(); ++t) {
+    StillEnds e{std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    for (const auto& s : takes[t].sensors) {
+      const StillEnds se = still_ends(s, params.still);
+      e.head = std::min(e.head, se.head), e.tail = std::min(e.tail, se.tail);
+    }
+    const int n = takes[t].sensors.front().samples();
+    if (e.head >= min_piece) pieces.push_back({t, 0, std::min(e.head, n)});
+    if (e.tail >= min_piece && e.head < n) pieces.push_back({t, n - e.tail, e.tail});
+  }
+  if (pieces.empty()) throw InvalidArgument("no test take starts or ends still for at least 0.1 s: no rest to join the takes with");
+
+  SeededRandom rng(params.seed);
+  std::vector<std::size_t> order(takes.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
+
+  // Assemble at the sensor rate: samples per site, segment bounds in samples.
+  std::vector<std::vector<Eigen::Vector3d>> raw(sites);
+  struct Span { SegmentKind kind; std::size_t take; std::size_t begin, end; };
+  std::vector<Span> spans;
+  const int fade = std::max(1, static_cast<int>(std::lround(0.04 * rate)));
+  auto append = [&](std::size_t t, int first, int count, bool cross_fade) {
+    for (std::size_t s = 0; s < sites; ++s) {
+      const auto& src = takes[t].sensors[s].acc_g;
+      auto& dst = raw[s];
+      for (int k = 0; k < count; ++k) {
+        const Eigen::Vector3d v = src[static_cast<std::size_t>(first + k)];
+        if (cross_fade && k < fade && !dst.empty()) {
+          // Blend from the last sample written towards the piece over `fade` samples.
+          const double w = static_cast<double>(k + 1) / (fade + 1);
+          dst.push_back((1 - w) * dst.back() + w * v);
+        } else {
+          dst.push_back(v);
+        }
+      }
+    }
+  };
+  const std::size_t rest_samples = static_cast<std::size_t>(std::lround(params.rest_s * rate));
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::size_t begin = raw[0].size();
+    while (raw[0].size() - begin < rest_samples) {
+      const Piece& p = pieces[rng.below(pieces.size())];
+      const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin)));
+      append(p.take, p.first, count, true);
+    }
+    spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
+    const std::size_t t = order[i];
+    const std::size_t tb = raw[0].size();
+    append(t, 0, takes[t].sensors.front().samples(), true);
+    spans.push_back({takes[t].unknown ? SegmentKind::unknown : SegmentKind::action, t, tb, raw[0].size()});
+  }
+  // A last rest, so the final take's lag and outcome are seen.
+  {
+    const std::size_t begin = raw[0].size();
+    while (raw[0].size() - begin < rest_samples) {
+      const Piece& p = pieces[rng.below(pieces.size())];
+      append(p.take, p.first, static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin))), true);
+    }
+    spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
+  }
+
+  // Causal low-pass (the live path's filter) at the sensor rate, then to the stream rate.
+  const std::size_t n = raw[0].size();
+  std::vector<double> times(n);
+  for (std::size_t k = 0; k < n; ++k) times[k] = static_cast<double>(k) / rate;
+  const double cutoff = std::min(kDefaultCutoffHz, 0.45 * std::min(rate, params.rate_hz));
+  TestStream out;
+  out.rate_hz = params.rate_hz;
+  out.sites = static_cast<int>(sites);
+  const double duration = static_cast<double>(n) / rate;
+  out.frames = static_cast<int>(std::floor(duration * params.rate_hz));
+  std::vector<double> ft(static_cast<std::size_t>(out.frames));
+  for (int f = 0; f < out.frames; ++f) ft[static_cast<std::size_t>(f)] = f / params.rate_hz;
+  out.acc.assign(static_cast<std::size_t>(out.frames) * sites, Eigen::Vector3f::Zero());
+  for (std::size_t s = 0; s < sites; ++s) {
+    SensorStream st;
+    st.rate_hz = rate;
+    st.times_s = times;
+    st.acc_g = filter_causal(butterworth_lowpass(cutoff, rate, kDefaultOrder), raw[s]);
+    const SensorStream r = resample(st, ft);
+    for (int f = 0; f < out.frames; ++f) out.acc[static_cast<std::size_t>(f) * sites + s] = r.acc_g[static_cast<std::size_t>(f)].cast<float>();
+  }
+  for (const auto& sp : spans) {
+    StreamSegment seg;
+    seg.kind = sp.kind;
+    if (sp.kind != SegmentKind::rest) seg.take = takes[sp.take].name, seg.label = takes[sp.take].label;
+    seg.first = static_cast<int>(std::ceil(static_cast<double>(sp.begin) / rate * params.rate_hz - 1e-9));
+    const int end = std::min(out.frames, static_cast<int>(std::ceil(static_cast<double>(sp.end) / rate * params.rate_hz - 1e-9)));
+    seg.frames = end - seg.first;
+    out.segments.push_back(seg);
+  }
+  return out;
+}
+
+}  // namespace mg

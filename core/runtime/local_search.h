@@ -1,0 +1,46 @@
+#pragma once
+// The interface of every online search mode: one input sensor frame in, one database frame of
+// the graph out, at the database rate. Modes: `paper` (OnlineSearch, Cao and Kumar as
+// published) and `match` (MatchSearch, ours); make_search builds one by name.
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/database/database.h"
+#include "core/graph/motion_graph.h"
+
+namespace mg {
+
+struct SearchStep {
+  int clip = -1;    ///< clip edge playing
+  int frame = -1;   ///< global database frame shown
+  int node = -1;    ///< node the clip ends at
+  bool decided = false;  ///< a decision was taken this step: `chosen` is the way on
+  int chosen = -1;       ///< edge to follow at the clip's end (transition or self loop)
+  double d_min = std::numeric_limits<double>::infinity();  ///< best distance of the search so far
+  double threshold = 0;  ///< the mode's acceptance threshold on d_min
+  int best = -1;         ///< edge of d_min
+  bool transition = false;  ///< the next frame shown starts a clip reached through a transition
+  bool jump = false;        ///< the next frame shown does not follow this one in its take
+};
+
+class LocalSearch {
+ public:
+  virtual ~LocalSearch() = default;
+  /// Starts at a node; -1: the first default ring's gateway, or the first alive clip.
+  virtual void reset(int node = -1) = 0;
+  /// Takes one input frame (db.sensor_count() accelerations, g) and plays one frame.
+  virtual SearchStep step(const Eigen::Vector3f* input) = 0;
+  virtual std::string_view mode() const = 0;
+};
+
+/// Names make_search accepts.
+const std::vector<std::string>& search_modes();
+/// Throws InvalidArgument for an unknown mode or a graph that does not fit the database.
+std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db);
+
+}  // namespace mg

@@ -1,0 +1,332 @@
+#include "core/runtime/match_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/base/error.h"
+
+namespace mg {
+
+namespace {
+constexpr int kExactEvery = 4096;  // steps between exact recomputations of the running sums
+}
+
+MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params) : g_(graph), db_(db), params_(params) {
+  if (params_.window_s <= 0 || params_.horizon_s <= 0) throw InvalidArgument("window and horizon must be positive");
+  if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
+  if (db_.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
+  int frames = 0;
+  for (const auto& t : g_.takes) frames = std::max(frames, t.first + t.frames);
+  if (frames != db_.frames || g_.takes.size() != db_.takes.size() || db_.frames < 1)
+    throw InvalidArgument("the graph was not built from this database (takes or frames differ)");
+  W_ = std::max(1, static_cast<int>(std::lround(params_.window_s * db_.rate_hz)));
+  H_ = std::max(1, static_cast<int>(std::lround(params_.horizon_s * db_.rate_hz)));
+  S_ = db_.sensor_count();
+  still_frames_ = std::max(1, static_cast<int>(std::lround(params_.still_s * db_.rate_hz)));
+
+  ways_.assign(g_.nodes.size(), {});
+  clip_out_.assign(g_.nodes.size(), -1);
+  for (std::size_t e = 0; e < g_.edges.size(); ++e) {
+    const auto& edge = g_.edges[e];
+    if (!edge.alive() || !g_.nodes[static_cast<std::size_t>(edge.from)].alive() || !g_.nodes[static_cast<std::size_t>(edge.to)].alive())
+      continue;
+    if (edge.kind == EdgeKind::clip) clip_out_[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
+    else ways_[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
+  }
+
+  // Motion classes: the labels over frames, else the takes.
+  const auto N = static_cast<std::size_t>(db_.frames);
+  frame_label_.assign(N, -1);
+  frame_take_.assign(N, 0);
+  take_first_.assign(N, 0);
+  for (std::size_t t = 0; t < db_.takes.size(); ++t)
+    for (int f = db_.takes[t].first; f < db_.takes[t].first + db_.takes[t].frames; ++f) {
+      frame_take_[static_cast<std::size_t>(f)] = static_cast<int>(t);
+      take_first_[static_cast<std::size_t>(f)] = db_.takes[t].first;
+    }
+  std::map<std::string, int> ids;
+  for (const auto& l : db_.labels) {
+    const auto [it, added] = ids.emplace(l.name, static_cast<int>(ids.size()));
+    for (int f = std::max(0, l.begin); f < std::min(db_.frames, l.end); ++f) frame_label_[static_cast<std::size_t>(f)] = it->second;
+  }
+  classes_ = static_cast<int>(ids.size());
+  if (classes_ == 0) {
+    frame_label_ = frame_take_;
+    classes_ = static_cast<int>(db_.takes.size());
+  }
+  for (const auto& r : g_.rings)
+    for (int f = r.first; f < r.first + r.length; ++f) frame_label_[static_cast<std::size_t>(f)] = -1;
+
+  // Gravity at the default pose: the database's sensors over the first ring (else all frames).
+  int a = 0, b = db_.frames;
+  if (!g_.rings.empty()) a = g_.rings.front().first, b = a + g_.rings.front().length;
+  rest_gravity_.assign(static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
+  for (int s = 0; s < S_; ++s) {
+    for (int f = a; f < b; ++f) rest_gravity_[static_cast<std::size_t>(s)] += db_.sensor(f, s);
+    rest_gravity_[static_cast<std::size_t>(s)] /= static_cast<float>(b - a);
+  }
+
+  diag_.assign(N, 0.0);
+  history_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
+  reset();
+}
+
+int MatchSearch::clip_at(int node, int frame) const {
+  for (int c = clip_leaving(node), n = 0; c >= 0 && n < 100000; ++n) {
+    const auto& e = g_.edges[static_cast<std::size_t>(c)];
+    if (frame >= e.first && frame < e.last) return c;
+    if (frame < e.first) return -1;
+    c = clip_leaving(e.to);
+  }
+  return -1;
+}
+
+void MatchSearch::reset(int node) {
+  const int clip = clip_leaving(node);
+  if (clip >= 0) enter(clip, g_.edges[static_cast<std::size_t>(clip)].first);
+  else play_from_start();
+  t_ = 0;
+  calibrated_ = !params_.align_gravity;
+  exact_next_ = false;
+  tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
+  raw_.clear();
+  still_run_ = 0;
+}
+
+void MatchSearch::play_from_start() {
+  int clip = -1;
+  if (clip < 0 && !g_.rings.empty()) clip = clip_leaving(g_.rings.front().nodes.front());
+  for (std::size_t e = 0; clip < 0 && e < g_.edges.size(); ++e)
+    if (g_.edges[e].alive() && g_.edges[e].kind == EdgeKind::clip && g_.nodes[static_cast<std::size_t>(g_.edges[e].from)].alive())
+      clip = static_cast<int>(e);
+  if (clip < 0) throw InvalidArgument("the graph has no clip to play");
+  enter(clip, g_.edges[static_cast<std::size_t>(clip)].first);
+}
+
+void MatchSearch::enter(int clip, int frame) {
+  clip_ = clip;
+  frame_ = frame;
+}
+
+double MatchSearch::distance_at(int frame) const {
+  if (t_ == 0 || frame < 0 || frame >= db_.frames) return std::numeric_limits<double>::infinity();
+  const int N = db_.frames;
+  const int slot = ((frame - (t_ - 1)) % N + N) % N;
+  return diag_[static_cast<std::size_t>(slot)] / (W_ * S_);
+}
+
+bool MatchSearch::input_still() const {
+  // RMS deviation of the last W input frames from their mean, per site, worst site.
+  const int n = std::min(t_, W_);
+  if (n < 2) return true;
+  double worst = 0;
+  for (int s = 0; s < S_; ++s) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) mean += history_[static_cast<std::size_t>(((t_ - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>();
+    mean /= n;
+    double var = 0;
+    for (int i = 0; i < n; ++i) var += (history_[static_cast<std::size_t>(((t_ - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
+    worst = std::max(worst, var / n);
+  }
+  return worst < params_.still_g * params_.still_g;
+}
+
+void MatchSearch::update_distances() {
+  // history_ slot of input frame u: u % (W + 1); frames before the first are the first.
+  const int N = db_.frames, ring = W_ + 1;
+  auto in = [&](int u, int s) -> const Eigen::Vector3f& {
+    return history_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
+  };
+  auto term = [&](int u, int j) {
+    double d = 0;
+    for (int s = 0; s < S_; ++s) d += (in(u, s) - db_.sensor(j, s)).squaredNorm();
+    return d;
+  };
+  const int t = t_;  // the newest input frame's index
+  if (t % kExactEvery == 0 || exact_next_) {
+    exact_next_ = false;
+    for (int j = 0; j < N; ++j) {
+      double d = 0;
+      for (int i = 0; i < W_; ++i) d += term(t - i, std::max(j - i, take_first_[static_cast<std::size_t>(j)]));
+      diag_[static_cast<std::size_t>(((j - t) % N + N) % N)] = d;
+    }
+    return;
+  }
+  int slot = ((0 - t) % N + N) % N;
+  for (int j = 0; j < N; ++j, slot = slot + 1 == N ? 0 : slot + 1) {
+    const int first = take_first_[static_cast<std::size_t>(j)];
+    double& d = diag_[static_cast<std::size_t>(slot)];
+    if (j == first) {
+      d = 0;
+      for (int i = 0; i < W_; ++i) d += term(t - i, first);
+    } else {
+      d += term(t, j) - term(t - W_, std::max(j - W_, first));
+    }
+  }
+}
+
+int MatchSearch::way_to_rest(int node) const {
+  for (int e : ways_[static_cast<std::size_t>(node)]) {
+    const auto& edge = g_.edges[static_cast<std::size_t>(e)];
+    if (edge.kind == EdgeKind::transition && g_.nodes[static_cast<std::size_t>(edge.to)].gateway && clip_leaving(edge.to) >= 0) return e;
+  }
+  return -1;
+}
+
+int MatchSearch::continue_way(int node) const {
+  if (clip_leaving(node) >= 0) return clip_leaving(node);
+  // The end of a ring: its closing transition.
+  for (int e : ways_[static_cast<std::size_t>(node)]) {
+    const auto& edge = g_.edges[static_cast<std::size_t>(e)];
+    if (edge.ring && edge.kind == EdgeKind::transition && clip_leaving(edge.to) >= 0) return clip_leaving(edge.to);
+  }
+  return -1;
+}
+
+SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
+  SearchStep out;
+  out.threshold = params_.threshold;
+  // Calibration: wait for the first still window (at most two seconds), then turn the input's
+  // gravity onto the database's.
+  if (!calibrated_) {
+    for (int s = 0; s < S_; ++s) raw_.push_back(input[s]);
+    const int n = static_cast<int>(raw_.size()) / S_;
+    bool still = n >= W_;
+    std::vector<Eigen::Vector3f> mean(static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
+    for (int s = 0; s < S_ && still; ++s) {
+      auto& m = mean[static_cast<std::size_t>(s)];
+      for (int i = n - W_; i < n; ++i) m += raw_[static_cast<std::size_t>(i * S_ + s)];
+      m /= static_cast<float>(W_);
+      double var = 0;
+      for (int i = n - W_; i < n; ++i) var += (raw_[static_cast<std::size_t>(i * S_ + s)] - m).squaredNorm();
+      still = var / W_ < params_.still_g * params_.still_g && m.norm() > 0.3f && rest_gravity_[static_cast<std::size_t>(s)].norm() > 0.3f;
+    }
+    if (still) {
+      for (int s = 0; s < S_; ++s)
+        tilt_[static_cast<std::size_t>(s)] = Eigen::Quaternionf::FromTwoVectors(mean[static_cast<std::size_t>(s)], rest_gravity_[static_cast<std::size_t>(s)]);
+      // The frames taken so far count as calibrated too.
+      for (std::size_t k = 0; k < history_.size(); ++k) history_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_[k];
+      calibrated_ = exact_next_ = true;
+    } else if (n >= static_cast<int>(2 * db_.rate_hz)) {
+      calibrated_ = true;  // never still: leave the input as it is
+    }
+  }
+  const int ring = W_ + 1;
+  for (int s = 0; s < S_; ++s) history_[static_cast<std::size_t>((t_ % ring) * S_ + s)] = tilt_[static_cast<std::size_t>(s)] * input[s];
+  if (t_ == 0)  // the window before the first frame repeats it
+    for (int u = 1; u < ring; ++u)
+      for (int s = 0; s < S_; ++s) history_[static_cast<std::size_t>(u * S_ + s)] = history_[static_cast<std::size_t>(s)];
+  update_distances();
+  ++t_;
+  const bool still = input_still();
+  still_run_ = still ? still_run_ + 1 : 0;
+
+  const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
+  out.clip = clip_;
+  out.frame = frame_;
+  out.node = c.to;
+  const bool resting = c.ring || frame_label_[static_cast<std::size_t>(frame_)] < 0;
+
+  // Look for the user's motion inside the chains the ways out of this clip's end lead to.
+  int next_clip = -1, next_frame = -1;
+  if (resting && calibrated_ && t_ >= W_) {
+    std::vector<Best> best(static_cast<std::size_t>(classes_));
+    for (int e : ways_[static_cast<std::size_t>(c.to)]) {
+      const auto& way = g_.edges[static_cast<std::size_t>(e)];
+      if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
+      int seen = 0;
+      for (int k = clip_leaving(way.to); k >= 0 && seen < H_; k = clip_leaving(g_.edges[static_cast<std::size_t>(k)].to)) {
+        const auto& ck = g_.edges[static_cast<std::size_t>(k)];
+        if (ck.ring) break;
+        for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen) {
+          const int cls = frame_label_[static_cast<std::size_t>(f)];
+          if (cls < 0) continue;
+          const double d = distance_at(f);
+          auto& b = best[static_cast<std::size_t>(cls)];
+          if (d < b.d) b = {d, e, f};
+        }
+      }
+    }
+    int c1 = -1;
+    double d2 = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < classes_; ++k) {
+      const double d = best[static_cast<std::size_t>(k)].d;
+      if (c1 < 0 || d < best[static_cast<std::size_t>(c1)].d) {
+        if (c1 >= 0) d2 = std::min(d2, best[static_cast<std::size_t>(c1)].d);
+        c1 = k;
+      } else {
+        d2 = std::min(d2, d);
+      }
+    }
+    if (c1 >= 0) {
+      const Best& b = best[static_cast<std::size_t>(c1)];
+      out.d_min = b.d;
+      out.best = b.way;
+      const bool confident = !still && b.d < params_.threshold && b.d < params_.margin * d2;
+      if (confident && candidate_ == c1) ++streak_;
+      else if (confident) candidate_ = c1, streak_ = 1;
+      else candidate_ = -1, streak_ = 0;
+      if (streak_ >= params_.hold) {
+        const int to = g_.edges[static_cast<std::size_t>(b.way)].to;
+        // The user is at b.frame: show its successor next.
+        int f = b.frame + 1;
+        int k = clip_at(to, f);
+        if (k < 0) f = b.frame, k = clip_at(to, f);
+        if (k >= 0) {
+          next_clip = k, next_frame = f;
+          candidate_ = -1, streak_ = 0;
+          out.decided = true;
+          out.chosen = b.way;
+          out.transition = true;
+          out.jump = f != g_.edges[static_cast<std::size_t>(clip_leaving(to))].first;
+        }
+      }
+    }
+  }
+  if (next_clip >= 0) {
+    enter(next_clip, next_frame);
+    return out;
+  }
+
+  // Play on.
+  if (++frame_ < c.last) return out;
+  const int node = c.to;
+  const bool action_over = still_run_ >= still_frames_ || frame_label_[static_cast<std::size_t>(c.last - 1)] < 0;
+  if (!c.ring && action_over) {
+    const int e = way_to_rest(node);
+    if (e >= 0) {
+      out.decided = true, out.chosen = e, out.transition = true;
+      enter(clip_leaving(g_.edges[static_cast<std::size_t>(e)].to), g_.edges[static_cast<std::size_t>(clip_leaving(g_.edges[static_cast<std::size_t>(e)].to))].first);
+      return out;
+    }
+  }
+  const int on = continue_way(node);
+  if (on >= 0) {
+    const auto& k = g_.edges[static_cast<std::size_t>(on)];
+    out.transition = k.first != c.last;
+    enter(on, k.first);
+    return out;
+  }
+  // The take ends here: the way whose destination starts closest to the input, else rest.
+  int chosen = way_to_rest(node);
+  double best = std::numeric_limits<double>::infinity();
+  for (int e : ways_[static_cast<std::size_t>(node)]) {
+    const auto& way = g_.edges[static_cast<std::size_t>(e)];
+    const int k = way.kind == EdgeKind::self_loop ? clip_leaving(way.from) : clip_leaving(way.to);
+    if (k < 0 || way.kind != EdgeKind::transition) continue;
+    const double d = distance_at(g_.edges[static_cast<std::size_t>(k)].first);
+    if (chosen < 0 || (!action_over && d < best)) best = d, chosen = e;
+  }
+  if (chosen < 0) {
+    play_from_start();
+    return out;
+  }
+  out.decided = true, out.chosen = chosen, out.transition = true;
+  const auto& way = g_.edges[static_cast<std::size_t>(chosen)];
+  const int k = clip_leaving(way.to);
+  enter(k, g_.edges[static_cast<std::size_t>(k)].first);
+  return out;
+}
+
+}  // namespace mg

@@ -1,0 +1,94 @@
+#pragma once
+// Our online search (`match` mode). Where the published search compares the input window only
+// with the first frames of each destination clip and decides at the middle of the current clip
+// (so the avatar always starts an action a window plus half a clip late), this mode:
+//
+// - matches the input window against the window ending at every frame of the database, kept up
+//   to date incrementally in O(frames x sites) per input frame: each diagonal of the
+//   (input time, database frame) distance table is a running sum, one term added and one
+//   removed per step;
+// - looks for the user's motion anywhere inside the first `horizon_s` of every clip chain a way
+//   out of the current node leads to, and enters the chain at the matched frame, so the avatar
+//   is where the user is instead of at the start of the clip;
+// - requires motion onset (the input window must not be still) and a label whose best match is
+//   under the threshold and clearly better than every other label's (`margin`) for `hold`
+//   consecutive frames: confidence with hysteresis, against flicker and false starts;
+// - returns to the default ring as soon as the input is still and the clip being played has
+//   ended its action, at the first node with a way into the ring;
+// - calibrates the sensor's tilt: the input's gravity direction while still is turned onto the
+//   database's gravity direction at the default pose (the rest pose the session starts in).
+//
+// Labels are the graph's: a frame belongs to the action label that covers it; unlabelled frames
+// (the still starts and ends of takes) and ring frames are rest. With no labels, each take is
+// its own motion.
+#include <array>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/runtime/local_search.h"
+
+namespace mg {
+
+struct MatchParams {
+  double window_s = 0.4;     ///< input window matched
+  double horizon_s = 6.0;    ///< how far into a destination chain a match may lie
+  double threshold = 0.08;   ///< on d = mean squared difference per frame and site, g^2
+  double margin = 0.8;       ///< best label's d must be below margin x the next label's
+  int hold = 3;              ///< consecutive frames the same label must win
+  double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
+  double still_s = 0.25;     ///< input still this long ends an action
+  bool align_gravity = false; ///< calibrate tilt on the first still input window
+};
+
+class MatchSearch final : public LocalSearch {
+ public:
+  MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params = {});
+  void reset(int node = -1) override;
+  SearchStep step(const Eigen::Vector3f* input) override;
+  std::string_view mode() const override { return "match"; }
+
+  /// d (as thresholded) of the current input window against the window ending at `frame`.
+  double distance_at(int frame) const;
+  /// The tilt correction applied to a site's input (identity until calibrated).
+  const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
+  const MatchParams& params() const { return params_; }
+
+ private:
+  struct Best {
+    double d = std::numeric_limits<double>::infinity();
+    int way = -1, frame = -1;
+  };
+  int clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
+  int clip_at(int node, int frame) const;  ///< clip of the chain from node that holds frame
+  void update_distances();
+  bool input_still() const;
+  void enter(int clip, int frame);
+  void play_from_start();  ///< the first ring's gateway, else the first clip
+  int way_to_rest(int node) const;
+  int continue_way(int node) const;
+
+  const MotionGraph& g_;
+  const Database& db_;
+  MatchParams params_;
+  int W_ = 1, H_ = 1, S_ = 1, still_frames_ = 1;
+  std::vector<std::vector<int>> ways_;
+  std::vector<int> clip_out_;
+  std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
+  std::vector<int> frame_take_;
+  int classes_ = 0;
+  std::vector<int> take_first_;   ///< per database frame: first frame of its take
+  std::vector<double> diag_;      ///< running window sums, slot (j - t) mod frames
+  std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
+  int t_ = 0;                     ///< input frames taken
+  std::vector<Eigen::Vector3f> rest_gravity_;  ///< database, per site
+  std::vector<Eigen::Quaternionf> tilt_;        ///< per site
+  bool calibrated_ = false, exact_next_ = false;
+  std::vector<Eigen::Vector3f> raw_;  ///< uncalibrated input before calibration, window-long
+
+  int clip_ = -1, frame_ = -1;
+  int candidate_ = -1, streak_ = 0;
+  int still_run_ = 0;
+};
+
+}  // namespace mg
