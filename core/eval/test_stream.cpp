@@ -83,7 +83,7 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   std::vector<std::vector<Eigen::Vector3d>> raw(sites);
   struct Span { SegmentKind kind; std::size_t take; std::size_t begin, end; };
   std::vector<Span> spans;
-  const int fade = std::max(1, static_cast<int>(std::lround(0.04 * rate)));
+  const int fade = std::max(1, static_cast<int>(std::lround(0.1 * rate)));
   auto append = [&](std::size_t t, int first, int count, bool cross_fade) {
     for (std::size_t s = 0; s < sites; ++s) {
       const auto& src = takes[t].sensors[s].acc_g;
@@ -101,13 +101,43 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     }
   };
   const std::size_t rest_samples = static_cast<std::size_t>(std::lround(params.rest_s * rate));
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const std::size_t begin = raw[0].size();
+  // Rest: pieces drawn at random among those that start where the last one ended (every site's
+  // mean acceleration over a few samples within kRestJoin_g), else the closest; a person
+  // standing still does not jump between postures.
+  auto piece_start = [&](const Piece& p, std::size_t s) {
+    const int n = std::min(p.count, 5);
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (int k = 0; k < n; ++k) m += takes[p.take].sensors[s].acc_g[static_cast<std::size_t>(p.first + k)];
+    return Eigen::Vector3d(m / n);
+  };
+  auto fill_rest = [&](std::size_t begin) {
     while (raw[0].size() - begin < rest_samples) {
-      const Piece& p = pieces[rng.below(pieces.size())];
+      std::size_t pick = rng.below(pieces.size());
+      if (!raw[0].empty()) {
+        std::vector<std::size_t> close;
+        std::size_t nearest = 0;
+        double nearest_d = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < pieces.size(); ++i) {
+          double d = 0;
+          for (std::size_t s = 0; s < sites; ++s) {
+            Eigen::Vector3d last = Eigen::Vector3d::Zero();
+            const std::size_t n = std::min<std::size_t>(5, raw[s].size());
+            for (std::size_t k = 0; k < n; ++k) last += raw[s][raw[s].size() - 1 - k];
+            d = std::max(d, (last / static_cast<double>(n) - piece_start(pieces[i], s)).norm());
+          }
+          if (d < kRestJoin_g) close.push_back(i);
+          if (d < nearest_d) nearest_d = d, nearest = i;
+        }
+        pick = close.empty() ? nearest : close[rng.below(close.size())];
+      }
+      const Piece& p = pieces[pick];
       const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin)));
       append(p.take, p.first, count, true);
     }
+  };
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::size_t begin = raw[0].size();
+    fill_rest(begin);
     spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
     const std::size_t t = order[i];
     const std::size_t tb = raw[0].size();
@@ -117,10 +147,7 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   // A last rest, so the final take's lag and outcome are seen.
   {
     const std::size_t begin = raw[0].size();
-    while (raw[0].size() - begin < rest_samples) {
-      const Piece& p = pieces[rng.below(pieces.size())];
-      append(p.take, p.first, static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin))), true);
-    }
+    fill_rest(begin);
     spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
   }
 

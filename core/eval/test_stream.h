@@ -4,8 +4,9 @@
 //
 // Rest is made from the still parts of the test takes themselves (a take starts and ends with
 // the performer standing in the rest pose): every still head and tail of at least
-// kMinStillPiece_s is a piece; a rest of R seconds is pieces drawn at random (seeded) and joined
-// with a short linear cross-fade until R is filled. No sample is invented: what the search sees
+// kMinStillPiece_s is a piece; a rest of R seconds is pieces drawn at random (seeded) among
+// those that begin within kRestJoin_g of where the last one ended, joined with a 0.1 s linear
+// cross-fade, until R is filled. No sample is invented: what the search sees
 // during rest is the sensor noise, tremor and posture of real still standing.
 //
 // The stream is assembled at the sensors' own rate, low-passed causally (as the live path does,
@@ -21,6 +22,7 @@
 namespace mg {
 
 inline constexpr double kMinStillPiece_s = 0.1;
+inline constexpr double kRestJoin_g = 0.05;
 
 /// Still: over a window of window_s around a sample, every acceleration axis stays within
 /// acc_range_g of its window mean and the angular rate (when measured) under gyro_dps.

@@ -67,6 +67,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
     rest_gravity_[static_cast<std::size_t>(s)] /= static_cast<float>(b - a);
   }
 
+  if (!g_.rings.empty()) ring_node_ = g_.rings.front().nodes.front();
   diag_.assign(N, 0.0);
   history_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
   reset();
@@ -140,7 +141,7 @@ void MatchSearch::update_distances() {
   };
   auto term = [&](int u, int j) {
     double d = 0;
-    for (int s = 0; s < S_; ++s) d += (in(u, s) - db_.sensor(j, s)).squaredNorm();
+    for (int s = 0; s < S_; ++s) d += (in(u, s).cast<double>() - db_.sensor(j, s).cast<double>()).squaredNorm();
     return d;
   };
   const int t = t_;  // the newest input frame's index
@@ -226,13 +227,15 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
   out.clip = clip_;
   out.frame = frame_;
   out.node = c.to;
-  const bool resting = c.ring || frame_label_[static_cast<std::size_t>(frame_)] < 0;
+  const int playing = c.ring ? -1 : frame_label_[static_cast<std::size_t>(frame_)];
 
-  // Look for the user's motion inside the chains the ways out of this clip's end lead to.
+  // Look for the user's motion: at rest inside the chains the ways out of this clip's end lead
+  // to; during an action (interrupt) inside the chains the default ring leads to.
   int next_clip = -1, next_frame = -1;
-  if (resting && calibrated_ && t_ >= W_) {
+  const int from = playing < 0 ? c.to : params_.interrupt ? ring_node_ : -1;
+  if (from >= 0 && calibrated_ && t_ >= W_) {
     std::vector<Best> best(static_cast<std::size_t>(classes_));
-    for (int e : ways_[static_cast<std::size_t>(c.to)]) {
+    for (int e : ways_[static_cast<std::size_t>(from)]) {
       const auto& way = g_.edges[static_cast<std::size_t>(e)];
       if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
       int seen = 0;
@@ -263,11 +266,18 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
       const Best& b = best[static_cast<std::size_t>(c1)];
       out.d_min = b.d;
       out.best = b.way;
-      const bool confident = !still && b.d < params_.threshold && b.d < params_.margin * d2;
+      // At rest: onset, threshold, margin over every other motion. During an action only another
+      // motion can interrupt it, by the margin over the one playing, held longer.
+      double rival = playing < 0 ? d2 : best[static_cast<std::size_t>(playing)].d;
+      // The user may be standing as the default pose does: rest is a rival too.
+      if (playing < 0)
+        for (const auto& r : g_.rings)
+          for (int f = r.first; f < r.first + r.length; ++f) rival = std::min(rival, distance_at(f));
+      const bool confident = c1 != playing && !still && b.d < params_.threshold && b.d < params_.margin * rival;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;
-      if (streak_ >= params_.hold) {
+      if (streak_ >= (playing < 0 ? params_.hold : params_.hold_interrupt)) {
         const int to = g_.edges[static_cast<std::size_t>(b.way)].to;
         // The user is at b.frame: show its successor next.
         int f = b.frame + 1;
@@ -279,7 +289,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;
-          out.jump = f != g_.edges[static_cast<std::size_t>(clip_leaving(to))].first;
+          out.jump = playing >= 0 || f != g_.edges[static_cast<std::size_t>(clip_leaving(to))].first;
         }
       }
     }

@@ -33,9 +33,11 @@ namespace mg {
 struct MatchParams {
   double window_s = 0.4;     ///< input window matched
   double horizon_s = 6.0;    ///< how far into a destination chain a match may lie
-  double threshold = 0.08;   ///< on d = mean squared difference per frame and site, g^2
+  double threshold = 0.12;   ///< on d = mean squared difference per frame and site, g^2
   double margin = 0.8;       ///< best label's d must be below margin x the next label's
   int hold = 3;              ///< consecutive frames the same label must win
+  bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
+  int hold_interrupt = 6;    ///< ... for this many consecutive frames
   double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
   double still_s = 0.25;     ///< input still this long ends an action
   bool align_gravity = false; ///< calibrate tilt on the first still input window
@@ -77,6 +79,7 @@ class MatchSearch final : public LocalSearch {
   std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
   std::vector<int> frame_take_;
   int classes_ = 0;
+  int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take
   std::vector<double> diag_;      ///< running window sums, slot (j - t) mod frames
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer

@@ -283,3 +283,40 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
+  MG_REQUIRE_SHARED_DATA();
+  const std::string m = mg::test::data_file("utd-mhad/manifest.csv").string();
+  const std::string base = "eval --manifest " + m + " --actions boxing,bowling,throw --unknown jog";
+  ToolRun r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"actions", "accuracy", "type1_error", "type2_error", "lag_s", "search_us_per_frame", "frames", "mode"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["mode"], "match");
+  EXPECT_EQ(j["actions"].size(), 3u);
+  for (const auto& [name, a] : j["actions"].items()) {
+    EXPECT_EQ(a["n"], 2) << name;
+    EXPECT_NEAR(a["cr"].get<double>() + a["ir"].get<double>() + a["nr"].get<double>(), 1.0, 1e-12) << name;
+  }
+  EXPECT_TRUE(j["type2_error"].contains("jog"));
+  EXPECT_EQ(j["test_takes"], 8);
+  EXPECT_EQ(j["takes"].size(), 8u);
+  EXPECT_GT(j["frames"].get<int>(), 8 * 180);
+  // The same seed gives the same stream and result.
+  const ToolRun again = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --json");
+  auto a = nlohmann::json::parse(again.out), b = j;
+  a.erase("search_us_per_frame"), b.erase("search_us_per_frame");
+  EXPECT_EQ(a, b);
+
+  r = run(base + " --train 'subject' --test 'subject=2'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("subject"), std::string::npos) << r.out;
+  r = run(base + " --train 'subject=2' --test 'subject=2;trial=4'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("both the train and the test"), std::string::npos) << r.out;
+}
+
+}  // namespace

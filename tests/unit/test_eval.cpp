@@ -1,0 +1,267 @@
+// The evaluation protocol: row filters, the test stream, the scoring rules, and both search
+// modes run on real UTD-MHAD recordings of one subject.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "core/base/error.h"
+#include "core/eval/evaluation.h"
+#include "core/runtime/match_search.h"
+#include "core/sensors/accel_csv.h"
+#include "tests/unit/support.h"
+
+namespace mg {
+namespace {
+
+const std::vector<std::string> kActions{"arm_curl", "tennis_swing", "tennis_serve", "basketball_shoot",
+                                        "baseball_swing", "bowling", "boxing", "throw"};
+const std::vector<std::string> kUnknown{"draw_circle_cw", "jog"};
+
+const Protocol& subject1() {
+  static const Protocol p = [] {
+    EvalOptions o;
+    o.actions = kActions;
+    o.unknown = kUnknown;
+    return prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=1;trial=1,2"),
+                            parse_row_filter("subject=1;trial=3,4"), o);
+  }();
+  return p;
+}
+
+Walk resting_walk(const Protocol& p) {
+  Walk w;
+  const auto T = static_cast<std::size_t>(p.stream.frames);
+  const auto& ring = p.graph.rings.front();
+  int ring_clip = -1;
+  for (std::size_t e = 0; e < p.graph.edges.size(); ++e)
+    if (p.graph.edges[e].ring && p.graph.edges[e].kind == EdgeKind::clip && p.graph.edges[e].alive()) ring_clip = static_cast<int>(e);
+  w.clip.assign(T, ring_clip);
+  w.frame.assign(T, ring.first);
+  w.d_min.assign(T, 0);
+  w.threshold.assign(T, 0);
+  w.transition.assign(T, 0);
+  return w;
+}
+
+// A frame of the database labelled `label`, and a clip edge holding it.
+std::pair<int, int> labelled_frame(const Protocol& p, const std::string& label) {
+  for (const auto& l : p.db.labels)
+    if (l.name == label)
+      for (std::size_t e = 0; e < p.graph.edges.size(); ++e) {
+        const auto& c = p.graph.edges[e];
+        if (c.kind == EdgeKind::clip && !c.ring && c.first <= l.begin + 5 && l.begin + 5 < c.last) return {static_cast<int>(e), l.begin + 5};
+      }
+  return {-1, -1};
+}
+
+TEST(RowFilter, SelectsRowsByColumnValuesAndNumbers) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto rows = read_manifest(test::data_file("utd-mhad/manifest.csv"));
+  const RowFilter f = parse_row_filter("subject=1; trial=1,02");
+  int n = 0;
+  for (const auto& r : rows)
+    if (f.matches(r)) {
+      ++n;
+      EXPECT_EQ(r.metadata.at("subject"), "1");
+      EXPECT_TRUE(r.metadata.at("trial") == "1" || r.metadata.at("trial") == "2");
+    }
+  EXPECT_EQ(n, 54);  // 27 actions x 2 trials
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const ManifestRow& r) { return parse_row_filter("action=jog").matches(r); }), 24);
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const ManifestRow& r) { return parse_row_filter("").matches(r); }),
+            static_cast<long>(rows.size()));
+  EXPECT_THROW(parse_row_filter("subject"), InvalidArgument);
+  EXPECT_THROW(parse_row_filter("=1"), InvalidArgument);
+  EXPECT_THROW(parse_row_filter("subject=1,"), InvalidArgument);
+}
+
+TEST(TestStream, StillEndsOfARealTakeAndOfAConstantStream) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto s = read_accel_csv(test::data_file("utd-mhad/a13_s1_t3.accel.csv")).front();
+  const StillEnds e = still_ends(s);
+  // The boxing take ends with a second of standing still (52 samples by the default rule).
+  EXPECT_GE(e.tail, 40);
+  EXPECT_LT(e.head, 10);
+  SensorStream c;
+  c.rate_hz = 50;
+  for (int i = 0; i < 100; ++i) c.times_s.push_back(i / 50.0), c.acc_g.emplace_back(0, 0, 1);
+  EXPECT_EQ(still_ends(c).head, 100);
+  c.acc_g[50] = {0.5, 0, 1};
+  const StillEnds cut = still_ends(c);
+  EXPECT_LT(cut.head, 50);
+  EXPECT_LT(cut.tail, 50);
+  EXPECT_GT(cut.head, 40);
+}
+
+TEST(TestStream, EveryTakeOnceInASeededOrderWithStillRestBetween) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  const TestStream& s = p.stream;
+  // 16 known + 4 unknown takes, each after a rest, and a final rest.
+  ASSERT_EQ(s.segments.size(), 41u);
+  std::multiset<std::string> takes;
+  int end = 0;
+  for (std::size_t i = 0; i < s.segments.size(); ++i) {
+    const auto& seg = s.segments[i];
+    EXPECT_EQ(seg.kind == SegmentKind::rest, i % 2 == 0);
+    EXPECT_NEAR(seg.first, end, 1);
+    end = seg.first + seg.frames;
+    if (seg.kind == SegmentKind::rest) {
+      EXPECT_NEAR(seg.frames, 180, 2);  // 3 s at 60 Hz
+      // Real still standing: no window of the rest moves like an action.
+      for (int t = seg.first + 10; t + 24 <= seg.first + seg.frames; t += 12) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (int k = t; k < t + 24; ++k) mean += s.frame(k)[0].cast<double>();
+        mean /= 24;
+        double var = 0;
+        for (int k = t; k < t + 24; ++k) var += (s.frame(k)[0].cast<double>() - mean).squaredNorm() / 24;
+        EXPECT_LT(std::sqrt(var), 0.05) << "rest segment " << i << " at frame " << t;
+      }
+    } else {
+      takes.insert(seg.take);
+      EXPECT_EQ(seg.kind == SegmentKind::unknown, std::count(kUnknown.begin(), kUnknown.end(), seg.label) == 1);
+    }
+  }
+  EXPECT_EQ(takes.size(), 20u);
+  EXPECT_EQ(std::set<std::string>(takes.begin(), takes.end()).size(), 20u);
+  EXPECT_EQ(end, s.frames);
+  // The stream is deterministic for a seed and another seed reorders it.
+  std::vector<TestTake> tt;
+  for (const auto& row : read_manifest(test::data_file("utd-mhad/manifest.csv")))
+    if (parse_row_filter("subject=2;trial=3;action=boxing,bowling,throw").matches(row)) {
+      Take t = import_manifest_row(row);
+      tt.push_back({row.take, row.action, false, {t.sensors.front()}});
+    }
+  ASSERT_EQ(tt.size(), 3u);
+  StreamParams sp;
+  const TestStream a = make_test_stream(tt, sp), b = make_test_stream(tt, sp);
+  EXPECT_EQ(a.acc, b.acc);
+  std::set<std::vector<std::string>> orders;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    sp.seed = seed;
+    std::vector<std::string> order;
+    for (const auto& seg : make_test_stream(tt, sp).segments)
+      if (seg.kind != SegmentKind::rest) order.push_back(seg.take);
+    orders.insert(order);
+  }
+  EXPECT_GE(orders.size(), 3u);
+  tt[1].sensors.clear();
+  EXPECT_THROW(make_test_stream(tt, sp), InvalidArgument);
+}
+
+TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  // Resting all along: every action not recognised, no Type I or II error.
+  Walk w = resting_walk(p);
+  EvalResult r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
+  EXPECT_EQ(r.accuracy, 0);
+  for (const auto& a : r.actions) EXPECT_EQ(a.nr, 1.0) << a.action;
+  EXPECT_EQ(r.type1_error, 0);
+  for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 0) << u;
+  EXPECT_EQ(r.rest_segments, 21);
+  EXPECT_EQ(r.lag_median_s, -1);
+
+  // Each known take shows its own label from 0.5 s after its start for a second; each unknown
+  // take shows "boxing" for 10 frames; one rest shows "throw" in its middle.
+  w = resting_walk(p);
+  auto show = [&](int from, int n, const std::string& label) {
+    const auto [clip, frame] = labelled_frame(p, label);
+    ASSERT_GE(clip, 0) << label;
+    for (int t = from; t < from + n; ++t) w.clip[static_cast<std::size_t>(t)] = clip, w.frame[static_cast<std::size_t>(t)] = frame;
+  };
+  int rest_with_error = -1;
+  for (std::size_t i = 0; i < p.stream.segments.size(); ++i) {
+    const auto& seg = p.stream.segments[i];
+    if (seg.kind == SegmentKind::action) show(seg.first + 30, 60, seg.label);
+    if (seg.kind == SegmentKind::unknown) show(seg.first + 30, 10, "boxing");
+    if (seg.kind == SegmentKind::rest && i == 6) show(seg.first + 120, 10, "throw"), rest_with_error = static_cast<int>(i);
+  }
+  r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
+  EXPECT_DOUBLE_EQ(r.accuracy, 1.0);
+  EXPECT_NEAR(r.lag_median_s, 0.5, 1e-9);
+  EXPECT_NEAR(r.lag_p90_s, 0.5, 1e-9);
+  for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 1.0) << u;
+  EXPECT_NEAR(r.type1_error, 1.0 / 21, 1e-12);
+  ASSERT_GT(rest_with_error, 0);
+
+  // A take showing another label longer than its own is IR; lag counts its own label's first frame.
+  const auto& seg = *std::find_if(p.stream.segments.begin(), p.stream.segments.end(),
+                                  [](const StreamSegment& s) { return s.kind == SegmentKind::action && s.label != "bowling"; });
+  show(seg.first + 10, 100, "bowling");
+  show(seg.first + 110, 20, seg.label);
+  r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
+  const auto it = std::find_if(r.takes.begin(), r.takes.end(), [&](const TakeResult& t) { return t.take == seg.take; });
+  ASSERT_NE(it, r.takes.end());
+  EXPECT_EQ(it->outcome, Outcome::ir);
+  EXPECT_EQ(it->shown, "bowling");
+  EXPECT_EQ(r.confusion.at(seg.label).at("bowling"), 1);
+  EXPECT_LT(r.accuracy, 1.0);
+}
+
+TEST(Evaluation, BothModesOnOneUtdSubjectAndOursIsBetter) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  EXPECT_EQ(p.train_takes.size(), 16u);
+  EXPECT_EQ(p.test_takes.size(), 20u);
+  ASSERT_EQ(p.graph.rings.size(), 1u);
+  // Train labels are cut to the moving part, within their take: the still ends are rest.
+  int labelled = 0;
+  for (const auto& l : p.db.labels) {
+    const auto& t = p.db.takes[static_cast<std::size_t>(p.db.take_of(l.begin))];
+    EXPECT_LE(l.end, t.first + t.frames) << l.name;
+    labelled += l.end - l.begin;
+  }
+  EXPECT_LT(labelled, p.db.frames - 100);
+  const EvalResult paper = run_evaluation(p.graph, p.db, p.stream, "paper", kActions, 1.0);
+  const EvalResult ours = run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0);
+  EXPECT_EQ(paper.frames, p.stream.frames);
+  // Measured on this subject (docs/evaluation-protocol.md): paper 0.69 accuracy with Type I 0.86,
+  // ours 1.00 with Type I 0.05 and a shorter lag. The bounds leave room for small changes.
+  EXPECT_GE(ours.accuracy, 0.85);
+  EXPECT_GT(ours.accuracy, paper.accuracy);
+  EXPECT_LT(ours.type1_error, paper.type1_error);
+  EXPECT_LE(ours.type1_error, 0.1);
+  EXPECT_GT(ours.lag_median_s, 0);
+  EXPECT_LT(ours.lag_median_s, 0.6);
+  EXPECT_THROW(run_evaluation(p.graph, p.db, p.stream, "nonsense", kActions, 1.0), InvalidArgument);
+}
+
+TEST(Evaluation, TrainAndTestMustNotShareTakes) {
+  MG_REQUIRE_SHARED_DATA();
+  EvalOptions o;
+  o.actions = {"boxing"};
+  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=1"), parse_row_filter("subject=1;trial=4"), o),
+               InvalidArgument);
+  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=9"), parse_row_filter("subject=1"), o),
+               InvalidArgument);
+}
+
+// The running window sums equal a direct computation, long after the last exact recomputation.
+TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  MatchParams mp;
+  MatchSearch ms(p.graph, p.db, mp);
+  const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
+  std::vector<Eigen::Vector3f> seen;
+  for (int t = 0; t < p.stream.frames; ++t) {
+    ms.step(p.stream.frame(t));
+    seen.push_back(p.stream.frame(t)[0]);
+    if (t % 997 != 500 && t != p.stream.frames - 1) continue;
+    for (int f = 0; f < p.db.frames; f += 37) {
+      const int first = p.db.takes[static_cast<std::size_t>(p.db.take_of(f))].first;
+      long double d = 0;
+      for (int i = 0; i < W; ++i) {
+        const Eigen::Vector3f& u = seen[static_cast<std::size_t>(std::max(0, t - i))];
+        d += static_cast<long double>((u.cast<double>() - p.db.sensor(std::max(first, f - i), 0).cast<double>()).squaredNorm());
+      }
+      EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-9 * (1 + static_cast<double>(d))) << "t " << t << " frame " << f;
+    }
+  }
+  EXPECT_GT(p.stream.frames, 4096 + 500);  // past an exact recomputation
+}
+
+}  // namespace
+}  // namespace mg
