@@ -114,7 +114,14 @@ Action add_bench_commands(CLI::App& app) {
   dist->add_flag("--no-table", d->no_table, "skip the table");
   dist->add_flag("--single", d->single, "measure one size only and print it as one JSON line");
   dist->add_flag("--json", d->json, "print JSON");
-  return [a, d, dist]() { return dist->parsed() ? bench_distance(*d) : bench_sync(*a); };
+  auto q = std::make_shared<SearchBenchArgs>();
+  CLI::App* search = bench->add_subcommand("search", "Online search cost per input frame (both modes) against direct matching");
+  search->add_option("--manifest", q->manifest, "manifest whose right_wrist takes make the databases (default: UTD-MHAD)")
+      ->check(CLI::ExistingFile);
+  search->add_option("--frames", q->sizes, "database sizes (default 1000 10000 100000)")->check(CLI::Range(100, 200000));
+  search->add_option("--steps", q->steps, "input frames timed per mode (default 3000)")->check(CLI::Range(10, 1000000));
+  search->add_flag("--json", q->json, "print JSON");
+  return [a, d, q, dist, search]() { return dist->parsed() ? bench_distance(*d) : search->parsed() ? bench_search(*q) : bench_sync(*a); };
 }
 
 }  // namespace mgtool

@@ -32,4 +32,13 @@ struct DistanceBenchArgs {
 
 int bench_distance(const DistanceBenchArgs& a);
 
+struct SearchBenchArgs {
+  std::string manifest = "../shared/data/utd-mhad/manifest.csv";
+  std::vector<int> sizes{1000, 10000, 100000};
+  int steps = 3000;
+  bool json = false;
+};
+
+int bench_search(const SearchBenchArgs& a);
+
 }  // namespace mgtool

@@ -1,0 +1,123 @@
+// mgtool bench search: cost of one online search step per input frame, for databases of real
+// UTD-MHAD wrist-sensor takes of growing size, in both modes, with the direct (non-incremental)
+// matching of the input window against every database frame as the baseline of the same run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/mgtool/bench_common.h"
+#include "core/database/database.h"
+#include "core/database/manifest.h"
+#include "core/graph/graph_build.h"
+#include "core/runtime/local_search.h"
+#include "core/runtime/match_search.h"
+
+namespace mgtool {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// Takes of the manifest with a wrist sensor, in order, until the database reaches `frames`.
+mg::Database search_database(const std::string& manifest, int frames) {
+  std::vector<mg::Take> takes;
+  std::vector<mg::TakeEntry> entries;
+  double total = 0;
+  for (const auto& row : mg::read_manifest(manifest)) {
+    if (total >= frames) break;
+    if (row.sensor_site != "right_wrist") continue;
+    mg::Take t = mg::import_manifest_row(row);
+    mg::TakeEntry e;
+    e.name = row.take;
+    e.labels = t.labels;
+    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+    total += t.duration_s() * 60.0;
+    takes.push_back(std::move(t));
+    entries.push_back(std::move(e));
+  }
+  return mg::build_database(takes, entries, mg::DatabaseParams{});
+}
+
+struct Cost {
+  double median = 0, p99 = 0;
+};
+
+Cost time_steps(const std::function<void(int)>& step, int steps) {
+  std::vector<double> us;
+  us.reserve(static_cast<std::size_t>(steps));
+  for (int t = 0; t < steps; ++t) {
+    const auto t0 = Clock::now();
+    step(t);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  return {quantile(us, 0.5), quantile(us, 0.99)};
+}
+
+}  // namespace
+
+int bench_search(const SearchBenchArgs& a) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int frames : a.sizes) {
+    const mg::Database db = search_database(a.manifest, frames);
+    const auto built = mg::build_motion_graph(db, mg::GraphParams{});
+    // The input: the database's own sensor frames from a take in the middle, looped.
+    const int S = db.sensor_count();
+    auto input = [&](int t) { return &db.sensor((db.frames / 2 + t) % db.frames, 0); };
+    nlohmann::ordered_json row{{"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
+    for (const auto& mode : mg::search_modes()) {
+      auto search = mg::make_search(mode, built.graph, db);
+      const Cost c = time_steps([&](int t) { search->step(input(t)); }, a.steps);
+      row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}};
+    }
+    // Baseline: the same windows as `match`, summed directly at every frame for each input frame.
+    const int W = static_cast<int>(std::lround(mg::MatchParams{}.window_s * db.rate_hz));
+    std::vector<double> d(static_cast<std::size_t>(db.frames));
+    volatile double sink = 0;  // keeps the baseline's sums from being optimised away
+    const int baseline_steps = std::max(20, std::min(a.steps, static_cast<int>(2e8 / (static_cast<double>(db.frames) * W))));
+    const Cost base = time_steps(
+        [&](int t) {
+          for (int j = 0; j < db.frames; ++j) {
+            const int first = db.takes[static_cast<std::size_t>(db.take_of(j))].first;
+            double s = 0;
+            for (int i = 0; i < W; ++i)
+              for (int k = 0; k < S; ++k)
+                s += (input(std::max(0, t - i))[k].cast<double>() - db.sensor(std::max(first, j - i), k).cast<double>()).squaredNorm();
+            d[static_cast<std::size_t>(j)] = s;
+          }
+          sink = sink + d[static_cast<std::size_t>(t % db.frames)];
+        },
+        baseline_steps);
+    row["direct_matching"] = {{"median_us", base.median}, {"p99_us", base.p99}, {"steps", baseline_steps}};
+    row["match_speedup_over_direct"] = base.median / std::max(1e-9, row["match"]["median_us"].get<double>());
+    rows.push_back(row);
+  }
+  nlohmann::ordered_json j;
+  j["machine"] = machine_json();
+  j["manifest"] = a.manifest;
+  j["steps"] = a.steps;
+  j["frame_budget_us_60fps"] = 1e6 / 60;
+  j["sizes"] = rows;
+  if (a.json) {
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("{}\n", j["machine"].dump());
+  fmt::print("{:>8} {:>6} {:>14} {:>14} {:>14} {:>14} {:>16}\n", "frames", "nodes", "paper med us", "paper p99 us", "match med us",
+             "match p99 us", "direct med us");
+  for (const auto& r : rows)
+    fmt::print("{:>8} {:>6} {:>14.2f} {:>14.2f} {:>14.1f} {:>14.1f} {:>16.0f}\n", r["frames"].get<int>(), r["nodes"].get<int>(),
+               r["paper"]["median_us"].get<double>(), r["paper"]["p99_us"].get<double>(), r["match"]["median_us"].get<double>(),
+               r["match"]["p99_us"].get<double>(), r["direct_matching"]["median_us"].get<double>());
+  fmt::print("one frame at 60 fps: {:.0f} us\n", 1e6 / 60);
+  return 0;
+}
+
+}  // namespace mgtool
