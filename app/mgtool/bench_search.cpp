@@ -1,6 +1,7 @@
 // mgtool bench search: cost of one online search step per input frame, for databases of real
-// UTD-MHAD wrist-sensor takes of growing size, in both modes, with the direct (non-incremental)
-// matching of the input window against every database frame as the baseline of the same run.
+// UTD-MHAD wrist-sensor takes of growing size, in both modes (with the takes' gyroscopes), with
+// the direct (non-incremental, accelerations only) matching of the input window against every
+// database frame as the baseline of the same run.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -71,10 +72,11 @@ int bench_search(const SearchBenchArgs& a) {
     // The input: the database's own sensor frames from a take in the middle, looped.
     const int S = db.sensor_count();
     auto input = [&](int t) { return &db.sensor((db.frames / 2 + t) % db.frames, 0); };
+    auto rates = [&](int t) { return db.gyro_everywhere() ? &db.gyro((db.frames / 2 + t) % db.frames, 0) : nullptr; };
     nlohmann::ordered_json row{{"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
     for (const auto& mode : mg::search_modes()) {
       auto search = mg::make_search(mode, built.graph, db);
-      const Cost c = time_steps([&](int t) { search->step(input(t)); }, a.steps);
+      const Cost c = time_steps([&](int t) { search->step(input(t), rates(t)); }, a.steps);
       row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}};
     }
     // Baseline: the same windows as `match`, summed directly at every frame for each input frame.
@@ -95,6 +97,7 @@ int bench_search(const SearchBenchArgs& a) {
           sink = sink + d[static_cast<std::size_t>(t % db.frames)];
         },
         baseline_steps);
+    row["gyro"] = db.gyro_everywhere();
     row["direct_matching"] = {{"median_us", base.median}, {"p99_us", base.p99}, {"steps", baseline_steps}};
     row["match_speedup_over_direct"] = base.median / std::max(1e-9, row["match"]["median_us"].get<double>());
     rows.push_back(row);

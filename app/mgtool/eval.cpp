@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/commands.h"
+#include "core/base/error.h"
 #include "core/eval/evaluation.h"
 #include "core/runtime/local_search.h"
 
@@ -15,6 +16,7 @@ namespace {
 
 struct EvalArgs {
   std::string manifest, train, test, actions, unknown, mode = "paper";
+  std::vector<std::string> settings;
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   bool json = false;
@@ -33,7 +35,7 @@ std::vector<std::string> list(const std::string& s) {
 
 const char* outcome_name(mg::Outcome o) { return o == mg::Outcome::cr ? "cr" : o == mg::Outcome::ir ? "ir" : "nr"; }
 
-nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p) {
+nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg::SearchSettings& settings) {
   nlohmann::ordered_json actions = nlohmann::ordered_json::object();
   for (const auto& a : r.actions) actions[a.action] = {{"n", a.n}, {"cr", a.cr}, {"ir", a.ir}, {"nr", a.nr}};
   nlohmann::ordered_json takes = nlohmann::ordered_json::array();
@@ -42,6 +44,9 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p) {
                      {"outcome", outcome_name(t.outcome)}, {"shown", t.shown}, {"lag_s", t.lag_s}, {"start_s", t.first / r.rate_hz}});
   nlohmann::ordered_json j;
   j["mode"] = r.mode;
+  nlohmann::ordered_json set = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : settings) set[k] = v;
+  j["settings"] = set;
   j["actions"] = actions;
   j["accuracy"] = r.accuracy;
   j["type1_error"] = r.type1_error;
@@ -65,6 +70,12 @@ int eval(const EvalArgs& a) {
   o.actions = list(a.actions);
   o.unknown = list(a.unknown);
   o.mode = a.mode;
+  for (const auto& kv : a.settings) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw mg::InvalidArgument("--set " + kv + ": expected KEY=VALUE");
+    o.settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  mg::check_search_settings(o.mode, o.settings);  // before the long part
   o.seed = a.seed;
   o.rest_s = a.rest_s;
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -74,9 +85,9 @@ int eval(const EvalArgs& a) {
                                                 return true;
                                               });
   if (tty) fmt::print(stderr, "\r{:<20}\r", "");
-  const mg::EvalResult r = mg::run_evaluation(p.graph, p.db, p.stream, o.mode, o.actions, o.grace_s);
+  const mg::EvalResult r = mg::run_evaluation(p.graph, p.db, p.stream, o.mode, o.actions, o.grace_s, nullptr, o.settings);
   if (a.json) {
-    fmt::print("{}\n", to_json(r, p).dump(2));
+    fmt::print("{}\n", to_json(r, p, o.settings).dump(2));
     return 0;
   }
   fmt::print("mode {}: {} train takes ({} frames), {} test takes, stream {:.1f} s\n", r.mode, p.train_takes.size(), p.db.frames,
@@ -103,6 +114,7 @@ Action add_eval_command(CLI::App& app) {
   e->add_option("--unknown", a->unknown, "comma-separated actions not in the database (Type II error)");
   e->add_option("--mode", a->mode, "search mode: paper (Cao and Kumar as published) or match (ours)")
       ->check(CLI::IsMember(mg::search_modes()));
+  e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; match: window_s, threshold, margin, hold, ...)");
   e->add_option("--seed", a->seed, "order of the test takes and of the rest pieces (default 1)");
   e->add_option("--rest", a->rest_s, "seconds of rest before each test take (default 3)")->check(CLI::Range(0.5, 60.0));
   e->add_flag("--json", a->json, "print JSON");

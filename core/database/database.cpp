@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/base/error.h"
 #include "core/database/take_sync.h"
@@ -124,6 +125,8 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
     const std::size_t ns = db.sensor_sites.size();
     std::vector<Eigen::Vector3f> frames(static_cast<std::size_t>(dt.frames) * ns, Eigen::Vector3f::Zero());
     std::vector<SensorSource> source(frames.size(), SensorSource::missing);
+    std::vector<Eigen::Vector3f> gyro(frames.size(), Eigen::Vector3f::Zero());
+    std::vector<std::uint8_t> gyro_ok(frames.size(), 0);
     for (std::size_t si = 0; si < ns; ++si) {
       const std::string& site = db.sensor_sites[si];
       const SensorEntry* se = nullptr;
@@ -138,7 +141,11 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
       if (measured && measured->samples() > 1) {
         SensorStream m = apply_sync(*measured, se->sync.offset_s, se->sync.rate_ratio);
         const double cutoff = std::min(kDefaultCutoffHz, 0.45 * params.rate_hz);
-        if (m.rate_hz > 2.0 * cutoff && m.samples() > 3) m.acc_g = filter_zero_phase(butterworth_lowpass(cutoff, m.rate_hz, kDefaultOrder), m.acc_g);
+        if (m.rate_hz > 2.0 * cutoff && m.samples() > 3) {
+          const LowPass lp = butterworth_lowpass(cutoff, m.rate_hz, kDefaultOrder);
+          m.acc_g = filter_zero_phase(lp, m.acc_g);
+          if (m.has_gyro()) m.gyro_dps = filter_zero_phase(lp, m.gyro_dps);
+        }
         values = resample(m, times);
         src = SensorSource::measured;
       } else if (params.fill_missing_sensors && has_point(t, site)) {
@@ -149,10 +156,16 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
       for (int f = 0; f < dt.frames; ++f) {
         frames[static_cast<std::size_t>(f) * ns + si] = values.acc_g[static_cast<std::size_t>(f)].cast<float>();
         source[static_cast<std::size_t>(f) * ns + si] = src;
+        if (values.has_gyro()) {
+          gyro[static_cast<std::size_t>(f) * ns + si] = (values.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
+          gyro_ok[static_cast<std::size_t>(f) * ns + si] = 1;
+        }
       }
     }
     db.sensor_frames.insert(db.sensor_frames.end(), frames.begin(), frames.end());
     db.sensor_source.insert(db.sensor_source.end(), source.begin(), source.end());
+    db.sensor_gyro.insert(db.sensor_gyro.end(), gyro.begin(), gyro.end());
+    db.gyro_measured.insert(db.gyro_measured.end(), gyro_ok.begin(), gyro_ok.end());
     const double scale = t.rate_hz() > 0 ? params.rate_hz / t.rate_hz() : 1.0;
     for (const Label& l : e.labels) {
       const int b = std::clamp(static_cast<int>(std::lround(l.begin * scale)), 0, dt.frames);
@@ -164,6 +177,10 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
     if (progress && !progress(ti + 1, takes.size())) break;
   }
   return db;
+}
+
+bool Database::gyro_everywhere() const {
+  return !gyro_measured.empty() && std::all_of(gyro_measured.begin(), gyro_measured.end(), [](std::uint8_t m) { return m != 0; });
 }
 
 Database build_database(const Project& project, const std::function<bool(std::size_t, std::size_t)>& progress) {

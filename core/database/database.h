@@ -39,6 +39,10 @@ struct Database {
   std::vector<std::string> sensor_sites; ///< fixed order of the sensor frame
   std::vector<Eigen::Vector3f> sensor_frames;  ///< frames * sensor_sites, g
   std::vector<SensorSource> sensor_source;     ///< frames * sensor_sites
+  /// frames * sensor_sites, rad/s in the sensor's frame, where a measured sensor has a gyroscope
+  /// (zero elsewhere; virtual sensors have none).
+  std::vector<Eigen::Vector3f> sensor_gyro;
+  std::vector<std::uint8_t> gyro_measured;     ///< frames * sensor_sites: 1 where sensor_gyro is measured
   std::vector<Label> labels;             ///< in global frames
 
   int point_count() const { return static_cast<int>(points.size()); }
@@ -49,6 +53,11 @@ struct Database {
   const Eigen::Vector3f& sensor(int frame, int s) const {
     return sensor_frames[static_cast<std::size_t>(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
   }
+  const Eigen::Vector3f& gyro(int frame, int s) const {
+    return sensor_gyro[static_cast<std::size_t>(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
+  }
+  /// Every frame of every site has a measured gyroscope.
+  bool gyro_everywhere() const;
   /// Index of the take holding a global frame.
   int take_of(int frame) const;
 };

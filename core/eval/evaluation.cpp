@@ -187,16 +187,16 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
 }
 
 EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const std::string& mode,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out) {
+                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out, const SearchSettings& settings) {
   if (stream.sites != db.sensor_count())
     throw InvalidArgument(fmt::format("the stream has {} sensor sites, the database {}", stream.sites, db.sensor_count()));
-  auto search = make_search(mode, graph, db);
+  auto search = make_search(mode, graph, db, settings);
   Walk walk;
   const auto T = static_cast<std::size_t>(stream.frames);
   walk.clip.resize(T), walk.frame.resize(T), walk.d_min.resize(T), walk.threshold.resize(T), walk.transition.resize(T);
   const auto t0 = std::chrono::steady_clock::now();
   for (int t = 0; t < stream.frames; ++t) {
-    const SearchStep s = search->step(stream.frame(t));
+    const SearchStep s = search->step(stream.frame(t), stream.gyro_frame(t));
     const auto i = static_cast<std::size_t>(t);
     walk.clip[i] = s.clip, walk.frame[i] = s.frame, walk.d_min[i] = s.d_min, walk.threshold[i] = s.threshold;
     walk.transition[i] = s.transition;

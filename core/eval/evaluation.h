@@ -25,6 +25,7 @@
 #include "core/database/manifest.h"
 #include "core/eval/test_stream.h"
 #include "core/graph/graph_build.h"
+#include "core/runtime/local_search.h"
 
 namespace mg {
 
@@ -41,6 +42,7 @@ struct EvalOptions {
   std::vector<std::string> actions;
   std::vector<std::string> unknown;
   std::string mode = "paper";
+  SearchSettings settings;  ///< of the mode (make_search); empty: its defaults
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   double grace_s = 1.0;
@@ -89,7 +91,8 @@ struct EvalResult {
 
 /// Runs a search mode over the stream (one step per frame) and scores it.
 EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const std::string& mode,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk = nullptr);
+                          const std::vector<std::string>& actions, double grace_s, Walk* walk = nullptr,
+                          const SearchSettings& settings = {});
 
 /// Scores a walk (see the rules above). `actions` are the labels that count as actions.
 EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestStream& stream, const Walk& walk,

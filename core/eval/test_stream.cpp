@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -80,24 +81,29 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
 
   // Assemble at the sensor rate: samples per site, segment bounds in samples.
-  std::vector<std::vector<Eigen::Vector3d>> raw(sites);
+  std::vector<std::vector<Eigen::Vector3d>> raw(sites), raw_gyro(sites);
+  const bool gyro = std::all_of(takes.begin(), takes.end(), [](const TestTake& t) {
+    return std::all_of(t.sensors.begin(), t.sensors.end(), [](const SensorStream& s) { return s.has_gyro(); });
+  });
   struct Span { SegmentKind kind; std::size_t take; std::size_t begin, end; };
   std::vector<Span> spans;
   const int fade = std::max(1, static_cast<int>(std::lround(0.1 * rate)));
+  auto copy = [&](const std::vector<Eigen::Vector3d>& src, std::vector<Eigen::Vector3d>& dst, int first, int count, bool cross_fade) {
+    for (int k = 0; k < count; ++k) {
+      const Eigen::Vector3d v = src[static_cast<std::size_t>(first + k)];
+      if (cross_fade && k < fade && !dst.empty()) {
+        // Blend from the last sample written towards the piece over `fade` samples.
+        const double w = static_cast<double>(k + 1) / (fade + 1);
+        dst.push_back((1 - w) * dst.back() + w * v);
+      } else {
+        dst.push_back(v);
+      }
+    }
+  };
   auto append = [&](std::size_t t, int first, int count, bool cross_fade) {
     for (std::size_t s = 0; s < sites; ++s) {
-      const auto& src = takes[t].sensors[s].acc_g;
-      auto& dst = raw[s];
-      for (int k = 0; k < count; ++k) {
-        const Eigen::Vector3d v = src[static_cast<std::size_t>(first + k)];
-        if (cross_fade && k < fade && !dst.empty()) {
-          // Blend from the last sample written towards the piece over `fade` samples.
-          const double w = static_cast<double>(k + 1) / (fade + 1);
-          dst.push_back((1 - w) * dst.back() + w * v);
-        } else {
-          dst.push_back(v);
-        }
-      }
+      copy(takes[t].sensors[s].acc_g, raw[s], first, count, cross_fade);
+      if (gyro) copy(takes[t].sensors[s].gyro_dps, raw_gyro[s], first, count, cross_fade);
     }
   };
   const std::size_t rest_samples = static_cast<std::size_t>(std::lround(params.rest_s * rate));
@@ -164,13 +170,20 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   std::vector<double> ft(static_cast<std::size_t>(out.frames));
   for (int f = 0; f < out.frames; ++f) ft[static_cast<std::size_t>(f)] = f / params.rate_hz;
   out.acc.assign(static_cast<std::size_t>(out.frames) * sites, Eigen::Vector3f::Zero());
+  if (gyro) out.gyro.assign(out.acc.size(), Eigen::Vector3f::Zero());
+  const LowPass lp = butterworth_lowpass(cutoff, rate, kDefaultOrder);
   for (std::size_t s = 0; s < sites; ++s) {
     SensorStream st;
     st.rate_hz = rate;
     st.times_s = times;
-    st.acc_g = filter_causal(butterworth_lowpass(cutoff, rate, kDefaultOrder), raw[s]);
+    st.acc_g = filter_causal(lp, raw[s]);
+    if (gyro) st.gyro_dps = filter_causal(lp, raw_gyro[s]);
     const SensorStream r = resample(st, ft);
-    for (int f = 0; f < out.frames; ++f) out.acc[static_cast<std::size_t>(f) * sites + s] = r.acc_g[static_cast<std::size_t>(f)].cast<float>();
+    for (int f = 0; f < out.frames; ++f) {
+      const std::size_t k = static_cast<std::size_t>(f) * sites + s;
+      out.acc[k] = r.acc_g[static_cast<std::size_t>(f)].cast<float>();
+      if (gyro) out.gyro[k] = (r.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
+    }
   }
   for (const auto& sp : spans) {
     StreamSegment seg;

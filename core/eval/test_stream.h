@@ -60,9 +60,13 @@ struct TestStream {
   double rate_hz = 60;
   int sites = 0;
   int frames = 0;
-  std::vector<Eigen::Vector3f> acc;  ///< frames * sites, g
+  std::vector<Eigen::Vector3f> acc;   ///< frames * sites, g
+  std::vector<Eigen::Vector3f> gyro;  ///< frames * sites, rad/s, when every test sensor has a gyroscope; else empty
   std::vector<StreamSegment> segments;
   const Eigen::Vector3f* frame(int t) const { return acc.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites); }
+  const Eigen::Vector3f* gyro_frame(int t) const {
+    return gyro.empty() ? nullptr : gyro.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites);
+  }
 };
 
 struct StreamParams {

@@ -33,14 +33,23 @@ class LocalSearch {
   virtual ~LocalSearch() = default;
   /// Starts at a node; -1: the first default ring's gateway, or the first alive clip.
   virtual void reset(int node = -1) = 0;
-  /// Takes one input frame (db.sensor_count() accelerations, g) and plays one frame.
-  virtual SearchStep step(const Eigen::Vector3f* input) = 0;
+  /// Takes one input frame (db.sensor_count() accelerations, g, and when the input has
+  /// gyroscopes as many angular rates, rad/s, in the same sensor frames) and plays one frame.
+  virtual SearchStep step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro = nullptr) = 0;
   virtual std::string_view mode() const = 0;
 };
 
 /// Names make_search accepts.
 const std::vector<std::string>& search_modes();
-/// Throws InvalidArgument for an unknown mode or a graph that does not fit the database.
-std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db);
+/// Parameters by name, as text ("hold" -> "10"); see MatchParams and SearchParams for the keys.
+using SearchSettings = std::vector<std::pair<std::string, std::string>>;
+/// Throws InvalidArgument for an unknown mode, key or value.
+void check_search_settings(std::string_view mode, const SearchSettings& settings);
+/// The keys a mode accepts.
+std::vector<std::string> search_setting_keys(std::string_view mode);
+/// Throws InvalidArgument for an unknown mode, an unknown key or a bad value, or a graph that
+/// does not fit the database.
+std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db,
+                                         const SearchSettings& settings = {});
 
 }  // namespace mg

@@ -68,8 +68,25 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   }
 
   if (!g_.rings.empty()) ring_node_ = g_.rings.front().nodes.front();
+  // Database windows that are still (acceleration RMS deviation under still_g) are rest.
+  moving_.assign(N, 1);
+  for (int j = 0; j < db_.frames; ++j) {
+    const int first = take_first_[static_cast<std::size_t>(j)];
+    double worst = 0;
+    for (int s = 0; s < S_; ++s) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int i = 0; i < W_; ++i) mean += db_.sensor(std::max(first, j - i), s).cast<double>();
+      mean /= W_;
+      double var = 0;
+      for (int i = 0; i < W_; ++i) var += (db_.sensor(std::max(first, j - i), s).cast<double>() - mean).squaredNorm();
+      worst = std::max(worst, var / W_);
+    }
+    moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
+  }
   diag_.assign(N, 0.0);
   history_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
+  history_gyro_ = history_;
+  db_gyro_ = params_.gyro_weight > 0 && db_.gyro_everywhere();
   reset();
 }
 
@@ -117,7 +134,7 @@ double MatchSearch::distance_at(int frame) const {
   return diag_[static_cast<std::size_t>(slot)] / (W_ * S_);
 }
 
-bool MatchSearch::input_still() const {
+bool MatchSearch::input_still(double limit_g) const {
   // RMS deviation of the last W input frames from their mean, per site, worst site.
   const int n = std::min(t_, W_);
   if (n < 2) return true;
@@ -130,7 +147,7 @@ bool MatchSearch::input_still() const {
     for (int i = 0; i < n; ++i) var += (history_[static_cast<std::size_t>(((t_ - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
     worst = std::max(worst, var / n);
   }
-  return worst < params_.still_g * params_.still_g;
+  return worst < limit_g * limit_g;
 }
 
 void MatchSearch::update_distances() {
@@ -139,9 +156,15 @@ void MatchSearch::update_distances() {
   auto in = [&](int u, int s) -> const Eigen::Vector3f& {
     return history_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
   };
+  auto rate = [&](int u, int s) -> const Eigen::Vector3f& {
+    return history_gyro_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
+  };
+  const double wg = params_.gyro_weight;
   auto term = [&](int u, int j) {
     double d = 0;
     for (int s = 0; s < S_; ++s) d += (in(u, s).cast<double>() - db_.sensor(j, s).cast<double>()).squaredNorm();
+    if (use_gyro_)
+      for (int s = 0; s < S_; ++s) d += wg * (rate(u, s).cast<double>() - db_.gyro(j, s).cast<double>()).squaredNorm();
     return d;
   };
   const int t = t_;  // the newest input frame's index
@@ -185,7 +208,7 @@ int MatchSearch::continue_way(int node) const {
   return -1;
 }
 
-SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
+SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro) {
   SearchStep out;
   out.threshold = params_.threshold;
   // Calibration: wait for the first still window (at most two seconds), then turn the input's
@@ -207,20 +230,32 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
       for (int s = 0; s < S_; ++s)
         tilt_[static_cast<std::size_t>(s)] = Eigen::Quaternionf::FromTwoVectors(mean[static_cast<std::size_t>(s)], rest_gravity_[static_cast<std::size_t>(s)]);
       // The frames taken so far count as calibrated too.
-      for (std::size_t k = 0; k < history_.size(); ++k) history_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_[k];
+      for (std::size_t k = 0; k < history_.size(); ++k) {
+        history_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_[k];
+        history_gyro_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_gyro_[k];
+      }
       calibrated_ = exact_next_ = true;
     } else if (n >= static_cast<int>(2 * db_.rate_hz)) {
       calibrated_ = true;  // never still: leave the input as it is
     }
   }
   const int ring = W_ + 1;
-  for (int s = 0; s < S_; ++s) history_[static_cast<std::size_t>((t_ % ring) * S_ + s)] = tilt_[static_cast<std::size_t>(s)] * input[s];
+  if (t_ == 0) use_gyro_ = db_gyro_ && gyro != nullptr;
+  for (int s = 0; s < S_; ++s) {
+    const auto k = static_cast<std::size_t>((t_ % ring) * S_ + s);
+    history_[k] = tilt_[static_cast<std::size_t>(s)] * input[s];
+    history_gyro_[k] = use_gyro_ && gyro ? Eigen::Vector3f(tilt_[static_cast<std::size_t>(s)] * gyro[s]) : Eigen::Vector3f::Zero();
+  }
   if (t_ == 0)  // the window before the first frame repeats it
     for (int u = 1; u < ring; ++u)
-      for (int s = 0; s < S_; ++s) history_[static_cast<std::size_t>(u * S_ + s)] = history_[static_cast<std::size_t>(s)];
+      for (int s = 0; s < S_; ++s) {
+        history_[static_cast<std::size_t>(u * S_ + s)] = history_[static_cast<std::size_t>(s)];
+        history_gyro_[static_cast<std::size_t>(u * S_ + s)] = history_gyro_[static_cast<std::size_t>(s)];
+      }
   update_distances();
   ++t_;
-  const bool still = input_still();
+  const bool still = input_still(params_.still_g);
+  const bool onset = !input_still(params_.onset_g);
   still_run_ = still ? still_run_ + 1 : 0;
 
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
@@ -235,6 +270,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
   const int from = playing < 0 ? c.to : params_.interrupt ? ring_node_ : -1;
   if (from >= 0 && calibrated_ && t_ >= W_) {
     std::vector<Best> best(static_cast<std::size_t>(classes_));
+    double rest = std::numeric_limits<double>::infinity();
     for (int e : ways_[static_cast<std::size_t>(from)]) {
       const auto& way = g_.edges[static_cast<std::size_t>(e)];
       if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
@@ -246,6 +282,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
           const int cls = frame_label_[static_cast<std::size_t>(f)];
           if (cls < 0) continue;
           const double d = distance_at(f);
+          if (!moving_[static_cast<std::size_t>(f)]) {  // a still stretch inside an action is rest
+            rest = std::min(rest, d);
+            continue;
+          }
           auto& b = best[static_cast<std::size_t>(cls)];
           if (d < b.d) b = {d, e, f};
         }
@@ -268,12 +308,12 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input) {
       out.best = b.way;
       // At rest: onset, threshold, margin over every other motion. During an action only another
       // motion can interrupt it, by the margin over the one playing, held longer.
-      double rival = playing < 0 ? d2 : best[static_cast<std::size_t>(playing)].d;
+      double rival = playing < 0 ? std::min(d2, rest) : best[static_cast<std::size_t>(playing)].d;
       // The user may be standing as the default pose does: rest is a rival too.
       if (playing < 0)
         for (const auto& r : g_.rings)
           for (int f = r.first; f < r.first + r.length; ++f) rival = std::min(rival, distance_at(f));
-      const bool confident = c1 != playing && !still && b.d < params_.threshold && b.d < params_.margin * rival;
+      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;

@@ -11,10 +11,14 @@
 //   out of the current node leads to, and enters the chain at the matched frame, so the avatar
 //   is where the user is instead of at the start of the clip;
 // - requires motion onset (the input window must not be still) and a label whose best match is
-//   under the threshold and clearly better than every other label's (`margin`) for `hold`
-//   consecutive frames: confidence with hysteresis, against flicker and false starts;
+//   under the threshold and clearly better than every other label's and than rest's (`margin`)
+//   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
+//   Rest is the default ring's frames and every still database window, wherever it lies (the
+//   still start of a take labelled with its action is still rest);
 // - returns to the default ring as soon as the input is still and the clip being played has
 //   ended its action, at the first node with a way into the ring;
+// - adds the angular rate (weighted, gyro_weight) to the distance when the database and the
+//   input both have gyroscopes;
 // - calibrates the sensor's tilt: the input's gravity direction while still is turned onto the
 //   database's gravity direction at the default pose (the rest pose the session starts in).
 //
@@ -33,21 +37,28 @@ namespace mg {
 struct MatchParams {
   double window_s = 0.4;     ///< input window matched
   double horizon_s = 6.0;    ///< how far into a destination chain a match may lie
-  double threshold = 0.12;   ///< on d = mean squared difference per frame and site, g^2
+  double threshold = 0.5;    ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
   double margin = 0.8;       ///< best label's d must be below margin x the next label's
-  int hold = 3;              ///< consecutive frames the same label must win
+  int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
   double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
+  double onset_g = 0.05;     ///< a motion may start only when the input window's RMS deviation reaches this, g
   double still_s = 0.25;     ///< input still this long ends an action
   bool align_gravity = false; ///< calibrate tilt on the first still input window
+  /// Weight of angular-rate differences, g^2 per (rad/s)^2, when both sides have gyroscopes
+  /// (0: accelerations only).
+  double gyro_weight = 0.05;
 };
 
 class MatchSearch final : public LocalSearch {
  public:
   MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params = {});
   void reset(int node = -1) override;
-  SearchStep step(const Eigen::Vector3f* input) override;
+  SearchStep step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro = nullptr) override;
+  /// The gyroscope term is in use: the database has measured rates at every frame and the
+  /// input gave rates with its first frame.
+  bool uses_gyro() const { return use_gyro_; }
   std::string_view mode() const override { return "match"; }
 
   /// d (as thresholded) of the current input window against the window ending at `frame`.
@@ -64,7 +75,7 @@ class MatchSearch final : public LocalSearch {
   int clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
   int clip_at(int node, int frame) const;  ///< clip of the chain from node that holds frame
   void update_distances();
-  bool input_still() const;
+  bool input_still(double limit_g) const;  ///< RMS deviation of the input window below limit_g
   void enter(int clip, int frame);
   void play_from_start();  ///< the first ring's gateway, else the first clip
   int way_to_rest(int node) const;
@@ -78,11 +89,14 @@ class MatchSearch final : public LocalSearch {
   std::vector<int> clip_out_;
   std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
   std::vector<int> frame_take_;
+  std::vector<std::uint8_t> moving_;  ///< per database frame: its window is not still
   int classes_ = 0;
   int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take
   std::vector<double> diag_;      ///< running window sums, slot (j - t) mod frames
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
+  std::vector<Eigen::Vector3f> history_gyro_;  ///< their angular rates, rad/s
+  bool db_gyro_ = false, use_gyro_ = false;
   int t_ = 0;                     ///< input frames taken
   std::vector<Eigen::Vector3f> rest_gravity_;  ///< database, per site
   std::vector<Eigen::Quaternionf> tilt_;        ///< per site

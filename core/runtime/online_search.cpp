@@ -67,7 +67,7 @@ double OnlineSearch::distance_to(int node) const {
   return d / csw;
 }
 
-SearchStep OnlineSearch::step(const Eigen::Vector3f* input) {
+SearchStep OnlineSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f* /*gyro*/) {
   const int S = db_.sensor_count(), csw = params_.csw;
   for (int s = 0; s < S; ++s) window_[static_cast<std::size_t>(head_) * S + s] = input[s];
   head_ = (head_ + 1) % csw;

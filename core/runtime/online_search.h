@@ -34,7 +34,8 @@ class OnlineSearch final : public LocalSearch {
   /// ring's gateway, or the first alive clip when there is no ring.
   void reset(int node = -1) override;
   /// Takes one input frame (db.sensor_count() vectors) and plays one frame.
-  SearchStep step(const Eigen::Vector3f* input) override;
+  /// The published search uses accelerations only; `gyro` is ignored.
+  SearchStep step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro = nullptr) override;
   std::string_view mode() const override { return "paper"; }
 
   /// d of the current input window against the start of the clip leaving `node`.

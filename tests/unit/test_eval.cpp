@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 #include <set>
 
 #include "core/base/error.h"
@@ -218,11 +219,11 @@ TEST(Evaluation, BothModesOnOneUtdSubjectAndOursIsBetter) {
   const EvalResult ours = run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0);
   EXPECT_EQ(paper.frames, p.stream.frames);
   // Measured on this subject (docs/evaluation-protocol.md): paper 0.69 accuracy with Type I 0.86,
-  // ours 1.00 with Type I 0.05 and a shorter lag. The bounds leave room for small changes.
+  // ours 1.00 with Type I 0 and a shorter lag. The bounds leave room for small changes.
   EXPECT_GE(ours.accuracy, 0.85);
   EXPECT_GT(ours.accuracy, paper.accuracy);
   EXPECT_LT(ours.type1_error, paper.type1_error);
-  EXPECT_LE(ours.type1_error, 0.1);
+  EXPECT_LE(ours.type1_error, 0.05);
   EXPECT_GT(ours.lag_median_s, 0);
   EXPECT_LT(ours.lag_median_s, 0.6);
   EXPECT_THROW(run_evaluation(p.graph, p.db, p.stream, "nonsense", kActions, 1.0), InvalidArgument);
@@ -238,29 +239,67 @@ TEST(Evaluation, TrainAndTestMustNotShareTakes) {
                InvalidArgument);
 }
 
-// The running window sums equal a direct computation, long after the last exact recomputation.
+// The running window sums equal a direct computation, long after the last exact recomputation,
+// with accelerations only and with the gyroscope term.
 TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
   MG_REQUIRE_SHARED_DATA();
   const Protocol& p = subject1();
-  MatchParams mp;
-  MatchSearch ms(p.graph, p.db, mp);
-  const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
-  std::vector<Eigen::Vector3f> seen;
-  for (int t = 0; t < p.stream.frames; ++t) {
-    ms.step(p.stream.frame(t));
-    seen.push_back(p.stream.frame(t)[0]);
-    if (t % 997 != 500 && t != p.stream.frames - 1) continue;
-    for (int f = 0; f < p.db.frames; f += 37) {
-      const int first = p.db.takes[static_cast<std::size_t>(p.db.take_of(f))].first;
-      long double d = 0;
-      for (int i = 0; i < W; ++i) {
-        const Eigen::Vector3f& u = seen[static_cast<std::size_t>(std::max(0, t - i))];
-        d += static_cast<long double>((u.cast<double>() - p.db.sensor(std::max(first, f - i), 0).cast<double>()).squaredNorm());
+  ASSERT_TRUE(p.db.gyro_everywhere());
+  ASSERT_FALSE(p.stream.gyro.empty());
+  for (const bool gyro : {false, true}) {
+    MatchParams mp;
+    MatchSearch ms(p.graph, p.db, mp);
+    const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
+    for (int t = 0; t < p.stream.frames; ++t) {
+      ms.step(p.stream.frame(t), gyro ? p.stream.gyro_frame(t) : nullptr);
+      if (t % 997 != 500 && t != p.stream.frames - 1) continue;
+      EXPECT_EQ(ms.uses_gyro(), gyro);
+      for (int f = 0; f < p.db.frames; f += 37) {
+        const int first = p.db.takes[static_cast<std::size_t>(p.db.take_of(f))].first;
+        long double d = 0;
+        for (int i = 0; i < W; ++i) {
+          const int u = std::max(0, t - i), j = std::max(first, f - i);
+          d += (p.stream.frame(u)[0].cast<double>() - p.db.sensor(j, 0).cast<double>()).squaredNorm();
+          if (gyro) d += mp.gyro_weight * (p.stream.gyro_frame(u)[0].cast<double>() - p.db.gyro(j, 0).cast<double>()).squaredNorm();
+        }
+        EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-9 * (1 + static_cast<double>(d))) << "t " << t << " frame " << f;
       }
-      EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-9 * (1 + static_cast<double>(d))) << "t " << t << " frame " << f;
     }
   }
   EXPECT_GT(p.stream.frames, 4096 + 500);  // past an exact recomputation
+}
+
+// The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
+TEST(Database, GyroscopeRatesInRadiansPerSecond) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  const auto& take = p.db.takes.front();
+  const auto csv = read_accel_csv(test::data_file("utd-mhad/" + take.name + ".accel.csv")).front();
+  ASSERT_TRUE(csv.has_gyro());
+  double db_mean = 0, csv_mean = 0;
+  for (int f = take.first; f < take.first + take.frames; ++f) db_mean += p.db.gyro(f, 0).norm() / take.frames;
+  for (const auto& g : csv.gyro_dps) csv_mean += g.norm() * std::numbers::pi / 180.0 / static_cast<double>(csv.gyro_dps.size());
+  EXPECT_GT(csv_mean, 0.5);  // a moving take, rad/s
+  EXPECT_NEAR(db_mean, csv_mean, 0.1 * csv_mean);
+}
+
+TEST(SearchSettings, ByNameWithCheckedValues) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  EXPECT_NO_THROW(make_search("match", p.graph, p.db, {{"hold", "5"}, {"interrupt", "off"}, {"gyro_weight", "0"}}));
+  EXPECT_NO_THROW(make_search("paper", p.graph, p.db, {{"csw", "20"}}));
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"hold", "2.5"}}), InvalidArgument);
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"threshold", "x"}}), InvalidArgument);
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"csw", "20"}}), InvalidArgument);
+  EXPECT_THROW(check_search_settings("paper", {{"interrupt", "1"}}), InvalidArgument);
+  EXPECT_NO_THROW(check_search_settings("match", {{"interrupt", "true"}}));
+  // A setting changes the walk: with the gyroscope term off, ours plays differently.
+  const EvalResult with = run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0);
+  Walk a, b;
+  run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0, &a);
+  run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0, &b, {{"gyro_weight", "0"}});
+  EXPECT_NE(a.frame, b.frame);
+  EXPECT_GT(with.accuracy, 0);
 }
 
 }  // namespace

@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""The UTD-MHAD reference protocol (docs/evaluation-protocol.md): same-subject runs for subjects
+1-6 and the cross-subject run, for a mode and settings; prints the tables the docs show.
+
+    tools/eval-utd.py [--mode match] [--set KEY=VALUE ...] [--split test|validation] [--seed N]
+
+--split validation trains on trial 1 and tests on trial 2 (used to choose the match settings);
+test (the protocol) trains on trials 1,2 and tests on trials 3,4.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+ACTIONS = "arm_curl,tennis_swing,tennis_serve,basketball_shoot,baseball_swing,bowling,boxing,throw"
+UNKNOWN = "draw_circle_cw,jog"
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(mgtool, manifest, train, test, mode, sets, seed):
+    cmd = [mgtool, "eval", "--manifest", manifest, "--train", train, "--test", test, "--actions", ACTIONS,
+           "--unknown", UNKNOWN, "--mode", mode, "--seed", str(seed), "--json"]
+    for s in sets:
+        cmd += ["--set", s]
+    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--mode", default="match")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--split", choices=["test", "validation"], default="test")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--mgtool", default=os.path.join(ROOT, "build/dev/app/mgtool/mgtool"))
+    ap.add_argument("--manifest", default=os.path.join(ROOT, "../shared/data/utd-mhad/manifest.csv"))
+    ap.add_argument("--no-cross", action="store_true")
+    a = ap.parse_args()
+    train, test = ("1,2", "3,4") if a.split == "test" else ("1", "2")
+    rs = [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, a.seed) for s in range(1, 7)]
+    mean = lambda xs: sum(xs) / len(xs)
+    print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}")
+    print("| action | CR | IR | NR |\n|---|---|---|---|")
+    for act in ACTIONS.split(","):
+        print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in rs]):.2f}" for k in ("cr", "ir", "nr")) + " |")
+    print("accuracy per subject: " + " ".join(f"{r['accuracy']:.2f}" for r in rs))
+    print("Type I per subject:   " + " ".join(f"{r['type1_error']:.2f}" for r in rs))
+    print(f"mean: accuracy {mean([r['accuracy'] for r in rs]):.3f}  Type I {mean([r['type1_error'] for r in rs]):.3f}  Type II "
+          + " / ".join(f"{u} {mean([r['type2_error'][u] for r in rs]):.2f}" for u in UNKNOWN.split(","))
+          + f"  lag median {mean([r['lag_s']['median'] for r in rs]):.2f} s  p90 {mean([r['lag_s']['p90'] for r in rs]):.2f} s"
+          + f"  search {mean([r['search_us_per_frame'] for r in rs]):.1f} us/frame")
+    if a.split == "test" and not a.no_cross:
+        x = run(a.mgtool, a.manifest, "subject=1,2,3,4", "subject=5,6", a.mode, a.set, a.seed)
+        print(f"cross-subject: accuracy {x['accuracy']:.3f}  Type I {x['type1_error']:.3f}  Type II "
+              + " / ".join(f"{u} {x['type2_error'][u]:.2f}" for u in UNKNOWN.split(","))
+              + f"  lag median {x['lag_s']['median']:.2f} s  p90 {x['lag_s']['p90']:.2f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
