@@ -50,6 +50,15 @@ const Setters<MatchParams>& match_setters() {
       {"onset_g", [](MatchParams& p, const std::string& k, const std::string& v) { p.onset_g = number(k, v); }},
       {"still_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.still_s = number(k, v); }},
       {"align_gravity", [](MatchParams& p, const std::string& k, const std::string& v) { p.align_gravity = flag(k, v); }},
+      {"tempi", [](MatchParams& p, const std::string& k, const std::string& v) {
+         p.tempi.clear();
+         std::size_t a = 0;
+         while (a <= v.size()) {
+           const std::size_t b = std::min(v.find(',', a), v.size());
+           p.tempi.push_back(number(k, v.substr(a, b - a)));
+           a = b + 1;
+         }
+       }},
       {"gyro_weight", [](MatchParams& p, const std::string& k, const std::string& v) { p.gyro_weight = number(k, v); }},
   };
   return s;

@@ -83,7 +83,36 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
     }
     moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
   }
-  diag_.assign(N, 0.0);
+  // The database's signals at every tempo: copy frame k of a take stands for its frame k x rate.
+  if (params_.tempi.empty()) throw InvalidArgument("at least one tempo is needed");
+  const bool gyro = db_.gyro_everywhere();
+  for (double r : params_.tempi) {
+    if (!(r >= 0.25 && r <= 4)) throw InvalidArgument("tempi must lie in [0.25, 4]");
+    Tempo c;
+    c.rate = r;
+    c.of_frame.assign(N, 0);
+    for (const auto& take : db_.takes) {
+      const int first = c.frames;
+      const int n = std::max(1, static_cast<int>(std::lround((take.frames - 1) / r)) + 1);
+      for (int k = 0; k < n; ++k) {
+        const double src = std::min<double>(k * r, take.frames - 1);
+        const int f0 = static_cast<int>(src), f1 = std::min(f0 + 1, take.frames - 1);
+        const float u = static_cast<float>(src - f0);
+        for (int s = 0; s < S_; ++s) {
+          const auto& a0 = db_.sensor(take.first + f0, s);
+          c.acc.push_back(a0 + u * (db_.sensor(take.first + f1, s) - a0));
+          c.gyro.push_back(gyro ? Eigen::Vector3f(db_.gyro(take.first + f0, s) + u * (db_.gyro(take.first + f1, s) - db_.gyro(take.first + f0, s)))
+                                : Eigen::Vector3f::Zero());
+        }
+        c.first.push_back(first);
+      }
+      for (int f = 0; f < take.frames; ++f)
+        c.of_frame[static_cast<std::size_t>(take.first + f)] = first + std::clamp(static_cast<int>(std::lround(f / r)), 0, n - 1);
+      c.frames += n;
+    }
+    c.diag.assign(static_cast<std::size_t>(c.frames), 0.0);
+    tempi_.push_back(std::move(c));
+  }
   history_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
   history_gyro_ = history_;
   db_gyro_ = params_.gyro_weight > 0 && db_.gyro_everywhere();
@@ -129,9 +158,13 @@ void MatchSearch::enter(int clip, int frame) {
 
 double MatchSearch::distance_at(int frame) const {
   if (t_ == 0 || frame < 0 || frame >= db_.frames) return std::numeric_limits<double>::infinity();
-  const int N = db_.frames;
-  const int slot = ((frame - (t_ - 1)) % N + N) % N;
-  return diag_[static_cast<std::size_t>(slot)] / (W_ * S_);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Tempo& c : tempi_) {
+    const int N = c.frames;
+    const int slot = ((c.of_frame[static_cast<std::size_t>(frame)] - (t_ - 1)) % N + N) % N;
+    best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
+  }
+  return best / (W_ * S_);
 }
 
 bool MatchSearch::input_still(double limit_g) const {
@@ -152,7 +185,7 @@ bool MatchSearch::input_still(double limit_g) const {
 
 void MatchSearch::update_distances() {
   // history_ slot of input frame u: u % (W + 1); frames before the first are the first.
-  const int N = db_.frames, ring = W_ + 1;
+  const int ring = W_ + 1;
   auto in = [&](int u, int s) -> const Eigen::Vector3f& {
     return history_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
   };
@@ -160,32 +193,38 @@ void MatchSearch::update_distances() {
     return history_gyro_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
   };
   const double wg = params_.gyro_weight;
-  auto term = [&](int u, int j) {
-    double d = 0;
-    for (int s = 0; s < S_; ++s) d += (in(u, s).cast<double>() - db_.sensor(j, s).cast<double>()).squaredNorm();
-    if (use_gyro_)
-      for (int s = 0; s < S_; ++s) d += wg * (rate(u, s).cast<double>() - db_.gyro(j, s).cast<double>()).squaredNorm();
-    return d;
-  };
   const int t = t_;  // the newest input frame's index
-  if (t % kExactEvery == 0 || exact_next_) {
-    exact_next_ = false;
-    for (int j = 0; j < N; ++j) {
+  const bool exact = t % kExactEvery == 0 || exact_next_;
+  exact_next_ = false;
+  for (Tempo& c : tempi_) {
+    const int N = c.frames;
+    auto term = [&](int u, int j) {
       double d = 0;
-      for (int i = 0; i < W_; ++i) d += term(t - i, std::max(j - i, take_first_[static_cast<std::size_t>(j)]));
-      diag_[static_cast<std::size_t>(((j - t) % N + N) % N)] = d;
+      for (int s = 0; s < S_; ++s)
+        d += (in(u, s).cast<double>() - c.acc[static_cast<std::size_t>(j * S_ + s)].cast<double>()).squaredNorm();
+      if (use_gyro_)
+        for (int s = 0; s < S_; ++s)
+          d += wg * (rate(u, s).cast<double>() - c.gyro[static_cast<std::size_t>(j * S_ + s)].cast<double>()).squaredNorm();
+      return d;
+    };
+    if (exact) {
+      for (int j = 0; j < N; ++j) {
+        double d = 0;
+        for (int i = 0; i < W_; ++i) d += term(t - i, std::max(j - i, c.first[static_cast<std::size_t>(j)]));
+        c.diag[static_cast<std::size_t>(((j - t) % N + N) % N)] = d;
+      }
+      continue;
     }
-    return;
-  }
-  int slot = ((0 - t) % N + N) % N;
-  for (int j = 0; j < N; ++j, slot = slot + 1 == N ? 0 : slot + 1) {
-    const int first = take_first_[static_cast<std::size_t>(j)];
-    double& d = diag_[static_cast<std::size_t>(slot)];
-    if (j == first) {
-      d = 0;
-      for (int i = 0; i < W_; ++i) d += term(t - i, first);
-    } else {
-      d += term(t, j) - term(t - W_, std::max(j - W_, first));
+    int slot = ((0 - t) % N + N) % N;
+    for (int j = 0; j < N; ++j, slot = slot + 1 == N ? 0 : slot + 1) {
+      const int first = c.first[static_cast<std::size_t>(j)];
+      double& d = c.diag[static_cast<std::size_t>(slot)];
+      if (j == first) {
+        d = 0;
+        for (int i = 0; i < W_; ++i) d += term(t - i, first);
+      } else {
+        d += term(t, j) - term(t - W_, std::max(j - W_, first));
+      }
     }
   }
 }

@@ -19,6 +19,8 @@
 //   ended its action, at the first node with a way into the ring;
 // - adds the angular rate (weighted, gyro_weight) to the distance when the database and the
 //   input both have gyroscopes;
+// - matches at several tempi (`tempi`): the database's signals resampled per take, each with its
+//   own running sums, a frame's distance the least over them;
 // - calibrates the sensor's tilt: the input's gravity direction while still is turned onto the
 //   database's gravity direction at the default pose (the rest pose the session starts in).
 //
@@ -49,6 +51,9 @@ struct MatchParams {
   /// Weight of angular-rate differences, g^2 per (rad/s)^2, when both sides have gyroscopes
   /// (0: accelerations only).
   double gyro_weight = 0.05;
+  /// Tempi the database is matched at (1: as recorded; 1.25: the user 25 % faster); a frame's
+  /// distance is the least over them.
+  std::vector<double> tempi{0.8, 1.0, 1.25};
 };
 
 class MatchSearch final : public LocalSearch {
@@ -93,7 +98,15 @@ class MatchSearch final : public LocalSearch {
   int classes_ = 0;
   int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take
-  std::vector<double> diag_;      ///< running window sums, slot (j - t) mod frames
+  struct Tempo {
+    double rate = 1;
+    int frames = 0;
+    std::vector<Eigen::Vector3f> acc, gyro;  ///< frames * sites
+    std::vector<int> first;     ///< per copy frame: first copy frame of its take
+    std::vector<int> of_frame;  ///< per database frame: its copy frame
+    std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
+  };
+  std::vector<Tempo> tempi_;     ///< the database's signals at each tempo
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
   std::vector<Eigen::Vector3f> history_gyro_;  ///< their angular rates, rad/s
   bool db_gyro_ = false, use_gyro_ = false;
