@@ -100,7 +100,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
         const float u = static_cast<float>(src - f0);
         for (int s = 0; s < S_; ++s) {
           const auto& a0 = db_.sensor(take.first + f0, s);
-          c.acc.push_back(a0 + u * (db_.sensor(take.first + f1, s) - a0));
+          c.acc_v.push_back(a0 + u * (db_.sensor(take.first + f1, s) - a0));
           c.gyro.push_back(gyro ? Eigen::Vector3f(db_.gyro(take.first + f0, s) + u * (db_.gyro(take.first + f1, s) - db_.gyro(take.first + f0, s)))
                                 : Eigen::Vector3f::Zero());
         }
@@ -111,12 +111,50 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
       c.frames += n;
     }
     c.diag.assign(static_cast<std::size_t>(c.frames), 0.0);
+    const float wg = static_cast<float>(std::sqrt(std::max(0.0, params_.gyro_weight)));
+    for (int k = 0; k < c.frames; ++k)
+      for (int s = 0; s < S_; ++s)
+        for (int x = 0; x < 3; ++x) c.acc.push_back(c.acc_v[static_cast<std::size_t>(k * S_ + s)][x]);
+    if (gyro)
+      for (int k = 0; k < c.frames; ++k) {
+        for (int s = 0; s < S_; ++s)
+          for (int x = 0; x < 3; ++x) c.full.push_back(c.acc_v[static_cast<std::size_t>(k * S_ + s)][x]);
+        for (int s = 0; s < S_; ++s)
+          for (int x = 0; x < 3; ++x) c.full.push_back(wg * c.gyro[static_cast<std::size_t>(k * S_ + s)][x]);
+      }
+    c.acc_v.clear();
+    c.gyro.clear();
     tempi_.push_back(std::move(c));
   }
   history_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
   history_gyro_ = history_;
+  hist_.assign(static_cast<std::size_t>(W_ + 1) * static_cast<std::size_t>(6 * S_), 0.f);
   db_gyro_ = params_.gyro_weight > 0 && db_.gyro_everywhere();
   reset();
+}
+
+const std::vector<MatchSearch::Candidate>& MatchSearch::candidates(int node) const {
+  const auto it = candidates_.find(node);
+  if (it != candidates_.end()) return it->second;
+  // The frames of the first horizon_s of every chain a way out of `node` leads to, each once
+  // (with the first way that reaches it).
+  std::vector<Candidate> out;
+  std::vector<char> seen_frame(static_cast<std::size_t>(db_.frames), 0);
+  for (int e : ways_[static_cast<std::size_t>(node)]) {
+    const auto& way = g_.edges[static_cast<std::size_t>(e)];
+    if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
+    int seen = 0;
+    for (int k = clip_leaving(way.to); k >= 0 && seen < H_; k = clip_leaving(g_.edges[static_cast<std::size_t>(k)].to)) {
+      const auto& ck = g_.edges[static_cast<std::size_t>(k)];
+      if (ck.ring) break;
+      for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen)
+        if (!seen_frame[static_cast<std::size_t>(f)]) {
+          seen_frame[static_cast<std::size_t>(f)] = 1;
+          out.push_back({f, e});
+        }
+    }
+  }
+  return candidates_.emplace(node, std::move(out)).first->second;
 }
 
 int MatchSearch::clip_at(int node, int frame) const {
@@ -183,47 +221,50 @@ bool MatchSearch::input_still(double limit_g) const {
   return worst < limit_g * limit_g;
 }
 
+void MatchSearch::store_input(int slot) {
+  // hist_ entry: accelerations, then sqrt(gyro_weight) x rates, so that a term is one sum of squares.
+  const float wg = static_cast<float>(std::sqrt(std::max(0.0, params_.gyro_weight)));
+  float* h = hist_.data() + static_cast<std::size_t>(slot) * static_cast<std::size_t>(6 * S_);
+  for (int s = 0; s < S_; ++s)
+    for (int a = 0; a < 3; ++a) {
+      h[3 * s + a] = history_[static_cast<std::size_t>(slot * S_ + s)][a];
+      h[3 * S_ + 3 * s + a] = wg * history_gyro_[static_cast<std::size_t>(slot * S_ + s)][a];
+    }
+}
+
+namespace {
+// Sum of squared differences of C floats (an input frame against a database frame).
+inline float term(const float* u, const float* s, int C) {
+  float d = 0;
+  for (int c = 0; c < C; ++c) {
+    const float x = u[c] - s[c];
+    d += x * x;
+  }
+  return d;
+}
+}  // namespace
+
 void MatchSearch::update_distances() {
-  // history_ slot of input frame u: u % (W + 1); frames before the first are the first.
-  const int ring = W_ + 1;
-  auto in = [&](int u, int s) -> const Eigen::Vector3f& {
-    return history_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
-  };
-  auto rate = [&](int u, int s) -> const Eigen::Vector3f& {
-    return history_gyro_[static_cast<std::size_t>((std::max(u, 0) % ring) * S_ + s)];
-  };
-  const double wg = params_.gyro_weight;
+  const int ring = W_ + 1, C = use_gyro_ ? 6 * S_ : 3 * S_;
+  auto in = [&](int u) { return hist_.data() + static_cast<std::size_t>(std::max(u, 0) % ring) * static_cast<std::size_t>(6 * S_); };
   const int t = t_;  // the newest input frame's index
   const bool exact = t % kExactEvery == 0 || exact_next_;
   exact_next_ = false;
+  const float* now = in(t);
+  const float* gone = in(t - W_);
   for (Tempo& c : tempi_) {
     const int N = c.frames;
-    auto term = [&](int u, int j) {
-      double d = 0;
-      for (int s = 0; s < S_; ++s)
-        d += (in(u, s).cast<double>() - c.acc[static_cast<std::size_t>(j * S_ + s)].cast<double>()).squaredNorm();
-      if (use_gyro_)
-        for (int s = 0; s < S_; ++s)
-          d += wg * (rate(u, s).cast<double>() - c.gyro[static_cast<std::size_t>(j * S_ + s)].cast<double>()).squaredNorm();
-      return d;
-    };
-    if (exact) {
-      for (int j = 0; j < N; ++j) {
-        double d = 0;
-        for (int i = 0; i < W_; ++i) d += term(t - i, std::max(j - i, c.first[static_cast<std::size_t>(j)]));
-        c.diag[static_cast<std::size_t>(((j - t) % N + N) % N)] = d;
-      }
-      continue;
-    }
+    const float* sig = use_gyro_ ? c.full.data() : c.acc.data();
+    auto at = [&](int j) { return sig + static_cast<std::size_t>(j) * static_cast<std::size_t>(C); };
     int slot = ((0 - t) % N + N) % N;
     for (int j = 0; j < N; ++j, slot = slot + 1 == N ? 0 : slot + 1) {
       const int first = c.first[static_cast<std::size_t>(j)];
       double& d = c.diag[static_cast<std::size_t>(slot)];
-      if (j == first) {
+      if (exact || j == first) {
         d = 0;
-        for (int i = 0; i < W_; ++i) d += term(t - i, first);
+        for (int i = 0; i < W_; ++i) d += term(in(t - i), at(std::max(j - i, first)), C);
       } else {
-        d += term(t, j) - term(t - W_, std::max(j - W_, first));
+        d += static_cast<double>(term(now, at(j), C)) - static_cast<double>(term(gone, at(std::max(j - W_, first)), C));
       }
     }
   }
@@ -273,6 +314,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         history_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_[k];
         history_gyro_[k] = tilt_[k % static_cast<std::size_t>(S_)] * history_gyro_[k];
       }
+      for (int u = 0; u <= W_; ++u) store_input(u);
       calibrated_ = exact_next_ = true;
     } else if (n >= static_cast<int>(2 * db_.rate_hz)) {
       calibrated_ = true;  // never still: leave the input as it is
@@ -285,12 +327,15 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     history_[k] = tilt_[static_cast<std::size_t>(s)] * input[s];
     history_gyro_[k] = use_gyro_ && gyro ? Eigen::Vector3f(tilt_[static_cast<std::size_t>(s)] * gyro[s]) : Eigen::Vector3f::Zero();
   }
+  store_input(t_ % ring);
   if (t_ == 0)  // the window before the first frame repeats it
-    for (int u = 1; u < ring; ++u)
+    for (int u = 1; u < ring; ++u) {
       for (int s = 0; s < S_; ++s) {
         history_[static_cast<std::size_t>(u * S_ + s)] = history_[static_cast<std::size_t>(s)];
         history_gyro_[static_cast<std::size_t>(u * S_ + s)] = history_gyro_[static_cast<std::size_t>(s)];
       }
+      store_input(u);
+    }
   update_distances();
   ++t_;
   const bool still = input_still(params_.still_g);
@@ -310,25 +355,17 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   if (from >= 0 && calibrated_ && t_ >= W_) {
     std::vector<Best> best(static_cast<std::size_t>(classes_));
     double rest = std::numeric_limits<double>::infinity();
-    for (int e : ways_[static_cast<std::size_t>(from)]) {
-      const auto& way = g_.edges[static_cast<std::size_t>(e)];
-      if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
-      int seen = 0;
-      for (int k = clip_leaving(way.to); k >= 0 && seen < H_; k = clip_leaving(g_.edges[static_cast<std::size_t>(k)].to)) {
-        const auto& ck = g_.edges[static_cast<std::size_t>(k)];
-        if (ck.ring) break;
-        for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen) {
-          const int cls = frame_label_[static_cast<std::size_t>(f)];
-          if (cls < 0) continue;
-          const double d = distance_at(f);
-          if (!moving_[static_cast<std::size_t>(f)]) {  // a still stretch inside an action is rest
-            rest = std::min(rest, d);
-            continue;
-          }
-          auto& b = best[static_cast<std::size_t>(cls)];
-          if (d < b.d) b = {d, e, f};
-        }
+    for (const Candidate& k : candidates(from)) {
+      const int f = k.frame;
+      const int cls = frame_label_[static_cast<std::size_t>(f)];
+      if (cls < 0) continue;
+      const double d = distance_at(f);
+      if (!moving_[static_cast<std::size_t>(f)]) {  // a still stretch inside an action is rest
+        rest = std::min(rest, d);
+        continue;
       }
+      auto& b = best[static_cast<std::size_t>(cls)];
+      if (d < b.d) b = {d, k.way, f};
     }
     int c1 = -1;
     double d2 = std::numeric_limits<double>::infinity();

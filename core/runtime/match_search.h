@@ -28,6 +28,7 @@
 // (the still starts and ends of takes) and ring frames are rest. With no labels, each take is
 // its own motion.
 #include <array>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -80,6 +81,12 @@ class MatchSearch final : public LocalSearch {
   int clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
   int clip_at(int node, int frame) const;  ///< clip of the chain from node that holds frame
   void update_distances();
+  void store_input(int slot);  ///< copies history slot into hist_
+  struct Candidate {
+    int frame, way;
+  };
+  const std::vector<Candidate>& candidates(int node) const;
+  mutable std::unordered_map<int, std::vector<Candidate>> candidates_;
   bool input_still(double limit_g) const;  ///< RMS deviation of the input window below limit_g
   void enter(int clip, int frame);
   void play_from_start();  ///< the first ring's gateway, else the first clip
@@ -101,7 +108,9 @@ class MatchSearch final : public LocalSearch {
   struct Tempo {
     double rate = 1;
     int frames = 0;
-    std::vector<Eigen::Vector3f> acc, gyro;  ///< frames * sites
+    std::vector<Eigen::Vector3f> acc_v, gyro;  ///< construction only
+    std::vector<float> acc;     ///< frames x (3 x sites): accelerations
+    std::vector<float> full;    ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
     std::vector<int> first;     ///< per copy frame: first copy frame of its take
     std::vector<int> of_frame;  ///< per database frame: its copy frame
     std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
@@ -109,6 +118,7 @@ class MatchSearch final : public LocalSearch {
   std::vector<Tempo> tempi_;     ///< the database's signals at each tempo
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
   std::vector<Eigen::Vector3f> history_gyro_;  ///< their angular rates, rad/s
+  std::vector<float> hist_;                    ///< the same as one float row per slot (store_input)
   bool db_gyro_ = false, use_gyro_ = false;
   int t_ = 0;                     ///< input frames taken
   std::vector<Eigen::Vector3f> rest_gravity_;  ///< database, per site

@@ -248,10 +248,15 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
   ASSERT_FALSE(p.stream.gyro.empty());
   for (const bool gyro : {false, true}) {
     MatchParams mp;
+    mp.tempi = {1.0};
     MatchSearch ms(p.graph, p.db, mp);
+    MatchParams warped = mp;  // matching at more tempi can only find closer windows
+    warped.tempi = {0.8, 1.0, 1.25};
+    MatchSearch mw(p.graph, p.db, warped);
     const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
     for (int t = 0; t < p.stream.frames; ++t) {
       ms.step(p.stream.frame(t), gyro ? p.stream.gyro_frame(t) : nullptr);
+      mw.step(p.stream.frame(t), gyro ? p.stream.gyro_frame(t) : nullptr);
       if (t % 997 != 500 && t != p.stream.frames - 1) continue;
       EXPECT_EQ(ms.uses_gyro(), gyro);
       for (int f = 0; f < p.db.frames; f += 37) {
@@ -262,7 +267,10 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
           d += (p.stream.frame(u)[0].cast<double>() - p.db.sensor(j, 0).cast<double>()).squaredNorm();
           if (gyro) d += mp.gyro_weight * (p.stream.gyro_frame(u)[0].cast<double>() - p.db.gyro(j, 0).cast<double>()).squaredNorm();
         }
-        EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-9 * (1 + static_cast<double>(d))) << "t " << t << " frame " << f;
+        // Terms are single precision (each within 1e-6 of the exact one); their running sums are
+        // double and drift-free (a term leaves the sum exactly as it entered).
+        EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-6 * (1e-3 + static_cast<double>(d / W))) << "t " << t << " frame " << f;
+        EXPECT_LE(mw.distance_at(f), ms.distance_at(f) + 1e-12);
       }
     }
   }
