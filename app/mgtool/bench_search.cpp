@@ -15,7 +15,9 @@
 #include "core/database/manifest.h"
 #include "core/graph/graph_build.h"
 #include "core/runtime/local_search.h"
+#include "core/demo/demo.h"
 #include "core/runtime/match_search.h"
+#include "core/runtime/synthesizer.h"
 
 namespace mgtool {
 namespace {
@@ -48,7 +50,7 @@ mg::Database search_database(const std::string& manifest, int frames) {
 }
 
 struct Cost {
-  double median = 0, p99 = 0;
+  double median = 0, p99 = 0, max = 0;
 };
 
 Cost time_steps(const std::function<void(int)>& step, int steps) {
@@ -59,7 +61,7 @@ Cost time_steps(const std::function<void(int)>& step, int steps) {
     step(t);
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
-  return {quantile(us, 0.5), quantile(us, 0.99)};
+  return {quantile(us, 0.5), quantile(us, 0.99), quantile(us, 1.0)};
 }
 
 }  // namespace
@@ -77,9 +79,15 @@ int bench_search(const SearchBenchArgs& a) {
     for (const auto& mode : mg::search_modes()) {
       auto search = mg::make_search(mode, built.graph, db);
       const Cost c = time_steps([&](int t) { search->step(input(t), rates(t)); }, a.steps);
-      row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}};
+      row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
     }
-    // Baseline: the same windows as `match`, summed directly at every frame for each input frame.
+    // Like for like with the baseline below: one tempo, accelerations only, incremental sums.
+    {
+      auto plain = mg::make_search("match", built.graph, db, {{"tempi", "1"}, {"gyro_weight", "0"}});
+      const Cost c = time_steps([&](int t) { plain->step(input(t), rates(t)); }, a.steps);
+      row["match_one_tempo_no_gyro"] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
+    }
+    // Baseline: the windows of that mode, summed directly at every frame for each input frame.
     const int W = static_cast<int>(std::lround(mg::MatchParams{}.window_s * db.rate_hz));
     std::vector<double> d(static_cast<std::size_t>(db.frames));
     volatile double sink = 0;  // keeps the baseline's sums from being optimised away
@@ -99,11 +107,39 @@ int bench_search(const SearchBenchArgs& a) {
         baseline_steps);
     row["gyro"] = db.gyro_everywhere();
     row["direct_matching"] = {{"median_us", base.median}, {"p99_us", base.p99}, {"steps", baseline_steps}};
-    row["match_speedup_over_direct"] = base.median / std::max(1e-9, row["match"]["median_us"].get<double>());
+    row["incremental_speedup"] = base.median / std::max(1e-9, row["match_one_tempo_no_gyro"]["median_us"].get<double>());
     rows.push_back(row);
+  }
+  // Synthesis: its cost per frame depends on the skeleton and the blends, not on the graph's size;
+  // measured on the demo performer (the real recordings here have no skeleton), driven by the
+  // match search with the performer's own sensor frames.
+  nlohmann::ordered_json synth_row;
+  {
+    std::vector<mg::Take> takes;
+    std::vector<mg::TakeEntry> entries;
+    for (auto& t : mg::demo::generate()) {
+      mg::TakeEntry e;
+      e.name = t.take.name;
+      e.labels = t.take.labels;
+      for (const auto& s : t.take.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {mg::SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0}});
+      entries.push_back(e);
+      takes.push_back(std::move(t.take));
+    }
+    const mg::Database db = mg::build_database(takes, entries, mg::DatabaseParams{});
+    const auto built = mg::build_motion_graph(db, mg::GraphParams{});
+    auto search = mg::make_search("match", built.graph, db);
+    std::vector<int> shown;
+    for (int f = 0; f < db.frames; ++f) shown.push_back(search->step(&db.sensor(f, 0)).frame);
+    mg::Synthesizer synth(db);
+    int jumps = 0;
+    for (std::size_t i = 1; i < shown.size(); ++i) jumps += shown[i] != shown[i - 1] + 1;
+    const Cost c = time_steps([&](int t) { synth.push(shown[static_cast<std::size_t>(t)]); }, static_cast<int>(shown.size()));
+    synth_row = {{"frames", db.frames}, {"joints", synth.skeleton().size()}, {"pushed", shown.size()}, {"discontinuities", jumps},
+                 {"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
   }
   nlohmann::ordered_json j;
   j["machine"] = machine_json();
+  j["synthesis"] = synth_row;
   j["manifest"] = a.manifest;
   j["steps"] = a.steps;
   j["frame_budget_us_60fps"] = 1e6 / 60;
@@ -113,12 +149,16 @@ int bench_search(const SearchBenchArgs& a) {
     return 0;
   }
   fmt::print("{}\n", j["machine"].dump());
-  fmt::print("{:>8} {:>6} {:>14} {:>14} {:>14} {:>14} {:>16}\n", "frames", "nodes", "paper med us", "paper p99 us", "match med us",
-             "match p99 us", "direct med us");
+  fmt::print("{:>8} {:>6} {:>13} {:>13} {:>13} {:>13} {:>15} {:>15}\n", "frames", "nodes", "paper med us", "paper p99 us",
+             "match med us", "match p99 us", "1-tempo med us", "direct med us");
   for (const auto& r : rows)
-    fmt::print("{:>8} {:>6} {:>14.2f} {:>14.2f} {:>14.1f} {:>14.1f} {:>16.0f}\n", r["frames"].get<int>(), r["nodes"].get<int>(),
+    fmt::print("{:>8} {:>6} {:>13.2f} {:>13.2f} {:>13.1f} {:>13.1f} {:>15.1f} {:>15.0f}\n", r["frames"].get<int>(), r["nodes"].get<int>(),
                r["paper"]["median_us"].get<double>(), r["paper"]["p99_us"].get<double>(), r["match"]["median_us"].get<double>(),
-               r["match"]["p99_us"].get<double>(), r["direct_matching"]["median_us"].get<double>());
+               r["match"]["p99_us"].get<double>(), r["match_one_tempo_no_gyro"]["median_us"].get<double>(),
+               r["direct_matching"]["median_us"].get<double>());
+  fmt::print("synthesis (demo performer, {} frames, {} joints, {} discontinuities): median {:.1f} us, p99 {:.1f} us, max {:.0f} us\n",
+             synth_row["frames"].get<int>(), synth_row["joints"].get<int>(), synth_row["discontinuities"].get<int>(),
+             synth_row["median_us"].get<double>(), synth_row["p99_us"].get<double>(), synth_row["max_us"].get<double>());
   fmt::print("one frame at 60 fps: {:.0f} us\n", 1e6 / 60);
   return 0;
 }

@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
 
 #include <fmt/format.h>
 
 #include "core/base/error.h"
-#include "core/sensors/filter.h"
-#include "core/sensors/resample.h"
+#include "core/sensors/live_input.h"
 
 namespace mg {
 
@@ -157,34 +155,24 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
   }
 
-  // Causal low-pass (the live path's filter) at the sensor rate, then to the stream rate.
-  const std::size_t n = raw[0].size();
-  std::vector<double> times(n);
-  for (std::size_t k = 0; k < n; ++k) times[k] = static_cast<double>(k) / rate;
-  const double cutoff = std::min(kDefaultCutoffHz, 0.45 * std::min(rate, params.rate_hz));
+  // As the live path sees it: causal low-pass at the sensor rate, then the stream rate.
+  std::vector<SensorStream> assembled(sites);
+  for (std::size_t s = 0; s < sites; ++s) {
+    auto& st = assembled[s];
+    st.name = takes.front().sensors[s].name;
+    st.rate_hz = rate;
+    st.times_s.resize(raw[s].size());
+    for (std::size_t k = 0; k < raw[s].size(); ++k) st.times_s[k] = static_cast<double>(k) / rate;
+    st.acc_g = std::move(raw[s]);
+    if (gyro) st.gyro_dps = std::move(raw_gyro[s]);
+  }
+  LiveFrames live = to_live_frames(assembled, params.rate_hz);
   TestStream out;
   out.rate_hz = params.rate_hz;
   out.sites = static_cast<int>(sites);
-  const double duration = static_cast<double>(n) / rate;
-  out.frames = static_cast<int>(std::floor(duration * params.rate_hz));
-  std::vector<double> ft(static_cast<std::size_t>(out.frames));
-  for (int f = 0; f < out.frames; ++f) ft[static_cast<std::size_t>(f)] = f / params.rate_hz;
-  out.acc.assign(static_cast<std::size_t>(out.frames) * sites, Eigen::Vector3f::Zero());
-  if (gyro) out.gyro.assign(out.acc.size(), Eigen::Vector3f::Zero());
-  const LowPass lp = butterworth_lowpass(cutoff, rate, kDefaultOrder);
-  for (std::size_t s = 0; s < sites; ++s) {
-    SensorStream st;
-    st.rate_hz = rate;
-    st.times_s = times;
-    st.acc_g = filter_causal(lp, raw[s]);
-    if (gyro) st.gyro_dps = filter_causal(lp, raw_gyro[s]);
-    const SensorStream r = resample(st, ft);
-    for (int f = 0; f < out.frames; ++f) {
-      const std::size_t k = static_cast<std::size_t>(f) * sites + s;
-      out.acc[k] = r.acc_g[static_cast<std::size_t>(f)].cast<float>();
-      if (gyro) out.gyro[k] = (r.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
-    }
-  }
+  out.frames = live.frames;
+  out.acc = std::move(live.acc);
+  out.gyro = std::move(live.gyro);
   for (const auto& sp : spans) {
     StreamSegment seg;
     seg.kind = sp.kind;

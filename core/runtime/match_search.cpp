@@ -198,8 +198,9 @@ double MatchSearch::distance_at(int frame) const {
   if (t_ == 0 || frame < 0 || frame >= db_.frames) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   for (const Tempo& c : tempi_) {
-    const int N = c.frames;
-    const int slot = ((c.of_frame[static_cast<std::size_t>(frame)] - (t_ - 1)) % N + N) % N;
+    // slot of copy frame k after the newest input t_ - 1: (k - (t_ - 1)) mod frames = k + c.base
+    int slot = c.of_frame[static_cast<std::size_t>(frame)] + c.base;
+    if (slot >= c.frames) slot -= c.frames;
     best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
   }
   return best / (W_ * S_);
@@ -254,6 +255,7 @@ void MatchSearch::update_distances() {
   const float* gone = in(t - W_);
   for (Tempo& c : tempi_) {
     const int N = c.frames;
+    c.base = ((0 - t) % N + N) % N;
     const float* sig = use_gyro_ ? c.full.data() : c.acc.data();
     auto at = [&](int j) { return sig + static_cast<std::size_t>(j) * static_cast<std::size_t>(C); };
     int slot = ((0 - t) % N + N) % N;

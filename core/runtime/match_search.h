@@ -114,6 +114,7 @@ class MatchSearch final : public LocalSearch {
     std::vector<int> first;     ///< per copy frame: first copy frame of its take
     std::vector<int> of_frame;  ///< per database frame: its copy frame
     std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
+    int base = 0;               ///< (-t) mod frames for the newest input t
   };
   std::vector<Tempo> tempi_;     ///< the database's signals at each tempo
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer

@@ -320,3 +320,51 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
+  const auto dir = mg::test::scratch_dir("mgtool_play");
+  const std::string proj = demo_project(dir);
+  const auto graph = dir / "demo.mggraph";
+  ASSERT_EQ(run("build " + proj + " -o " + graph.string()).status, 0);
+  const auto sensor = dir / "demo" / "demo_curl_right.accel.csv";
+  const auto bvh = dir / "out.bvh", walk = dir / "walk.json";
+  ToolRun r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + bvh.string() + " --walk " + walk.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto summary = nlohmann::json::parse(r.out);
+  // One output frame per input frame at the database rate.
+  const auto out = nlohmann::json::parse(run("info --json " + bvh.string()).out);
+  EXPECT_EQ(out["format"], "bvh");
+  EXPECT_EQ(out["frames"], summary["frames"]);
+  EXPECT_EQ(out["joints"], 21);
+  EXPECT_NEAR(out["rate_hz"].get<double>(), 60.0, 1e-6);
+  const auto w = nlohmann::json::parse(slurp(walk));
+  ASSERT_GT(w["walk"].size(), 3u);
+  double last = -1;
+  bool curl = false;
+  for (const auto& step : w["walk"]) {
+    for (const char* k : {"time_s", "clip", "from_node", "to_node", "frame", "take", "d_min", "threshold", "labels"}) EXPECT_TRUE(step.contains(k)) << k;
+    EXPECT_GT(step["time_s"].get<double>(), last);
+    last = step["time_s"].get<double>();
+    for (const auto& l : step["labels"]) curl = curl || l.get<std::string>().find("curl_right") != std::string::npos;
+  }
+  EXPECT_TRUE(curl) << "the performer's own right curls never played";
+  EXPECT_EQ(w["walk"].size(), summary["clips_entered"]);
+  // Found without --project (the project beside the graph records it); the paper mode too.
+  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "p.bvh").string() + " --mode paper");
+  EXPECT_EQ(r.status, 0) << r.out;
+  // Errors are one line and write nothing.
+  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "x.bvh").string() + " --set hold=x");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("hold"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.bvh"));
+  std::filesystem::copy_file(graph, dir / "alone.mggraph");
+  std::filesystem::create_directories(dir / "elsewhere");
+  std::filesystem::rename(dir / "alone.mggraph", dir / "elsewhere" / "alone.mggraph");
+  r = run("play " + (dir / "elsewhere" / "alone.mggraph").string() + " --sensor " + sensor.string() + " -o " + (dir / "y.bvh").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--project"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,134 @@
+// mgtool play: drive a motion graph with a recorded sensor stream, write the synthesized motion
+// as BVH and the walk as JSON.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/mgtool/commands.h"
+#include "core/base/error.h"
+#include "core/base/file.h"
+#include "core/database/database.h"
+#include "core/database/project.h"
+#include "core/graph/graph_file.h"
+#include "core/mocap/bvh.h"
+#include "core/runtime/local_search.h"
+#include "core/runtime/synthesizer.h"
+#include "core/sensors/accel_csv.h"
+#include "core/sensors/live_input.h"
+
+namespace mgtool {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PlayArgs {
+  std::string graph, project, sensor, site, out, walk, mode = "match";
+  std::vector<std::string> settings;
+  bool json = false;
+};
+
+// The project that records this graph: --project, else a .mgproj beside the graph whose graph
+// entry is this file.
+fs::path find_project(const PlayArgs& a) {
+  if (!a.project.empty()) return a.project;
+  const fs::path g = fs::absolute(a.graph).lexically_normal();
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(g.parent_path(), ec)) {
+    if (entry.path().extension() != ".mgproj") continue;
+    try {
+      const mg::Project p = mg::load_project(entry.path());
+      if (!p.graph.empty() && fs::absolute(p.graph).lexically_normal() == g) return entry.path();
+    } catch (const std::exception&) {
+      // not a project this graph belongs to
+    }
+  }
+  throw mg::InvalidArgument(fmt::format("{}: no project beside it records this graph; give it with --project", a.graph));
+}
+
+int play(const PlayArgs& a) {
+  mg::SearchSettings settings;
+  for (const auto& kv : a.settings) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw mg::InvalidArgument("--set " + kv + ": expected KEY=VALUE");
+    settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  mg::check_search_settings(a.mode, settings);
+  const mg::MotionGraph graph = mg::load_graph(a.graph);
+  const mg::Project project = mg::load_project(find_project(a));
+  const mg::Database db = mg::build_database(project);
+
+  // The recorded stream: one sensor per database site (by site or name; --site when the file
+  // has one sensor and the database one site of another name).
+  const auto sensors = mg::read_accel_csv(a.sensor);
+  std::vector<mg::SensorStream> streams;
+  for (const auto& site : db.sensor_sites) {
+    const mg::SensorStream* pick = nullptr;
+    for (const auto& s : sensors)
+      if (s.site == site || s.name == site || s.name.rfind(site, 0) == 0) pick = &s;
+    if (!pick && sensors.size() == 1 && db.sensor_sites.size() == 1 && (a.site.empty() || a.site == site)) pick = &sensors.front();
+    if (!pick) throw mg::InvalidArgument(fmt::format("{}: no sensor for the database's site '{}' (sensors: {})", a.sensor, site, sensors.size()));
+    streams.push_back(*pick);
+  }
+  const mg::LiveFrames input = mg::to_live_frames(streams, db.rate_hz);
+  auto search = mg::make_search(a.mode, graph, db, settings);
+  mg::Synthesizer synth(db);
+
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  int clip = -1, transitions = 0;
+  for (int t = 0; t < input.frames; ++t) {
+    const mg::SearchStep s = search->step(input.acc_at(t), input.gyro_at(t));
+    synth.push(s.frame);
+    if (s.clip != clip) {
+      const auto& e = graph.edges[static_cast<std::size_t>(s.clip)];
+      nlohmann::ordered_json row{{"time_s", t / db.rate_hz}, {"clip", s.clip}, {"from_node", e.from}, {"to_node", e.to},
+                                 {"frame", s.frame}, {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
+                                 {"labels", e.labels}, {"ring", e.ring}};
+      row["d_min"] = std::isfinite(s.d_min) ? nlohmann::ordered_json(s.d_min) : nlohmann::ordered_json(nullptr);
+      row["threshold"] = s.threshold;
+      steps.push_back(row);
+      clip = s.clip;
+    }
+    if (s.transition) {
+      ++transitions;
+      if (!steps.empty() && s.chosen >= 0) steps.back()["left_by"] = s.chosen;
+    }
+  }
+  mg::write_bvh(a.out, synth.skeleton(), synth.motion());
+  nlohmann::ordered_json summary{{"frames", input.frames},       {"rate_hz", db.rate_hz}, {"mode", a.mode},
+                                 {"clips_entered", steps.size()}, {"transitions", transitions}, {"bvh", a.out}};
+  if (!a.walk.empty()) {
+    nlohmann::ordered_json w = summary;
+    w["graph"] = a.graph;
+    w["sensor"] = a.sensor;
+    w["walk"] = steps;
+    mg::write_file_atomic(a.walk, w.dump(1) + "\n");
+    summary["walk"] = a.walk;
+  }
+  if (a.json) fmt::print("{}\n", summary.dump(2));
+  else fmt::print("{}: {} frames at {} Hz through {} clips ({} transitions), mode {}\n", a.out, input.frames, db.rate_hz, steps.size(), transitions, a.mode);
+  return 0;
+}
+
+}  // namespace
+
+Action add_play_command(CLI::App& app) {
+  auto a = std::make_shared<PlayArgs>();
+  CLI::App* p = app.add_subcommand("play", "Drive a motion graph with a recorded sensor stream; write the motion (BVH) and the walk");
+  p->add_option("GRAPH", a->graph, "motion graph (.mggraph)")->required()->check(CLI::ExistingFile);
+  p->add_option("--sensor", a->sensor, "accelerometer CSV (with gyroscope columns when there are)")->required()->check(CLI::ExistingFile);
+  p->add_option("--site", a->site, "database site the file's single sensor is worn at (when its name does not say)");
+  p->add_option("-o,--output", a->out, "BVH file to write")->required();
+  p->add_option("--walk", a->walk, "JSON file for the walk: each clip entered with its time, d_min and threshold");
+  p->add_option("--project", a->project, "the project the graph was built from (default: the one beside the graph that records it)")
+      ->check(CLI::ExistingFile);
+  p->add_option("--mode", a->mode, "search mode: match (ours, default) or paper")->check(CLI::IsMember(mg::search_modes()));
+  p->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable)");
+  p->add_flag("--json", a->json, "print a JSON summary");
+  return [a]() { return play(*a); };
+}
+
+}  // namespace mgtool
