@@ -1,5 +1,6 @@
 #include "core/demo/demo.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -316,12 +317,72 @@ std::vector<DemoTake> generate(const DemoOptions& o) {
   return out;
 }
 
+std::vector<DemoTake> split_repetitions(const DemoTake& d, double margin_s) {
+  const Take& t = d.take;
+  std::vector<DemoTake> out;
+  if (!t.motion || t.labels.empty()) return out;
+  const double rate = t.motion->rate_hz;
+  const int margin = static_cast<int>(std::lround(margin_s * rate));
+  for (std::size_t r = 0; r < t.labels.size(); ++r) {
+    const Label& l = t.labels[r];
+    const int before = r == 0 ? l.begin : (l.begin - t.labels[r - 1].end) / 2;
+    const int after = r + 1 == t.labels.size() ? t.motion->frames - l.end : (t.labels[r + 1].begin - l.end) / 2;
+    const int first = std::max(0, l.begin - std::min(margin, before));
+    const int last = std::min(t.motion->frames, l.end + std::min(margin, after));
+    DemoTake p;
+    p.sensor_offset_s = d.sensor_offset_s;
+    Take& c = p.take;
+    c.name = fmt::format("{}_r{}", t.name, r + 1);
+    c.format = t.format;
+    c.skeleton = t.skeleton;
+    Motion m(last - first, t.motion->joints, rate);
+    for (int f = first; f < last; ++f)
+      for (int j = 0; j < m.joints; ++j) {
+        m.rotation(f - first, j) = t.motion->rotation(f, j);
+        m.translation(f - first, j) = t.motion->translation(f, j);
+      }
+    c.motion = std::move(m);
+    // Sensor samples whose motion time (sensor time + offset) falls in the cut, on the cut's clock.
+    const double t0 = first / rate, t1 = last / rate;
+    for (const auto& s : t.sensors) {
+      SensorStream cs;
+      cs.name = s.name;
+      cs.site = s.site;
+      for (int i = 0; i < s.samples(); ++i) {
+        const double tm = s.times_s[static_cast<std::size_t>(i)] + d.sensor_offset_s;
+        if (tm < t0 || tm >= t1) continue;
+        cs.times_s.push_back(s.times_s[static_cast<std::size_t>(i)] - t0);
+        cs.acc_g.push_back(s.acc_g[static_cast<std::size_t>(i)]);
+      }
+      classify_sample_times(cs);
+      c.sensors.push_back(std::move(cs));
+    }
+    c.labels.push_back({l.name, l.begin - first, l.end - first});
+    c.metadata = t.metadata;
+    c.metadata["repetition"] = std::to_string(r + 1);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOptions& o) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw ParseError(dir.string(), {}, "cannot create the folder: " + ec.message());
-  std::string manifest = "take,action,motion,sensor,sensor_site,labels,performer,repetitions,true_offset_s\n";
-  for (const DemoTake& d : generate(o)) {
+  std::string manifest = o.split_repetitions ? "take,action,motion,sensor,sensor_site,labels,performer,repetition,true_offset_s\n"
+                                             : "take,action,motion,sensor,sensor_site,labels,performer,repetitions,true_offset_s\n";
+  std::vector<DemoTake> takes;
+  for (DemoTake& d : generate(o)) {
+    const bool held = d.take.metadata.at("repetitions") == "1" && d.take.labels.size() == 1 &&
+                      std::find(default_pose_names().begin(), default_pose_names().end(), d.take.labels.front().name) != default_pose_names().end();
+    if (!o.split_repetitions || held) {
+      if (o.split_repetitions) d.take.metadata["repetition"] = "0";
+      takes.push_back(std::move(d));
+    } else {
+      for (auto& r : split_repetitions(d)) takes.push_back(std::move(r));
+    }
+  }
+  for (const DemoTake& d : takes) {
     const Take& t = d.take;
     write_bvh(dir / (t.name + ".bvh"), *t.skeleton, *t.motion, 1.0);
     std::string csv = "time_s";
@@ -337,7 +398,7 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
     std::string labels;
     for (const Label& l : t.labels) labels += fmt::format("{}{}:{}-{}", labels.empty() ? "" : ";", l.name, l.begin, l.end);
     manifest += fmt::format("{},{},{}.bvh,{}.accel.csv,,{},{},{},{:.6f}\n", t.name, t.labels.front().name, t.name, t.name, labels,
-                            t.metadata.at("performer"), t.metadata.at("repetitions"), d.sensor_offset_s);
+                            t.metadata.at("performer"), t.metadata.at(o.split_repetitions ? "repetition" : "repetitions"), d.sensor_offset_s);
   }
   write_file_atomic(dir / "manifest.csv", manifest);
   return dir / "manifest.csv";

@@ -29,6 +29,10 @@ struct DemoOptions {
   int repetitions = 5;          ///< per action
   double motion_rate_hz = 60;   ///< of the written motion
   double sensor_rate_hz = 100;  ///< of the written sensors
+  /// write_demo: one take per repetition (with the still moments around it) instead of one per
+  /// action, and a `repetition` column (1..N; 0 for the default poses), so that repetitions can
+  /// be split into train and test (mgtool eval --train repetition=1,2,3).
+  bool split_repetitions = false;
 };
 
 struct DemoTake {
@@ -38,6 +42,9 @@ struct DemoTake {
 
 /// Generates every take (actions, then default poses).
 std::vector<DemoTake> generate(const DemoOptions& options = {});
+/// Each repetition of an action take as its own take: its frames and up to `margin_s` of the
+/// still moments on either side (never more than half the pause to the next repetition).
+std::vector<DemoTake> split_repetitions(const DemoTake& take, double margin_s = 0.4);
 
 /// Writes the demo as ordinary files into `dir`: one BVH and one accelerometer CSV per take and
 /// `manifest.csv` (take, action, motion, sensor, sensor_site, performer, repetitions,

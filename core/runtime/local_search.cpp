@@ -1,5 +1,6 @@
 #include "core/runtime/local_search.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -95,6 +96,25 @@ std::vector<std::string> keys_of(const Setters<P>& setters) {
 }
 
 }  // namespace
+
+GraphWays search_ways(const MotionGraph& g, const Database& db) {
+  if (db.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
+  int frames = 0;
+  for (const auto& t : g.takes) frames = std::max(frames, t.first + t.frames);
+  if (frames != db.frames || g.takes.size() != db.takes.size() || db.frames < 1)
+    throw InvalidArgument("the graph was not built from this database (takes or frames differ)");
+  GraphWays w;
+  w.ways.assign(g.nodes.size(), {});
+  w.clip_out.assign(g.nodes.size(), -1);
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    const auto& edge = g.edges[e];
+    if (!edge.alive() || !g.nodes[static_cast<std::size_t>(edge.from)].alive() || !g.nodes[static_cast<std::size_t>(edge.to)].alive())
+      continue;
+    if (edge.kind == EdgeKind::clip) w.clip_out[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
+    else w.ways[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
+  }
+  return w;
+}
 
 const std::vector<std::string>& search_modes() {
   static const std::vector<std::string> modes{"paper", "match"};

@@ -39,6 +39,16 @@ class LocalSearch {
   virtual std::string_view mode() const = 0;
 };
 
+/// What every mode needs of the graph: per node its alive clip out (or -1) and its alive other
+/// ways out (transitions and self loops).
+struct GraphWays {
+  std::vector<int> clip_out;
+  std::vector<std::vector<int>> ways;
+};
+/// Throws InvalidArgument when the graph was not built from this database or the database has
+/// no sensor frames to search with.
+GraphWays search_ways(const MotionGraph& graph, const Database& db);
+
 /// Names make_search accepts.
 const std::vector<std::string>& search_modes();
 /// Parameters by name, as text ("hold" -> "10"); see MatchParams and SearchParams for the keys.

@@ -15,25 +15,13 @@ constexpr int kExactEvery = 4096;  // steps between exact recomputations of the 
 MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params) : g_(graph), db_(db), params_(params) {
   if (params_.window_s <= 0 || params_.horizon_s <= 0) throw InvalidArgument("window and horizon must be positive");
   if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
-  if (db_.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
-  int frames = 0;
-  for (const auto& t : g_.takes) frames = std::max(frames, t.first + t.frames);
-  if (frames != db_.frames || g_.takes.size() != db_.takes.size() || db_.frames < 1)
-    throw InvalidArgument("the graph was not built from this database (takes or frames differ)");
+  GraphWays w = search_ways(g_, db_);
+  ways_ = std::move(w.ways);
+  clip_out_ = std::move(w.clip_out);
   W_ = std::max(1, static_cast<int>(std::lround(params_.window_s * db_.rate_hz)));
   H_ = std::max(1, static_cast<int>(std::lround(params_.horizon_s * db_.rate_hz)));
   S_ = db_.sensor_count();
   still_frames_ = std::max(1, static_cast<int>(std::lround(params_.still_s * db_.rate_hz)));
-
-  ways_.assign(g_.nodes.size(), {});
-  clip_out_.assign(g_.nodes.size(), -1);
-  for (std::size_t e = 0; e < g_.edges.size(); ++e) {
-    const auto& edge = g_.edges[e];
-    if (!edge.alive() || !g_.nodes[static_cast<std::size_t>(edge.from)].alive() || !g_.nodes[static_cast<std::size_t>(edge.to)].alive())
-      continue;
-    if (edge.kind == EdgeKind::clip) clip_out_[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
-    else ways_[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
-  }
 
   // Motion classes: the labels over frames, else the takes.
   const auto N = static_cast<std::size_t>(db_.frames);

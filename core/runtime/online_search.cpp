@@ -6,20 +6,9 @@ namespace mg {
 
 OnlineSearch::OnlineSearch(const MotionGraph& graph, const Database& db, SearchParams params) : g_(graph), db_(db), params_(params) {
   if (params_.csw < 1) throw InvalidArgument("the search window must be at least one frame");
-  if (db_.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
-  int frames = 0;
-  for (const auto& t : g_.takes) frames = std::max(frames, t.first + t.frames);
-  if (frames != db_.frames || g_.takes.size() != db_.takes.size())
-    throw InvalidArgument("the graph was not built from this database (takes or frames differ)");
-  ways_.assign(g_.nodes.size(), {});
-  clip_out_.assign(g_.nodes.size(), -1);
-  for (std::size_t e = 0; e < g_.edges.size(); ++e) {
-    const auto& edge = g_.edges[e];
-    if (!edge.alive() || !g_.nodes[static_cast<std::size_t>(edge.from)].alive() || !g_.nodes[static_cast<std::size_t>(edge.to)].alive())
-      continue;
-    if (edge.kind == EdgeKind::clip) clip_out_[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
-    else ways_[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
-  }
+  GraphWays w = search_ways(g_, db_);
+  ways_ = std::move(w.ways);
+  clip_out_ = std::move(w.clip_out);
   window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()), Eigen::Vector3f::Zero());
   reset();
 }

@@ -10,6 +10,7 @@
 #include "core/base/error.h"
 #include "core/eval/evaluation.h"
 #include "core/runtime/match_search.h"
+#include "core/demo/demo.h"
 #include "core/sensors/accel_csv.h"
 #include "tests/unit/support.h"
 
@@ -308,6 +309,45 @@ TEST(SearchSettings, ByNameWithCheckedValues) {
   run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0, &b, {{"gyro_weight", "0"}});
   EXPECT_NE(a.frame, b.frame);
   EXPECT_GT(with.accuracy, 0);
+}
+
+// The built-in demo performer under the same protocol, so that it runs without ../shared:
+// repetitions 1-3 train, 4-5 test, the golf swing held out as the unknown action.
+TEST(Evaluation, DemoPerformerUnderTheSameProtocol) {
+  const auto dir = test::scratch_dir("demo_eval");
+  demo::DemoOptions o;
+  o.split_repetitions = true;
+  const auto manifest = demo::write_demo(dir, o);
+  // Every repetition is its own take, still for a moment on both sides of its label.
+  int reps = 0;
+  for (const auto& row : read_manifest(manifest)) {
+    if (row.metadata.at("repetition") == "0") continue;
+    ++reps;
+    const Take t = import_manifest_row(row);
+    ASSERT_EQ(t.labels.size(), 1u) << row.take;
+    EXPECT_GE(t.labels.front().begin, 12) << row.take;
+    EXPECT_LE(t.labels.front().end, t.frames() - 12) << row.take;
+    EXPECT_EQ(t.sensors.size(), 2u);
+  }
+  EXPECT_EQ(reps, 45);
+  EvalOptions e;
+  for (const auto& a : demo::action_names())
+    if (a != "golf_swing") e.actions.push_back(a);
+  e.unknown = {"golf_swing"};
+  const Protocol p = prepare_protocol(manifest, parse_row_filter("repetition=1,2,3"), parse_row_filter("repetition=4,5"), e);
+  EXPECT_EQ(p.train_takes.size(), 24u);
+  EXPECT_EQ(p.test_takes.size(), 18u);
+  ASSERT_EQ(p.db.sensor_count(), 2);
+  const EvalResult paper = run_evaluation(p.graph, p.db, p.stream, "paper", e.actions, 1.0);
+  const EvalResult ours = run_evaluation(p.graph, p.db, p.stream, "match", e.actions, 1.0);
+  RecordProperty("paper_accuracy", std::to_string(paper.accuracy));
+  RecordProperty("match_accuracy", std::to_string(ours.accuracy));
+  // Measured: paper 0.75 with Type I 0.42, ours 1.00 with Type I 0 (docs/evaluation-protocol.md).
+  EXPECT_GE(ours.accuracy, 0.9);
+  EXPECT_GT(ours.accuracy, paper.accuracy);
+  EXPECT_LE(ours.type1_error, 0.05);
+  EXPECT_LT(ours.type1_error, paper.type1_error);
+  EXPECT_GT(ours.lag_median_s, 0);
 }
 
 }  // namespace
