@@ -16,7 +16,7 @@
 #include "core/graph/graph_file.h"
 #include "core/mocap/bvh.h"
 #include "core/runtime/local_search.h"
-#include "core/runtime/synthesizer.h"
+#include "core/runtime/playback.h"
 #include "core/sensors/accel_csv.h"
 #include "core/sensors/live_input.h"
 
@@ -61,30 +61,23 @@ int play(const PlayArgs& a) {
   const mg::Project project = mg::load_project(find_project(a));
   const mg::Database db = mg::build_database(project);
 
-  // The recorded stream: one sensor per database site (by site or name; --site when the file
-  // has one sensor and the database one site of another name).
-  const auto sensors = mg::read_accel_csv(a.sensor);
+  // The recorded stream: one sensor per database site.
   std::vector<mg::SensorStream> streams;
-  for (const auto& site : db.sensor_sites) {
-    const mg::SensorStream* pick = nullptr;
-    for (const auto& s : sensors)
-      if (s.site == site || s.name == site || s.name.rfind(site, 0) == 0) pick = &s;
-    if (!pick && sensors.size() == 1 && db.sensor_sites.size() == 1 && (a.site.empty() || a.site == site)) pick = &sensors.front();
-    if (!pick) throw mg::InvalidArgument(fmt::format("{}: no sensor for the database's site '{}' (sensors: {})", a.sensor, site, sensors.size()));
-    streams.push_back(*pick);
+  try {
+    streams = mg::streams_for_sites(mg::read_accel_csv(a.sensor), db.sensor_sites, a.site);
+  } catch (const mg::InvalidArgument& e) {
+    throw mg::InvalidArgument(a.sensor + ": " + e.what());
   }
   const mg::LiveFrames input = mg::to_live_frames(streams, db.rate_hz);
-  auto search = mg::make_search(a.mode, graph, db, settings);
-  mg::Synthesizer synth(db);
+  const mg::Playback played = mg::play_stream(graph, db, input, a.mode, settings);
 
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   int clip = -1, transitions = 0;
-  for (int t = 0; t < input.frames; ++t) {
-    const mg::SearchStep s = search->step(input.acc_at(t), input.gyro_at(t));
-    synth.push(s.frame);
+  for (std::size_t t = 0; t < played.walk.size(); ++t) {
+    const mg::PlayedFrame& s = played.walk[t];
     if (s.clip != clip) {
       const auto& e = graph.edges[static_cast<std::size_t>(s.clip)];
-      nlohmann::ordered_json row{{"time_s", t / db.rate_hz}, {"clip", s.clip}, {"from_node", e.from}, {"to_node", e.to},
+      nlohmann::ordered_json row{{"time_s", static_cast<double>(t) / db.rate_hz}, {"clip", s.clip}, {"from_node", e.from}, {"to_node", e.to},
                                  {"frame", s.frame}, {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
                                  {"labels", e.labels}, {"ring", e.ring}};
       row["d_min"] = std::isfinite(s.d_min) ? nlohmann::ordered_json(s.d_min) : nlohmann::ordered_json(nullptr);
@@ -92,12 +85,12 @@ int play(const PlayArgs& a) {
       steps.push_back(row);
       clip = s.clip;
     }
-    if (s.transition) {
+    if (s.left_by >= 0) {
       ++transitions;
-      if (!steps.empty() && s.chosen >= 0) steps.back()["left_by"] = s.chosen;
+      steps.back()["left_by"] = s.left_by;
     }
   }
-  mg::write_bvh(a.out, synth.skeleton(), synth.motion());
+  mg::write_bvh(a.out, *played.skeleton, *played.motion);
   nlohmann::ordered_json summary{{"frames", input.frames},       {"rate_hz", db.rate_hz}, {"mode", a.mode},
                                  {"clips_entered", steps.size()}, {"transitions", transitions}, {"bvh", a.out}};
   if (!a.walk.empty()) {
