@@ -25,7 +25,9 @@
 #include "editor/document/document.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/distance_view.h"
+#include "editor/jobs/playback_job.h"
 #include "editor/views/graph_view.h"
+#include "editor/views/playback_panel.h"
 #include "editor/jobs/load_take_job.h"
 #include "editor/views/signal_plot.h"
 #include "editor/viewport/take_scene.h"
@@ -86,16 +88,55 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   distance_dock->setObjectName(QStringLiteral("distance"));
   distance_dock->setWidget(distance_view_);
   addDockWidget(Qt::RightDockWidgetArea, distance_dock);
+  // Playback through the graph, beside the distance matrix.
+  playback_panel_ = new PlaybackPanel(this);
+  auto* playback_dock = new QDockWidget(tr("Playback"), this);
+  playback_dock->setObjectName(QStringLiteral("playback"));
+  playback_dock->setWidget(playback_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, playback_dock);
+  tabifyDockWidget(distance_dock, playback_dock);
+  distance_dock->raise();
+  playback_job_ = new PlaybackJob(this);
+  connect(playback_panel_, &PlaybackPanel::play_requested, this, [this](int take, const QString& mode) { start_playback(take, mode); });
+  connect(playback_panel_, &PlaybackPanel::cancel_requested, playback_job_, &PlaybackJob::cancel);
+  connect(playback_job_, &PlaybackJob::progress, this, [this](double f) { playback_panel_->set_busy(true, f); });
+  connect(playback_job_, &PlaybackJob::failed, this, [this](const QString& m) {
+    playback_panel_->set_busy(false);
+    playback_panel_->show_step(m);
+    statusBar()->showMessage(m);
+  });
+  connect(playback_job_, &PlaybackJob::finished, this, [this](std::shared_ptr<const Playback> p) {
+    playback_panel_->set_busy(false);
+    playback_ = std::move(p);
+    playback_edges_.clear();
+    for (const auto& f : playback_->walk)
+      if (playback_edges_.empty() || playback_edges_.back() != f.clip) playback_edges_.push_back(f.clip);
+    auto take = std::make_shared<Take>();
+    take->name = "playback";
+    take->format = "bvh";
+    take->skeleton = playback_->skeleton;
+    take->motion = playback_->motion;
+    playback_take_ = take;
+    current_take_ = -1;
+    show_take(take, tr("Playback through the graph"));
+    set_playing(true);
+  });
   // The graph views belong to projects: hidden until one is open.
   graph_dock->hide();
   distance_dock->hide();
-  connect(this, &MainWindow::project_opened, this, [graph_dock, distance_dock]() {
+  playback_dock->hide();
+  connect(this, &MainWindow::project_opened, this, [this, graph_dock, distance_dock, playback_dock]() {
     graph_dock->show();
     distance_dock->show();
+    playback_dock->show();
+    fill_playback_takes();
   });
   connect(doc_, &Document::graph_changed, this, &MainWindow::on_graph_changed);
   connect(doc_, &Document::graph_error, this, [this](const QString& m) { report_load_error(tr("Motion graph"), m); });
-  connect(doc_, &Document::database_ready, this, [this]() { statusBar()->showMessage(tr("Graph ready for editing")); });
+  connect(doc_, &Document::database_ready, this, [this]() {
+    statusBar()->showMessage(tr("Graph ready for editing"));
+    playback_panel_->set_ready(doc_->graph() && doc_->built().database);
+  });
   connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this, [this](int i, int j) { show_pair(i, j); });
   connect(graph_view_, &GraphView::node_selected, this, [this](int v) {
     const auto g = doc_->graph();
@@ -235,6 +276,7 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   statusBar()->showMessage(tr("%1: %2 frames at %3 Hz, %4").arg(title).arg(take_->frames())
                                .arg(take_->rate_hz(), 0, 'g', 4).arg(what));
   update_frame_label();
+  update_playback_step();
   viewport_->update();
   emit take_loaded();
 }
@@ -386,6 +428,7 @@ void MainWindow::graph_edit_failed(const QString& message) {
 
 void MainWindow::on_graph_changed() {
   graph_view_->set_graph(doc_->graph());
+  playback_panel_->set_ready(doc_->graph() && doc_->built().database);
   const auto& b = doc_->built();
   if (b.scan.get() != shown_scan_) {
     shown_scan_ = b.scan.get();
@@ -398,6 +441,58 @@ void MainWindow::on_graph_changed() {
     }
   }
   graph_view_->set_cursor(global_frame());
+}
+
+void MainWindow::fill_playback_takes() {
+  QStringList names;
+  std::vector<int> indices;
+  const Project& p = doc_->project();
+  for (std::size_t t = 0; t < p.takes.size(); ++t)
+    if (!p.takes[t].sensors.empty() || !p.takes[t].sensor.empty()) {
+      names << QString::fromStdString(p.takes[t].name);
+      indices.push_back(static_cast<int>(t));
+    }
+  playback_panel_->set_takes(names, indices);
+}
+
+bool MainWindow::start_playback(int take, const QString& mode) {
+  const auto graph = doc_->graph();
+  const auto db = doc_->built().database;
+  if (!graph || !db) {
+    statusBar()->showMessage(tr("Build the motion graph first (its database is needed to play through it)."));
+    return false;
+  }
+  if (playback_job_->running() || take < 0 || take >= static_cast<int>(doc_->project().takes.size())) return false;
+  set_playing(false);
+  playback_panel_->set_busy(true, 0);
+  playback_panel_->show_step(tr("Searching and synthesizing..."));
+  playback_job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, mode);
+  return true;
+}
+
+void MainWindow::update_playback_step() {
+  const bool on = playback_ && take_ && take_ == playback_take_;
+  if (!on) {
+    if (!graph_view_->walk().empty()) graph_view_->set_walk({});
+    return;
+  }
+  const auto g = doc_->graph();
+  const int i = std::clamp(scene_->frame(), 0, static_cast<int>(playback_->walk.size()) - 1);
+  const PlayedFrame& f = playback_->walk[static_cast<std::size_t>(i)];
+  graph_view_->set_walk(playback_edges_, f.clip);
+  graph_view_->set_cursor(f.frame);
+  QString labels;
+  if (g && f.clip >= 0 && f.clip < static_cast<int>(g->edges.size())) {
+    QStringList l;
+    for (const auto& name : g->edges[static_cast<std::size_t>(f.clip)].labels) l << QString::fromStdString(name);
+    labels = g->edges[static_cast<std::size_t>(f.clip)].ring ? tr("default pose") : l.join(QStringLiteral(", "));
+  }
+  playback_panel_->show_step(tr("clip %1 (%2)\nnode %3\nd_min %4   threshold %5")
+                                 .arg(f.clip)
+                                 .arg(labels.isEmpty() ? tr("no label") : labels)
+                                 .arg(f.node)
+                                 .arg(std::isfinite(f.d_min) ? QString::number(f.d_min, 'g', 3) : tr("none yet"))
+                                 .arg(f.threshold, 0, 'g', 3));
 }
 
 int MainWindow::global_frame() const {
@@ -481,6 +576,7 @@ void MainWindow::set_frame(int frame) {
   viewport_->update();
   if (take_->rate_hz() > 0) plot_->set_cursor(scene_->frame() / take_->rate_hz());
   graph_view_->set_cursor(global_frame());
+  update_playback_step();
 }
 
 void MainWindow::set_playing(bool on) {

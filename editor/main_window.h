@@ -7,6 +7,7 @@
 
 #include "core/database/project.h"
 #include "core/database/take.h"
+#include "core/runtime/playback.h"
 
 class QDockWidget;
 class QLabel;
@@ -22,6 +23,8 @@ class DistanceView;
 class Document;
 class GraphView;
 class LoadTakeJob;
+class PlaybackJob;
+class PlaybackPanel;
 class SignalPlot;
 class TakeScene;
 class VtkViewport;
@@ -52,6 +55,13 @@ class MainWindow : public QMainWindow {
   SignalPlot* signal_plot() const { return plot_; }
   GraphView* graph_view() const { return graph_view_; }
   DistanceView* distance_view() const { return distance_view_; }
+  PlaybackPanel* playback_panel() const { return playback_panel_; }
+  /// Plays project take `take`'s sensors through the graph with `mode` (in the background; the
+  /// synthesized motion then plays in the viewport). False with a status message when there is
+  /// no graph with its database yet or a playback is running.
+  bool start_playback(int take, const QString& mode);
+  /// The playback shown, or null.
+  const Playback* playback() const { return playback_.get(); }
   /// Opens the build dialog (not modal); returns it.
   BuildDialog* open_build_dialog();
   /// Shows the pair of windows starting at global frames i and j: the take of i at i, and both
@@ -81,6 +91,8 @@ class MainWindow : public QMainWindow {
   void on_graph_changed();
   void select_global_frame(int frame);
   void graph_edit_failed(const QString& message);
+  void fill_playback_takes();
+  void update_playback_step();
 
   VtkViewport* viewport_ = nullptr;
   std::unique_ptr<TakeScene> scene_;
@@ -102,6 +114,11 @@ class MainWindow : public QMainWindow {
   BuildDialog* build_dialog_ = nullptr;
   const void* shown_scan_ = nullptr;
   int current_take_ = -1, current_sensor_ = -1;
+  PlaybackPanel* playback_panel_ = nullptr;
+  PlaybackJob* playback_job_ = nullptr;
+  std::shared_ptr<const Playback> playback_;
+  std::shared_ptr<const Take> playback_take_;  ///< the synthesized motion, as shown
+  std::vector<int> playback_edges_;            ///< clips of the walk in order
 };
 
 }  // namespace mg::editor

@@ -232,6 +232,13 @@ void GraphView::paintEvent(QPaintEvent*) {
       if (!drawn(static_cast<int>(i))) continue;
       draw_edge(i);
     }
+  // A playback's walk, over the edges.
+  for (int w : walk_) {
+    if (w < 0 || w >= static_cast<int>(graph_->edges.size())) continue;
+    p.setPen(QPen(QColor(255, 150, 40), w == walk_current_ ? 4.0 : 2.0));
+    const auto pts = edge_polyline(w);
+    p.drawPolyline(pts.data(), static_cast<int>(pts.size()));
+  }
   // Nodes.
   for (std::size_t v = 0; v < graph_->nodes.size(); ++v) {
     const auto& n = graph_->nodes[v];
@@ -252,6 +259,12 @@ void GraphView::paintEvent(QPaintEvent*) {
       p.drawLine(QPointF(x, y - kLane / 2 + 2), QPointF(x, y + kLane / 2 - 2));
     }
   }
+}
+
+void GraphView::set_walk(std::vector<int> edges, int current) {
+  walk_ = std::move(edges);
+  walk_current_ = current;
+  update();
 }
 
 void GraphView::mousePressEvent(QMouseEvent* e) {

@@ -26,6 +26,11 @@ class GraphView : public QWidget {
   bool show_removed() const { return show_removed_; }
   /// The playback position (global database frame), drawn as a tick on its lane.
   void set_cursor(int frame);
+  /// Edges a playback went through (drawn over everything in orange, `current` thicker); empty
+  /// clears. Does not change the selection.
+  void set_walk(std::vector<int> edges, int current = -1);
+  const std::vector<int>& walk() const { return walk_; }
+  int walk_current() const { return walk_current_; }
 
   void select_node(int node, bool add = false);
   void select_edge(int edge);
@@ -60,6 +65,8 @@ class GraphView : public QWidget {
   bool event(QEvent*) override;
 
  private:
+  std::vector<int> walk_;  ///< edges a playback went through
+  int walk_current_ = -1;
   double lane_y(int take) const;
   double frame_x(int take, int frame) const;
   QPointF ring_position(int node) const;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QImage>
@@ -27,6 +28,8 @@
 #include "editor/views/graph_view.h"
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
+#include "editor/jobs/playback_job.h"
+#include "editor/views/playback_panel.h"
 #include "tests/unit/support.h"
 
 namespace mg::editor {
@@ -255,6 +258,65 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   EXPECT_FALSE(again.merge_nodes({0}, &error));
   EXPECT_FALSE(error.isEmpty());
   EXPECT_EQ(again.serialised_graph(), before_bad);
+}
+
+}  // namespace
+}  // namespace mg::editor
+
+namespace mg::editor {
+namespace {
+
+TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
+  Window win(graph_demo_project("ge_playback"));
+  PlaybackPanel* panel = win.w.playback_panel();
+  ASSERT_NE(panel, nullptr);
+  EXPECT_FALSE(panel->play()->isEnabled());  // no graph yet
+  EXPECT_FALSE(win.w.start_playback(0, QStringLiteral("match")));
+  win.build();
+  ASSERT_TRUE(panel->play()->isEnabled());
+  // Every demo take has sensors; choose the right curls.
+  const int row = panel->takes()->findText(QStringLiteral("demo_curl_right"));
+  ASSERT_GE(row, 0);
+  panel->takes()->setCurrentIndex(row);
+  QSignalSpy done(win.w.findChild<PlaybackJob*>(), &PlaybackJob::finished);
+  QTest::mouseClick(panel->play(), Qt::LeftButton);
+  ASSERT_TRUE(done.wait(60000));
+  const Playback* p = win.w.playback();
+  ASSERT_NE(p, nullptr);
+  ASSERT_NE(win.w.take(), nullptr);
+  EXPECT_EQ(win.w.take()->name, "playback");
+  EXPECT_EQ(win.w.take()->frames(), static_cast<int>(p->walk.size()));
+  EXPECT_GT(p->walk.size(), 300u);  // the take's seconds at 60 Hz
+  EXPECT_TRUE(win.w.playing());
+  win.w.set_playing(false);
+  // The frame on screen: its clip in the panel and highlighted in the graph view.
+  bool curled = false;
+  for (int k : {30, 200, 300}) {
+    win.w.set_frame(k);
+    const PlayedFrame& f = p->walk[static_cast<std::size_t>(k)];
+    EXPECT_EQ(win.w.graph_view()->walk_current(), f.clip);
+    EXPECT_TRUE(panel->step_text().contains(QStringLiteral("clip %1").arg(f.clip))) << panel->step_text().toStdString();
+    EXPECT_TRUE(panel->step_text().contains(QStringLiteral("threshold")));
+    curled = curled || panel->step_text().contains(QStringLiteral("curl_right"));
+  }
+  EXPECT_TRUE(curled);
+  EXPECT_GT(win.w.graph_view()->walk().size(), 2u);
+  // The avatar moves: the drawn joints differ between two frames.
+  win.w.set_frame(0);
+  const auto a = win.w.scene()->visible_points();
+  win.w.set_frame(120);
+  const auto b = win.w.scene()->visible_points();
+  ASSERT_EQ(a.size(), b.size());
+  double moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) moved = std::max(moved, (a[i] - b[i]).norm());
+  EXPECT_GT(moved, 0.05);
+  // Another take of the project clears the walk.
+  QSignalSpy loaded(&win.w, &MainWindow::take_loaded);
+  win.w.select(1, 0);
+  if (loaded.count() == 0) {
+    ASSERT_TRUE(loaded.wait(20000));
+  }
+  EXPECT_TRUE(win.w.graph_view()->walk().empty());
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+#pragma once
+// Playback through the graph: choose a recorded sensor take of the project and a search mode,
+// press Play; the avatar then moves through the graph in the viewport in real time and this
+// panel shows, for the frame on screen, the clip, the node it leads to, d_min and the threshold.
+#include <QWidget>
+
+class QComboBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+
+namespace mg::editor {
+
+class PlaybackPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit PlaybackPanel(QWidget* parent = nullptr);
+  /// Takes that can be played: their names and project indices.
+  void set_takes(const QStringList& names, const std::vector<int>& indices);
+  void set_ready(bool ready);  ///< a graph and its database are there
+  void set_busy(bool busy, double fraction = 0);
+  /// What the frame on screen is in the walk.
+  void show_step(const QString& text);
+  QComboBox* takes() const { return takes_; }
+  QComboBox* mode() const { return mode_; }
+  QPushButton* play() const { return play_; }
+  QString step_text() const;
+
+ signals:
+  void play_requested(int take, const QString& mode);
+  void cancel_requested();
+
+ private:
+  QComboBox* takes_;
+  QComboBox* mode_;
+  QPushButton* play_;
+  QProgressBar* bar_;
+  QLabel* step_;
+  std::vector<int> indices_;
+  bool ready_ = false, busy_ = false;
+};
+
+}  // namespace mg::editor
