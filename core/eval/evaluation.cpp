@@ -227,8 +227,17 @@ int choose_default_pose(const Database& db, const std::vector<int>& heads) {
 
 }  // namespace
 
-Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
-                          const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
+namespace {
+
+// A take the protocol may use: its columns (for the filters) and how to load it as a take with
+// its project entry.
+struct SourceRow {
+  ManifestRow row;
+  std::function<std::pair<Take, TakeEntry>()> load;
+};
+
+Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& where, const RowFilter& train, const RowFilter& test,
+                      const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
   auto report = [&](std::string_view stage, double f) {
     if (progress && !progress(stage, f)) throw Cancelled();
   };
@@ -237,44 +246,26 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
   const std::set<std::string> unknown(options.unknown.begin(), options.unknown.end());
   for (const auto& u : unknown)
     if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
-  const auto rows = read_manifest(manifest);
-  std::vector<const ManifestRow*> train_rows, test_rows;
-  for (const auto& row : rows) {
-    if (train.matches(row) && actions.count(row.action)) train_rows.push_back(&row);
-    if (test.matches(row) && (actions.count(row.action) || unknown.count(row.action))) test_rows.push_back(&row);
+  std::vector<const SourceRow*> train_rows, test_rows;
+  for (const auto& r : rows) {
+    if (train.matches(r.row) && actions.count(r.row.action)) train_rows.push_back(&r);
+    if (test.matches(r.row) && (actions.count(r.row.action) || unknown.count(r.row.action))) test_rows.push_back(&r);
   }
-  if (train_rows.empty()) throw InvalidArgument(fmt::format("{}: no row matches the train filter with one of the actions", manifest.string()));
-  if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no row matches the test filter with one of the actions", manifest.string()));
+  if (train_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
+  if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
   for (const auto* a : train_rows)
     for (const auto* b : test_rows)
-      if (a->take == b->take) throw InvalidArgument(fmt::format("take '{}' is in both the train and the test set", a->take));
-
-  auto import_row = [&](const ManifestRow& row) {
-    try {
-      return import_manifest_row(row);
-    } catch (const ParseError& err) {
-      throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
-    }
-  };
+      if (a->row.take == b->row.take) throw InvalidArgument(fmt::format("take '{}' is in both the train and the test set", a->row.take));
   Protocol p;
   // Train takes: import, synchronise, cut the labels to the motion.
   Project project;
   std::vector<Take> takes;
   for (std::size_t i = 0; i < train_rows.size(); ++i) {
     report("import", static_cast<double>(i) / static_cast<double>(train_rows.size() + test_rows.size()));
-    const ManifestRow& row = *train_rows[i];
-    Take t = import_row(row);
-    TakeEntry e;
-    e.name = row.take;
-    e.motion = std::filesystem::absolute(row.motion).lexically_normal();
-    if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
-    if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
-    e.metadata = row.metadata;
-    e.labels = t.labels;
-    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+    auto [t, e] = train_rows[i]->load();
     project.takes.push_back(std::move(e));
     takes.push_back(std::move(t));
-    p.train_takes.push_back(row.take);
+    p.train_takes.push_back(train_rows[i]->row.take);
   }
   report("synchronise", 0);
   synchronise_project(project, {}, false, 0, [&](std::size_t d, std::size_t n) {
@@ -319,8 +310,8 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
   std::vector<TestTake> tests;
   for (std::size_t i = 0; i < test_rows.size(); ++i) {
     report("import", static_cast<double>(train_rows.size() + i) / static_cast<double>(train_rows.size() + test_rows.size()));
-    const ManifestRow& row = *test_rows[i];
-    Take t = import_row(row);
+    const ManifestRow& row = test_rows[i]->row;
+    Take t = test_rows[i]->load().first;
     TestTake tt;
     tt.name = row.take;
     tt.label = row.action;
@@ -329,7 +320,7 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
       const auto it = std::find_if(t.sensors.begin(), t.sensors.end(), [&](const SensorStream& s) { return s.site == site; });
       if (it != t.sensors.end()) tt.sensors.push_back(*it);
       else if (t.sensors.size() == 1 && p.db.sensor_sites.size() == 1) tt.sensors.push_back(t.sensors.front());  // worn elsewhere: fed as is
-      else throw InvalidArgument(fmt::format("{}: test take '{}' has no sensor at site '{}'", manifest.string(), row.take, site));
+      else throw InvalidArgument(fmt::format("{}: test take '{}' has no sensor at site '{}'", where, row.take, site));
     }
     tests.push_back(std::move(tt));
     p.test_takes.push_back(row.take);
@@ -341,6 +332,51 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
   sp.still = options.still;
   p.stream = make_test_stream(tests, sp);
   return p;
+}
+
+}  // namespace
+
+Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
+                          const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
+  std::vector<SourceRow> rows;
+  for (auto& row : read_manifest(manifest)) {
+    SourceRow r;
+    r.row = row;
+    r.load = [row, manifest]() {
+      Take t;
+      try {
+        t = import_manifest_row(row);
+      } catch (const ParseError& err) {
+        throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
+      }
+      TakeEntry e;
+      e.name = row.take;
+      e.motion = std::filesystem::absolute(row.motion).lexically_normal();
+      if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
+      if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
+      e.metadata = row.metadata;
+      e.labels = t.labels;
+      for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+      return std::pair<Take, TakeEntry>(std::move(t), std::move(e));
+    };
+    rows.push_back(std::move(r));
+  }
+  return prepare_rows(rows, manifest.string(), train, test, options, progress);
+}
+
+Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,
+                          const std::function<bool(std::string_view, double)>& progress) {
+  std::vector<SourceRow> rows;
+  for (const auto& e : project.takes) {
+    SourceRow r;
+    r.row.take = e.name;
+    r.row.action = e.labels.empty() ? std::string() : e.labels.front().name;
+    r.row.metadata = e.metadata;
+    if (!e.sensors.empty()) r.row.sensor_site = e.sensors.front().site;
+    r.load = [e]() { return std::pair<Take, TakeEntry>(load_take(e), e); };
+    rows.push_back(std::move(r));
+  }
+  return prepare_rows(rows, project.path.empty() ? std::string("the project") : project.path.string(), train, test, options, progress);
 }
 
 }  // namespace mg

@@ -113,5 +113,9 @@ struct Protocol {
 /// to cancel (throws Cancelled).
 Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
                           const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress = {});
+/// The same on a project's takes: a take's columns are its metadata (the manifest's extra
+/// columns), `take` (its name) and `action` (its first label).
+Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,
+                          const std::function<bool(std::string_view, double)>& progress = {});
 
 }  // namespace mg

@@ -10,6 +10,7 @@
 #include "core/base/error.h"
 #include "core/eval/evaluation.h"
 #include "core/runtime/match_search.h"
+#include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "core/sensors/accel_csv.h"
 #include "tests/unit/support.h"
@@ -348,6 +349,14 @@ TEST(Evaluation, DemoPerformerUnderTheSameProtocol) {
   EXPECT_LE(ours.type1_error, 0.05);
   EXPECT_LT(ours.type1_error, paper.type1_error);
   EXPECT_GT(ours.lag_median_s, 0);
+  // The same protocol on the project made from the manifest (what the editor runs) gives the same.
+  const Protocol q = prepare_protocol(project_from_manifest(manifest), parse_row_filter("repetition=1,2,3"), parse_row_filter("repetition=4,5"), e);
+  EXPECT_EQ(q.train_takes, p.train_takes);
+  EXPECT_EQ(q.db.frames, p.db.frames);
+  const EvalResult again = run_evaluation(q.graph, q.db, q.stream, "match", e.actions, 1.0);
+  EXPECT_EQ(again.accuracy, ours.accuracy);
+  EXPECT_EQ(again.type1_error, ours.type1_error);
+  EXPECT_EQ(again.lag_median_s, ours.lag_median_s);
 }
 
 }  // namespace
