@@ -8,13 +8,13 @@ add_library(mg_editor STATIC
   viewport/take_scene.cpp viewport/take_scene.h
   jobs/load_take_job.cpp jobs/load_take_job.h
   document/document.cpp document/document.h
-  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/playback_job.cpp jobs/playback_job.h
+  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/playback_job.cpp jobs/playback_job.h jobs/evaluation_job.cpp jobs/evaluation_job.h
   views/signal_plot.cpp views/signal_plot.h views/distance_view.cpp views/distance_view.h
-  views/graph_view.cpp views/graph_view.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h
+  views/graph_view.cpp views/graph_view.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h views/evaluation_view.cpp views/evaluation_view.h
   main_window.cpp main_window.h)
 target_include_directories(mg_editor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mg_editor
-  PUBLIC mg_runtime mg_graph mg_database Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Concurrent ${VTK_LIBRARIES}
+  PUBLIC mg_eval mg_runtime mg_graph mg_database Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Concurrent ${VTK_LIBRARIES}
   PRIVATE mg_options)
 target_compile_definitions(mg_editor PUBLIC QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_NO_FOREACH
                                             QT_NO_URL_CAST_FROM_STRING QT_DISABLE_DEPRECATED_BEFORE=0x060000)

@@ -25,7 +25,9 @@
 #include "editor/document/document.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/distance_view.h"
+#include "editor/jobs/evaluation_job.h"
 #include "editor/jobs/playback_job.h"
+#include "editor/views/evaluation_view.h"
 #include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
 #include "editor/jobs/load_take_job.h"
@@ -121,15 +123,50 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     show_take(take, tr("Playback through the graph"));
     set_playing(true);
   });
+  // The evaluation report, beside them.
+  evaluation_view_ = new EvaluationView(this);
+  auto* evaluation_dock = new QDockWidget(tr("Evaluation"), this);
+  evaluation_dock->setObjectName(QStringLiteral("evaluation"));
+  evaluation_dock->setWidget(evaluation_view_);
+  addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
+  tabifyDockWidget(playback_dock, evaluation_dock);
+  distance_dock->raise();
+  evaluation_job_ = new EvaluationJob(this);
+  connect(evaluation_view_, &EvaluationView::run_requested, this, [this]() {
+    if (evaluation_job_->running()) return;
+    EvaluationRequest r;
+    r.train = evaluation_view_->train_filter();
+    r.test = evaluation_view_->test_filter();
+    r.options = evaluation_view_->options();
+    evaluation_view_->set_busy(true, tr("import"), 0);
+    evaluation_job_->start(doc_->project(), r);
+  });
+  connect(evaluation_view_, &EvaluationView::cancel_requested, evaluation_job_, &EvaluationJob::cancel);
+  connect(evaluation_job_, &EvaluationJob::progress, this, [this](const QString& stage, double f) { evaluation_view_->set_busy(true, stage, f); });
+  connect(evaluation_job_, &EvaluationJob::failed, this, [this](const QString& m) {
+    evaluation_view_->set_busy(false);
+    evaluation_view_->show_error(m);
+  });
+  connect(evaluation_job_, &EvaluationJob::finished, this, [this](std::shared_ptr<const EvalResult> r) {
+    evaluation_view_->set_busy(false);
+    evaluation_view_->show_result(std::move(r));
+  });
   // The graph views belong to projects: hidden until one is open.
   graph_dock->hide();
   distance_dock->hide();
   playback_dock->hide();
-  connect(this, &MainWindow::project_opened, this, [this, graph_dock, distance_dock, playback_dock]() {
+  evaluation_dock->hide();
+  connect(this, &MainWindow::project_opened, this, [this, graph_dock, distance_dock, playback_dock, evaluation_dock]() {
     graph_dock->show();
     distance_dock->show();
     playback_dock->show();
+    evaluation_dock->show();
     fill_playback_takes();
+    QStringList labels;
+    for (const auto& t : doc_->project().takes)
+      for (const auto& l : t.labels)
+        if (!labels.contains(QString::fromStdString(l.name))) labels << QString::fromStdString(l.name);
+    evaluation_view_->set_labels(labels);
   });
   connect(doc_, &Document::graph_changed, this, &MainWindow::on_graph_changed);
   connect(doc_, &Document::graph_error, this, [this](const QString& m) { report_load_error(tr("Motion graph"), m); });

@@ -7,6 +7,10 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QFile>
+#include <QLineEdit>
+#include <QTableWidget>
+#include <set>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QImage>
@@ -28,7 +32,9 @@
 #include "editor/views/graph_view.h"
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
+#include "editor/jobs/evaluation_job.h"
 #include "editor/jobs/playback_job.h"
+#include "editor/views/evaluation_view.h"
 #include "editor/views/playback_panel.h"
 #include "tests/unit/support.h"
 
@@ -317,6 +323,84 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
     ASSERT_TRUE(loaded.wait(20000));
   }
   EXPECT_TRUE(win.w.graph_view()->walk().empty());
+}
+
+}  // namespace
+}  // namespace mg::editor
+
+namespace mg::editor {
+namespace {
+
+TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
+  // The demo performer with one take per repetition, as a project.
+  const auto dir = test::scratch_dir("ge_eval");
+  demo::DemoOptions o;
+  o.split_repetitions = true;
+  o.repetitions = 3;
+  Project project = project_from_manifest(demo::write_demo(dir, o));
+  save_project(project, dir / "demo.mgproj");
+  Window win(QString::fromStdString((dir / "demo.mgproj").string()));
+  EvaluationView* view = win.w.evaluation_view();
+  ASSERT_NE(view, nullptr);
+  // The actions are prefilled from the project's labels; keep the ones with repetitions.
+  EXPECT_TRUE(view->actions_edit()->text().contains(QStringLiteral("curl_right")));
+  view->actions_edit()->setText(QStringLiteral("curl_right,curl_left,tennis_serve,basketball_shot"));
+  view->unknown_edit()->setText(QStringLiteral("golf_swing"));
+  view->train_edit()->setText(QStringLiteral("repetition=1,2"));
+  view->test_edit()->setText(QStringLiteral("repetition=3"));
+  QSignalSpy done(win.w.evaluation_job(), &EvaluationJob::finished);
+  QSignalSpy progress(win.w.evaluation_job(), &EvaluationJob::progress);
+  QTimer tick;
+  QElapsedTimer clock;
+  qint64 last = 0, worst = 0;
+  QObject::connect(&tick, &QTimer::timeout, [&]() {
+    worst = std::max(worst, clock.elapsed() - last);
+    last = clock.elapsed();
+  });
+  clock.start();
+  tick.start(5);
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  ASSERT_TRUE(done.wait(120000)) << view->summary().toStdString();
+  tick.stop();
+  EXPECT_GT(progress.count(), 2);
+  EXPECT_LT(worst, 400) << "GUI thread blocked for " << worst << " ms";
+  ASSERT_NE(view->result(), nullptr);
+  const EvalResult& r = *view->result();
+  EXPECT_EQ(view->action_table()->rowCount(), 4);
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("accuracy %1").arg(r.accuracy, 0, 'f', 3)));
+  // Confusion: one row per test label (4 actions + golf), cells adding up to the test takes.
+  EXPECT_EQ(view->confusion_table()->rowCount(), 5);
+  int total = 0;
+  for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
+    for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
+  EXPECT_EQ(total, 5);
+  // Exports.
+  const QString csv = QString::fromStdString((dir / "report.csv").string());
+  const QString png = QString::fromStdString((dir / "report.png").string());
+  QString error;
+  ASSERT_TRUE(view->export_csv(csv, &error)) << error.toStdString();
+  ASSERT_TRUE(view->export_png(png, &error)) << error.toStdString();
+  QFile f(csv);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  const QString text = QString::fromUtf8(f.readAll());
+  EXPECT_TRUE(text.startsWith(QStringLiteral("action,n,cr,ir,nr\n")));
+  EXPECT_TRUE(text.contains(QStringLiteral("curl_right,1,")));
+  EXPECT_TRUE(text.contains(QStringLiteral("accuracy,")));
+  EXPECT_TRUE(text.contains(QStringLiteral("confusion")));
+  const QImage image(png);
+  ASSERT_FALSE(image.isNull());
+  EXPECT_GT(image.width(), 200);
+  std::set<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 7)
+    for (int x = 0; x < image.width(); x += 7) colours.insert(image.pixel(x, y));
+  EXPECT_GT(colours.size(), 5u);  // text and tables, not a blank grab
+  // A bad filter is reported in the view, nothing else changes.
+  view->train_edit()->setText(QStringLiteral("repetition"));
+  QSignalSpy failed(win.w.evaluation_job(), &EvaluationJob::failed);
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("repetition")));
+  EXPECT_EQ(view->result(), &r);
 }
 
 }  // namespace

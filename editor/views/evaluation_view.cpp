@@ -1,0 +1,249 @@
+#include "editor/views/evaluation_view.h"
+
+#include <QComboBox>
+#include <QFile>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTextStream>
+#include <QVBoxLayout>
+#include <set>
+
+namespace mg::editor {
+
+namespace {
+
+std::vector<std::string> split_list(const QString& text) {
+  std::vector<std::string> out;
+  for (const QString& part : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+    const QString t = part.trimmed();
+    if (!t.isEmpty()) out.push_back(t.toStdString());
+  }
+  return out;
+}
+
+QTableWidgetItem* cell(const QString& text, Qt::Alignment align = Qt::AlignRight | Qt::AlignVCenter) {
+  auto* item = new QTableWidgetItem(text);
+  item->setTextAlignment(align);
+  item->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+  return item;
+}
+
+}  // namespace
+
+EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout();
+  train_ = new QLineEdit(this);
+  train_->setPlaceholderText(QStringLiteral("subject=1;trial=1,2"));
+  test_ = new QLineEdit(this);
+  test_->setPlaceholderText(QStringLiteral("subject=1;trial=3,4"));
+  actions_ = new QLineEdit(this);
+  unknown_ = new QLineEdit(this);
+  mode_ = new QComboBox(this);
+  mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
+  mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
+  form->addRow(tr("Train takes"), train_);
+  form->addRow(tr("Test takes"), test_);
+  form->addRow(tr("Actions"), actions_);
+  form->addRow(tr("Unknown actions"), unknown_);
+  form->addRow(tr("Search"), mode_);
+  layout->addLayout(form);
+  auto* buttons = new QHBoxLayout();
+  run_ = new QPushButton(tr("Run evaluation"), this);
+  csv_ = new QPushButton(tr("Export CSV..."), this);
+  png_ = new QPushButton(tr("Export PNG..."), this);
+  csv_->setEnabled(false);
+  png_->setEnabled(false);
+  buttons->addWidget(run_);
+  buttons->addStretch(1);
+  buttons->addWidget(csv_);
+  buttons->addWidget(png_);
+  layout->addLayout(buttons);
+  bar_ = new QProgressBar(this);
+  bar_->setRange(0, 100);
+  bar_->hide();
+  layout->addWidget(bar_);
+
+  report_ = new QWidget(this);
+  auto* rl = new QVBoxLayout(report_);
+  summary_ = new QLabel(tr("Choose the train and test takes (filters over the takes' columns), then Run."), report_);
+  summary_->setWordWrap(true);
+  summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  rl->addWidget(summary_);
+  table_ = new QTableWidget(0, 5, report_);
+  table_->setHorizontalHeaderLabels({tr("action"), tr("n"), tr("CR"), tr("IR"), tr("NR")});
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  rl->addWidget(table_, 1);
+  rl->addWidget(new QLabel(tr("Confusion: take's action (rows) against the action shown most (columns)"), report_));
+  confusion_ = new QTableWidget(0, 0, report_);
+  confusion_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  rl->addWidget(confusion_, 1);
+  layout->addWidget(report_, 1);
+
+  connect(run_, &QPushButton::clicked, this, [this]() { busy_ ? emit cancel_requested() : emit run_requested(); });
+  connect(csv_, &QPushButton::clicked, this, [this]() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export the evaluation as CSV"), QString(), tr("CSV (*.csv)"));
+    QString error;
+    if (!path.isEmpty() && !export_csv(path, &error)) show_error(error);
+  });
+  connect(png_, &QPushButton::clicked, this, [this]() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export the evaluation as PNG"), QString(), tr("PNG (*.png)"));
+    QString error;
+    if (!path.isEmpty() && !export_png(path, &error)) show_error(error);
+  });
+}
+
+void EvaluationView::set_labels(const QStringList& labels) { actions_->setText(labels.join(QStringLiteral(","))); }
+
+std::string EvaluationView::train_filter() const { return train_->text().trimmed().toStdString(); }
+std::string EvaluationView::test_filter() const { return test_->text().trimmed().toStdString(); }
+
+EvalOptions EvaluationView::options() const {
+  EvalOptions o;
+  o.actions = split_list(actions_->text());
+  o.unknown = split_list(unknown_->text());
+  o.mode = mode_->currentData().toString().toStdString();
+  return o;
+}
+
+void EvaluationView::set_busy(bool busy, const QString& stage, double fraction) {
+  busy_ = busy;
+  bar_->setVisible(busy);
+  bar_->setValue(static_cast<int>(100 * fraction));
+  bar_->setFormat(stage.isEmpty() ? QStringLiteral("%p %") : stage + QStringLiteral(" %p %"));
+  run_->setText(busy ? tr("Cancel") : tr("Run evaluation"));
+}
+
+void EvaluationView::show_error(const QString& message) { summary_->setText(message); }
+
+QString EvaluationView::summary() const { return summary_->text(); }
+
+void EvaluationView::show_result(std::shared_ptr<const EvalResult> result) {
+  result_ = std::move(result);
+  const EvalResult& r = *result_;
+  table_->setRowCount(static_cast<int>(r.actions.size()));
+  for (std::size_t i = 0; i < r.actions.size(); ++i) {
+    const auto& a = r.actions[i];
+    const int row = static_cast<int>(i);
+    table_->setItem(row, 0, cell(QString::fromStdString(a.action), Qt::AlignLeft | Qt::AlignVCenter));
+    table_->setItem(row, 1, cell(QString::number(a.n)));
+    table_->setItem(row, 2, cell(QString::number(a.cr, 'f', 2)));
+    table_->setItem(row, 3, cell(QString::number(a.ir, 'f', 2)));
+    table_->setItem(row, 4, cell(QString::number(a.nr, 'f', 2)));
+  }
+  QStringList type2;
+  for (const auto& [u, e] : r.type2_error) type2 << tr("%1 %2").arg(QString::fromStdString(u)).arg(e, 0, 'f', 2);
+  summary_->setText(tr("Mode %1: accuracy %2, Type I %3 (%4 rest segments), Type II %5, lag median %6 s, p90 %7 s, search %8 us/frame")
+                        .arg(QString::fromStdString(r.mode))
+                        .arg(r.accuracy, 0, 'f', 3)
+                        .arg(r.type1_error, 0, 'f', 3)
+                        .arg(r.rest_segments)
+                        .arg(type2.isEmpty() ? tr("not measured") : type2.join(QStringLiteral(", ")))
+                        .arg(r.lag_median_s, 0, 'f', 2)
+                        .arg(r.lag_p90_s, 0, 'f', 2)
+                        .arg(r.search_us_per_frame, 0, 'f', 1));
+  // Confusion: rows the takes' labels, columns every label shown plus "none".
+  std::vector<std::string> rows, cols;
+  std::set<std::string> seen;
+  for (const auto& [label, shown] : r.confusion) {
+    rows.push_back(label);
+    for (const auto& [s, n] : shown)
+      if (!s.empty() && seen.insert(s).second) cols.push_back(s);
+  }
+  cols.push_back({});
+  confusion_->clear();
+  confusion_->setRowCount(static_cast<int>(rows.size()));
+  confusion_->setColumnCount(static_cast<int>(cols.size()));
+  QStringList headers;
+  for (const auto& c : cols) headers << (c.empty() ? tr("none") : QString::fromStdString(c));
+  confusion_->setHorizontalHeaderLabels(headers);
+  QStringList vheaders;
+  for (const auto& rr : rows) vheaders << QString::fromStdString(rr);
+  confusion_->setVerticalHeaderLabels(vheaders);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& shown = r.confusion.at(rows[i]);
+    int total = 0;
+    for (const auto& [s, n] : shown) total += n;
+    for (std::size_t j = 0; j < cols.size(); ++j) {
+      const auto it = shown.find(cols[j]);
+      const int n = it == shown.end() ? 0 : it->second;
+      auto* item = cell(QString::number(n), Qt::AlignCenter);
+      const double f = total ? static_cast<double>(n) / total : 0;
+      const bool right = cols[j] == rows[i];
+      item->setBackground(n == 0 ? QColor(250, 250, 250) : right ? QColor::fromRgbF(1 - 0.6 * f, 1 - 0.2 * f, 1 - 0.6 * f) : QColor::fromRgbF(1, 1 - 0.6 * f, 1 - 0.6 * f));
+      confusion_->setItem(static_cast<int>(i), static_cast<int>(j), item);
+    }
+  }
+  csv_->setEnabled(true);
+  png_->setEnabled(true);
+}
+
+QString EvaluationView::csv() const {
+  QString out;
+  QTextStream s(&out);
+  if (!result_) return out;
+  const EvalResult& r = *result_;
+  s << "action,n,cr,ir,nr\n";
+  for (const auto& a : r.actions)
+    s << QString::fromStdString(a.action) << ',' << a.n << ',' << a.cr << ',' << a.ir << ',' << a.nr << '\n';
+  s << "\nmeasure,value\n";
+  s << "mode," << QString::fromStdString(r.mode) << '\n';
+  s << "accuracy," << r.accuracy << '\n' << "type1_error," << r.type1_error << '\n';
+  for (const auto& [u, e] : r.type2_error) s << "type2_error " << QString::fromStdString(u) << ',' << e << '\n';
+  s << "lag_median_s," << r.lag_median_s << '\n' << "lag_p90_s," << r.lag_p90_s << '\n';
+  s << "search_us_per_frame," << r.search_us_per_frame << '\n' << "frames," << r.frames << '\n';
+  s << "\nconfusion (take's action; action shown most)";
+  for (int j = 0; j < confusion_->columnCount(); ++j) s << ',' << confusion_->horizontalHeaderItem(j)->text();
+  s << '\n';
+  for (int i = 0; i < confusion_->rowCount(); ++i) {
+    s << confusion_->verticalHeaderItem(i)->text();
+    for (int j = 0; j < confusion_->columnCount(); ++j) s << ',' << confusion_->item(i, j)->text();
+    s << '\n';
+  }
+  return out;
+}
+
+bool EvaluationView::export_csv(const QString& path, QString* error) const {
+  QFile f(path);
+  if (!result_ || !f.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
+    if (error) *error = result_ ? tr("Cannot write %1: %2").arg(path, f.errorString()) : tr("Run an evaluation first.");
+    return false;
+  }
+  f.write(csv().toUtf8());
+  return true;
+}
+
+bool EvaluationView::export_png(const QString& path, QString* error) {
+  // The whole report, not the part the dock shows: tables at their full size for the grab.
+  auto full = [](QTableWidget* t) {
+    int w = t->verticalHeader()->isVisible() ? t->verticalHeader()->width() : 0, h = t->horizontalHeader()->height();
+    for (int j = 0; j < t->columnCount(); ++j) w += t->columnWidth(j);
+    for (int i = 0; i < t->rowCount(); ++i) h += t->rowHeight(i);
+    return QSize(w + 2 * t->frameWidth() + 2, h + 2 * t->frameWidth() + 2);
+  };
+  const QSize old = report_->size();
+  const QSize a = table_->minimumSize(), b = confusion_->minimumSize();
+  table_->setMinimumSize(full(table_));
+  confusion_->setMinimumSize(full(confusion_));
+  report_->resize(report_->sizeHint().expandedTo(QSize(std::max(full(table_).width(), full(confusion_).width()) + 24, 0)));
+  report_->layout()->activate();
+  const QPixmap shot = report_->grab();
+  table_->setMinimumSize(a);
+  confusion_->setMinimumSize(b);
+  report_->resize(old);
+  if (!result_ || !shot.save(path, "PNG")) {
+    if (error) *error = result_ ? tr("Cannot write %1").arg(path) : tr("Run an evaluation first.");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace mg::editor
