@@ -8,7 +8,7 @@ add_library(mg_editor STATIC
   viewport/take_scene.cpp viewport/take_scene.h
   jobs/load_take_job.cpp jobs/load_take_job.h
   document/document.cpp document/document.h
-  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/playback_job.cpp jobs/playback_job.h jobs/evaluation_job.cpp jobs/evaluation_job.h
+  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/playback_job.cpp jobs/playback_job.h jobs/evaluation_job.cpp jobs/evaluation_job.h jobs/background.h
   views/signal_plot.cpp views/signal_plot.h views/distance_view.cpp views/distance_view.h
   views/graph_view.cpp views/graph_view.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h views/evaluation_view.cpp views/evaluation_view.h
   main_window.cpp main_window.h)

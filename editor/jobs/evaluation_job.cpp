@@ -1,8 +1,6 @@
 #include "editor/jobs/evaluation_job.h"
 
-#include <QtConcurrent/QtConcurrentRun>
-
-#include "core/base/error.h"
+#include "editor/jobs/background.h"
 
 namespace mg::editor {
 
@@ -17,33 +15,25 @@ void EvaluationJob::start(const Project& project, const EvaluationRequest& reque
   if (running_) return;
   running_ = true;
   cancel_ = false;
-  future_ = QtConcurrent::run([this, project, request]() {
-    std::shared_ptr<const EvalResult> result;
-    QString error;
-    try {
-      auto report = [this](std::string_view stage, double f) {
-        const QString s = QString::fromUtf8(stage.data(), static_cast<qsizetype>(stage.size()));
-        QMetaObject::invokeMethod(this, [this, s, f]() { emit progress(s, f); }, Qt::QueuedConnection);
-        return !cancel_;
-      };
-      const Protocol p = prepare_protocol(project, parse_row_filter(request.train), parse_row_filter(request.test), request.options, report);
-      report("search", 0);
-      result = std::make_shared<const EvalResult>(run_evaluation(p.graph, p.db, p.stream, request.options.mode, request.options.actions,
+  future_ = run_in_background<EvalResult>(
+      this,
+      [this, project, request]() {
+        auto report = [this](std::string_view stage, double f) {
+          const QString s = QString::fromUtf8(stage.data(), static_cast<qsizetype>(stage.size()));
+          QMetaObject::invokeMethod(this, [this, s, f]() { emit progress(s, f); }, Qt::QueuedConnection);
+          return !cancel_;
+        };
+        const Protocol p = prepare_protocol(project, parse_row_filter(request.train), parse_row_filter(request.test), request.options, report);
+        report("search", 0);
+        return std::make_shared<const EvalResult>(run_evaluation(p.graph, p.db, p.stream, request.options.mode, request.options.actions,
                                                                  request.options.grace_s, nullptr, request.options.settings));
-    } catch (const Cancelled&) {
-      error = tr("Evaluation cancelled");
-    } catch (const std::exception& e) {
-      error = QString::fromStdString(e.what());
-    }
-    QMetaObject::invokeMethod(
-        this,
-        [this, result, error]() {
-          running_ = false;
-          if (result) emit finished(result);
-          else emit failed(error);
-        },
-        Qt::QueuedConnection);
-  });
+      },
+      tr("Evaluation cancelled"),
+      [this](std::shared_ptr<const EvalResult> result, QString error) {
+        running_ = false;
+        if (result) emit finished(result);
+        else emit failed(error);
+      });
 }
 
 }  // namespace mg::editor
