@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QScrollArea>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
@@ -36,6 +37,17 @@
 #include "editor/viewport/vtk_viewport.h"
 
 namespace mg::editor {
+
+namespace {
+// A panel in a scroll area: a narrow window or dock scrolls it instead of growing to fit it.
+QWidget* scrolled(QWidget* panel) {
+  auto* area = new QScrollArea();
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  area->setWidget(panel);
+  return area;
+}
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(tr("Motion Graph Studio"));
@@ -94,7 +106,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   playback_panel_ = new PlaybackPanel(this);
   auto* playback_dock = new QDockWidget(tr("Playback"), this);
   playback_dock->setObjectName(QStringLiteral("playback"));
-  playback_dock->setWidget(playback_panel_);
+  playback_dock->setWidget(scrolled(playback_panel_));
   addDockWidget(Qt::RightDockWidgetArea, playback_dock);
   tabifyDockWidget(distance_dock, playback_dock);
   distance_dock->raise();
@@ -127,7 +139,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   evaluation_view_ = new EvaluationView(this);
   auto* evaluation_dock = new QDockWidget(tr("Evaluation"), this);
   evaluation_dock->setObjectName(QStringLiteral("evaluation"));
-  evaluation_dock->setWidget(evaluation_view_);
+  evaluation_dock->setWidget(scrolled(evaluation_view_));
   addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
   tabifyDockWidget(playback_dock, evaluation_dock);
   distance_dock->raise();
