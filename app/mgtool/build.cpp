@@ -29,7 +29,7 @@ struct BuildArgs {
   std::string project, out, threshold, joints;
   std::vector<std::string> default_poses;
   int window = 10;
-  bool json = false, per_label = false, keep_project = false;
+  bool json = false, per_label = false, largest_only = false, keep_project = false;
   int i = 0, j = 0;
 };
 
@@ -82,7 +82,7 @@ int build(const BuildArgs& a) {
 
   mg::GraphParams gp;
   gp.window = a.window;
-  gp.prune_per_label = a.per_label;
+  gp.prune_per_label = !a.largest_only || a.per_label;
   if (!a.threshold.empty()) {
     const bool quantile = a.threshold.back() == '%';
     const auto v = mg::text::to_double(quantile ? a.threshold.substr(0, a.threshold.size() - 1) : a.threshold);
@@ -209,7 +209,8 @@ Action add_build_commands(CLI::App& app) {
   b->add_option("--threshold", a->threshold, "candidate threshold: a distance D, or P% for the P % quantile of all pairs (default 5%)");
   b->add_option("--joints", a->joints, "comma-separated joints or markers of the distance (default: all the takes share)");
   b->add_option("--default-pose", a->default_poses, "TAKE:FRAME or TAKE:SECONDSs (repeatable; default: picked from still frames)");
-  b->add_flag("--per-label", a->per_label, "also keep the largest strongly connected part holding each label");
+  b->add_flag("--per-label", a->per_label, "also keep the largest strongly connected part holding each label (the default)");
+  b->add_flag("--largest-only", a->largest_only, "keep only the largest strongly connected part (Kovar's rule)");
   b->add_flag("--keep-project", a->keep_project, "do not record the graph in the project");
   b->add_flag("--json", a->json, "print JSON");
   CLI::App* d = app.add_subcommand("distance", "Distance of two global frames' windows, with the alignment and both point clouds");

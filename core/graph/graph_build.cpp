@@ -609,13 +609,26 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   const int gateway = ring.nodes[0];
   transition(ring.nodes.back(), gateway, ring.first + L - 1, ring.first - k, true);  // closes the ring
 
-  // In: every clip whose last frame is close to the pose gets a jump to the gateway.
-  std::set<int> entered;
+  // In: every clip whose last frame is close to the pose gets a jump to the gateway; a take none
+  // of whose clips ends close gets one from the clip end closest to the pose (so that every
+  // motion can return to rest; the blend bridges the difference).
+  std::set<int> entered, back;
   const std::size_t edges_now = g.edges.size();
+  std::map<int, std::pair<float, std::size_t>> closest_end;  // take -> (distance, clip)
   for (std::size_t i = 0; i < edges_now; ++i) {
     const auto e = g.edges[i];
     if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.nodes[static_cast<std::size_t>(e.to)].alive()) continue;
-    if (row[static_cast<std::size_t>(e.last - 1)] > tolerance || !entered.insert(e.to).second) continue;
+    const int of = g.nodes[static_cast<std::size_t>(e.to)].take;
+    const float d = row[static_cast<std::size_t>(e.last - 1)];
+    auto [it, added] = closest_end.emplace(of, std::make_pair(d, i));
+    if (!added && d < it->second.first) it->second = {d, i};
+    if (d > tolerance || !entered.insert(e.to).second) continue;
+    transition(e.to, gateway, e.last, ring.first - k, false);
+    back.insert(of);
+  }
+  for (const auto& [of, best] : closest_end) {
+    const auto e = g.edges[best.second];
+    if (back.count(of) || !entered.insert(e.to).second) continue;
     transition(e.to, gateway, e.last, ring.first - k, false);
   }
   // Out: to every node close to the pose with a clip on; the closest three if none is close.
@@ -638,6 +651,13 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     });
     if (!near_one) targets.push_back(v);
   }
+  // And every take gets a way in, its closest node even when farther than the tolerance: a
+  // motion the default pose cannot reach could never be played from it (live control starts and
+  // rests there); the blend into it bridges the difference.
+  std::set<int> reached;
+  for (int v : targets) reached.insert(g.nodes[static_cast<std::size_t>(v)].take);
+  for (const auto& [d, v] : exits)
+    if (reached.insert(g.nodes[static_cast<std::size_t>(v)].take).second) targets.push_back(v);
   for (int m = 0; m < L; ++m)
     for (int v : targets) {
       const int f = g.nodes[static_cast<std::size_t>(v)].frame;

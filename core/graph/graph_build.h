@@ -90,9 +90,9 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
 /// Adds a ring for one default pose: the run of round(default_run_s x rate) frames of one take
 /// whose worst distance to the pose is least; ring clips between its frames and a closing
 /// transition; transitions into the gateway (ring node 0) from every clip end close to the
-/// pose; transitions from the gateway to the nodes close to the pose that have a clip on (the
-/// closest of each run-length stretch of a take; the closest three if none is close), copied
-/// to every ring node. Throws InvalidArgument when no take is long enough.
+/// pose (and, for a take with none, from its clip end closest to the pose); transitions from the gateway to the nodes close to the pose that have a clip on (the
+/// closest of each run-length stretch of a take; the closest three if none is close), and to
+/// the closest node of every take that has none of those, copied to every ring node. Throws InvalidArgument when no take is long enough.
 DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose, double run_s,
                              double tolerance);
 

@@ -78,7 +78,7 @@ struct GraphParams {
   double threshold_quantile = 0.05;  ///< fraction of non-trivial pairs below the threshold
   double trivial_gap_s = 0.5;  ///< same-take pairs closer than this are not candidates
   int candidate_spacing = 0;   ///< candidates closer than this in both frames are thinned; <= 0: window
-  bool prune_per_label = false;  ///< also keep the largest strongly connected part holding each label
+  bool prune_per_label = true;   ///< also keep the largest strongly connected part holding each label
   int merge_radius = 0;        ///< nodes of a take at most this many frames apart may merge; <= 0: window / 2
   double merge_tolerance = 0;  ///< ... when D of their windows is at most this; <= 0: threshold / 2
   double default_run_s = 0.5;  ///< length of the default-pose ring

@@ -47,6 +47,7 @@ const Setters<MatchParams>& match_setters() {
       {"hold", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold = whole(k, v); }},
       {"interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.interrupt = flag(k, v); }},
       {"hold_interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold_interrupt = whole(k, v); }},
+      {"track_window_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.track_window_s = number(k, v); }},
       {"still_g", [](MatchParams& p, const std::string& k, const std::string& v) { p.still_g = number(k, v); }},
       {"onset_g", [](MatchParams& p, const std::string& k, const std::string& v) { p.onset_g = number(k, v); }},
       {"still_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.still_s = number(k, v); }},

@@ -145,6 +145,10 @@ const std::vector<MatchSearch::Candidate>& MatchSearch::candidates(int node) con
   return candidates_.emplace(node, std::move(out)).first->second;
 }
 
+bool MatchSearch::same_take(int a, int b) const {
+  return frame_take_[static_cast<std::size_t>(a)] == frame_take_[static_cast<std::size_t>(b)];
+}
+
 int MatchSearch::clip_at(int node, int frame) const {
   for (int c = clip_leaving(node), n = 0; c >= 0 && n < 100000; ++n) {
     const auto& e = g_.edges[static_cast<std::size_t>(c)];
@@ -375,6 +379,14 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       // At rest: onset, threshold, margin over every other motion. During an action only another
       // motion can interrupt it, by the margin over the one playing, held longer.
       double rival = playing < 0 ? std::min(d2, rest) : best[static_cast<std::size_t>(playing)].d;
+      if (playing >= 0 && params_.track_window_s > 0) {
+        // Against the motion shown where it is shown: does the user still do what the avatar does?
+        const int k = static_cast<int>(std::lround(params_.track_window_s * db_.rate_hz));
+        double here = std::numeric_limits<double>::infinity();
+        for (int f = std::max(take_first_[static_cast<std::size_t>(frame_)], frame_ - k); f <= frame_ + k && f < db_.frames && same_take(f, frame_); ++f)
+          here = std::min(here, distance_at(f));
+        rival = here;
+      }
       // The user may be standing as the default pose does: rest is a rival too.
       if (playing < 0)
         for (const auto& r : g_.rings)
@@ -424,16 +436,23 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     enter(on, k.first);
     return out;
   }
-  // The take ends here: the way whose destination starts closest to the input, else rest.
-  int chosen = way_to_rest(node);
+  // The take ends here. Still input: into the ring if there is a way, else to the destination
+  // that is rest (unlabelled or still) and starts closest to the input. Moving input: the
+  // destination that starts closest to it.
+  int chosen = action_over ? way_to_rest(node) : -1;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_[static_cast<std::size_t>(node)]) {
+    if (chosen >= 0 && action_over) break;
     const auto& way = g_.edges[static_cast<std::size_t>(e)];
-    const int k = way.kind == EdgeKind::self_loop ? clip_leaving(way.from) : clip_leaving(way.to);
+    const int k = clip_leaving(way.to);
     if (k < 0 || way.kind != EdgeKind::transition) continue;
-    const double d = distance_at(g_.edges[static_cast<std::size_t>(k)].first);
-    if (chosen < 0 || (!action_over && d < best)) best = d, chosen = e;
+    const int first = g_.edges[static_cast<std::size_t>(k)].first;
+    const bool rest_like = g_.edges[static_cast<std::size_t>(k)].ring || frame_label_[static_cast<std::size_t>(first)] < 0 ||
+                           !moving_[static_cast<std::size_t>(first)];
+    const double d = distance_at(first) + (action_over && !rest_like ? 1e6 : 0.0);
+    if (d < best) best = d, chosen = e;
   }
+  if (chosen < 0) chosen = way_to_rest(node);
   if (chosen < 0) {
     play_from_start();
     return out;

@@ -45,6 +45,9 @@ struct MatchParams {
   int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
+  /// > 0: the interrupting motion must beat the shown one where it is shown (the best match
+  /// within this many seconds of the frame on screen); 0: beat the shown motion's best anywhere.
+  double track_window_s = 0;
   double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
   double onset_g = 0.05;     ///< a motion may start only when the input window's RMS deviation reaches this, g
   double still_s = 0.25;     ///< input still this long ends an action
@@ -79,7 +82,8 @@ class MatchSearch final : public LocalSearch {
     int way = -1, frame = -1;
   };
   int clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
-  int clip_at(int node, int frame) const;  ///< clip of the chain from node that holds frame
+  int clip_at(int node, int frame) const;
+  bool same_take(int a, int b) const;  ///< clip of the chain from node that holds frame
   void update_distances();
   void store_input(int slot);  ///< copies history slot into hist_
   struct Candidate {

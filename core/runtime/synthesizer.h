@@ -25,10 +25,10 @@ namespace mg {
 
 struct SynthParams {
   double min_blend_s = 0.1;   ///< shortest blend
-  double max_blend_s = 2.0;   ///< longest blend
-  /// A joint both clips hold (nearly) still may blend at up to this speed, rad/s (29 deg/s, a slow
+  double max_blend_s = 3.0;   ///< longest blend
+  /// A joint both clips hold (nearly) still may blend at up to this speed, rad/s (57 deg/s, a slow
   /// settling motion), so that one held pose can turn into another within max_blend_s.
-  double still_speed = 0.5;
+  double still_speed = 1.0;
 };
 
 class Synthesizer {

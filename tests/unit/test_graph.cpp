@@ -112,20 +112,35 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
 
 TEST(Graph, PruningLeavesOneStronglyConnectedGraphWithoutDeadEnds) {
   const BuildResult& r = demo_build();
-  MotionGraph g = r.graph;
-  // Look at the main graph as pruning left it (rings are added after).
-  for (auto& n : g.nodes)
-    if (n.ring >= 0) n.removed = Removal::user;
-  for (auto& e : g.edges)
-    if (e.ring || (e.alive() && (g.nodes[static_cast<std::size_t>(e.from)].ring >= 0 || g.nodes[static_cast<std::size_t>(e.to)].ring >= 0)))
-      e.removed = Removal::user;
-  int start = -1;
-  for (std::size_t v = 0; v < g.nodes.size() && start < 0; ++v)
-    if (g.nodes[v].alive()) start = static_cast<int>(v);
-  ASSERT_GE(start, 0);
-  const auto fwd = reach(g, start, true), back = reach(g, start, false);
-  EXPECT_EQ(static_cast<int>(fwd.size()), g.alive_nodes());
-  EXPECT_EQ(static_cast<int>(back.size()), g.alive_nodes());
+  {
+    // Kovar's rule alone (one strongly connected part) on the main graph as pruning left it.
+    GraphParams kovar;
+    kovar.prune_per_label = false;
+    MotionGraph g = build_motion_graph(test::demo_database(), kovar).graph;
+    for (auto& n : g.nodes)
+      if (n.ring >= 0) n.removed = Removal::user;
+    for (auto& e : g.edges)
+      if (e.ring || (e.alive() && (g.nodes[static_cast<std::size_t>(e.from)].ring >= 0 || g.nodes[static_cast<std::size_t>(e.to)].ring >= 0)))
+        e.removed = Removal::user;
+    int start = -1;
+    for (std::size_t v = 0; v < g.nodes.size() && start < 0; ++v)
+      if (g.nodes[v].alive()) start = static_cast<int>(v);
+    ASSERT_GE(start, 0);
+    EXPECT_EQ(static_cast<int>(reach(g, start, true).size()), g.alive_nodes());
+    EXPECT_EQ(static_cast<int>(reach(g, start, false).size()), g.alive_nodes());
+  }
+  // The default also keeps each label's largest part; with the default rings (a way in to and
+  // a way back from every take) the whole graph is strongly connected through rest, and every
+  // label of the database is still in it.
+  const MotionGraph& g = r.graph;
+  const int gateway = g.rings.front().nodes.front();
+  EXPECT_EQ(static_cast<int>(reach(g, gateway, true).size()), g.alive_nodes());
+  EXPECT_EQ(static_cast<int>(reach(g, gateway, false).size()), g.alive_nodes());
+  std::set<std::string> labels, kept;
+  for (const auto& l : test::demo_database().labels) labels.insert(l.name);
+  for (const auto& e : g.edges)
+    if (e.alive() && e.kind == EdgeKind::clip) kept.insert(e.labels.begin(), e.labels.end());
+  EXPECT_EQ(kept, labels);
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
     if (g.nodes[v].alive()) {
       int out = 0;
