@@ -1,5 +1,7 @@
 #include "app/mgtool/bench_common.h"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -40,6 +42,12 @@ std::string self_executable() { return std::filesystem::read_symlink("/proc/self
 std::string env_or_unset(const char* name) {
   const char* v = std::getenv(name);
   return v ? v : "(unset)";
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 }  // namespace mgtool

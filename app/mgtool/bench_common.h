@@ -15,6 +15,8 @@ double peak_rss_mb();
 /// The running executable (for benchmarks that measure in child processes).
 std::string self_executable();
 std::string env_or_unset(const char* name);
+/// The q-quantile of v by nearest rank (0 for none).
+double quantile(std::vector<double> v, double q);
 
 struct DistanceBenchArgs {
   std::vector<std::string> takes{"../shared/data/cmu-bvh/131_01.bvh", "../shared/data/cmu-bvh/131_02.bvh",

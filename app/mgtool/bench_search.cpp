@@ -24,11 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 // Takes of the manifest with a wrist sensor, in order, until the database reaches `frames`.
 mg::Database search_database(const std::string& manifest, int frames) {
   std::vector<mg::Take> takes;

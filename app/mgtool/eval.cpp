@@ -70,11 +70,7 @@ int eval(const EvalArgs& a) {
   o.actions = list(a.actions);
   o.unknown = list(a.unknown);
   o.mode = a.mode;
-  for (const auto& kv : a.settings) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw mg::InvalidArgument("--set " + kv + ": expected KEY=VALUE");
-    o.settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  o.settings = mg::parse_search_settings(a.settings);
   mg::check_search_settings(o.mode, o.settings);  // before the long part
   o.seed = a.seed;
   o.rest_s = a.rest_s;

@@ -50,12 +50,7 @@ fs::path find_project(const PlayArgs& a) {
 }
 
 int play(const PlayArgs& a) {
-  mg::SearchSettings settings;
-  for (const auto& kv : a.settings) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw mg::InvalidArgument("--set " + kv + ": expected KEY=VALUE");
-    settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  const mg::SearchSettings settings = mg::parse_search_settings(a.settings);
   mg::check_search_settings(a.mode, settings);
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(find_project(a));

@@ -121,14 +121,15 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
         std::vector<std::size_t> close;
         std::size_t nearest = 0;
         double nearest_d = std::numeric_limits<double>::infinity();
+        std::vector<Eigen::Vector3d> last(sites, Eigen::Vector3d::Zero());  // where the rest is now
+        for (std::size_t s = 0; s < sites; ++s) {
+          const std::size_t n = std::min<std::size_t>(5, raw[s].size());
+          for (std::size_t k = 0; k < n; ++k) last[s] += raw[s][raw[s].size() - 1 - k];
+          last[s] /= static_cast<double>(n);
+        }
         for (std::size_t i = 0; i < pieces.size(); ++i) {
           double d = 0;
-          for (std::size_t s = 0; s < sites; ++s) {
-            Eigen::Vector3d last = Eigen::Vector3d::Zero();
-            const std::size_t n = std::min<std::size_t>(5, raw[s].size());
-            for (std::size_t k = 0; k < n; ++k) last += raw[s][raw[s].size() - 1 - k];
-            d = std::max(d, (last / static_cast<double>(n) - piece_start(pieces[i], s)).norm());
-          }
+          for (std::size_t s = 0; s < sites; ++s) d = std::max(d, (last[s] - piece_start(pieces[i], s)).norm());
           if (d < kRestJoin_g) close.push_back(i);
           if (d < nearest_d) nearest_d = d, nearest = i;
         }

@@ -122,6 +122,16 @@ const std::vector<std::string>& search_modes() {
   return modes;
 }
 
+SearchSettings parse_search_settings(const std::vector<std::string>& key_values) {
+  SearchSettings out;
+  for (const auto& kv : key_values) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InvalidArgument("setting " + kv + ": expected KEY=VALUE");
+    out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return out;
+}
+
 void check_search_settings(std::string_view mode, const SearchSettings& settings) {
   if (mode == "paper") apply(paper_setters(), settings, mode);
   else if (mode == "match") apply(match_setters(), settings, mode);

@@ -25,7 +25,6 @@ struct SearchStep {
   double threshold = 0;  ///< the mode's acceptance threshold on d_min
   int best = -1;         ///< edge of d_min
   bool transition = false;  ///< the next frame shown starts a clip reached through a transition
-  bool jump = false;        ///< the next frame shown does not follow this one in its take
 };
 
 class LocalSearch {
@@ -53,6 +52,9 @@ GraphWays search_ways(const MotionGraph& graph, const Database& db);
 const std::vector<std::string>& search_modes();
 /// Parameters by name, as text ("hold" -> "10"); see MatchParams and SearchParams for the keys.
 using SearchSettings = std::vector<std::pair<std::string, std::string>>;
+/// KEY=VALUE texts (as given on a command line) as settings; throws InvalidArgument for one
+/// without a key or '='.
+SearchSettings parse_search_settings(const std::vector<std::string>& key_values);
 /// Throws InvalidArgument for an unknown mode, key or value.
 void check_search_settings(std::string_view mode, const SearchSettings& settings);
 /// The keys a mode accepts.

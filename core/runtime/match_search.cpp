@@ -198,10 +198,10 @@ double MatchSearch::distance_at(int frame) const {
   return best / (W_ * S_);
 }
 
-bool MatchSearch::input_still(double limit_g) const {
+double MatchSearch::input_rms() const {
   // RMS deviation of the last W input frames from their mean, per site, worst site.
   const int n = std::min(t_, W_);
-  if (n < 2) return true;
+  if (n < 2) return 0;  // no window yet: still
   double worst = 0;
   for (int s = 0; s < S_; ++s) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -211,7 +211,7 @@ bool MatchSearch::input_still(double limit_g) const {
     for (int i = 0; i < n; ++i) var += (history_[static_cast<std::size_t>(((t_ - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
     worst = std::max(worst, var / n);
   }
-  return worst < limit_g * limit_g;
+  return std::sqrt(worst);
 }
 
 void MatchSearch::store_input(int slot) {
@@ -332,8 +332,9 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     }
   update_distances();
   ++t_;
-  const bool still = input_still(params_.still_g);
-  const bool onset = !input_still(params_.onset_g);
+  const double rms = input_rms();
+  const bool still = rms < params_.still_g;
+  const bool onset = rms >= params_.onset_g;
   still_run_ = still ? still_run_ + 1 : 0;
 
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
@@ -407,7 +408,6 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;
-          out.jump = playing >= 0 || f != g_.edges[static_cast<std::size_t>(clip_leaving(to))].first;
         }
       }
     }

@@ -91,7 +91,7 @@ class MatchSearch final : public LocalSearch {
   };
   const std::vector<Candidate>& candidates(int node) const;
   mutable std::unordered_map<int, std::vector<Candidate>> candidates_;
-  bool input_still(double limit_g) const;  ///< RMS deviation of the input window below limit_g
+  double input_rms() const;  ///< RMS deviation of the input window from its mean, worst site, g
   void enter(int clip, int frame);
   void play_from_start();  ///< the first ring's gateway, else the first clip
   int way_to_rest(int node) const;

@@ -153,13 +153,12 @@ int Synthesizer::start_blend(const Pose& shown, int to) {
 
 int Synthesizer::push(int frame) {
   if (frame < 0 || frame >= db_.frames) throw InvalidArgument("frame " + std::to_string(frame) + " is not in the database");
-  Pose shown;
-  if (out_.frames > 0) {  // the pose shown last, to freeze when a blend is cut short
+  if (last_ >= 0 && !(frame == last_ + 1 && same_take(last_, frame))) {
+    // The pose shown last: held when a blend is cut short, and where the next blend starts.
+    Pose shown;
     shown.local.resize(static_cast<std::size_t>(skeleton_.size()));
     for (int j = 0; j < skeleton_.size(); ++j) shown.local[static_cast<std::size_t>(j)] = out_.rotation(out_.frames - 1, j);
     shown.root = skeleton_.joints.front().offset + out_.translation(out_.frames - 1, 0);
-  }
-  if (last_ >= 0 && !(frame == last_ + 1 && same_take(last_, frame))) {
     // The clip being left: its continuation when it has one and no blend is running, else the
     // pose shown, held.
     if (blend_left_ == 0 && same_take(last_, last_ + 1)) {
