@@ -15,6 +15,7 @@ constexpr int kExactEvery = 4096;  // steps between exact recomputations of the 
 MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params) : g_(graph), db_(db), params_(params) {
   if (params_.window_s <= 0 || params_.horizon_s <= 0) throw InvalidArgument("window and horizon must be positive");
   if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
+  if (!(params_.fit >= 0)) throw InvalidArgument("fit must not be negative");
   GraphWays w = search_ways(g_, db_);
   ways_ = std::move(w.ways);
   clip_out_ = std::move(w.clip_out);
@@ -56,20 +57,33 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   }
 
   if (!g_.rings.empty()) ring_node_ = g_.rings.front().nodes.front();
-  // Database windows that are still (acceleration RMS deviation under still_g) are rest.
+  // Database windows that are still (acceleration RMS deviation under still_g) are rest; each
+  // window's variance scales the novelty gate.
   moving_.assign(N, 1);
+  variance_acc_.assign(N, 0.f);
+  variance_full_.assign(N, 0.f);
+  const bool rates = db_.gyro_everywhere();
+  const double wgyro = std::max(0.0, params_.gyro_weight);
   for (int j = 0; j < db_.frames; ++j) {
     const int first = take_first_[static_cast<std::size_t>(j)];
-    double worst = 0;
+    double worst = 0, acc = 0, rate = 0;
     for (int s = 0; s < S_; ++s) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int i = 0; i < W_; ++i) mean += db_.sensor(std::max(first, j - i), s).cast<double>();
-      mean /= W_;
-      double var = 0;
-      for (int i = 0; i < W_; ++i) var += (db_.sensor(std::max(first, j - i), s).cast<double>() - mean).squaredNorm();
-      worst = std::max(worst, var / W_);
+      auto spread = [&](auto signal) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (int i = 0; i < W_; ++i) mean += signal(std::max(first, j - i)).template cast<double>();
+        mean /= W_;
+        double var = 0;
+        for (int i = 0; i < W_; ++i) var += (signal(std::max(first, j - i)).template cast<double>() - mean).squaredNorm();
+        return var / W_;
+      };
+      const double va = spread([&](int f) { return db_.sensor(f, s); });
+      worst = std::max(worst, va);
+      acc += va;
+      if (rates) rate += spread([&](int f) { return db_.gyro(f, s); });
     }
     moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
+    variance_acc_[static_cast<std::size_t>(j)] = static_cast<float>(acc / S_);
+    variance_full_[static_cast<std::size_t>(j)] = static_cast<float>((acc + wgyro * rate) / S_);
   }
   // The database's signals at every tempo: copy frame k of a take stands for its frame k x rate.
   if (params_.tempi.empty()) throw InvalidArgument("at least one tempo is needed");
@@ -196,6 +210,11 @@ double MatchSearch::distance_at(int frame) const {
     best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
   }
   return best / (W_ * S_);
+}
+
+double MatchSearch::variance_at(int frame) const {
+  if (frame < 0 || frame >= db_.frames) return 0;
+  return static_cast<double>((use_gyro_ ? variance_full_ : variance_acc_)[static_cast<std::size_t>(frame)]);
 }
 
 double MatchSearch::input_rms() const {
@@ -333,9 +352,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   update_distances();
   ++t_;
   const double rms = input_rms();
-  const bool still = rms < params_.still_g;
   const bool onset = rms >= params_.onset_g;
-  still_run_ = still ? still_run_ + 1 : 0;
+  // Below the onset level no motion may start, so that long ends the user's action (a still
+  // piece that trembles above still_g is still rest).
+  still_run_ = onset ? 0 : still_run_ + 1;
 
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
   out.clip = clip_;
@@ -392,7 +412,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       if (playing < 0)
         for (const auto& r : g_.rings)
           for (int f = r.first; f < r.first + r.length; ++f) rival = std::min(rival, distance_at(f));
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival;
+      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && (params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame));
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;
@@ -436,9 +456,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     enter(on, k.first);
     return out;
   }
-  // The take ends here. Still input: into the ring if there is a way, else to the destination
-  // that is rest (unlabelled or still) and starts closest to the input. Moving input: the
-  // destination that starts closest to it.
+  // The take ends here. Still input: into the ring if there is a way, else to the closest
+  // destination whose clip shows no action at all (a ring, an unlabelled stretch), else back to
+  // the default ring (the published search's fallback). Moving input: the destination that
+  // starts closest to it.
   int chosen = action_over ? way_to_rest(node) : -1;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_[static_cast<std::size_t>(node)]) {
@@ -446,10 +467,11 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     const auto& way = g_.edges[static_cast<std::size_t>(e)];
     const int k = clip_leaving(way.to);
     if (k < 0 || way.kind != EdgeKind::transition) continue;
-    const int first = g_.edges[static_cast<std::size_t>(k)].first;
-    const bool rest_like = g_.edges[static_cast<std::size_t>(k)].ring || frame_label_[static_cast<std::size_t>(first)] < 0 ||
-                           !moving_[static_cast<std::size_t>(first)];
-    const double d = distance_at(first) + (action_over && !rest_like ? 1e6 : 0.0);
+    const auto& clip = g_.edges[static_cast<std::size_t>(k)];
+    if (action_over && !clip.ring &&
+        std::any_of(frame_label_.begin() + clip.first, frame_label_.begin() + clip.last, [](int l) { return l >= 0; }))
+      continue;
+    const double d = distance_at(clip.first);
     if (d < best) best = d, chosen = e;
   }
   if (chosen < 0) chosen = way_to_rest(node);

@@ -13,10 +13,13 @@
 // - requires motion onset (the input window must not be still) and a label whose best match is
 //   under the threshold and clearly better than every other label's and than rest's (`margin`)
 //   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
+//   Optionally (`fit`) the match must also explain most of the matched database window's
+//   variance (a novelty gate against motions the database does not hold).
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
 //   still start of a take labelled with its action is still rest);
-// - returns to the default ring as soon as the input is still and the clip being played has
-//   ended its action, at the first node with a way into the ring;
+// - returns to the default ring as soon as the input has stayed below the onset level for
+//   `still_s` and the clip being played has ended its action, at the first node with a way into
+//   the ring (else through a destination that shows no action, else straight to the ring);
 // - adds the angular rate (weighted, gyro_weight) to the distance when the database and the
 //   input both have gyroscopes;
 // - matches at several tempi (`tempi`): the database's signals resampled per take, each with its
@@ -42,6 +45,11 @@ struct MatchParams {
   double horizon_s = 6.0;    ///< how far into a destination chain a match may lie
   double threshold = 0.5;    ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
   double margin = 0.8;       ///< best label's d must be below margin x the next label's
+  /// Novelty gate: d must also be below fit x the variance of the matched database window (the
+  /// part of the recorded motion the user's window leaves unexplained; 0: off). A motion the
+  /// database does not hold can come close in absolute terms to the start of one it does, but
+  /// rarely explains most of its variance.
+  double fit = 0;
   int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
@@ -50,7 +58,7 @@ struct MatchParams {
   double track_window_s = 0;
   double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
   double onset_g = 0.05;     ///< a motion may start only when the input window's RMS deviation reaches this, g
-  double still_s = 0.25;     ///< input still this long ends an action
+  double still_s = 0.25;     ///< input below the onset level this long ends an action
   bool align_gravity = false; ///< calibrate tilt on the first still input window
   /// Weight of angular-rate differences, g^2 per (rad/s)^2, when both sides have gyroscopes
   /// (0: accelerations only).
@@ -72,6 +80,9 @@ class MatchSearch final : public LocalSearch {
 
   /// d (as thresholded) of the current input window against the window ending at `frame`.
   double distance_at(int frame) const;
+  /// Variance of the database window ending at `frame` about its mean, in the units of d (with
+  /// the weighted rates when the gyroscope term is in use): the scale of the novelty gate.
+  double variance_at(int frame) const;
   /// The tilt correction applied to a site's input (identity until calibrated).
   const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
   const MatchParams& params() const { return params_; }
@@ -106,6 +117,9 @@ class MatchSearch final : public LocalSearch {
   std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
   std::vector<int> frame_take_;
   std::vector<std::uint8_t> moving_;  ///< per database frame: its window is not still
+  /// per database frame: variance of its window about the window's mean (the units of d),
+  /// accelerations only and with the weighted rates
+  std::vector<float> variance_acc_, variance_full_;
   int classes_ = 0;
   int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take

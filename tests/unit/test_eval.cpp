@@ -279,6 +279,98 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
   EXPECT_GT(p.stream.frames, 4096 + 500);  // past an exact recomputation
 }
 
+// A user who stops but does not hold quite still (the wrist trembles above the still level and
+// below the onset level) has ended the action: after each test take of a subject whose rest
+// pieces move (subject 5), the avatar starts no other action and comes back to rest.
+TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
+  MG_REQUIRE_SHARED_DATA();
+  EvalOptions o;
+  o.actions = kActions;
+  const Protocol p = prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=5;trial=1,2"),
+                                      parse_row_filter("subject=5;trial=3,4"), o);
+  std::vector<int> label(static_cast<std::size_t>(p.db.frames), -1);  // index into kActions
+  for (const auto& l : p.db.labels)
+    for (int f = l.begin; f < l.end; ++f)
+      label[static_cast<std::size_t>(f)] = static_cast<int>(std::find(kActions.begin(), kActions.end(), l.name) - kActions.begin());
+  const StreamSegment* still = nullptr;
+  for (const auto& seg : p.stream.segments)
+    if (seg.kind == SegmentKind::rest && (!still || seg.frames > still->frames)) still = &seg;
+  ASSERT_NE(still, nullptr);
+  Eigen::Vector3f posture = Eigen::Vector3f::Zero();
+  for (int t = still->first; t < still->first + still->frames; ++t) posture += p.stream.frame(t)[0] / static_cast<float>(still->frames);
+  MatchSearch ms(p.graph, p.db);
+  const double hz = p.stream.rate_hz;
+  const int W = static_cast<int>(std::lround(ms.params().window_s * hz)), rest = static_cast<int>(4 * hz);
+  int takes = 0;
+  for (const auto& seg : p.stream.segments) {
+    if (seg.kind != SegmentKind::action) continue;
+    ++takes;
+    ms.reset();
+    for (int t = seg.first; t < seg.first + seg.frames; ++t) ms.step(p.stream.frame(t), p.stream.gyro_frame(t));
+    // Then four seconds of the posture of a real still piece with a 5 Hz tremble of 0.04 g RMS
+    // on one axis, the angular rate zero.
+    std::vector<Eigen::Vector3f> input;
+    int shown = -1, starts = 0;
+    SearchStep s;
+    const Eigen::Vector3f zero = Eigen::Vector3f::Zero();
+    for (int k = 0; k < rest; ++k) {
+      Eigen::Vector3f a = posture;
+      a.x() += static_cast<float>(0.04 * std::sqrt(2.0) * std::sin(2 * std::numbers::pi * 5 * k / hz));
+      input.push_back(a);
+      s = ms.step(&a, &zero);
+      const int l = p.graph.edges[static_cast<std::size_t>(s.clip)].ring ? -1 : label[static_cast<std::size_t>(s.frame)];
+      // An action stretch that begins a second after the take ended is a false start.
+      if (l >= 0 && l != shown && k >= hz) ++starts;
+      shown = l;
+    }
+    // The tremble lies between the still and the onset levels in every window.
+    double lo = 1e9, hi = 0;
+    for (int e = W; e <= rest; ++e) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double var = 0;
+      for (int i = e - W; i < e; ++i) mean += input[static_cast<std::size_t>(i)].cast<double>() / W;
+      for (int i = e - W; i < e; ++i) var += (input[static_cast<std::size_t>(i)].cast<double>() - mean).squaredNorm() / W;
+      lo = std::min(lo, std::sqrt(var)), hi = std::max(hi, std::sqrt(var));
+    }
+    EXPECT_GT(lo, ms.params().still_g) << seg.take;
+    EXPECT_LT(hi, ms.params().onset_g) << seg.take;
+    EXPECT_EQ(starts, 0) << seg.take;
+    EXPECT_EQ(shown, -1) << seg.take << " still shows an action four seconds after it ended";
+  }
+  EXPECT_EQ(takes, 16);
+}
+
+// The novelty gate: with `fit` set, every motion started from rest explains all but that
+// fraction of the matched database window's variance; with nothing able to fit, none starts.
+TEST(MatchSearch, NoveltyGateStartsOnlyWhatTheDatabaseWindowExplains) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  for (const double fit : {0.5, 1e-9}) {
+    MatchParams mp;
+    mp.fit = fit;
+    MatchSearch ms(p.graph, p.db, mp);
+    int starts = 0;
+    SearchStep prev;
+    for (int t = 0; t < p.stream.frames; ++t) {
+      const SearchStep s = ms.step(p.stream.frame(t), p.stream.gyro_frame(t));
+      // A confident start: decided on the best way while the avatar was at rest; it entered the
+      // successor of the matched frame (or the matched frame at a clip's end).
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
+        ++starts;
+        const double v = std::max(ms.variance_at(s.frame - 1), ms.variance_at(s.frame));
+        EXPECT_LT(prev.d_min, fit * v) << "t " << t;
+      }
+      prev = s;
+    }
+    if (fit < 1e-6) EXPECT_EQ(starts, 0);
+    else EXPECT_GT(starts, 5);
+  }
+  const EvalResult none = run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0, nullptr, {{"fit", "1e-9"}});
+  EXPECT_EQ(none.accuracy, 0);
+  EXPECT_EQ(none.type1_error, 0);
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"fit", "-1"}}), InvalidArgument);
+}
+
 // The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
 TEST(Database, GyroscopeRatesInRadiansPerSecond) {
   MG_REQUIRE_SHARED_DATA();
