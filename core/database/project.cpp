@@ -78,25 +78,27 @@ Take load_take(const TakeEntry& e) {
   return t;
 }
 
+std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& manifest, const ManifestRow& row) {
+  Take t;
+  try {
+    t = import_manifest_row(row);
+  } catch (const ParseError& err) {
+    throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
+  }
+  TakeEntry e;
+  e.name = row.take;
+  e.motion = std::filesystem::absolute(row.motion).lexically_normal();
+  if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
+  if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
+  e.metadata = row.metadata;
+  e.labels = t.labels;
+  for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+  return {std::move(t), std::move(e)};
+}
+
 Project project_from_manifest(const std::filesystem::path& manifest) {
   Project p;
-  for (const ManifestRow& row : read_manifest(manifest)) {
-    TakeEntry e;
-    e.name = row.take;
-    e.motion = std::filesystem::absolute(row.motion).lexically_normal();
-    if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
-    e.metadata = row.metadata;
-    Take t;
-    try {
-      t = import_manifest_row(row);
-    } catch (const ParseError& err) {
-      throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
-    }
-    if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
-    e.labels = t.labels;
-    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
-    p.takes.push_back(std::move(e));
-  }
+  for (const ManifestRow& row : read_manifest(manifest)) p.takes.push_back(import_manifest_entry(manifest, row).second);
   return p;
 }
 

@@ -6,11 +6,13 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/database/import.h"
+#include "core/database/manifest.h"
 #include "core/database/take.h"
 
 namespace mg {
@@ -65,6 +67,10 @@ struct Project {
 
 /// One entry per manifest row (metadata, action label over the whole take, sensor site).
 Project project_from_manifest(const std::filesystem::path& manifest);
+
+/// Imports one row of `manifest` and makes its project entry (absolute paths, labels, sensor
+/// names and sites). Throws ParseError naming the manifest, the row's line and the take.
+std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& manifest, const ManifestRow& row);
 
 /// Imports a take of the project with its sensor streams (names and sites from the entry).
 Take load_take(const TakeEntry& entry);

@@ -6,32 +6,13 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/random.h"
 #include "core/mocap/bvh.h"
 #include "core/sensors/resample.h"
 #include "core/sensors/virtual_accel.h"
 
 namespace mg::demo {
 namespace {
-
-// splitmix64: tiny, well mixed, and identical on every platform and standard library.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double normal() {  // Box-Muller
-    const double u1 = std::max(uniform(0, 1), 1e-300), u2 = uniform(0, 1);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::uint64_t s_;
-};
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -173,7 +154,7 @@ void apply(const Skeleton& sk, const Pose& p, Motion& m, int f, double sway) {
   m.translation(f, 0) = Eigen::Vector3d(0, p.lift - drop, 0);
 }
 
-SensorStream wii_like(const SensorStream& virt, const std::string& name, double rate, double offset, Random& rng) {
+SensorStream wii_like(const SensorStream& virt, const std::string& name, double rate, double offset, SeededRandom& rng) {
   // The sensor's sample i is taken at motion time i / rate + offset.
   std::vector<double> times;
   const double end = virt.times_s.back();
@@ -194,7 +175,7 @@ SensorStream wii_like(const SensorStream& virt, const std::string& name, double 
   return s;
 }
 
-DemoTake build_take(const std::string& name, bool is_default, int kind, const DemoOptions& o, Random& rng) {
+DemoTake build_take(const std::string& name, bool is_default, int kind, const DemoOptions& o, SeededRandom& rng) {
   const Skeleton sk = performer();
   const double gen_rate = 120.0;  // generated finely, written at motion_rate_hz
   struct Segment {
@@ -309,7 +290,7 @@ Skeleton performer() {
 
 std::vector<DemoTake> generate(const DemoOptions& o) {
   if (o.repetitions < 1 || o.repetitions > 100) throw InvalidArgument("demo repetitions must lie in 1..100");
-  Random rng(o.seed);
+  SeededRandom rng(o.seed);
   std::vector<DemoTake> out;
   for (const auto& a : action_names()) out.push_back(build_take(a, false, 0, o, rng));
   for (std::size_t k = 0; k < default_pose_names().size(); ++k)

@@ -192,7 +192,7 @@ EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const Te
   walk.clip.resize(T), walk.frame.resize(T), walk.d_min.resize(T), walk.threshold.resize(T), walk.transition.resize(T);
   const auto t0 = std::chrono::steady_clock::now();
   for (int t = 0; t < stream.frames; ++t) {
-    const SearchStep s = search->step(stream.frame(t), stream.gyro_frame(t));
+    const SearchStep s = search->step(stream.acc_at(t), stream.gyro_at(t));
     const auto i = static_cast<std::size_t>(t);
     walk.clip[i] = s.clip, walk.frame[i] = s.frame, walk.d_min[i] = s.d_min, walk.threshold[i] = s.threshold;
     walk.transition[i] = s.transition;
@@ -338,23 +338,7 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
   for (auto& row : read_manifest(manifest)) {
     SourceRow r;
     r.row = row;
-    r.load = [row, manifest]() {
-      Take t;
-      try {
-        t = import_manifest_row(row);
-      } catch (const ParseError& err) {
-        throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
-      }
-      TakeEntry e;
-      e.name = row.take;
-      e.motion = std::filesystem::absolute(row.motion).lexically_normal();
-      if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
-      if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
-      e.metadata = row.metadata;
-      e.labels = t.labels;
-      for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
-      return std::pair<Take, TakeEntry>(std::move(t), std::move(e));
-    };
+    r.load = [row, manifest]() { return import_manifest_entry(manifest, row); };
     rows.push_back(std::move(r));
   }
   return prepare_rows(rows, manifest.string(), train, test, options, progress);

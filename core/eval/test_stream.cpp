@@ -7,16 +7,11 @@
 #include <fmt/format.h>
 
 #include "core/base/error.h"
+#include "core/base/random.h"
 #include "core/sensors/live_input.h"
 
 namespace mg {
 
-std::uint64_t SeededRandom::next() {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 namespace {
 
@@ -167,13 +162,8 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     st.acc_g = std::move(raw[s]);
     if (gyro) st.gyro_dps = std::move(raw_gyro[s]);
   }
-  LiveFrames live = to_live_frames(assembled, params.rate_hz);
   TestStream out;
-  out.rate_hz = params.rate_hz;
-  out.sites = static_cast<int>(sites);
-  out.frames = live.frames;
-  out.acc = std::move(live.acc);
-  out.gyro = std::move(live.gyro);
+  static_cast<LiveFrames&>(out) = to_live_frames(assembled, params.rate_hz);
   for (const auto& sp : spans) {
     StreamSegment seg;
     seg.kind = sp.kind;

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "core/sensors/live_input.h"
 #include "core/sensors/sensor_stream.h"
 
 namespace mg {
@@ -56,17 +57,10 @@ struct TestTake {
   std::vector<SensorStream> sensors;  ///< one per database sensor site, in the database's order
 };
 
-struct TestStream {
-  double rate_hz = 60;
-  int sites = 0;
-  int frames = 0;
-  std::vector<Eigen::Vector3f> acc;   ///< frames * sites, g
-  std::vector<Eigen::Vector3f> gyro;  ///< frames * sites, rad/s, when every test sensor has a gyroscope; else empty
+/// The test takes joined by rest, as the live path sees them (LiveFrames: frames at the stream
+/// rate, per site), and which take or rest each stretch of frames is.
+struct TestStream : LiveFrames {
   std::vector<StreamSegment> segments;
-  const Eigen::Vector3f* frame(int t) const { return acc.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites); }
-  const Eigen::Vector3f* gyro_frame(int t) const {
-    return gyro.empty() ? nullptr : gyro.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites);
-  }
 };
 
 struct StreamParams {
@@ -80,13 +74,5 @@ struct StreamParams {
 /// takes, a take lacks a sensor for some site, the sensors' rates differ, or no take has a still
 /// piece to make rest from.
 TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamParams& params);
-
-/// splitmix64: the same sequence on every platform (std:: distributions are not portable).
-struct SeededRandom {
-  std::uint64_t state;
-  explicit SeededRandom(std::uint64_t seed) : state(seed) {}
-  std::uint64_t next();
-  std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
-};
 
 }  // namespace mg

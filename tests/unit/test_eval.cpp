@@ -115,10 +115,10 @@ TEST(TestStream, EveryTakeOnceInASeededOrderWithStillRestBetween) {
       // Real still standing: no window of the rest moves like an action.
       for (int t = seg.first + 10; t + 24 <= seg.first + seg.frames; t += 12) {
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (int k = t; k < t + 24; ++k) mean += s.frame(k)[0].cast<double>();
+        for (int k = t; k < t + 24; ++k) mean += s.acc_at(k)[0].cast<double>();
         mean /= 24;
         double var = 0;
-        for (int k = t; k < t + 24; ++k) var += (s.frame(k)[0].cast<double>() - mean).squaredNorm() / 24;
+        for (int k = t; k < t + 24; ++k) var += (s.acc_at(k)[0].cast<double>() - mean).squaredNorm() / 24;
         EXPECT_LT(std::sqrt(var), 0.05) << "rest segment " << i << " at frame " << t;
       }
     } else {
@@ -257,8 +257,8 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
     MatchSearch mw(p.graph, p.db, warped);
     const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
     for (int t = 0; t < p.stream.frames; ++t) {
-      ms.step(p.stream.frame(t), gyro ? p.stream.gyro_frame(t) : nullptr);
-      mw.step(p.stream.frame(t), gyro ? p.stream.gyro_frame(t) : nullptr);
+      ms.step(p.stream.acc_at(t), gyro ? p.stream.gyro_at(t) : nullptr);
+      mw.step(p.stream.acc_at(t), gyro ? p.stream.gyro_at(t) : nullptr);
       if (t % 997 != 500 && t != p.stream.frames - 1) continue;
       EXPECT_EQ(ms.uses_gyro(), gyro);
       for (int f = 0; f < p.db.frames; f += 37) {
@@ -266,8 +266,8 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
         long double d = 0;
         for (int i = 0; i < W; ++i) {
           const int u = std::max(0, t - i), j = std::max(first, f - i);
-          d += (p.stream.frame(u)[0].cast<double>() - p.db.sensor(j, 0).cast<double>()).squaredNorm();
-          if (gyro) d += mp.gyro_weight * (p.stream.gyro_frame(u)[0].cast<double>() - p.db.gyro(j, 0).cast<double>()).squaredNorm();
+          d += (p.stream.acc_at(u)[0].cast<double>() - p.db.sensor(j, 0).cast<double>()).squaredNorm();
+          if (gyro) d += mp.gyro_weight * (p.stream.gyro_at(u)[0].cast<double>() - p.db.gyro(j, 0).cast<double>()).squaredNorm();
         }
         // Terms are single precision (each within 1e-6 of the exact one); their running sums are
         // double and drift-free (a term leaves the sum exactly as it entered).
@@ -297,7 +297,7 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
     if (seg.kind == SegmentKind::rest && (!still || seg.frames > still->frames)) still = &seg;
   ASSERT_NE(still, nullptr);
   Eigen::Vector3f posture = Eigen::Vector3f::Zero();
-  for (int t = still->first; t < still->first + still->frames; ++t) posture += p.stream.frame(t)[0] / static_cast<float>(still->frames);
+  for (int t = still->first; t < still->first + still->frames; ++t) posture += p.stream.acc_at(t)[0] / static_cast<float>(still->frames);
   MatchSearch ms(p.graph, p.db);
   const double hz = p.stream.rate_hz;
   const int W = static_cast<int>(std::lround(ms.params().window_s * hz)), rest = static_cast<int>(4 * hz);
@@ -306,7 +306,7 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
     if (seg.kind != SegmentKind::action) continue;
     ++takes;
     ms.reset();
-    for (int t = seg.first; t < seg.first + seg.frames; ++t) ms.step(p.stream.frame(t), p.stream.gyro_frame(t));
+    for (int t = seg.first; t < seg.first + seg.frames; ++t) ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
     // Then four seconds of the posture of a real still piece with a 5 Hz tremble of 0.04 g RMS
     // on one axis, the angular rate zero.
     std::vector<Eigen::Vector3f> input;
@@ -352,7 +352,7 @@ TEST(MatchSearch, NoveltyGateStartsOnlyWhatTheDatabaseWindowExplains) {
     int starts = 0;
     SearchStep prev;
     for (int t = 0; t < p.stream.frames; ++t) {
-      const SearchStep s = ms.step(p.stream.frame(t), p.stream.gyro_frame(t));
+      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
       // A confident start: decided on the best way while the avatar was at rest; it entered the
       // successor of the matched frame (or the matched frame at a clip's end).
       if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
