@@ -111,7 +111,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(distance_dock, playback_dock);
   distance_dock->raise();
   playback_job_ = new PlaybackJob(this);
-  connect(playback_panel_, &PlaybackPanel::play_requested, this, [this](int take, const QString& mode) { start_playback(take, mode); });
+  connect(playback_panel_, &PlaybackPanel::play_requested, this,
+          [this](int take, const QString& mode, const SearchSettings& settings) { start_playback(take, mode, settings); });
   connect(playback_panel_, &PlaybackPanel::cancel_requested, playback_job_, &PlaybackJob::cancel);
   connect(playback_job_, &PlaybackJob::progress, this, [this](double f) { playback_panel_->set_busy(true, f); });
   connect(playback_job_, &PlaybackJob::failed, this, [this](const QString& m) {
@@ -150,6 +151,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     r.train = evaluation_view_->train_filter();
     r.test = evaluation_view_->test_filter();
     r.options = evaluation_view_->options();
+    QString error;
+    if (!evaluation_view_->search_settings(&r.options.settings, &error)) {
+      evaluation_view_->show_error(error);
+      return;
+    }
     evaluation_view_->set_busy(true, tr("import"), 0);
     evaluation_job_->start(doc_->project(), r);
   });
@@ -504,7 +510,7 @@ void MainWindow::fill_playback_takes() {
   playback_panel_->set_takes(names, indices);
 }
 
-bool MainWindow::start_playback(int take, const QString& mode) {
+bool MainWindow::start_playback(int take, const QString& mode, const SearchSettings& settings) {
   const auto graph = doc_->graph();
   const auto db = doc_->built().database;
   if (!graph || !db) {
@@ -515,7 +521,7 @@ bool MainWindow::start_playback(int take, const QString& mode) {
   set_playing(false);
   playback_panel_->set_busy(true, 0);
   playback_panel_->show_step(tr("Searching and synthesizing..."));
-  playback_job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, mode);
+  playback_job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, mode, settings);
   return true;
 }
 

@@ -63,7 +63,7 @@ class MainWindow : public QMainWindow {
   /// Plays project take `take`'s sensors through the graph with `mode` (in the background; the
   /// synthesized motion then plays in the viewport). False with a status message when there is
   /// no graph with its database yet or a playback is running.
-  bool start_playback(int take, const QString& mode);
+  bool start_playback(int take, const QString& mode, const SearchSettings& settings = {});
   /// The playback shown, or null.
   const Playback* playback() const { return playback_.get(); }
   /// Opens the build dialog (not modal); returns it.

@@ -12,18 +12,18 @@ PlaybackJob::~PlaybackJob() {
 }
 
 void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
-                        const QString& mode) {
+                        const QString& mode, const SearchSettings& settings) {
   if (running_) return;
   running_ = true;
   cancel_ = false;
   const std::string m = mode.toStdString();
   future_ = run_in_background<Playback>(
       this,
-      [this, entry, graph, db, m]() {
+      [this, entry, graph, db, m, settings]() {
         try {
           const Take take = load_take(entry);
           const LiveFrames input = to_live_frames(streams_for_sites(take.sensors, db->sensor_sites), db->rate_hz);
-          return std::make_shared<const Playback>(play_stream(*graph, *db, input, m, {}, true, [this](int done, int total) {
+          return std::make_shared<const Playback>(play_stream(*graph, *db, input, m, settings, true, [this](int done, int total) {
             QMetaObject::invokeMethod(this, [this, done, total]() { emit progress(static_cast<double>(done) / std::max(1, total)); },
                                       Qt::QueuedConnection);
             return !cancel_;

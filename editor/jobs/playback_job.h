@@ -19,7 +19,8 @@ class PlaybackJob : public QObject {
   explicit PlaybackJob(QObject* parent = nullptr);
   ~PlaybackJob() override;
   /// Starts unless running; the graph and database must outlive the job's run.
-  void start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db, const QString& mode);
+  void start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db, const QString& mode,
+             const SearchSettings& settings = {});
   void cancel() { cancel_ = true; }
   bool running() const { return running_; }
 

@@ -15,6 +15,8 @@
 #include <QVBoxLayout>
 #include <set>
 
+#include "editor/views/search_settings_edit.h"
+
 namespace mg::editor {
 
 namespace {
@@ -53,7 +55,11 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Test takes"), test_);
   form->addRow(tr("Actions"), actions_);
   form->addRow(tr("Unknown actions"), unknown_);
+  settings_ = new SearchSettingsEdit(this);
+  settings_->set_mode(mode_->currentData().toString());
+  connect(mode_, &QComboBox::currentIndexChanged, this, [this]() { settings_->set_mode(mode_->currentData().toString()); });
   form->addRow(tr("Search"), mode_);
+  form->addRow(tr("Settings"), settings_);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout();
   run_ = new QPushButton(tr("Run evaluation"), this);
@@ -112,6 +118,10 @@ EvalOptions EvaluationView::options() const {
   o.unknown = split_list(unknown_->text());
   o.mode = mode_->currentData().toString().toStdString();
   return o;
+}
+
+bool EvaluationView::search_settings(SearchSettings* out, QString* error) const {
+  return settings_->settings(mode_->currentData().toString(), out, error);
 }
 
 void EvaluationView::set_busy(bool busy, const QString& stage, double fraction) {

@@ -1,6 +1,7 @@
 #pragma once
 // The evaluation report: the protocol's settings for the open project (train and test filters
-// over the takes' columns, the actions, the unknown actions, the search mode), Run with progress
+// over the takes' columns, the actions, the unknown actions, the search mode and its settings),
+// Run with progress
 // and Cancel, then the per-action table (n, CR, IR, NR), the summary (accuracy, Type I and II,
 // lag) and the confusion matrix (take label against the label shown most); both export as CSV
 // and as a PNG of the report.
@@ -18,6 +19,8 @@ class QTableWidget;
 
 namespace mg::editor {
 
+class SearchSettingsEdit;
+
 class EvaluationView : public QWidget {
   Q_OBJECT
  public:
@@ -33,12 +36,15 @@ class EvaluationView : public QWidget {
   std::string train_filter() const;
   std::string test_filter() const;
   EvalOptions options() const;
+  /// The search settings as entered, checked for the chosen mode; false with a message.
+  bool search_settings(SearchSettings* out, QString* error) const;
 
   QLineEdit* train_edit() const { return train_; }
   QLineEdit* test_edit() const { return test_; }
   QLineEdit* actions_edit() const { return actions_; }
   QLineEdit* unknown_edit() const { return unknown_; }
   QComboBox* mode() const { return mode_; }
+  SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* run_button() const { return run_; }
   QTableWidget* action_table() const { return table_; }
   QTableWidget* confusion_table() const { return confusion_; }
@@ -56,6 +62,7 @@ class EvaluationView : public QWidget {
  private:
   QLineEdit *train_, *test_, *actions_, *unknown_;
   QComboBox* mode_;
+  SearchSettingsEdit* settings_;
   QPushButton *run_, *csv_, *png_;
   QProgressBar* bar_;
   QLabel* summary_;

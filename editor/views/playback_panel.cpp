@@ -7,6 +7,8 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "editor/views/search_settings_edit.h"
+
 namespace mg::editor {
 
 PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
@@ -18,7 +20,11 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
   mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
   mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
   form->addRow(tr("Sensor take"), takes_);
+  settings_ = new SearchSettingsEdit(this);
+  settings_->set_mode(mode_->currentData().toString());
+  connect(mode_, &QComboBox::currentIndexChanged, this, [this]() { settings_->set_mode(mode_->currentData().toString()); });
   form->addRow(tr("Search"), mode_);
+  form->addRow(tr("Settings"), settings_);
   layout->addLayout(form);
   play_ = new QPushButton(tr("Play through the graph"), this);
   layout->addWidget(play_);
@@ -37,7 +43,15 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
       return;
     }
     const int i = takes_->currentIndex();
-    if (i >= 0 && i < static_cast<int>(indices_.size())) emit play_requested(indices_[static_cast<std::size_t>(i)], mode_->currentData().toString());
+    if (i < 0 || i >= static_cast<int>(indices_.size())) return;
+    const QString mode = mode_->currentData().toString();
+    SearchSettings settings;
+    QString error;
+    if (!settings_->settings(mode, &settings, &error)) {
+      show_step(error);
+      return;
+    }
+    emit play_requested(indices_[static_cast<std::size_t>(i)], mode, settings);
   });
   set_ready(false);
 }

@@ -1,8 +1,11 @@
 #pragma once
-// Playback through the graph: choose a recorded sensor take of the project and a search mode,
+// Playback through the graph: choose a recorded sensor take of the project, a search mode and
+// its settings,
 // press Play; the avatar then moves through the graph in the viewport in real time and this
 // panel shows, for the frame on screen, the clip, the node it leads to, d_min and the threshold.
 #include <QWidget>
+
+#include "core/runtime/local_search.h"
 
 class QComboBox;
 class QLabel;
@@ -10,6 +13,8 @@ class QProgressBar;
 class QPushButton;
 
 namespace mg::editor {
+
+class SearchSettingsEdit;
 
 class PlaybackPanel : public QWidget {
   Q_OBJECT
@@ -23,16 +28,19 @@ class PlaybackPanel : public QWidget {
   void show_step(const QString& text);
   QComboBox* takes() const { return takes_; }
   QComboBox* mode() const { return mode_; }
+  SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* play() const { return play_; }
   QString step_text() const;
 
  signals:
-  void play_requested(int take, const QString& mode);
+  /// Emitted with settings already checked for the mode.
+  void play_requested(int take, const QString& mode, const mg::SearchSettings& settings);
   void cancel_requested();
 
  private:
   QComboBox* takes_;
   QComboBox* mode_;
+  SearchSettingsEdit* settings_;
   QPushButton* play_;
   QProgressBar* bar_;
   QLabel* step_;

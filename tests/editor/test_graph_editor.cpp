@@ -35,6 +35,7 @@
 #include "editor/jobs/evaluation_job.h"
 #include "editor/jobs/playback_job.h"
 #include "editor/views/evaluation_view.h"
+#include "editor/views/search_settings_edit.h"
 #include "editor/views/playback_panel.h"
 #include "tests/unit/support.h"
 
@@ -285,6 +286,12 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   ASSERT_GE(row, 0);
   panel->takes()->setCurrentIndex(row);
   QSignalSpy done(win.w.findChild<PlaybackJob*>(), &PlaybackJob::finished);
+  // Settings the mode does not take are refused in the panel before anything runs.
+  panel->settings_edit()->setText(QStringLiteral("hold=soon"));
+  QTest::mouseClick(panel->play(), Qt::LeftButton);
+  EXPECT_TRUE(panel->step_text().contains(QStringLiteral("hold"))) << panel->step_text().toStdString();
+  EXPECT_FALSE(win.w.findChild<PlaybackJob*>()->running());
+  panel->settings_edit()->setText(QStringLiteral("margin=0.8;  hold=10"));  // the defaults, spelt out
   QTest::mouseClick(panel->play(), Qt::LeftButton);
   ASSERT_TRUE(done.wait(60000));
   const Playback* p = win.w.playback();
@@ -316,6 +323,18 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   double moved = 0;
   for (std::size_t i = 0; i < a.size(); ++i) moved = std::max(moved, (a[i] - b[i]).norm());
   EXPECT_GT(moved, 0.05);
+  // The settings reach the search: with a novelty gate nothing can pass, the avatar never
+  // leaves the default pose.
+  panel->settings_edit()->setText(QStringLiteral("fit=1e-9"));
+  QTest::mouseClick(panel->play(), Qt::LeftButton);
+  ASSERT_TRUE(done.wait(60000));
+  const Playback* gated = win.w.playback();
+  ASSERT_NE(gated, nullptr);
+  win.w.set_playing(false);
+  for (int k = 0; k < static_cast<int>(gated->walk.size()); k += 20) {
+    win.w.set_frame(k);
+    EXPECT_FALSE(panel->step_text().contains(QStringLiteral("curl_right"))) << k << ": " << panel->step_text().toStdString();
+  }
   // Another take of the project clears the walk.
   QSignalSpy loaded(&win.w, &MainWindow::take_loaded);
   win.w.select(1, 0);
@@ -400,6 +419,13 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
   ASSERT_TRUE(failed.wait(20000));
   EXPECT_TRUE(view->summary().contains(QStringLiteral("repetition")));
+  EXPECT_EQ(view->result(), &r);
+  // So is a bad search setting, before anything runs.
+  view->train_edit()->setText(QStringLiteral("repetition=1,2"));
+  view->settings_edit()->setText(QStringLiteral("margin=wide"));
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  EXPECT_FALSE(win.w.evaluation_job()->running());
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("margin"))) << view->summary().toStdString();
   EXPECT_EQ(view->result(), &r);
 }
 
