@@ -5,7 +5,8 @@
     tools/eval-utd.py [--mode match] [--set KEY=VALUE ...] [--split test|validation] [--seed N]
 
 --split validation trains on trial 1 and tests on trial 2 (used to choose the match settings);
-test (the protocol) trains on trials 1,2 and tests on trials 3,4.
+test (the protocol) trains on trials 1,2 and tests on trials 3,4. --unknown LIST replaces the two
+unknown actions (with more of the dataset's other actions Type II is measured on more takes).
 """
 import argparse
 import json
@@ -18,9 +19,9 @@ UNKNOWN = "draw_circle_cw,jog"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(mgtool, manifest, train, test, mode, sets, seed):
+def run(mgtool, manifest, train, test, mode, sets, seed, unknown=UNKNOWN):
     cmd = [mgtool, "eval", "--manifest", manifest, "--train", train, "--test", test, "--actions", ACTIONS,
-           "--unknown", UNKNOWN, "--mode", mode, "--seed", str(seed), "--json"]
+           "--unknown", unknown, "--mode", mode, "--seed", str(seed), "--json"]
     for s in sets:
         cmd += ["--set", s]
     return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
@@ -35,9 +36,11 @@ def main():
     ap.add_argument("--mgtool", default=os.path.join(ROOT, "build/dev/app/mgtool/mgtool"))
     ap.add_argument("--manifest", default=os.path.join(ROOT, "../shared/data/utd-mhad/manifest.csv"))
     ap.add_argument("--no-cross", action="store_true")
+    ap.add_argument("--unknown", default=UNKNOWN,
+                    help="unknown actions (the protocol's two by default; more give a finer Type II when choosing settings)")
     a = ap.parse_args()
     train, test = ("1,2", "3,4") if a.split == "test" else ("1", "2")
-    rs = [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, a.seed) for s in range(1, 7)]
+    rs = [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, a.seed, a.unknown) for s in range(1, 7)]
     mean = lambda xs: sum(xs) / len(xs)
     print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}")
     print("| action | CR | IR | NR |\n|---|---|---|---|")
@@ -46,10 +49,12 @@ def main():
     print("accuracy per subject: " + " ".join(f"{r['accuracy']:.2f}" for r in rs))
     print("Type I per subject:   " + " ".join(f"{r['type1_error']:.2f}" for r in rs))
     print(f"mean: accuracy {mean([r['accuracy'] for r in rs]):.3f}  Type I {mean([r['type1_error'] for r in rs]):.3f}  Type II "
-          + " / ".join(f"{u} {mean([r['type2_error'][u] for r in rs]):.2f}" for u in UNKNOWN.split(","))
+          + (" / ".join(f"{u} {mean([r['type2_error'][u] for r in rs]):.2f}" for u in a.unknown.split(","))
+             if a.unknown == UNKNOWN else f"mean {mean([mean(list(r['type2_error'].values())) for r in rs]):.2f}"
+             + f" (circle {mean([r['type2_error'].get('draw_circle_cw', 0) for r in rs]):.2f})")
           + f"  lag median {mean([r['lag_s']['median'] for r in rs]):.2f} s  p90 {mean([r['lag_s']['p90'] for r in rs]):.2f} s"
           + f"  search {mean([r['search_us_per_frame'] for r in rs]):.1f} us/frame")
-    if a.split == "test" and not a.no_cross:
+    if a.split == "test" and not a.no_cross and a.unknown == UNKNOWN:
         x = run(a.mgtool, a.manifest, "subject=1,2,3,4", "subject=5,6", a.mode, a.set, a.seed)
         print(f"cross-subject: accuracy {x['accuracy']:.3f}  Type I {x['type1_error']:.3f}  Type II "
               + " / ".join(f"{u} {x['type2_error'][u]:.2f}" for u in UNKNOWN.split(","))

@@ -44,6 +44,7 @@ const Setters<MatchParams>& match_setters() {
       {"horizon_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.horizon_s = number(k, v); }},
       {"threshold", [](MatchParams& p, const std::string& k, const std::string& v) { p.threshold = number(k, v); }},
       {"margin", [](MatchParams& p, const std::string& k, const std::string& v) { p.margin = number(k, v); }},
+      {"stability", [](MatchParams& p, const std::string& k, const std::string& v) { p.stability = number(k, v); }},
       {"fit", [](MatchParams& p, const std::string& k, const std::string& v) { p.fit = number(k, v); }},
       {"hold", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold = whole(k, v); }},
       {"interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.interrupt = flag(k, v); }},

@@ -16,6 +16,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   if (params_.window_s <= 0 || params_.horizon_s <= 0) throw InvalidArgument("window and horizon must be positive");
   if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
   if (!(params_.fit >= 0)) throw InvalidArgument("fit must not be negative");
+  if (!(params_.stability >= 0 && params_.stability <= 1)) throw InvalidArgument("stability must lie in [0, 1]");
   GraphWays w = search_ways(g_, db_);
   ways_ = std::move(w.ways);
   clip_out_ = std::move(w.clip_out);
@@ -183,6 +184,8 @@ void MatchSearch::reset(int node) {
   tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
   raw_.clear();
   still_run_ = 0;
+  best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
+  frames_since_onset_ = 0;
 }
 
 void MatchSearch::play_from_start() {
@@ -210,6 +213,11 @@ double MatchSearch::distance_at(int frame) const {
     best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
   }
   return best / (W_ * S_);
+}
+
+double MatchSearch::best_share(int motion) const {
+  if (motion < 0 || motion >= classes_ || frames_since_onset_ == 0) return 0;
+  return static_cast<double>(best_since_onset_[static_cast<std::size_t>(motion)]) / frames_since_onset_;
 }
 
 double MatchSearch::variance_at(int frame) const {
@@ -356,6 +364,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   // Below the onset level no motion may start, so that long ends the user's action (a still
   // piece that trembles above still_g is still rest).
   still_run_ = onset ? 0 : still_run_ + 1;
+  if (!onset) {
+    best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
+    frames_since_onset_ = 0;
+  }
 
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
   out.clip = clip_;
@@ -393,6 +405,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         d2 = std::min(d2, d);
       }
     }
+    if (c1 >= 0 && onset && std::isfinite(best[static_cast<std::size_t>(c1)].d)) {
+      ++best_since_onset_[static_cast<std::size_t>(c1)];
+      ++frames_since_onset_;
+    }
     if (c1 >= 0) {
       const Best& b = best[static_cast<std::size_t>(c1)];
       out.d_min = b.d;
@@ -412,7 +428,9 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       if (playing < 0)
         for (const auto& r : g_.rings)
           for (int f = r.first; f < r.first + r.length; ++f) rival = std::min(rival, distance_at(f));
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && (params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame));
+      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && (params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame)) &&
+                             (playing >= 0 || params_.stability <= 0 ||
+                              best_since_onset_[static_cast<std::size_t>(c1)] >= params_.stability * frames_since_onset_);
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;

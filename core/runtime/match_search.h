@@ -13,8 +13,9 @@
 // - requires motion onset (the input window must not be still) and a label whose best match is
 //   under the threshold and clearly better than every other label's and than rest's (`margin`)
 //   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
-//   Optionally (`fit`) the match must also explain most of the matched database window's
-//   variance (a novelty gate against motions the database does not hold).
+//   At rest the motion must also have been the best in a share of the frames since the input's
+//   onset (`stability`). Optionally (`fit`) the match must also explain most of the matched
+//   database window's variance (a novelty gate against motions the database does not hold).
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
 //   still start of a take labelled with its action is still rest);
 // - returns to the default ring as soon as the input has stayed below the onset level for
@@ -50,6 +51,11 @@ struct MatchParams {
   /// database does not hold can come close in absolute terms to the start of one it does, but
   /// rarely explains most of its variance.
   double fit = 0;
+  /// Consistency at rest: since the input's onset, the best motion must have been the best in at
+  /// least this fraction of the frames (0: off). A repetition of a known motion is closest to
+  /// that motion from its first frames on; an unknown one drifts between the motions whose
+  /// starts it resembles.
+  double stability = 0.4;
   int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
@@ -86,6 +92,11 @@ class MatchSearch final : public LocalSearch {
   /// The tilt correction applied to a site's input (identity until calibrated).
   const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
   const MatchParams& params() const { return params_; }
+  /// The motion class a database frame belongs to (-1: rest), as the search counts them.
+  int motion_of(int frame) const { return frame < 0 || frame >= db_.frames ? -1 : frame_label_[static_cast<std::size_t>(frame)]; }
+  /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
+  /// input is below the onset level): what `stability` is compared with.
+  double best_share(int motion) const;
 
  private:
   struct Best {
@@ -147,6 +158,8 @@ class MatchSearch final : public LocalSearch {
 
   int clip_ = -1, frame_ = -1;
   int candidate_ = -1, streak_ = 0;
+  std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
+  int frames_since_onset_ = 0;
   int still_run_ = 0;
 };
 

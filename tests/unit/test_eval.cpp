@@ -371,6 +371,37 @@ TEST(MatchSearch, NoveltyGateStartsOnlyWhatTheDatabaseWindowExplains) {
   EXPECT_THROW(make_search("match", p.graph, p.db, {{"fit", "-1"}}), InvalidArgument);
 }
 
+// Consistency at rest: every motion started from rest had been the best in at least the
+// `stability` share of the frames since the input's onset, and the rule binds (asking for every
+// frame starts fewer motions).
+TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  std::map<double, int> starts;
+  for (const double stability : {0.0, 0.4, 1.0}) {
+    MatchParams mp;
+    mp.stability = stability;
+    MatchSearch ms(p.graph, p.db, mp);
+    SearchStep prev;
+    std::vector<double> share;
+    for (int t = 0; t < p.stream.frames; ++t) {
+      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
+        const int motion = ms.motion_of(s.frame);
+        ASSERT_GE(motion, 0) << "t " << t;
+        ++starts[stability];
+        EXPECT_GE(share[static_cast<std::size_t>(motion)], stability - 1e-12) << "t " << t;
+      }
+      share.clear();
+      for (int m = 0; m < static_cast<int>(kActions.size()); ++m) share.push_back(ms.best_share(m));
+      prev = s;
+    }
+  }
+  EXPECT_GT(starts[0.4], 10);
+  EXPECT_LT(starts[1.0], starts[0.0]);
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"stability", "1.5"}}), InvalidArgument);
+}
+
 // The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
 TEST(Database, GyroscopeRatesInRadiansPerSecond) {
   MG_REQUIRE_SHARED_DATA();
