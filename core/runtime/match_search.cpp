@@ -428,9 +428,11 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       if (playing < 0)
         for (const auto& r : g_.rings)
           for (int f = r.first; f < r.first + r.length; ++f) rival = std::min(rival, distance_at(f));
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && (params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame)) &&
-                             (playing >= 0 || params_.stability <= 0 ||
-                              best_since_onset_[static_cast<std::size_t>(c1)] >= params_.stability * frames_since_onset_);
+      // The novelty gate, and (at rest) the motion's share of the frames since onset.
+      const bool explained = params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame);
+      const bool stable = playing >= 0 || params_.stability <= 0 ||
+                          best_since_onset_[static_cast<std::size_t>(c1)] >= params_.stability * frames_since_onset_;
+      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;
