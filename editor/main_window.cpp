@@ -47,6 +47,18 @@ QWidget* scrolled(QWidget* panel) {
   area->setWidget(panel);
   return area;
 }
+
+// A dock of `window` holding `widget`, named for the saved layout, in `area` or as a tab beside
+// `beside`.
+QDockWidget* add_dock(QMainWindow* window, const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area,
+                      QDockWidget* beside = nullptr) {
+  auto* dock = new QDockWidget(title, window);
+  dock->setObjectName(QString::fromLatin1(name));
+  dock->setWidget(widget);
+  window->addDockWidget(area, dock);
+  if (beside) window->tabifyDockWidget(beside, dock);
+  return dock;
+}
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -81,34 +93,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   browser_ = new QTreeWidget(this);
   browser_->setHeaderLabels({tr("Take / sensor"), tr("Sync")});
   browser_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
-  auto* browser_dock = new QDockWidget(tr("Takes"), this);
-  browser_dock->setObjectName(QStringLiteral("takes"));
-  browser_dock->setWidget(browser_);
-  addDockWidget(Qt::LeftDockWidgetArea, browser_dock);
+  add_dock(this, tr("Takes"), "takes", browser_, Qt::LeftDockWidgetArea);
   plot_ = new SignalPlot(this);
-  auto* plot_dock = new QDockWidget(tr("Sensor signal"), this);
-  plot_dock->setObjectName(QStringLiteral("signal"));
-  plot_dock->setWidget(plot_);
-  addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+  auto* plot_dock = add_dock(this, tr("Sensor signal"), "signal", plot_, Qt::BottomDockWidgetArea);
   // Graph views: the graph on the timelines beside the signal plot, the distance matrix right.
   graph_view_ = new GraphView(this);
-  auto* graph_dock = graph_dock_ = new QDockWidget(tr("Motion graph"), this);
-  graph_dock->setObjectName(QStringLiteral("graph"));
-  graph_dock->setWidget(graph_view_);
-  addDockWidget(Qt::BottomDockWidgetArea, graph_dock);
-  tabifyDockWidget(plot_dock, graph_dock);
+  auto* graph_dock = graph_dock_ = add_dock(this, tr("Motion graph"), "graph", graph_view_, Qt::BottomDockWidgetArea, plot_dock);
   distance_view_ = new DistanceView(this);
-  auto* distance_dock = new QDockWidget(tr("Distance matrix"), this);
-  distance_dock->setObjectName(QStringLiteral("distance"));
-  distance_dock->setWidget(distance_view_);
-  addDockWidget(Qt::RightDockWidgetArea, distance_dock);
+  auto* distance_dock = add_dock(this, tr("Distance matrix"), "distance", distance_view_, Qt::RightDockWidgetArea);
   // Playback through the graph, beside the distance matrix.
   playback_panel_ = new PlaybackPanel(this);
-  auto* playback_dock = new QDockWidget(tr("Playback"), this);
-  playback_dock->setObjectName(QStringLiteral("playback"));
-  playback_dock->setWidget(scrolled(playback_panel_));
-  addDockWidget(Qt::RightDockWidgetArea, playback_dock);
-  tabifyDockWidget(distance_dock, playback_dock);
+  auto* playback_dock = add_dock(this, tr("Playback"), "playback", scrolled(playback_panel_), Qt::RightDockWidgetArea, distance_dock);
   distance_dock->raise();
   playback_job_ = new PlaybackJob(this);
   connect(playback_panel_, &PlaybackPanel::play_requested, this,
@@ -138,11 +133,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   // The evaluation report, beside them.
   evaluation_view_ = new EvaluationView(this);
-  auto* evaluation_dock = new QDockWidget(tr("Evaluation"), this);
-  evaluation_dock->setObjectName(QStringLiteral("evaluation"));
-  evaluation_dock->setWidget(scrolled(evaluation_view_));
-  addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
-  tabifyDockWidget(playback_dock, evaluation_dock);
+  auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_view_), Qt::RightDockWidgetArea, playback_dock);
   distance_dock->raise();
   evaluation_job_ = new EvaluationJob(this);
   connect(evaluation_view_, &EvaluationView::run_requested, this, [this]() {

@@ -162,8 +162,7 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     st.acc_g = std::move(raw[s]);
     if (gyro) st.gyro_dps = std::move(raw_gyro[s]);
   }
-  TestStream out;
-  static_cast<LiveFrames&>(out) = to_live_frames(assembled, params.rate_hz);
+  TestStream out{to_live_frames(assembled, params.rate_hz), {}};
   for (const auto& sp : spans) {
     StreamSegment seg;
     seg.kind = sp.kind;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include "core/base/error.h"
 
@@ -183,9 +184,8 @@ void MatchSearch::reset(int node) {
   exact_next_ = false;
   tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
   raw_.clear();
-  still_run_ = 0;
+  quiet_run_ = 0;
   best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
-  frames_since_onset_ = 0;
 }
 
 void MatchSearch::play_from_start() {
@@ -216,8 +216,9 @@ double MatchSearch::distance_at(int frame) const {
 }
 
 double MatchSearch::best_share(int motion) const {
-  if (motion < 0 || motion >= classes_ || frames_since_onset_ == 0) return 0;
-  return static_cast<double>(best_since_onset_[static_cast<std::size_t>(motion)]) / frames_since_onset_;
+  const int frames = std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
+  if (motion < 0 || motion >= classes_ || frames == 0) return 0;
+  return static_cast<double>(best_since_onset_[static_cast<std::size_t>(motion)]) / frames;
 }
 
 double MatchSearch::variance_at(int frame) const {
@@ -363,11 +364,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   const bool onset = rms >= params_.onset_g;
   // Below the onset level no motion may start, so that long ends the user's action (a still
   // piece that trembles above still_g is still rest).
-  still_run_ = onset ? 0 : still_run_ + 1;
-  if (!onset) {
-    best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
-    frames_since_onset_ = 0;
-  }
+  quiet_run_ = onset ? 0 : quiet_run_ + 1;
+  if (!onset) best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
 
   const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
   out.clip = clip_;
@@ -405,10 +403,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         d2 = std::min(d2, d);
       }
     }
-    if (c1 >= 0 && onset && std::isfinite(best[static_cast<std::size_t>(c1)].d)) {
-      ++best_since_onset_[static_cast<std::size_t>(c1)];
-      ++frames_since_onset_;
-    }
+    if (c1 >= 0 && onset && std::isfinite(best[static_cast<std::size_t>(c1)].d)) ++best_since_onset_[static_cast<std::size_t>(c1)];
     if (c1 >= 0) {
       const Best& b = best[static_cast<std::size_t>(c1)];
       out.d_min = b.d;
@@ -431,7 +426,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       // The novelty gate, and (at rest) the motion's share of the frames since onset.
       const bool explained = params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame);
       const bool stable = playing >= 0 || params_.stability <= 0 ||
-                          best_since_onset_[static_cast<std::size_t>(c1)] >= params_.stability * frames_since_onset_;
+                          best_since_onset_[static_cast<std::size_t>(c1)] >=
+                              params_.stability * std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
       const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
@@ -460,7 +456,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   // Play on.
   if (++frame_ < c.last) return out;
   const int node = c.to;
-  const bool action_over = still_run_ >= still_frames_ || frame_label_[static_cast<std::size_t>(c.last - 1)] < 0;
+  const bool action_over = quiet_run_ >= still_frames_ || frame_label_[static_cast<std::size_t>(c.last - 1)] < 0;
   if (!c.ring && action_over) {
     const int e = way_to_rest(node);
     if (e >= 0) {

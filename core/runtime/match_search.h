@@ -159,8 +159,7 @@ class MatchSearch final : public LocalSearch {
   int clip_ = -1, frame_ = -1;
   int candidate_ = -1, streak_ = 0;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
-  int frames_since_onset_ = 0;
-  int still_run_ = 0;
+  int quiet_run_ = 0;  ///< input frames in a row below the onset level
 };
 
 }  // namespace mg

@@ -1,24 +1,11 @@
 #include "editor/jobs/playback_job.h"
 
-#include "editor/jobs/background.h"
-
 namespace mg::editor {
-
-PlaybackJob::PlaybackJob(QObject* parent) : QObject(parent) {}
-
-PlaybackJob::~PlaybackJob() {
-  cancel_ = true;
-  future_.waitForFinished();
-}
 
 void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
                         const QString& mode, const SearchSettings& settings) {
-  if (running_) return;
-  running_ = true;
-  cancel_ = false;
   const std::string m = mode.toStdString();
-  future_ = run_in_background<Playback>(
-      this,
+  launch<Playback>(
       [this, entry, graph, db, m, settings]() {
         try {
           const Take take = load_take(entry);
@@ -26,7 +13,7 @@ void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGrap
           return std::make_shared<const Playback>(play_stream(*graph, *db, input, m, settings, true, [this](int done, int total) {
             QMetaObject::invokeMethod(this, [this, done, total]() { emit progress(static_cast<double>(done) / std::max(1, total)); },
                                       Qt::QueuedConnection);
-            return !cancel_;
+            return !cancelled();
           }));
         } catch (const InvalidArgument& e) {
           throw InvalidArgument(entry.name + ": " + e.what());
@@ -34,7 +21,6 @@ void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGrap
       },
       tr("Playback cancelled"),
       [this](std::shared_ptr<const Playback> result, QString error) {
-        running_ = false;
         if (result) emit finished(result);
         else emit failed(error);
       });

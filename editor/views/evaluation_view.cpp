@@ -1,6 +1,5 @@
 #include "editor/views/evaluation_view.h"
 
-#include <QComboBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -48,18 +47,11 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   test_->setPlaceholderText(QStringLiteral("subject=1;trial=3,4"));
   actions_ = new QLineEdit(this);
   unknown_ = new QLineEdit(this);
-  mode_ = new QComboBox(this);
-  mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
-  mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
   form->addRow(tr("Train takes"), train_);
   form->addRow(tr("Test takes"), test_);
   form->addRow(tr("Actions"), actions_);
   form->addRow(tr("Unknown actions"), unknown_);
-  settings_ = new SearchSettingsEdit(this);
-  settings_->set_mode(mode_->currentData().toString());
-  connect(mode_, &QComboBox::currentIndexChanged, this, [this]() { settings_->set_mode(mode_->currentData().toString()); });
-  form->addRow(tr("Search"), mode_);
-  form->addRow(tr("Settings"), settings_);
+  settings_ = new SearchSettingsEdit(form, this);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout();
   run_ = new QPushButton(tr("Run evaluation"), this);
@@ -116,12 +108,12 @@ EvalOptions EvaluationView::options() const {
   EvalOptions o;
   o.actions = split_list(actions_->text());
   o.unknown = split_list(unknown_->text());
-  o.mode = mode_->currentData().toString().toStdString();
+  o.mode = settings_->mode().toStdString();
   return o;
 }
 
 bool EvaluationView::search_settings(SearchSettings* out, QString* error) const {
-  return settings_->settings(mode_->currentData().toString(), out, error);
+  return settings_->settings(out, error);
 }
 
 void EvaluationView::set_busy(bool busy, const QString& stage, double fraction) {

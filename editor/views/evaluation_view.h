@@ -10,7 +10,6 @@
 
 #include "core/eval/evaluation.h"
 
-class QComboBox;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -43,7 +42,6 @@ class EvaluationView : public QWidget {
   QLineEdit* test_edit() const { return test_; }
   QLineEdit* actions_edit() const { return actions_; }
   QLineEdit* unknown_edit() const { return unknown_; }
-  QComboBox* mode() const { return mode_; }
   SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* run_button() const { return run_; }
   QTableWidget* action_table() const { return table_; }
@@ -61,7 +59,6 @@ class EvaluationView : public QWidget {
 
  private:
   QLineEdit *train_, *test_, *actions_, *unknown_;
-  QComboBox* mode_;
   SearchSettingsEdit* settings_;
   QPushButton *run_, *csv_, *png_;
   QProgressBar* bar_;

@@ -16,15 +16,8 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout();
   takes_ = new QComboBox(this);
   takes_->setToolTip(tr("A recorded take whose sensors drive the graph as if they arrived live"));
-  mode_ = new QComboBox(this);
-  mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
-  mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
   form->addRow(tr("Sensor take"), takes_);
-  settings_ = new SearchSettingsEdit(this);
-  settings_->set_mode(mode_->currentData().toString());
-  connect(mode_, &QComboBox::currentIndexChanged, this, [this]() { settings_->set_mode(mode_->currentData().toString()); });
-  form->addRow(tr("Search"), mode_);
-  form->addRow(tr("Settings"), settings_);
+  settings_ = new SearchSettingsEdit(form, this);
   layout->addLayout(form);
   play_ = new QPushButton(tr("Play through the graph"), this);
   layout->addWidget(play_);
@@ -44,14 +37,13 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
     }
     const int i = takes_->currentIndex();
     if (i < 0 || i >= static_cast<int>(indices_.size())) return;
-    const QString mode = mode_->currentData().toString();
     SearchSettings settings;
     QString error;
-    if (!settings_->settings(mode, &settings, &error)) {
+    if (!settings_->settings(&settings, &error)) {
       show_step(error);
       return;
     }
-    emit play_requested(indices_[static_cast<std::size_t>(i)], mode, settings);
+    emit play_requested(indices_[static_cast<std::size_t>(i)], settings_->mode(), settings);
   });
   set_ready(false);
 }

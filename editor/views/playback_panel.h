@@ -27,7 +27,6 @@ class PlaybackPanel : public QWidget {
   /// What the frame on screen is in the walk.
   void show_step(const QString& text);
   QComboBox* takes() const { return takes_; }
-  QComboBox* mode() const { return mode_; }
   SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* play() const { return play_; }
   QString step_text() const;
@@ -39,7 +38,6 @@ class PlaybackPanel : public QWidget {
 
  private:
   QComboBox* takes_;
-  QComboBox* mode_;
   SearchSettingsEdit* settings_;
   QPushButton* play_;
   QProgressBar* bar_;

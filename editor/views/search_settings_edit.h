@@ -1,22 +1,30 @@
 #pragma once
-// The search mode's settings as the user types them, as `mgtool --set` takes them:
-// KEY=VALUE pairs separated by spaces or semicolons ("margin=0.6 hold=20 fit=0.5"). Shared by
-// the Playback and Evaluation docks; the keys of the chosen mode are in the tooltip.
+// The search mode and its settings as the Playback and Evaluation docks offer them: a mode box
+// (match, paper) and the settings as `mgtool --set` takes them, KEY=VALUE pairs separated by
+// spaces or semicolons ("margin=0.6 hold=20 fit=0.5"), the mode's keys in the tooltip.
 #include <QLineEdit>
 
 #include "core/runtime/local_search.h"
+
+class QComboBox;
+class QFormLayout;
 
 namespace mg::editor {
 
 class SearchSettingsEdit : public QLineEdit {
   Q_OBJECT
  public:
-  explicit SearchSettingsEdit(QWidget* parent = nullptr);
-  /// Lists the mode's keys in the tooltip.
-  void set_mode(const QString& mode);
-  /// The settings for `mode`, checked (names and values); false with a message naming the bad
-  /// setting otherwise.
-  bool settings(const QString& mode, SearchSettings* out, QString* error) const;
+  /// Adds the rows "Search" (the mode box) and "Settings" (this field) to `form`.
+  SearchSettingsEdit(QFormLayout* form, QWidget* parent);
+  QComboBox* mode_box() const { return mode_; }
+  QString mode() const;
+  /// The settings for the chosen mode, checked (names and values); false with a message
+  /// naming the bad setting otherwise.
+  bool settings(SearchSettings* out, QString* error) const;
+
+ private:
+  void follow_mode();  ///< lists the mode's keys in the tooltip
+  QComboBox* mode_;
 };
 
 }  // namespace mg::editor
