@@ -8,7 +8,10 @@ target_compile_definitions(mg_editor_tests PRIVATE
   MG_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
   MG_ACTUAL_DIR="${CMAKE_CURRENT_BINARY_DIR}/actual")
 vtk_module_autoinit(TARGETS mg_editor_tests MODULES ${VTK_LIBRARIES})
-gtest_discover_tests(mg_editor_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui
+# One at a time (RUN_SERIAL): two of them bound how long the GUI thread goes without an event while
+# a job runs, and painting under Xvfb's software GL slows several-fold when another test shares
+# the two cores.
+gtest_discover_tests(mg_editor_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui RUN_SERIAL TRUE
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 
 # The Qt 5 runtime is on the machine (libvtk9.1 pulls it in) but must never be loaded by us.

@@ -367,6 +367,12 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   view->unknown_edit()->setText(QStringLiteral("golf_swing"));
   view->train_edit()->setText(QStringLiteral("repetition=1,2"));
   view->test_edit()->setText(QStringLiteral("repetition=3"));
+  // The dock's first paint with the progress bar shown is slow under Xvfb's software GL (about
+  // 150 ms here, three times that on a loaded machine) and is not the job's: paint it once first.
+  view->set_busy(true, QStringLiteral("import"), 0);
+  QCoreApplication::processEvents();
+  view->set_busy(false);
+  QCoreApplication::processEvents();
   QSignalSpy done(win.w.evaluation_job(), &EvaluationJob::finished);
   QSignalSpy progress(win.w.evaluation_job(), &EvaluationJob::progress);
   QTimer tick;
@@ -379,6 +385,9 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   clock.start();
   tick.start(5);
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  // The click returns at once: the evaluation runs on a worker, its result is not there yet.
+  EXPECT_TRUE(win.w.evaluation_job()->running());
+  EXPECT_EQ(view->result(), nullptr);
   ASSERT_TRUE(done.wait(120000)) << view->summary().toStdString();
   tick.stop();
   EXPECT_GT(progress.count(), 2);
