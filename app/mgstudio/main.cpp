@@ -2,6 +2,8 @@
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
 #include <QIcon>
 #include <QImage>
 #include <QLocale>
@@ -53,6 +55,10 @@ int main(int argc, char** argv) {
       if (!window.viewport()->gl_ok()) {
         std::fprintf(stderr, "mgstudio: OpenGL unavailable: %s\n", qPrintable(window.viewport()->gl_info()));
         QApplication::exit(2);
+      } else if (const QFileInfo target(out); !target.absoluteDir().exists()) {
+        std::fprintf(stderr, "mgstudio: cannot write %s: the folder %s does not exist\n", qPrintable(out),
+                     qPrintable(target.absolutePath()));
+        QApplication::exit(1);
       } else if (!image.save(out)) {
         std::fprintf(stderr, "mgstudio: cannot write %s\n", qPrintable(out));
         QApplication::exit(1);

@@ -1,4 +1,7 @@
-# Runs `mgstudio FILE --screenshot OUT.png` and checks that a PNG of the requested size came out.
+# Runs `mgstudio FILE --screenshot OUT.png` and checks that a PNG of the requested size came out,
+# then that a screenshot into a folder that does not exist fails with a message naming the folder.
+get_filename_component(out_dir ${OUT} DIRECTORY)
+file(MAKE_DIRECTORY ${out_dir})
 file(REMOVE ${OUT})
 execute_process(COMMAND ${MGSTUDIO} ${INPUT} --screenshot ${OUT} --size 640x480 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -16,4 +19,15 @@ string(SUBSTRING "${head}" 32 8 w)
 string(SUBSTRING "${head}" 40 8 h)
 if(NOT w STREQUAL "00000280" OR NOT h STREQUAL "000001e0")
   message(FATAL_ERROR "${OUT} is 0x${w} x 0x${h}, expected 640 x 480")
+endif()
+
+set(missing ${out_dir}/no_such_folder)
+file(REMOVE_RECURSE ${missing})
+execute_process(COMMAND ${MGSTUDIO} ${INPUT} --screenshot ${missing}/shot.png --size 320x240 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "mgstudio --screenshot into ${missing} succeeded")
+endif()
+string(FIND "${err}" "${missing} does not exist" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "mgstudio --screenshot into ${missing} gave no message naming the folder: ${err}")
 endif()
