@@ -51,7 +51,7 @@ def main():
     print(f"mean: accuracy {mean([r['accuracy'] for r in rs]):.3f}  Type I {mean([r['type1_error'] for r in rs]):.3f}  Type II "
           + (" / ".join(f"{u} {mean([r['type2_error'][u] for r in rs]):.2f}" for u in a.unknown.split(","))
              if a.unknown == UNKNOWN else f"mean {mean([mean(list(r['type2_error'].values())) for r in rs]):.2f}"
-             + f" (circle {mean([r['type2_error'].get('draw_circle_cw', 0) for r in rs]):.2f})")
+             + " (" + " / ".join(f"{u} {mean([r['type2_error'].get(u, 0) for r in rs]):.2f}" for u in UNKNOWN.split(",")) + ")")
           + f"  lag median {mean([r['lag_s']['median'] for r in rs]):.2f} s  p90 {mean([r['lag_s']['p90'] for r in rs]):.2f} s"
           + f"  search {mean([r['search_us_per_frame'] for r in rs]):.1f} us/frame")
     if a.split == "test" and not a.no_cross and a.unknown == UNKNOWN:

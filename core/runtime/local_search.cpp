@@ -45,6 +45,8 @@ const Setters<MatchParams>& match_setters() {
       {"threshold", [](MatchParams& p, const std::string& k, const std::string& v) { p.threshold = number(k, v); }},
       {"margin", [](MatchParams& p, const std::string& k, const std::string& v) { p.margin = number(k, v); }},
       {"stability", [](MatchParams& p, const std::string& k, const std::string& v) { p.stability = number(k, v); }},
+      {"phase_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.phase_s = number(k, v); }},
+      {"start_within_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.start_within_s = number(k, v); }},
       {"fit", [](MatchParams& p, const std::string& k, const std::string& v) { p.fit = number(k, v); }},
       {"hold", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold = whole(k, v); }},
       {"interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.interrupt = flag(k, v); }},

@@ -18,6 +18,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
   if (!(params_.fit >= 0)) throw InvalidArgument("fit must not be negative");
   if (!(params_.stability >= 0 && params_.stability <= 1)) throw InvalidArgument("stability must lie in [0, 1]");
+  if (!(params_.phase_s >= 0) || !(params_.start_within_s >= 0)) throw InvalidArgument("phase_s and start_within_s must not be negative");
   GraphWays w = search_ways(g_, db_);
   ways_ = std::move(w.ways);
   clip_out_ = std::move(w.clip_out);
@@ -62,6 +63,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   // Database windows that are still (acceleration RMS deviation under still_g) are rest; each
   // window's variance scales the novelty gate.
   moving_.assign(N, 1);
+  take_onset_.assign(db_.takes.size(), -1);
   variance_acc_.assign(N, 0.f);
   variance_full_.assign(N, 0.f);
   const bool rates = db_.gyro_everywhere();
@@ -84,9 +86,13 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
       if (rates) rate += spread([&](int f) { return db_.gyro(f, s); });
     }
     moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
+    const auto take = static_cast<std::size_t>(frame_take_[static_cast<std::size_t>(j)]);
+    if (take_onset_[take] < 0 && worst >= params_.onset_g * params_.onset_g) take_onset_[take] = j;
     variance_acc_[static_cast<std::size_t>(j)] = static_cast<float>(acc / S_);
     variance_full_[static_cast<std::size_t>(j)] = static_cast<float>((acc + wgyro * rate) / S_);
   }
+  for (std::size_t t = 0; t < db_.takes.size(); ++t)
+    if (take_onset_[t] < 0) take_onset_[t] = db_.takes[t].first;
   // The database's signals at every tempo: copy frame k of a take stands for its frame k x rate.
   if (params_.tempi.empty()) throw InvalidArgument("at least one tempo is needed");
   const bool gyro = db_.gyro_everywhere();
@@ -184,7 +190,8 @@ void MatchSearch::reset(int node) {
   exact_next_ = false;
   tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
   raw_.clear();
-  quiet_run_ = 0;
+  quiet_run_ = onset_run_ = 0;
+  onset_at_rest_ = false;
   best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
 }
 
@@ -213,6 +220,10 @@ double MatchSearch::distance_at(int frame) const {
     best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
   }
   return best / (W_ * S_);
+}
+
+double MatchSearch::since_take_onset(int frame) const {
+  return (frame - take_onset_[static_cast<std::size_t>(frame_take_[static_cast<std::size_t>(frame)])]) / db_.rate_hz;
 }
 
 double MatchSearch::best_share(int motion) const {
@@ -372,6 +383,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   out.frame = frame_;
   out.node = c.to;
   const int playing = c.ring ? -1 : frame_label_[static_cast<std::size_t>(frame_)];
+  onset_run_ = onset ? onset_run_ + 1 : 0;
+  if (onset_run_ == 1) onset_at_rest_ = playing < 0;
 
   // Look for the user's motion: at rest inside the chains the ways out of this clip's end lead
   // to; during an action (interrupt) inside the chains the default ring leads to.
@@ -428,7 +441,17 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       const bool stable = playing >= 0 || params_.stability <= 0 ||
                           best_since_onset_[static_cast<std::size_t>(c1)] >=
                               params_.stability * std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable;
+      // Started from rest: where the recorded motion begins, and soon after the user's onset.
+      bool timely = true;
+      if (playing < 0 && onset_at_rest_) {
+        const double user = (onset_run_ - 1) / db_.rate_hz;
+        const auto [slow, fast] = std::minmax_element(params_.tempi.begin(), params_.tempi.end());
+        const double at = since_take_onset(b.frame);
+        if (params_.phase_s > 0) timely = at >= *slow * user - params_.phase_s && at <= *fast * user + params_.phase_s;
+        if (params_.start_within_s > 0 && user > params_.start_within_s) timely = false;
+      }
+      const bool confident =
+          c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable && timely;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;

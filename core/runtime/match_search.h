@@ -14,7 +14,9 @@
 //   under the threshold and clearly better than every other label's and than rest's (`margin`)
 //   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
 //   At rest the motion must also have been the best in a share of the frames since the input's
-//   onset (`stability`). Optionally (`fit`) the match must also explain most of the matched
+//   onset (`stability`), the matched frame must lie as far into its recording as the user is
+//   into theirs (`phase_s`), and the start must come soon after the onset (`start_within_s`).
+//   Both apply only to an onset that came while the avatar was at rest. Optionally (`fit`) the match must also explain most of the matched
 //   database window's variance (a novelty gate against motions the database does not hold).
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
 //   still start of a take labelled with its action is still rest);
@@ -56,6 +58,14 @@ struct MatchParams {
   /// that motion from its first frames on; an unknown one drifts between the motions whose
   /// starts it resembles.
   double stability = 0.4;
+  /// Phase at rest (s; 0: off): a motion started from rest begins where the recorded motion
+  /// begins. The matched frame's time since its take's onset must lie within phase_s of the
+  /// user's time since onset stretched by one of the tempi (between the slowest and the
+  /// fastest): a window that matches the middle of a recording is not the start of that motion.
+  double phase_s = 0.5;
+  /// At rest a motion starts only within this long of the input's onset (s; 0: no limit): an
+  /// activity that went on this long without looking like the start of a known motion is not one.
+  double start_within_s = 3.0;
   int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
@@ -97,6 +107,9 @@ class MatchSearch final : public LocalSearch {
   /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
   /// input is below the onset level): what `stability` is compared with.
   double best_share(int motion) const;
+  /// Seconds since the onset of the take a database frame belongs to (negative in its still head):
+  /// what `phase_s` compares with the user's time since onset.
+  double since_take_onset(int frame) const;
 
  private:
   struct Best {
@@ -134,6 +147,7 @@ class MatchSearch final : public LocalSearch {
   int classes_ = 0;
   int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take
+  std::vector<int> take_onset_;   ///< per take: first frame whose window reaches the onset level (its first frame if none)
   struct Tempo {
     double rate = 1;
     int frames = 0;
@@ -160,6 +174,8 @@ class MatchSearch final : public LocalSearch {
   int candidate_ = -1, streak_ = 0;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;  ///< input frames in a row below the onset level
+  int onset_run_ = 0;  ///< input frames in a row at or above it
+  bool onset_at_rest_ = false;  ///< the avatar was at rest when the input's onset came
 };
 
 }  // namespace mg

@@ -402,6 +402,97 @@ TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
   EXPECT_THROW(make_search("match", p.graph, p.db, {{"stability", "1.5"}}), InvalidArgument);
 }
 
+// Timing at rest: every motion started from rest after an onset that came at rest matched a
+// frame as far into its recording (since that take's onset) as the user was into theirs,
+// stretched by the tempi, within phase_s, and came within start_within_s of the onset. Both
+// onsets are found here from the signals. The rules bind: a take fed from two seconds past its
+// onset starts its motion with them off and not with them on.
+TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  const MatchParams mp;
+  ASSERT_GT(mp.phase_s, 0);
+  ASSERT_GT(mp.start_within_s, 0);
+  const double hz = p.db.rate_hz;
+  const int W = static_cast<int>(std::lround(mp.window_s * hz));
+  // RMS deviation of the W frames ending at `end` (the first frame repeated before `first`).
+  auto rms = [&](auto signal, int first, int end) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i = 0; i < W; ++i) mean += signal(std::max(first, end - i)).template cast<double>() / W;
+    double var = 0;
+    for (int i = 0; i < W; ++i) var += (signal(std::max(first, end - i)).template cast<double>() - mean).squaredNorm() / W;
+    return std::sqrt(var);
+  };
+  auto take_onset_s = [&](int frame) {  // seconds from the frame's take's onset to the frame
+    const auto& take = p.db.takes[static_cast<std::size_t>(p.db.take_of(frame))];
+    int onset = take.first;
+    for (int f = take.first; f < take.first + take.frames; ++f)
+      if (rms([&](int g) { return p.db.sensor(g, 0); }, take.first, f) >= mp.onset_g) {
+        onset = f;
+        break;
+      }
+    return (frame - onset) / hz;
+  };
+  const auto [slow, fast] = std::minmax_element(mp.tempi.begin(), mp.tempi.end());
+  MatchSearch ms(p.graph, p.db, mp);
+  SearchStep prev;
+  int onset_run = 0, starts = 0, timed = 0;
+  bool onset_at_rest = false, prev_onset_at_rest = false;
+  double prev_user = 0;
+  for (int t = 0; t < p.stream.frames; ++t) {
+    const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
+    const bool at_rest = p.graph.edges[static_cast<std::size_t>(s.clip)].ring || ms.motion_of(s.frame) < 0;
+    const int n = std::min(t + 1, W);
+    const bool onset = n >= 2 && rms([&](int u) { return p.stream.acc_at(u)[0]; }, t - n + 1, t) >= mp.onset_g;
+    onset_run = onset ? onset_run + 1 : 0;
+    if (onset_run == 1) onset_at_rest = at_rest;
+    if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
+      ++starts;
+      if (prev_onset_at_rest) {
+        ++timed;
+        EXPECT_LE(prev_user, mp.start_within_s + 1e-9) << "t " << t;
+        // The search entered the matched frame's successor (or the frame itself at a clip's end).
+        const double lo = *slow * prev_user - mp.phase_s - 1 / hz, hi = *fast * prev_user + mp.phase_s + 1 / hz;
+        const double a = take_onset_s(s.frame - 1), b = take_onset_s(s.frame);
+        EXPECT_TRUE((a >= lo && a <= hi) || (b >= lo && b <= hi)) << "t " << t << ": matched " << a << " s into its take, user " << prev_user << " s";
+      }
+    }
+    prev = s;
+    prev_user = (onset_run - 1) / hz;
+    prev_onset_at_rest = onset_at_rest;
+  }
+  EXPECT_GT(timed, 10);
+  EXPECT_GE(starts, timed);
+
+  // The longest take, still at its first frame for two seconds, then from two seconds past its onset.
+  const auto& take = *std::max_element(p.db.takes.begin(), p.db.takes.end(), [](const auto& a, const auto& b) { return a.frames < b.frames; });
+  int from = take.first;
+  while (take_onset_s(from) < 2.0) ++from;
+  ASSERT_LT(from + static_cast<int>(hz), take.first + take.frames) << take.name << " is too short";
+  const int motion = ms.motion_of(from);
+  ASSERT_GE(motion, 0);
+  std::map<bool, int> own;
+  for (const bool rules : {false, true}) {
+    MatchParams q;
+    if (!rules) q.phase_s = q.start_within_s = 0;
+    MatchSearch search(p.graph, p.db, q);
+    SearchStep before;
+    for (int k = 0; k < take.first + take.frames - from + static_cast<int>(2 * hz); ++k) {
+      const int f = k < 2 * hz ? take.first : from + k - static_cast<int>(2 * hz);
+      const Eigen::Vector3f a = p.db.sensor(f, 0), g = p.db.gyro(f, 0);
+      const SearchStep s = search.step(&a, &g);
+      if (k > 0 && before.decided && before.chosen == before.best && p.graph.edges[static_cast<std::size_t>(before.clip)].ring &&
+          search.motion_of(s.frame) == motion)
+        ++own[rules];
+      before = s;
+    }
+  }
+  EXPECT_GE(own[false], 1) << take.name;
+  EXPECT_EQ(own[true], 0) << take.name;
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"phase_s", "-1"}}), InvalidArgument);
+  EXPECT_THROW(make_search("match", p.graph, p.db, {{"start_within_s", "-0.5"}}), InvalidArgument);
+}
+
 // The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
 TEST(Database, GyroscopeRatesInRadiansPerSecond) {
   MG_REQUIRE_SHARED_DATA();
