@@ -47,6 +47,7 @@ const Setters<MatchParams>& match_setters() {
       {"stability", [](MatchParams& p, const std::string& k, const std::string& v) { p.stability = number(k, v); }},
       {"phase_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.phase_s = number(k, v); }},
       {"start_within_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.start_within_s = number(k, v); }},
+      {"start_after_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.start_after_s = number(k, v); }},
       {"fit", [](MatchParams& p, const std::string& k, const std::string& v) { p.fit = number(k, v); }},
       {"hold", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold = whole(k, v); }},
       {"interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.interrupt = flag(k, v); }},

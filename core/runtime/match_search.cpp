@@ -18,7 +18,8 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
   if (!(params_.fit >= 0)) throw InvalidArgument("fit must not be negative");
   if (!(params_.stability >= 0 && params_.stability <= 1)) throw InvalidArgument("stability must lie in [0, 1]");
-  if (!(params_.phase_s >= 0) || !(params_.start_within_s >= 0)) throw InvalidArgument("phase_s and start_within_s must not be negative");
+  if (!(params_.phase_s >= 0) || !(params_.start_within_s >= 0) || !(params_.start_after_s >= 0))
+    throw InvalidArgument("phase_s, start_within_s and start_after_s must not be negative");
   GraphWays w = search_ways(g_, db_);
   ways_ = std::move(w.ways);
   clip_out_ = std::move(w.clip_out);
@@ -63,7 +64,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   // Database windows that are still (acceleration RMS deviation under still_g) are rest; each
   // window's variance scales the novelty gate.
   moving_.assign(N, 1);
-  take_onset_.assign(db_.takes.size(), -1);
+  since_onset_.assign(N, 0.f);
   variance_acc_.assign(N, 0.f);
   variance_full_.assign(N, 0.f);
   const bool rates = db_.gyro_everywhere();
@@ -86,13 +87,30 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
       if (rates) rate += spread([&](int f) { return db_.gyro(f, s); });
     }
     moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
-    const auto take = static_cast<std::size_t>(frame_take_[static_cast<std::size_t>(j)]);
-    if (take_onset_[take] < 0 && worst >= params_.onset_g * params_.onset_g) take_onset_[take] = j;
+    since_onset_[static_cast<std::size_t>(j)] = static_cast<float>(worst >= params_.onset_g * params_.onset_g);  // for the pass below
     variance_acc_[static_cast<std::size_t>(j)] = static_cast<float>(acc / S_);
     variance_full_[static_cast<std::size_t>(j)] = static_cast<float>((acc + wgyro * rate) / S_);
   }
-  for (std::size_t t = 0; t < db_.takes.size(); ++t)
-    if (take_onset_[t] < 0) take_onset_[t] = db_.takes[t].first;
+  // Each recorded motion's clock, counted as the input's is in step(): from the frame whose window
+  // reaches the onset level (so every repetition in a take has its own). Frames below the level
+  // count down to the next onset in their take (minus infinity after the last).
+  for (const auto& take : db_.takes) {
+    int run = 0;
+    for (int f = take.first; f < take.first + take.frames; ++f) {
+      auto& v = since_onset_[static_cast<std::size_t>(f)];
+      run = v > 0.5f ? run + 1 : 0;
+      v = run > 0 ? static_cast<float>((run - 1) / db_.rate_hz) : std::numeric_limits<float>::quiet_NaN();
+    }
+    int next_onset = -1;
+    for (int f = take.first + take.frames - 1; f >= take.first; --f) {
+      auto& v = since_onset_[static_cast<std::size_t>(f)];
+      if (!std::isnan(v)) {
+        if (v == 0.f) next_onset = f;
+        continue;
+      }
+      v = next_onset < 0 ? -std::numeric_limits<float>::infinity() : static_cast<float>((f - next_onset) / db_.rate_hz);
+    }
+  }
   // The database's signals at every tempo: copy frame k of a take stands for its frame k x rate.
   if (params_.tempi.empty()) throw InvalidArgument("at least one tempo is needed");
   const bool gyro = db_.gyro_everywhere();
@@ -220,10 +238,6 @@ double MatchSearch::distance_at(int frame) const {
     best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
   }
   return best / (W_ * S_);
-}
-
-double MatchSearch::since_take_onset(int frame) const {
-  return (frame - take_onset_[static_cast<std::size_t>(frame_take_[static_cast<std::size_t>(frame)])]) / db_.rate_hz;
 }
 
 double MatchSearch::best_share(int motion) const {
@@ -441,21 +455,23 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       const bool stable = playing >= 0 || params_.stability <= 0 ||
                           best_since_onset_[static_cast<std::size_t>(c1)] >=
                               params_.stability * std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
-      // Started from rest: where the recorded motion begins, and soon after the user's onset.
-      bool timely = true;
-      if (playing < 0 && onset_at_rest_) {
+      // Started from rest: where the recorded motion begins, and soon after the user's onset. The
+      // commit delay only holds the start back: the confidence streak runs on during it.
+      bool timely = true, early = false;
+      if (playing < 0 && onset_at_rest_ && b.frame >= 0) {
         const double user = (onset_run_ - 1) / db_.rate_hz;
         const auto [slow, fast] = std::minmax_element(params_.tempi.begin(), params_.tempi.end());
-        const double at = since_take_onset(b.frame);
+        const double at = since_motion_onset(b.frame);
         if (params_.phase_s > 0) timely = at >= *slow * user - params_.phase_s && at <= *fast * user + params_.phase_s;
         if (params_.start_within_s > 0 && user > params_.start_within_s) timely = false;
+        early = user < params_.start_after_s;
       }
       const bool confident =
           c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable && timely;
       if (confident && candidate_ == c1) ++streak_;
       else if (confident) candidate_ = c1, streak_ = 1;
       else candidate_ = -1, streak_ = 0;
-      if (streak_ >= (playing < 0 ? params_.hold : params_.hold_interrupt)) {
+      if (streak_ >= (playing < 0 ? params_.hold : params_.hold_interrupt) && !early) {
         const int to = g_.edges[static_cast<std::size_t>(b.way)].to;
         // The user is at b.frame: show its successor next.
         int f = b.frame + 1;

@@ -14,10 +14,11 @@
 //   under the threshold and clearly better than every other label's and than rest's (`margin`)
 //   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
 //   At rest the motion must also have been the best in a share of the frames since the input's
-//   onset (`stability`), the matched frame must lie as far into its recording as the user is
-//   into theirs (`phase_s`), and the start must come soon after the onset (`start_within_s`).
-//   Both apply only to an onset that came while the avatar was at rest. Optionally (`fit`) the match must also explain most of the matched
-//   database window's variance (a novelty gate against motions the database does not hold).
+//   onset (`stability`); after an onset that came at rest, the matched frame must lie as far
+//   into its recording as the user is into theirs (`phase_s`) and the start must come soon
+//   after the onset (`start_within_s`; with a commit delay, not before `start_after_s`).
+//   Optionally (`fit`) the match must also explain most of the matched database window's
+//   variance (a novelty gate against motions the database does not hold).
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
 //   still start of a take labelled with its action is still rest);
 // - returns to the default ring as soon as the input has stayed below the onset level for
@@ -66,6 +67,10 @@ struct MatchParams {
   /// At rest a motion starts only within this long of the input's onset (s; 0: no limit): an
   /// activity that went on this long without looking like the start of a known motion is not one.
   double start_within_s = 3.0;
+  /// At rest a motion starts only this long after the input's onset (s; 0: at once): a commit
+  /// delay that waits for the evidence to part motions whose starts look alike, at that cost in
+  /// lag. The `hold` streak counts during the delay, so a motion confident by then starts at once.
+  double start_after_s = 0;
   int hold = 10;             ///< consecutive frames the same label must win
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
@@ -107,9 +112,11 @@ class MatchSearch final : public LocalSearch {
   /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
   /// input is below the onset level): what `stability` is compared with.
   double best_share(int motion) const;
-  /// Seconds since the onset of the take a database frame belongs to (negative in its still head):
-  /// what `phase_s` compares with the user's time since onset.
-  double since_take_onset(int frame) const;
+  /// Seconds from the onset of the recorded motion a database frame belongs to (negative below
+  /// the onset level: the time to the next onset in its take): what `phase_s` compares with the
+  /// user's time since onset. An onset is where the window reaches the onset level, the same rule
+  /// as the input's, so each repetition of a take has its own.
+  double since_motion_onset(int frame) const { return since_onset_[static_cast<std::size_t>(frame)]; }
 
  private:
   struct Best {
@@ -147,7 +154,7 @@ class MatchSearch final : public LocalSearch {
   int classes_ = 0;
   int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
   std::vector<int> take_first_;   ///< per database frame: first frame of its take
-  std::vector<int> take_onset_;   ///< per take: first frame whose window reaches the onset level (its first frame if none)
+  std::vector<float> since_onset_;  ///< per database frame: since_motion_onset
   struct Tempo {
     double rate = 1;
     int frames = 0;
@@ -174,7 +181,7 @@ class MatchSearch final : public LocalSearch {
   int candidate_ = -1, streak_ = 0;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;  ///< input frames in a row below the onset level
-  int onset_run_ = 0;  ///< input frames in a row at or above it
+  int onset_run_ = 0;  ///< input frames in a row at or above it (since the user's onset)
   bool onset_at_rest_ = false;  ///< the avatar was at rest when the input's onset came
 };
 

@@ -10,7 +10,7 @@ namespace mg::editor {
 SearchSettingsEdit::SearchSettingsEdit(QFormLayout* form, QWidget* parent) : QLineEdit(parent), mode_(new QComboBox(parent)) {
   mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
   mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
-  setPlaceholderText(tr("defaults (e.g. margin=0.6 hold=20 fit=0.5)"));
+  setPlaceholderText(tr("defaults (e.g. start_after_s=0.6 margin=0.7)"));
   setClearButtonEnabled(true);
   follow_mode();
   connect(mode_, &QComboBox::currentIndexChanged, this, &SearchSettingsEdit::follow_mode);

@@ -1,7 +1,7 @@
 #pragma once
 // The search mode and its settings as the Playback and Evaluation docks offer them: a mode box
 // (match, paper) and the settings as `mgtool --set` takes them, KEY=VALUE pairs separated by
-// spaces or semicolons ("margin=0.6 hold=20 fit=0.5"), the mode's keys in the tooltip.
+// spaces or semicolons ("start_after_s=0.6 margin=0.7"), the mode's keys in the tooltip.
 #include <QLineEdit>
 
 #include "core/runtime/local_search.h"

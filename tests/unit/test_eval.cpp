@@ -403,10 +403,10 @@ TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
 }
 
 // Timing at rest: every motion started from rest after an onset that came at rest matched a
-// frame as far into its recording (since that take's onset) as the user was into theirs,
-// stretched by the tempi, within phase_s, and came within start_within_s of the onset. Both
-// onsets are found here from the signals. The rules bind: a take fed from two seconds past its
-// onset starts its motion with them off and not with them on.
+// frame as far into its recorded motion (since that motion's onset) as the user was into theirs,
+// stretched by the tempi, within phase_s, and came within start_within_s of the onset (with a
+// commit delay, not before it). Both onsets are found here from the signals. The rules bind: a
+// take fed from two seconds past its onset starts its motion with them off and not with them on.
 TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
   MG_REQUIRE_SHARED_DATA();
   const Protocol& p = subject1();
@@ -423,51 +423,61 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
     for (int i = 0; i < W; ++i) var += (signal(std::max(first, end - i)).template cast<double>() - mean).squaredNorm() / W;
     return std::sqrt(var);
   };
-  auto take_onset_s = [&](int frame) {  // seconds from the frame's take's onset to the frame
+  // Seconds from the onset of the recorded motion holding `frame` (where the window last reached
+  // the onset level), or, below the level, minus the time to the next onset in its take.
+  auto motion_onset_s = [&](int frame) {
     const auto& take = p.db.takes[static_cast<std::size_t>(p.db.take_of(frame))];
-    int onset = take.first;
-    for (int f = take.first; f < take.first + take.frames; ++f)
-      if (rms([&](int g) { return p.db.sensor(g, 0); }, take.first, f) >= mp.onset_g) {
-        onset = f;
-        break;
-      }
-    return (frame - onset) / hz;
+    auto on = [&](int f) { return rms([&](int g) { return p.db.sensor(g, 0); }, take.first, f) >= mp.onset_g; };
+    if (on(frame)) {
+      int f = frame;
+      while (f > take.first && on(f - 1)) --f;
+      return (frame - f) / hz;
+    }
+    for (int f = frame + 1; f < take.first + take.frames; ++f)
+      if (on(f)) return (frame - f) / hz;
+    return -std::numeric_limits<double>::infinity();
   };
-  const auto [slow, fast] = std::minmax_element(mp.tempi.begin(), mp.tempi.end());
-  MatchSearch ms(p.graph, p.db, mp);
-  SearchStep prev;
-  int onset_run = 0, starts = 0, timed = 0;
-  bool onset_at_rest = false, prev_onset_at_rest = false;
-  double prev_user = 0;
-  for (int t = 0; t < p.stream.frames; ++t) {
-    const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-    const bool at_rest = p.graph.edges[static_cast<std::size_t>(s.clip)].ring || ms.motion_of(s.frame) < 0;
-    const int n = std::min(t + 1, W);
-    const bool onset = n >= 2 && rms([&](int u) { return p.stream.acc_at(u)[0]; }, t - n + 1, t) >= mp.onset_g;
-    onset_run = onset ? onset_run + 1 : 0;
-    if (onset_run == 1) onset_at_rest = at_rest;
-    if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
-      ++starts;
-      if (prev_onset_at_rest) {
+  // Replays the test stream; checks every start from rest after an onset at rest; returns how many.
+  auto timed_starts = [&](const MatchParams& q) {
+    const auto [slow, fast] = std::minmax_element(q.tempi.begin(), q.tempi.end());
+    MatchSearch ms(p.graph, p.db, q);
+    SearchStep prev;
+    int onset_run = 0, timed = 0;
+    bool onset_at_rest = false, prev_onset_at_rest = false;
+    double prev_user = 0;
+    for (int t = 0; t < p.stream.frames; ++t) {
+      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
+      const bool at_rest = p.graph.edges[static_cast<std::size_t>(s.clip)].ring || ms.motion_of(s.frame) < 0;
+      const int n = std::min(t + 1, W);
+      const bool onset = n >= 2 && rms([&](int u) { return p.stream.acc_at(u)[0]; }, t - n + 1, t) >= q.onset_g;
+      onset_run = onset ? onset_run + 1 : 0;
+      if (onset_run == 1) onset_at_rest = at_rest;
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring &&
+          prev_onset_at_rest) {
         ++timed;
-        EXPECT_LE(prev_user, mp.start_within_s + 1e-9) << "t " << t;
+        EXPECT_LE(prev_user, q.start_within_s + 1e-9) << "t " << t;
+        EXPECT_GE(prev_user, q.start_after_s - 1e-9) << "t " << t;
         // The search entered the matched frame's successor (or the frame itself at a clip's end).
-        const double lo = *slow * prev_user - mp.phase_s - 1 / hz, hi = *fast * prev_user + mp.phase_s + 1 / hz;
-        const double a = take_onset_s(s.frame - 1), b = take_onset_s(s.frame);
+        const double lo = *slow * prev_user - q.phase_s - 1 / hz, hi = *fast * prev_user + q.phase_s + 1 / hz;
+        const double a = motion_onset_s(s.frame - 1), b = motion_onset_s(s.frame);
         EXPECT_TRUE((a >= lo && a <= hi) || (b >= lo && b <= hi)) << "t " << t << ": matched " << a << " s into its take, user " << prev_user << " s";
       }
+      prev = s;
+      prev_user = (onset_run - 1) / hz;
+      prev_onset_at_rest = onset_at_rest;
     }
-    prev = s;
-    prev_user = (onset_run - 1) / hz;
-    prev_onset_at_rest = onset_at_rest;
-  }
-  EXPECT_GT(timed, 10);
-  EXPECT_GE(starts, timed);
+    return timed;
+  };
+  EXPECT_GT(timed_starts(mp), 10);
+  MatchParams late = mp;
+  late.start_after_s = 0.6;  // a commit delay: fewer starts, none before it
+  EXPECT_GT(timed_starts(late), 0);
+  const MatchSearch ms(p.graph, p.db, mp);
 
   // The longest take, still at its first frame for two seconds, then from two seconds past its onset.
   const auto& take = *std::max_element(p.db.takes.begin(), p.db.takes.end(), [](const auto& a, const auto& b) { return a.frames < b.frames; });
   int from = take.first;
-  while (take_onset_s(from) < 2.0) ++from;
+  while (from < take.first + take.frames && motion_onset_s(from) < 2.0) ++from;
   ASSERT_LT(from + static_cast<int>(hz), take.first + take.frames) << take.name << " is too short";
   const int motion = ms.motion_of(from);
   ASSERT_GE(motion, 0);

@@ -6,6 +6,7 @@
 #include "core/database/database.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
+#include "core/runtime/match_search.h"
 #include "core/runtime/online_search.h"
 #include "tests/unit/demo_support.h"
 
@@ -28,7 +29,7 @@ const Demo& demo() {
 }
 
 // Plays a take's own sensor frames through the search; returns the labels played per frame.
-std::vector<std::set<std::string>> play(OnlineSearch& search, const Database& db, const MotionGraph& g, int take) {
+std::vector<std::set<std::string>> play(LocalSearch& search, const Database& db, const MotionGraph& g, int take) {
   const auto& t = db.takes[static_cast<std::size_t>(take)];
   std::vector<std::set<std::string>> played;
   for (int f = t.first; f < t.first + t.frames; ++f) {
@@ -39,27 +40,42 @@ std::vector<std::set<std::string>> play(OnlineSearch& search, const Database& db
   return played;
 }
 
-TEST(OnlineSearch, FollowsThePerformersOwnSensorsThroughTheirActions) {
-  const Demo& d = demo();
-  OnlineSearch search(d.graph, d.db);
+// Plays each of the nine action takes (five repetitions each) through the search from its
+// start; returns how many repetitions were recognised: a clip with the repetition's label plays
+// before it ends plus `grace` frames.
+int recognised_repetitions(LocalSearch& search, const Demo& d, int grace) {
   int recognised = 0, repetitions = 0;
-  for (std::size_t t = 0; t < 9; ++t) {  // the nine action takes
+  for (std::size_t t = 0; t < 9; ++t) {
     search.reset();
     const auto played = play(search, d.db, d.graph, static_cast<int>(t));
     const auto& take = d.db.takes[t];
     for (const auto& l : d.db.labels) {
       if (l.begin < take.first || l.end > take.first + take.frames) continue;
       ++repetitions;
-      // Recognised: a clip with the repetition's label plays before it ends plus one second.
       bool hit = false;
-      for (int f = l.begin; f < std::min(take.first + take.frames, l.end + 60); ++f)
+      for (int f = l.begin; f < std::min(take.first + take.frames, l.end + grace); ++f)
         hit |= played[static_cast<std::size_t>(f - take.first)].count(l.name) > 0;
       recognised += hit;
     }
   }
-  RecordProperty("recognised", recognised);
   EXPECT_EQ(repetitions, 45);
-  EXPECT_GE(recognised, 40) << recognised << " of " << repetitions;
+  return recognised;
+}
+
+TEST(OnlineSearch, FollowsThePerformersOwnSensorsThroughTheirActions) {
+  OnlineSearch search(demo().graph, demo().db);
+  const int recognised = recognised_repetitions(search, demo(), 60);  // up to a second late
+  RecordProperty("recognised", recognised);
+  EXPECT_GE(recognised, 40) << recognised << " of 45";
+}
+
+// Ours on the same takes, within each repetition: every one of them starts its motion from rest.
+// The timing rules count from each repetition's onset, on both sides, not from the take's start.
+TEST(MatchSearch, RecognisesEveryRepetitionOfALongTake) {
+  MatchSearch search(demo().graph, demo().db);
+  const int recognised = recognised_repetitions(search, demo(), 0);
+  RecordProperty("recognised", recognised);
+  EXPECT_GE(recognised, 44) << recognised << " of 45";
 }
 
 TEST(OnlineSearch, WhenNothingMatchesTheAvatarIdlesInTheDefaultRing) {
