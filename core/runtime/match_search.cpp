@@ -64,7 +64,7 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
   // Database windows that are still (acceleration RMS deviation under still_g) are rest; each
   // window's variance scales the novelty gate.
   moving_.assign(N, 1);
-  since_onset_.assign(N, 0.f);
+  std::vector<std::uint8_t> at_onset(N, 0);  // the window reaches the onset level
   variance_acc_.assign(N, 0.f);
   variance_full_.assign(N, 0.f);
   const bool rates = db_.gyro_everywhere();
@@ -87,32 +87,30 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
       if (rates) rate += spread([&](int f) { return db_.gyro(f, s); });
     }
     moving_[static_cast<std::size_t>(j)] = worst >= params_.still_g * params_.still_g;
-    since_onset_[static_cast<std::size_t>(j)] = static_cast<float>(worst >= params_.onset_g * params_.onset_g);  // for the pass below
+    at_onset[static_cast<std::size_t>(j)] = worst >= params_.onset_g * params_.onset_g;
     variance_acc_[static_cast<std::size_t>(j)] = static_cast<float>(acc / S_);
     variance_full_[static_cast<std::size_t>(j)] = static_cast<float>((acc + wgyro * rate) / S_);
   }
   // Each recorded motion's clock, counted as the input's is in step(): from the frame whose window
   // reaches the onset level (so every repetition in a take has its own). Frames below the level
   // count down to the next onset in their take (minus infinity after the last).
+  since_onset_.assign(N, -std::numeric_limits<float>::infinity());
   for (const auto& take : db_.takes) {
-    int run = 0;
-    for (int f = take.first; f < take.first + take.frames; ++f) {
-      auto& v = since_onset_[static_cast<std::size_t>(f)];
-      run = v > 0.5f ? run + 1 : 0;
-      v = run > 0 ? static_cast<float>((run - 1) / db_.rate_hz) : std::numeric_limits<float>::quiet_NaN();
+    const int end = take.first + take.frames;
+    auto on = [&](int f) { return at_onset[static_cast<std::size_t>(f)] != 0; };
+    for (int f = take.first, onset = -1; f < end; ++f) {
+      onset = !on(f) ? -1 : onset < 0 ? f : onset;
+      if (onset >= 0) since_onset_[static_cast<std::size_t>(f)] = static_cast<float>((f - onset) / db_.rate_hz);
     }
-    int next_onset = -1;
-    for (int f = take.first + take.frames - 1; f >= take.first; --f) {
-      auto& v = since_onset_[static_cast<std::size_t>(f)];
-      if (!std::isnan(v)) {
-        if (v == 0.f) next_onset = f;
-        continue;
-      }
-      v = next_onset < 0 ? -std::numeric_limits<float>::infinity() : static_cast<float>((f - next_onset) / db_.rate_hz);
+    for (int f = end - 1, next = -1; f >= take.first; --f) {
+      if (on(f)) next = f;  // below the level, next is the first frame of the run that follows
+      else if (next >= 0) since_onset_[static_cast<std::size_t>(f)] = static_cast<float>((f - next) / db_.rate_hz);
     }
   }
   // The database's signals at every tempo: copy frame k of a take stands for its frame k x rate.
   if (params_.tempi.empty()) throw InvalidArgument("at least one tempo is needed");
+  slow_tempo_ = *std::min_element(params_.tempi.begin(), params_.tempi.end());
+  fast_tempo_ = *std::max_element(params_.tempi.begin(), params_.tempi.end());
   const bool gyro = db_.gyro_everywhere();
   for (double r : params_.tempi) {
     if (!(r >= 0.25 && r <= 4)) throw InvalidArgument("tempi must lie in [0.25, 4]");
@@ -460,9 +458,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       bool timely = true, early = false;
       if (playing < 0 && onset_at_rest_ && b.frame >= 0) {
         const double user = (onset_run_ - 1) / db_.rate_hz;
-        const auto [slow, fast] = std::minmax_element(params_.tempi.begin(), params_.tempi.end());
         const double at = since_motion_onset(b.frame);
-        if (params_.phase_s > 0) timely = at >= *slow * user - params_.phase_s && at <= *fast * user + params_.phase_s;
+        if (params_.phase_s > 0) timely = at >= slow_tempo_ * user - params_.phase_s && at <= fast_tempo_ * user + params_.phase_s;
         if (params_.start_within_s > 0 && user > params_.start_within_s) timely = false;
         early = user < params_.start_after_s;
       }

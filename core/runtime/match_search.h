@@ -60,9 +60,9 @@ struct MatchParams {
   /// starts it resembles.
   double stability = 0.4;
   /// Phase at rest (s; 0: off): a motion started from rest begins where the recorded motion
-  /// begins. The matched frame's time since its take's onset must lie within phase_s of the
-  /// user's time since onset stretched by one of the tempi (between the slowest and the
-  /// fastest): a window that matches the middle of a recording is not the start of that motion.
+  /// begins. The matched frame's time since its recorded motion's onset (since_motion_onset) must
+  /// lie within phase_s of the user's time since onset stretched by one of the tempi (between the
+  /// slowest and the fastest): a window that matches the middle of a recorded motion is not its start.
   double phase_s = 0.5;
   /// At rest a motion starts only within this long of the input's onset (s; 0: no limit): an
   /// activity that went on this long without looking like the start of a known motion is not one.
@@ -167,6 +167,7 @@ class MatchSearch final : public LocalSearch {
     int base = 0;               ///< (-t) mod frames for the newest input t
   };
   std::vector<Tempo> tempi_;     ///< the database's signals at each tempo
+  double slow_tempo_ = 1, fast_tempo_ = 1;  ///< the least and greatest of params_.tempi
   std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
   std::vector<Eigen::Vector3f> history_gyro_;  ///< their angular rates, rad/s
   std::vector<float> hist_;                    ///< the same as one float row per slot (store_input)

@@ -460,7 +460,7 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
         // The search entered the matched frame's successor (or the frame itself at a clip's end).
         const double lo = *slow * prev_user - q.phase_s - 1 / hz, hi = *fast * prev_user + q.phase_s + 1 / hz;
         const double a = motion_onset_s(s.frame - 1), b = motion_onset_s(s.frame);
-        EXPECT_TRUE((a >= lo && a <= hi) || (b >= lo && b <= hi)) << "t " << t << ": matched " << a << " s into its take, user " << prev_user << " s";
+        EXPECT_TRUE((a >= lo && a <= hi) || (b >= lo && b <= hi)) << "t " << t << ": matched " << a << " s into its motion, user " << prev_user << " s";
       }
       prev = s;
       prev_user = (onset_run - 1) / hz;
@@ -470,22 +470,21 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
   };
   EXPECT_GT(timed_starts(mp), 10);
   MatchParams late = mp;
-  late.start_after_s = 0.6;  // a commit delay: fewer starts, none before it
+  late.start_after_s = 0.6;  // a commit delay: no start before it
   EXPECT_GT(timed_starts(late), 0);
-  const MatchSearch ms(p.graph, p.db, mp);
 
   // The longest take, still at its first frame for two seconds, then from two seconds past its onset.
   const auto& take = *std::max_element(p.db.takes.begin(), p.db.takes.end(), [](const auto& a, const auto& b) { return a.frames < b.frames; });
   int from = take.first;
   while (from < take.first + take.frames && motion_onset_s(from) < 2.0) ++from;
   ASSERT_LT(from + static_cast<int>(hz), take.first + take.frames) << take.name << " is too short";
-  const int motion = ms.motion_of(from);
-  ASSERT_GE(motion, 0);
   std::map<bool, int> own;
   for (const bool rules : {false, true}) {
     MatchParams q;
     if (!rules) q.phase_s = q.start_within_s = 0;
     MatchSearch search(p.graph, p.db, q);
+    const int motion = search.motion_of(from);
+    ASSERT_GE(motion, 0);
     SearchStep before;
     for (int k = 0; k < take.first + take.frames - from + static_cast<int>(2 * hz); ++k) {
       const int f = k < 2 * hz ? take.first : from + k - static_cast<int>(2 * hz);
