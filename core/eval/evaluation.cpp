@@ -240,14 +240,25 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   if (options.actions.empty()) throw InvalidArgument("no actions to evaluate");
   const std::set<std::string> actions(options.actions.begin(), options.actions.end());
   const std::set<std::string> unknown(options.unknown.begin(), options.unknown.end());
+  // Fillers (the match mode's `fillers` setting): their train takes join the database as rivals
+  // that are never started; their test takes stay out of the stream.
+  const std::vector<std::string> filler_list = search_fillers(options.mode, options.settings);
+  const std::set<std::string> fillers(filler_list.begin(), filler_list.end());
+  for (const auto& f : fillers)
+    if (actions.count(f) || unknown.count(f)) throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));
   for (const auto& u : unknown)
     if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
   std::vector<const SourceRow*> train_rows, test_rows;
   for (const auto& r : rows) {
-    if (train.matches(r.row) && actions.count(r.row.action)) train_rows.push_back(&r);
+    if (train.matches(r.row) && (actions.count(r.row.action) || fillers.count(r.row.action))) train_rows.push_back(&r);
     if (test.matches(r.row) && (actions.count(r.row.action) || unknown.count(r.row.action))) test_rows.push_back(&r);
   }
-  if (train_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
+  std::set<std::string> trained;
+  for (const auto* r : train_rows) trained.insert(r->row.action);
+  if (std::none_of(trained.begin(), trained.end(), [&](const std::string& a) { return actions.count(a) > 0; }))
+    throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
+  for (const auto& f : fillers)
+    if (!trained.count(f)) throw InvalidArgument(fmt::format("{}: no take matches the train filter with the filler '{}'", where, f));
   if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
   for (const auto* a : train_rows)
     for (const auto* b : test_rows)
@@ -293,6 +304,7 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   GraphParams gp;
   std::vector<int> heads;
   for (std::size_t i = 0; i < takes.size(); ++i) {
+    if (fillers.count(train_rows[i]->row.action)) continue;  // the avatar rests in a pose of the actions' takes
     const auto& dt = p.db.takes[i];
     const int f = static_cast<int>(std::lround(head_frames[i] / takes[i].rate_hz() * p.db.rate_hz));
     heads.push_back(dt.first + std::clamp(f, 0, dt.frames - 1));

@@ -35,6 +35,18 @@ bool flag(const std::string& key, const std::string& text) {
   throw InvalidArgument("setting " + key + ": '" + text + "' is not true or false");
 }
 
+/// "a,b,,c" -> {"a", "b", "", "c"}; "" -> {""}.
+std::vector<std::string> comma_items(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= text.size()) {
+    const std::size_t b = std::min(text.find(',', a), text.size());
+    out.push_back(text.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
 template <typename P>
 using Setters = std::map<std::string, std::function<void(P&, const std::string&, const std::string&)>>;
 
@@ -59,12 +71,12 @@ const Setters<MatchParams>& match_setters() {
       {"align_gravity", [](MatchParams& p, const std::string& k, const std::string& v) { p.align_gravity = flag(k, v); }},
       {"tempi", [](MatchParams& p, const std::string& k, const std::string& v) {
          p.tempi.clear();
-         std::size_t a = 0;
-         while (a <= v.size()) {
-           const std::size_t b = std::min(v.find(',', a), v.size());
-           p.tempi.push_back(number(k, v.substr(a, b - a)));
-           a = b + 1;
-         }
+         for (const auto& item : comma_items(v)) p.tempi.push_back(number(k, item));
+       }},
+      {"fillers", [](MatchParams& p, const std::string&, const std::string& v) {
+         p.fillers.clear();
+         for (auto& item : comma_items(v))
+           if (!item.empty()) p.fillers.push_back(std::move(item));
        }},
       {"gyro_weight", [](MatchParams& p, const std::string& k, const std::string& v) { p.gyro_weight = number(k, v); }},
   };
@@ -147,6 +159,11 @@ std::vector<std::string> search_setting_keys(std::string_view mode) {
   if (mode == "paper") return keys_of(paper_setters());
   if (mode == "match") return keys_of(match_setters());
   return {};
+}
+
+std::vector<std::string> search_fillers(std::string_view mode, const SearchSettings& settings) {
+  if (mode != "match") return {};
+  return apply(match_setters(), settings, mode).fillers;
 }
 
 std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db, const SearchSettings& settings) {

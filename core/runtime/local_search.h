@@ -59,6 +59,9 @@ SearchSettings parse_search_settings(const std::vector<std::string>& key_values)
 void check_search_settings(std::string_view mode, const SearchSettings& settings);
 /// The keys a mode accepts.
 std::vector<std::string> search_setting_keys(std::string_view mode);
+/// The filler labels the settings name (`match`'s `fillers`; none for other modes): motions the
+/// database holds as rivals that are never started.
+std::vector<std::string> search_fillers(std::string_view mode, const SearchSettings& settings);
 /// Throws InvalidArgument for an unknown mode, an unknown key or a bad value, or a graph that
 /// does not fit the database.
 std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db,

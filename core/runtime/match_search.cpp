@@ -4,6 +4,9 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
+
+#include <fmt/format.h>
 
 #include "core/base/error.h"
 
@@ -39,17 +42,27 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchPara
       take_first_[static_cast<std::size_t>(f)] = db_.takes[t].first;
     }
   std::map<std::string, int> ids;
+  filler_.assign(N, 0);
+  std::set<std::string> fillers_seen;
   for (const auto& l : db_.labels) {
+    if (std::find(params_.fillers.begin(), params_.fillers.end(), l.name) != params_.fillers.end()) {
+      fillers_seen.insert(l.name);
+      for (int f = std::max(0, l.begin); f < std::min(db_.frames, l.end); ++f) filler_[static_cast<std::size_t>(f)] = 1;
+      continue;
+    }
     const auto [it, added] = ids.emplace(l.name, static_cast<int>(ids.size()));
     for (int f = std::max(0, l.begin); f < std::min(db_.frames, l.end); ++f) frame_label_[static_cast<std::size_t>(f)] = it->second;
   }
+  for (const auto& name : params_.fillers)
+    if (!fillers_seen.count(name)) throw InvalidArgument(fmt::format("filler '{}' is not a label of the database", name));
   classes_ = static_cast<int>(ids.size());
+  if (classes_ == 0 && !params_.fillers.empty()) throw InvalidArgument("every label of the database is a filler: there is no motion to start");
   if (classes_ == 0) {
     frame_label_ = frame_take_;
     classes_ = static_cast<int>(db_.takes.size());
   }
   for (const auto& r : g_.rings)
-    for (int f = r.first; f < r.first + r.length; ++f) frame_label_[static_cast<std::size_t>(f)] = -1;
+    for (int f = r.first; f < r.first + r.length; ++f) frame_label_[static_cast<std::size_t>(f)] = -1, filler_[static_cast<std::size_t>(f)] = 0;
 
   // Gravity at the default pose: the database's sensors over the first ring (else all frames).
   int a = 0, b = db_.frames;
@@ -408,6 +421,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     for (const Candidate& k : candidates(from)) {
       const int f = k.frame;
       const int cls = frame_label_[static_cast<std::size_t>(f)];
+      if (filler_[static_cast<std::size_t>(f)]) {  // a filler motion is a rival like rest
+        rest = std::min(rest, distance_at(f));
+        continue;
+      }
       if (cls < 0) continue;
       const double d = distance_at(f);
       if (!moving_[static_cast<std::size_t>(f)]) {  // a still stretch inside an action is rest
@@ -520,6 +537,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     const int k = clip_leaving(way.to);
     if (k < 0 || way.kind != EdgeKind::transition) continue;
     const auto& clip = g_.edges[static_cast<std::size_t>(k)];
+    // A filler is never played; at rest neither is an action.
+    if (std::any_of(filler_.begin() + clip.first, filler_.begin() + clip.last, [](std::uint8_t f) { return f != 0; })) continue;
     if (action_over && !clip.ring &&
         std::any_of(frame_label_.begin() + clip.first, frame_label_.begin() + clip.last, [](int l) { return l >= 0; }))
       continue;

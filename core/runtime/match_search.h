@@ -20,7 +20,8 @@
 //   Optionally (`fit`) the match must also explain most of the matched database window's
 //   variance (a novelty gate against motions the database does not hold).
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
-//   still start of a take labelled with its action is still rest);
+//   still start of a take labelled with its action is still rest), and every frame of a filler
+//   (`fillers`: labels of other motions held as rivals, never started or played);
 // - returns to the default ring as soon as the input has stayed below the onset level for
 //   `still_s` and the clip being played has ended its action, at the first node with a way into
 //   the ring (else through a destination that shows no action, else straight to the ring);
@@ -87,6 +88,10 @@ struct MatchParams {
   /// Tempi the database is matched at (1: as recorded; 1.25: the user 25 % faster); a frame's
   /// distance is the least over them.
   std::vector<double> tempi{0.8, 1.0, 1.25};
+  /// Labels of filler motions (other gestures of the performer's, recorded so that the search
+  /// knows them): their frames are rivals like rest's, never started, interrupting or played on
+  /// the way back to rest. Each must be a label of the database, and not every label may be one.
+  std::vector<std::string> fillers;
 };
 
 class MatchSearch final : public LocalSearch {
@@ -148,6 +153,7 @@ class MatchSearch final : public LocalSearch {
   std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
   std::vector<int> frame_take_;
   std::vector<std::uint8_t> moving_;  ///< per database frame: its window is not still
+  std::vector<std::uint8_t> filler_;  ///< per database frame: a filler motion's
   /// per database frame: variance of its window about the window's mean (the units of d),
   /// accelerations only and with the weighted rates
   std::vector<float> variance_acc_, variance_full_;

@@ -241,6 +241,62 @@ TEST(Evaluation, TrainAndTestMustNotShareTakes) {
                InvalidArgument);
 }
 
+// Fillers: other motions the database holds as rivals that are never started. Subject 5's arm
+// circles start known motions without them; with eleven of the dataset's other wrist actions as
+// fillers neither does, the known takes are still recognised, no stream frame shows a filler,
+// the default pose stays in an action's take and the filler takes' test trials stay out of the
+// stream.
+TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
+  MG_REQUIRE_SHARED_DATA();
+  const std::string fillers = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave";
+  const auto manifest = test::data_file("utd-mhad/manifest.csv");
+  const auto train = parse_row_filter("subject=5;trial=1,2"), test = parse_row_filter("subject=5;trial=3,4");
+  EvalOptions o;
+  o.actions = kActions;
+  o.unknown = kUnknown;
+  o.mode = "match";
+  const Protocol plain = prepare_protocol(manifest, train, test, o);
+  o.settings = {{"fillers", fillers}};
+  const Protocol p = prepare_protocol(manifest, train, test, o);
+
+  // The database holds every filler's two train takes; the stream is the same takes as without.
+  std::set<std::string> labels;
+  for (const auto& l : p.db.labels) labels.insert(l.name);
+  for (const auto& f : {"wave", "clap", "pickup_throw"}) EXPECT_TRUE(labels.count(f)) << f;
+  EXPECT_EQ(p.train_takes.size(), plain.train_takes.size() + 22);
+  EXPECT_EQ(p.test_takes, plain.test_takes);
+  const int pose = p.graph.params.default_poses.at(0);
+  bool pose_in_action = false;
+  for (const auto& l : p.db.labels)
+    if (p.db.take_of(l.begin) == p.db.take_of(pose)) pose_in_action = std::find(kActions.begin(), kActions.end(), l.name) != kActions.end();
+  EXPECT_TRUE(pose_in_action);
+
+  const EvalResult without = run_evaluation(plain.graph, plain.db, plain.stream, "match", kActions, 1.0);
+  Walk walk;
+  const EvalResult with = run_evaluation(p.graph, p.db, p.stream, "match", kActions, 1.0, &walk, o.settings);
+  EXPECT_GE(without.type2_error.at("draw_circle_cw"), 0.5);
+  EXPECT_EQ(with.type2_error.at("draw_circle_cw"), 0);
+  EXPECT_GE(with.accuracy, 0.9);
+  EXPECT_EQ(with.type1_error, 0);
+  std::vector<char> filler_frame(static_cast<std::size_t>(p.db.frames), 0);
+  for (const auto& l : p.db.labels)
+    if (std::find(kActions.begin(), kActions.end(), l.name) == kActions.end())
+      for (int f = l.begin; f < l.end; ++f) filler_frame[static_cast<std::size_t>(f)] = 1;
+  for (const auto& r : p.graph.rings)
+    for (int f = r.first; f < r.first + r.length; ++f) filler_frame[static_cast<std::size_t>(f)] = 0;
+  int shown = 0;
+  for (std::size_t t = 0; t < walk.frame.size(); ++t) shown += filler_frame[static_cast<std::size_t>(walk.frame[t])];
+  EXPECT_EQ(shown, 0);
+
+  // A filler that is an action, has no train take or is not a label; fillers in the paper mode.
+  o.settings = {{"fillers", "boxing"}};
+  EXPECT_THROW(prepare_protocol(manifest, train, test, o), InvalidArgument);
+  o.settings = {{"fillers", "no_such_action"}};
+  EXPECT_THROW(prepare_protocol(manifest, train, test, o), InvalidArgument);
+  EXPECT_THROW(make_search("match", plain.graph, plain.db, {{"fillers", "wave"}}), InvalidArgument);
+  EXPECT_THROW(check_search_settings("paper", {{"fillers", "wave"}}), InvalidArgument);
+}
+
 // The running window sums equal a direct computation, long after the last exact recomputation,
 // with accelerations only and with the gyroscope term.
 TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
