@@ -317,6 +317,22 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   r = run(base + " --train 'subject=2' --test 'subject=2;trial=4'");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("both the train and the test"), std::string::npos) << r.out;
+  // Fillers: their train takes join the database, the test takes stay the same; bad ones are named.
+  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --filler wave,clap --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto f = nlohmann::json::parse(r.out);
+  EXPECT_EQ(f["train_takes"].get<int>(), j["train_takes"].get<int>() + 4);
+  EXPECT_EQ(f["test_takes"], 8);
+  EXPECT_GT(f["database_frames"].get<int>(), j["database_frames"].get<int>());
+  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode paper --filler wave");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("fillers"), std::string::npos) << r.out;
+  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --filler wavve");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("filler 'wavve'"), std::string::npos) << r.out;
+  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --filler bowling");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("filler 'bowling' is also an action"), std::string::npos) << r.out;
 }
 
 }  // namespace
