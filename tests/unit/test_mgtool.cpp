@@ -311,28 +311,24 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   a.erase("search_us_per_frame"), b.erase("search_us_per_frame");
   EXPECT_EQ(a, b);
 
-  r = run(base + " --train 'subject' --test 'subject=2'");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("subject"), std::string::npos) << r.out;
-  r = run(base + " --train 'subject=2' --test 'subject=2;trial=4'");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("both the train and the test"), std::string::npos) << r.out;
+  const auto refused = [&](const std::string& args, const std::string& message) {
+    const ToolRun bad = run(base + " " + args);
+    EXPECT_EQ(bad.status, 1) << args;
+    EXPECT_NE(bad.out.find(message), std::string::npos) << args << ": " << bad.out;
+  };
+  refused("--train 'subject' --test 'subject=2'", "subject");
+  refused("--train 'subject=2' --test 'subject=2;trial=4'", "both the train and the test");
   // Fillers: their train takes join the database, the test takes stay the same; bad ones are named.
-  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --filler wave,clap --json");
+  const std::string split = " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4'";
+  r = run(base + split + " --mode match --seed 3 --filler wave,clap --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto f = nlohmann::json::parse(r.out);
   EXPECT_EQ(f["train_takes"].get<int>(), j["train_takes"].get<int>() + 4);
   EXPECT_EQ(f["test_takes"], 8);
   EXPECT_GT(f["database_frames"].get<int>(), j["database_frames"].get<int>());
-  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode paper --filler wave");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("fillers"), std::string::npos) << r.out;
-  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --filler wavve");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("filler 'wavve'"), std::string::npos) << r.out;
-  r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --filler bowling");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("filler 'bowling' is also an action"), std::string::npos) << r.out;
+  refused(split + " --mode paper --filler wave", "fillers");
+  refused(split + " --mode match --filler wavve", "filler 'wavve'");
+  refused(split + " --mode match --filler bowling", "filler 'bowling' is also an action");
 }
 
 }  // namespace
