@@ -336,6 +336,11 @@ int MatchSearch::way_to_rest(int node) const {
   return -1;
 }
 
+bool MatchSearch::shows_filler(int clip) const {
+  const auto& c = g_.edges[static_cast<std::size_t>(clip)];
+  return std::any_of(filler_.begin() + c.first, filler_.begin() + c.last, [](std::uint8_t f) { return f != 0; });
+}
+
 int MatchSearch::continue_way(int node) const {
   if (clip_leaving(node) >= 0) return clip_leaving(node);
   // The end of a ring: its closing transition.
@@ -519,16 +524,16 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     }
   }
   const int on = continue_way(node);
-  if (on >= 0) {
+  if (on >= 0 && !shows_filler(on)) {
     const auto& k = g_.edges[static_cast<std::size_t>(on)];
     out.transition = k.first != c.last;
     enter(on, k.first);
     return out;
   }
-  // The take ends here. Still input: into the ring if there is a way, else to the closest
-  // destination whose clip shows no action at all (a ring, an unlabelled stretch), else back to
-  // the default ring (the published search's fallback). Moving input: the destination that
-  // starts closest to it.
+  // The take ends here (or goes on into a filler). Still input: into the ring if there is a way,
+  // else to the closest destination whose clip shows no action at all (a ring, an unlabelled
+  // stretch), else back to the default ring (the published search's fallback). Moving input: the
+  // destination that starts closest to it. Never into a filler.
   int chosen = action_over ? way_to_rest(node) : -1;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_[static_cast<std::size_t>(node)]) {
@@ -537,8 +542,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     const int k = clip_leaving(way.to);
     if (k < 0 || way.kind != EdgeKind::transition) continue;
     const auto& clip = g_.edges[static_cast<std::size_t>(k)];
-    // A filler is never played; at rest neither is an action.
-    if (std::any_of(filler_.begin() + clip.first, filler_.begin() + clip.last, [](std::uint8_t f) { return f != 0; })) continue;
+    if (shows_filler(k)) continue;  // a filler is never played; at rest neither is an action
     if (action_over && !clip.ring &&
         std::any_of(frame_label_.begin() + clip.first, frame_label_.begin() + clip.last, [](int l) { return l >= 0; }))
       continue;

@@ -143,6 +143,7 @@ class MatchSearch final : public LocalSearch {
   void play_from_start();  ///< the first ring's gateway, else the first clip
   int way_to_rest(int node) const;
   int continue_way(int node) const;
+  bool shows_filler(int clip) const;  ///< the clip holds a frame of a filler motion
 
   const MotionGraph& g_;
   const Database& db_;

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "core/base/error.h"
 #include "core/database/database.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
@@ -76,6 +77,49 @@ TEST(MatchSearch, RecognisesEveryRepetitionOfALongTake) {
   const int recognised = recognised_repetitions(search, demo(), 0);
   RecordProperty("recognised", recognised);
   EXPECT_GE(recognised, 44) << recognised << " of 45";
+}
+
+// Fillers on the demo performer: two of its actions held as fillers are never shown, not even
+// when the performer does exactly what they recorded; the other seven are still recognised.
+TEST(MatchSearch, FillersAreNeverShownAndTheOtherActionsStillAre) {
+  const Demo& d = demo();
+  const auto& names = demo::action_names();
+  MatchParams p;
+  p.fillers = {names[1], names[4]};
+  MatchSearch search(d.graph, d.db, p);
+  int shown_filler = 0, shown_other_in_filler = 0, repetitions = 0, recognised = 0;
+  for (std::size_t t = 0; t < 9; ++t) {
+    search.reset();
+    const auto played = play(search, d.db, d.graph, static_cast<int>(t));
+    const auto& take = d.db.takes[t];
+    bool filler_take = false;
+    for (const auto& l : d.db.labels) {
+      if (l.begin < take.first || l.end > take.first + take.frames) continue;
+      const bool filler = l.name == p.fillers[0] || l.name == p.fillers[1];
+      filler_take |= filler;
+      if (filler) continue;
+      ++repetitions;
+      bool hit = false;
+      for (int f = l.begin; f < l.end; ++f) hit |= played[static_cast<std::size_t>(f - take.first)].count(l.name) > 0;
+      recognised += hit;
+    }
+    for (const auto& labels : played) {
+      for (const auto& f : p.fillers) shown_filler += static_cast<int>(labels.count(f));
+      if (filler_take)
+        for (const auto& name : names) shown_other_in_filler += static_cast<int>(labels.count(name));
+    }
+  }
+  EXPECT_EQ(shown_filler, 0);
+  EXPECT_EQ(shown_other_in_filler, 0);
+  EXPECT_EQ(repetitions, 35);
+  RecordProperty("recognised", recognised);
+  EXPECT_GE(recognised, 34) << recognised << " of 35";
+  p.fillers = {"no_such_label"};
+  EXPECT_THROW(MatchSearch(d.graph, d.db, p), InvalidArgument);
+  std::set<std::string> every;
+  for (const auto& l : d.db.labels) every.insert(l.name);
+  p.fillers.assign(every.begin(), every.end());
+  EXPECT_THROW(MatchSearch(d.graph, d.db, p), InvalidArgument);
 }
 
 TEST(OnlineSearch, WhenNothingMatchesTheAvatarIdlesInTheDefaultRing) {
