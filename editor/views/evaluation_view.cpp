@@ -47,10 +47,14 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   test_->setPlaceholderText(QStringLiteral("subject=1;trial=3,4"));
   actions_ = new QLineEdit(this);
   unknown_ = new QLineEdit(this);
+  fillers_ = new QLineEdit(this);
+  fillers_->setToolTip(tr("Labels of other motions the database holds as rivals that are never played (match mode): "
+                          "their train takes join the database, their test takes are not played"));
   form->addRow(tr("Train takes"), train_);
   form->addRow(tr("Test takes"), test_);
   form->addRow(tr("Actions"), actions_);
   form->addRow(tr("Unknown actions"), unknown_);
+  form->addRow(tr("Filler actions"), fillers_);
   settings_ = new SearchSettingsEdit(form, this);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout();
@@ -113,7 +117,19 @@ EvalOptions EvaluationView::options() const {
 }
 
 bool EvaluationView::search_settings(SearchSettings* out, QString* error) const {
-  return settings_->settings(out, error);
+  if (!settings_->settings(out, error)) return false;
+  const std::vector<std::string> fillers = split_list(fillers_->text());
+  if (fillers.empty()) return true;
+  std::string joined;
+  for (const auto& f : fillers) joined += (joined.empty() ? "" : ",") + f;
+  out->emplace_back("fillers", joined);
+  try {
+    check_search_settings(settings_->mode().toStdString(), *out);
+  } catch (const std::exception& e) {
+    if (error) *error = tr("Filler actions: %1").arg(QString::fromStdString(e.what()));
+    return false;
+  }
+  return true;
 }
 
 void EvaluationView::set_busy(bool busy, const QString& stage, double fraction) {

@@ -1,6 +1,7 @@
 #pragma once
 // The evaluation report: the protocol's settings for the open project (train and test filters
-// over the takes' columns, the actions, the unknown actions, the search mode and its settings),
+// over the takes' columns, the actions, the unknown actions, the filler actions, the search mode
+// and its settings),
 // Run with progress
 // and Cancel, then the per-action table (n, CR, IR, NR), the summary (accuracy, Type I and II,
 // lag) and the confusion matrix (take label against the label shown most); both export as CSV
@@ -42,6 +43,7 @@ class EvaluationView : public QWidget {
   QLineEdit* test_edit() const { return test_; }
   QLineEdit* actions_edit() const { return actions_; }
   QLineEdit* unknown_edit() const { return unknown_; }
+  QLineEdit* fillers_edit() const { return fillers_; }
   SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* run_button() const { return run_; }
   QTableWidget* action_table() const { return table_; }
@@ -58,7 +60,7 @@ class EvaluationView : public QWidget {
   void cancel_requested();
 
  private:
-  QLineEdit *train_, *test_, *actions_, *unknown_;
+  QLineEdit *train_, *test_, *actions_, *unknown_, *fillers_;
   SearchSettingsEdit* settings_;
   QPushButton *run_, *csv_, *png_;
   QProgressBar* bar_;

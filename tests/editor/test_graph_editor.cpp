@@ -436,6 +436,33 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   EXPECT_FALSE(win.w.evaluation_job()->running());
   EXPECT_TRUE(view->summary().contains(QStringLiteral("margin"))) << view->summary().toStdString();
   EXPECT_EQ(view->result(), &r);
+  // Fillers: two other actions of the demo join the database; their test takes are not played.
+  view->settings_edit()->setText(QString());
+  view->fillers_edit()->setText(QStringLiteral("lift_right, lift_left"));
+  view->settings_edit()->mode_box()->setCurrentIndex(view->settings_edit()->mode_box()->findData(QStringLiteral("match")));
+  QSignalSpy again(win.w.evaluation_job(), &EvaluationJob::finished);
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  ASSERT_TRUE(again.wait(120000)) << view->summary().toStdString();
+  ASSERT_NE(view->result(), nullptr);
+  EXPECT_NE(view->result(), &r);
+  total = 0;
+  for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
+    for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
+  EXPECT_EQ(total, 5);
+  EXPECT_EQ(view->result()->takes.size(), 5u);
+  // A filler that no train take has fails with its name; in the paper mode fillers are refused
+  // before anything runs.
+  const EvalResult* kept = view->result();
+  view->fillers_edit()->setText(QStringLiteral("no_such_action"));
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("no_such_action"))) << view->summary().toStdString();
+  EXPECT_EQ(view->result(), kept);
+  view->fillers_edit()->setText(QStringLiteral("lift_right"));
+  view->settings_edit()->mode_box()->setCurrentIndex(view->settings_edit()->mode_box()->findData(QStringLiteral("paper")));
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  EXPECT_FALSE(win.w.evaluation_job()->running());
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("fillers"))) << view->summary().toStdString();
 }
 
 }  // namespace
