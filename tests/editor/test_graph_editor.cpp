@@ -398,10 +398,13 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   EXPECT_TRUE(view->summary().contains(QStringLiteral("accuracy %1").arg(r.accuracy, 0, 'f', 3)));
   // Confusion: one row per test label (4 actions + golf), cells adding up to the test takes.
   EXPECT_EQ(view->confusion_table()->rowCount(), 5);
-  int total = 0;
-  for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
-    for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
-  EXPECT_EQ(total, 5);
+  const auto confusion_total = [view]() {
+    int total = 0;
+    for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
+      for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
+    return total;
+  };
+  EXPECT_EQ(confusion_total(), 5);
   // Exports.
   const QString csv = QString::fromStdString((dir / "report.csv").string());
   const QString png = QString::fromStdString((dir / "report.png").string());
@@ -445,10 +448,7 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   ASSERT_TRUE(again.wait(120000)) << view->summary().toStdString();
   ASSERT_NE(view->result(), nullptr);
   EXPECT_NE(view->result(), &r);
-  total = 0;
-  for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
-    for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
-  EXPECT_EQ(total, 5);
+  EXPECT_EQ(confusion_total(), 5);
   EXPECT_EQ(view->result()->takes.size(), 5u);
   // A filler that no train take has fails with its name; in the paper mode fillers are refused
   // before anything runs.
