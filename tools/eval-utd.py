@@ -2,13 +2,15 @@
 """The UTD-MHAD reference protocol (docs/evaluation-protocol.md): same-subject runs for subjects
 1-6 and the cross-subject run, for a mode and settings; prints the tables the docs show.
 
-    tools/eval-utd.py [--mode match] [--set KEY=VALUE ...] [--split test|validation] [--seed N] [--filler [LIST]]
+    tools/eval-utd.py [--mode match] [--set KEY=VALUE ...] [--split test|validation] [--seed N[,N...]] [--filler [LIST]]
 
 --split validation trains on trial 1 and tests on trial 2 (used to choose the match settings);
 test (the protocol) trains on trials 1,2 and tests on trials 3,4. --unknown LIST replaces the two
 unknown actions (with more of the dataset's other actions Type II is measured on more takes).
 --filler adds filler actions to the database (match mode; without a list, the eleven other
-right-arm actions the docs use).
+right-arm actions the docs use). --seed 1,2,3,4 repeats each run with those test-stream seeds and
+prints the mean and range over them (one take moves an unknown's Type II by 0.08 on the test
+split, 0.17 on validation).
 """
 import argparse
 import json
@@ -33,12 +35,32 @@ def run(mgtool, manifest, train, test, mode, sets, seed, unknown=UNKNOWN, filler
     return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
 
 
+def summary(rs, unknown):
+    """The mean over subjects of a run's figures: accuracy, Type I, Type II per unknown, lag median and p90."""
+    mean = lambda xs: sum(xs) / len(xs)
+    out = {"accuracy": mean([r["accuracy"] for r in rs]), "type1": mean([r["type1_error"] for r in rs]),
+           "lag": mean([r["lag_s"]["median"] for r in rs]), "p90": mean([r["lag_s"]["p90"] for r in rs]),
+           "us": mean([r["search_us_per_frame"] for r in rs])}
+    for u in unknown.split(","):
+        out[u] = mean([r["type2_error"].get(u, 0) for r in rs])
+    out["type2_mean"] = mean([out[u] for u in unknown.split(",")])
+    return out
+
+
+def line(m, unknown, protocol):
+    t2 = (" / ".join(f"{u} {m[u]:.2f}" for u in unknown.split(",")) if protocol
+          else f"mean {m['type2_mean']:.2f} (" + " / ".join(f"{u} {m.get(u, 0):.2f}" for u in UNKNOWN.split(",")) + ")")
+    return (f"accuracy {m['accuracy']:.3f}  Type I {m['type1']:.3f}  Type II {t2}"
+            f"  lag median {m['lag']:.2f} s  p90 {m['p90']:.2f} s  search {m['us']:.1f} us/frame")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--mode", default="match")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--split", choices=["test", "validation"], default="test")
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seed", default="1",
+                    help="seed of the test stream's order and rest; a list (1,2,3,4) runs each and adds the mean and range over them")
     ap.add_argument("--mgtool", default=os.path.join(ROOT, "build/dev/app/mgtool/mgtool"))
     ap.add_argument("--manifest", default=os.path.join(ROOT, "../shared/data/utd-mhad/manifest.csv"))
     ap.add_argument("--no-cross", action="store_true")
@@ -47,26 +69,33 @@ def main():
     ap.add_argument("--filler", nargs="?", const=FILLERS, default=None,
                     help=f"filler actions (default with the flag: {FILLERS})")
     a = ap.parse_args()
+    seeds = [int(x) for x in a.seed.split(",")]
     train, test = ("1,2", "3,4") if a.split == "test" else ("1", "2")
-    rs = [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, a.seed, a.unknown, a.filler) for s in range(1, 7)]
+    protocol = a.unknown == UNKNOWN
     mean = lambda xs: sum(xs) / len(xs)
+    runs = {sd: [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, sd,
+                     a.unknown, a.filler) for s in range(1, 7)] for sd in seeds}
+    everything = [r for rs in runs.values() for r in rs]
     print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}" + (f" fillers {a.filler}" if a.filler else ""))
     print("| action | CR | IR | NR |\n|---|---|---|---|")
     for act in ACTIONS.split(","):
-        print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in rs]):.2f}" for k in ("cr", "ir", "nr")) + " |")
-    print("accuracy per subject: " + " ".join(f"{r['accuracy']:.2f}" for r in rs))
-    print("Type I per subject:   " + " ".join(f"{r['type1_error']:.2f}" for r in rs))
-    print(f"mean: accuracy {mean([r['accuracy'] for r in rs]):.3f}  Type I {mean([r['type1_error'] for r in rs]):.3f}  Type II "
-          + (" / ".join(f"{u} {mean([r['type2_error'][u] for r in rs]):.2f}" for u in a.unknown.split(","))
-             if a.unknown == UNKNOWN else f"mean {mean([mean(list(r['type2_error'].values())) for r in rs]):.2f}"
-             + " (" + " / ".join(f"{u} {mean([r['type2_error'].get(u, 0) for r in rs]):.2f}" for u in UNKNOWN.split(",")) + ")")
-          + f"  lag median {mean([r['lag_s']['median'] for r in rs]):.2f} s  p90 {mean([r['lag_s']['p90'] for r in rs]):.2f} s"
-          + f"  search {mean([r['search_us_per_frame'] for r in rs]):.1f} us/frame")
-    if a.split == "test" and not a.no_cross and a.unknown == UNKNOWN:
-        x = run(a.mgtool, a.manifest, "subject=1,2,3,4", "subject=5,6", a.mode, a.set, a.seed, filler=a.filler)
-        print(f"cross-subject: accuracy {x['accuracy']:.3f}  Type I {x['type1_error']:.3f}  Type II "
-              + " / ".join(f"{u} {x['type2_error'][u]:.2f}" for u in UNKNOWN.split(","))
-              + f"  lag median {x['lag_s']['median']:.2f} s  p90 {x['lag_s']['p90']:.2f} s")
+        print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in everything]):.2f}" for k in ("cr", "ir", "nr")) + " |")
+    for sd, rs in runs.items():
+        tag = f" (seed {sd})" if len(seeds) > 1 else ""
+        print(f"accuracy per subject{tag}: " + " ".join(f"{r['accuracy']:.2f}" for r in rs))
+        print(f"Type I per subject{tag}:   " + " ".join(f"{r['type1_error']:.2f}" for r in rs))
+        print(f"mean{tag}: " + line(summary(rs, a.unknown), a.unknown, protocol))
+    if len(seeds) > 1:
+        ms = [summary(rs, a.unknown) for rs in runs.values()]
+        keys = ["accuracy", "type1"] + (a.unknown.split(",") if protocol else ["type2_mean"]) + ["lag", "p90"]
+        print(f"over seeds {a.seed}: " + "  ".join(
+            f"{k} {mean([m[k] for m in ms]):.3f} [{min(m[k] for m in ms):.2f}, {max(m[k] for m in ms):.2f}]" for k in keys))
+    if a.split == "test" and not a.no_cross and protocol:
+        for sd in seeds:
+            x = run(a.mgtool, a.manifest, "subject=1,2,3,4", "subject=5,6", a.mode, a.set, sd, filler=a.filler)
+            print(f"cross-subject{f' (seed {sd})' if len(seeds) > 1 else ''}: accuracy {x['accuracy']:.3f}  Type I {x['type1_error']:.3f}  Type II "
+                  + " / ".join(f"{u} {x['type2_error'][u]:.2f}" for u in UNKNOWN.split(","))
+                  + f"  lag median {x['lag_s']['median']:.2f} s  p90 {x['lag_s']['p90']:.2f} s")
     return 0
 
 

@@ -62,6 +62,8 @@ const Setters<MatchParams>& match_setters() {
       {"start_after_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.start_after_s = number(k, v); }},
       {"fit", [](MatchParams& p, const std::string& k, const std::string& v) { p.fit = number(k, v); }},
       {"hold", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold = whole(k, v); }},
+      {"evidence", [](MatchParams& p, const std::string& k, const std::string& v) { p.evidence = number(k, v); }},
+      {"hold_min", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold_min = whole(k, v); }},
       {"interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.interrupt = flag(k, v); }},
       {"hold_interrupt", [](MatchParams& p, const std::string& k, const std::string& v) { p.hold_interrupt = whole(k, v); }},
       {"track_window_s", [](MatchParams& p, const std::string& k, const std::string& v) { p.track_window_s = number(k, v); }},

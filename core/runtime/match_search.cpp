@@ -18,7 +18,8 @@ constexpr int kExactEvery = 4096;  // steps between exact recomputations of the 
 
 MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params) : g_(graph), db_(db), params_(params) {
   if (params_.window_s <= 0 || params_.horizon_s <= 0) throw InvalidArgument("window and horizon must be positive");
-  if (params_.hold < 1) throw InvalidArgument("hold must be at least one frame");
+  if (params_.hold < 1 || params_.hold_min < 1) throw InvalidArgument("hold and hold_min must be at least one frame");
+  if (!(params_.evidence >= 0)) throw InvalidArgument("evidence must not be negative");
   if (!(params_.fit >= 0)) throw InvalidArgument("fit must not be negative");
   if (!(params_.stability >= 0 && params_.stability <= 1)) throw InvalidArgument("stability must lie in [0, 1]");
   if (!(params_.phase_s >= 0) || !(params_.start_within_s >= 0) || !(params_.start_after_s >= 0))
@@ -221,6 +222,7 @@ void MatchSearch::reset(int node) {
   raw_.clear();
   quiet_run_ = onset_run_ = 0;
   onset_at_rest_ = false;
+  candidate_ = -1, streak_ = 0, evidence_ = 0;
   best_since_onset_.assign(static_cast<std::size_t>(classes_), 0);
 }
 
@@ -487,10 +489,14 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       }
       const bool confident =
           c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable && timely;
-      if (confident && candidate_ == c1) ++streak_;
-      else if (confident) candidate_ = c1, streak_ = 1;
-      else candidate_ = -1, streak_ = 0;
-      if (streak_ >= (playing < 0 ? params_.hold : params_.hold_interrupt) && !early) {
+      // The streak, and the evidence it gathered: each confident frame adds ln(rival / d) > 0.
+      const double gain = confident ? std::log(rival / std::max(b.d, 1e-12)) : 0;
+      if (confident && candidate_ == c1) ++streak_, evidence_ += gain;
+      else if (confident) candidate_ = c1, streak_ = 1, evidence_ = gain;
+      else candidate_ = -1, streak_ = 0, evidence_ = 0;
+      const bool sure = playing >= 0 ? streak_ >= params_.hold_interrupt
+                                     : streak_ >= params_.hold || (params_.evidence > 0 && streak_ >= params_.hold_min && evidence_ >= params_.evidence);
+      if (sure && !early) {
         const int to = g_.edges[static_cast<std::size_t>(b.way)].to;
         // The user is at b.frame: show its successor next.
         int f = b.frame + 1;
@@ -498,7 +504,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         if (k < 0) f = b.frame, k = clip_at(to, f);
         if (k >= 0) {
           next_clip = k, next_frame = f;
-          candidate_ = -1, streak_ = 0;
+          candidate_ = -1, streak_ = 0, evidence_ = 0;
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;

@@ -13,6 +13,8 @@
 // - requires motion onset (the input window must not be still) and a label whose best match is
 //   under the threshold and clearly better than every other label's and than rest's (`margin`)
 //   for `hold` consecutive frames: confidence with hysteresis, against flicker and false starts.
+//   Optionally (`evidence`) a label that wins by far starts sooner: the log ratios of its wins
+//   are summed, as a sequential test would, and reaching `evidence` ends the hold.
 //   At rest the motion must also have been the best in a share of the frames since the input's
 //   onset (`stability`); after an onset that came at rest, the matched frame must lie as far
 //   into its recording as the user is into theirs (`phase_s`) and the start must come soon
@@ -73,6 +75,13 @@ struct MatchParams {
   /// lag. The `hold` streak counts during the delay, so a motion confident by then starts at once.
   double start_after_s = 0;
   int hold = 10;             ///< consecutive frames the same label must win
+  /// Evidence (0: off): at rest a label that has won for at least `hold_min` frames in a row
+  /// starts before `hold` once the sum over those frames of ln(rival's d / its d) reaches this.
+  /// A clear win is then taken at once and only a narrow one waits the full hold (with the
+  /// margin 0.8 each confident frame adds at least ln 1.25 = 0.22, so 3 is about 13 frames of
+  /// the narrowest wins: the rule never delays a start).
+  double evidence = 0;
+  int hold_min = 4;          ///< the least frames a label must win when `evidence` starts it
   bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;    ///< ... for this many consecutive frames
   /// > 0: the interrupting motion must beat the shown one where it is shown (the best match
@@ -187,6 +196,7 @@ class MatchSearch final : public LocalSearch {
 
   int clip_ = -1, frame_ = -1;
   int candidate_ = -1, streak_ = 0;
+  double evidence_ = 0;  ///< sum of ln(rival / d) over the streak
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;  ///< input frames in a row below the onset level
   int onset_run_ = 0;  ///< input frames in a row at or above it (since the user's onset)

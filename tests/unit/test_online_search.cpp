@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -120,6 +121,41 @@ TEST(MatchSearch, FillersAreNeverShownAndTheOtherActionsStillAre) {
   for (const auto& l : d.db.labels) every.insert(l.name);
   p.fillers.assign(every.begin(), every.end());
   EXPECT_THROW(MatchSearch(d.graph, d.db, p), InvalidArgument);
+}
+
+// Evidence: the performer's own sensors match the database closely, so every win is clear and
+// the start comes after hold_min frames of it instead of hold. Until the first start both
+// searches see and do the same, so the first repetition of each take is compared; all the
+// repetitions must still be recognised.
+TEST(MatchSearch, EvidenceStartsAClearMotionSooner) {
+  const Demo& d = demo();
+  MatchParams quick;
+  quick.evidence = 3;
+  MatchSearch held(d.graph, d.db), sure(d.graph, d.db, quick);
+  EXPECT_GE(recognised_repetitions(sure, d, 0), 44);
+  for (std::size_t t = 0; t < 9; ++t) {
+    const auto& take = d.db.takes[t];
+    const auto first = std::find_if(d.db.labels.begin(), d.db.labels.end(),
+                                    [&](const auto& l) { return l.begin >= take.first && l.end <= take.first + take.frames; });
+    ASSERT_NE(first, d.db.labels.end());
+    auto shown_at = [&](MatchSearch& search) {
+      search.reset();
+      const auto played = play(search, d.db, d.graph, static_cast<int>(t));
+      for (std::size_t f = 0; f < played.size(); ++f)
+        if (played[f].count(first->name)) return static_cast<int>(f);
+      return -1;
+    };
+    const int a = shown_at(held), b = shown_at(sure);
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    // Each win is clear from its first frame and the streak is never broken: exactly the
+    // difference of the two holds.
+    EXPECT_EQ(a - b, MatchParams{}.hold - quick.hold_min) << "take " << t << ": held " << a << ", with evidence " << b;
+  }
+  quick.evidence = -1;
+  EXPECT_THROW(MatchSearch(d.graph, d.db, quick), InvalidArgument);
+  quick.evidence = 3, quick.hold_min = 0;
+  EXPECT_THROW(MatchSearch(d.graph, d.db, quick), InvalidArgument);
 }
 
 TEST(OnlineSearch, WhenNothingMatchesTheAvatarIdlesInTheDefaultRing) {
