@@ -80,13 +80,14 @@ def main():
     print("| action | CR | IR | NR |\n|---|---|---|---|")
     for act in ACTIONS.split(","):
         print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in everything]):.2f}" for k in ("cr", "ir", "nr")) + " |")
+    ms = []
     for sd, rs in runs.items():
         tag = f" (seed {sd})" if len(seeds) > 1 else ""
+        ms.append(summary(rs, a.unknown))
         print(f"accuracy per subject{tag}: " + " ".join(f"{r['accuracy']:.2f}" for r in rs))
         print(f"Type I per subject{tag}:   " + " ".join(f"{r['type1_error']:.2f}" for r in rs))
-        print(f"mean{tag}: " + line(summary(rs, a.unknown), a.unknown, protocol))
+        print(f"mean{tag}: " + line(ms[-1], a.unknown, protocol))
     if len(seeds) > 1:
-        ms = [summary(rs, a.unknown) for rs in runs.values()]
         keys = ["accuracy", "type1"] + (a.unknown.split(",") if protocol else ["type2_mean"]) + ["lag", "p90"]
         print(f"over seeds {a.seed}: " + "  ".join(
             f"{k} {mean([m[k] for m in ms]):.3f} [{min(m[k] for m in ms):.2f}, {max(m[k] for m in ms):.2f}]" for k in keys))

@@ -489,8 +489,9 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       }
       const bool confident =
           c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained && stable && timely;
-      // The streak, and the evidence it gathered: each confident frame adds ln(rival / d) > 0.
-      const double gain = confident ? std::log(rival / std::max(b.d, 1e-12)) : 0;
+      // The streak, and (with the evidence rule) the evidence it gathered: each confident frame
+      // adds ln(rival / d) > 0.
+      const double gain = confident && params_.evidence > 0 ? std::log(rival / std::max(b.d, 1e-12)) : 0;
       if (confident && candidate_ == c1) ++streak_, evidence_ += gain;
       else if (confident) candidate_ = c1, streak_ = 1, evidence_ = gain;
       else candidate_ = -1, streak_ = 0, evidence_ = 0;
