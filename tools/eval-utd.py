@@ -25,13 +25,15 @@ FILLERS = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swi
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(mgtool, manifest, train, test, mode, sets, seed, unknown=UNKNOWN, filler=None):
+def run(mgtool, manifest, train, test, mode, sets, seed, unknown=UNKNOWN, filler=None, filler_train=None):
     cmd = [mgtool, "eval", "--manifest", manifest, "--train", train, "--test", test, "--actions", ACTIONS,
            "--unknown", unknown, "--mode", mode, "--seed", str(seed), "--json"]
     for s in sets:
         cmd += ["--set", s]
     if filler:
         cmd += ["--filler", filler]
+    if filler_train:
+        cmd += ["--filler-train", filler_train]
     return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
 
 
@@ -68,15 +70,19 @@ def main():
                     help="unknown actions (the protocol's two by default; more give a finer Type II when choosing settings)")
     ap.add_argument("--filler", nargs="?", const=FILLERS, default=None,
                     help=f"filler actions (default with the flag: {FILLERS})")
+    ap.add_argument("--filler-trials", default=None,
+                    help="trials the fillers' takes come from (default: the train trials); they are never played, so 1,2,3,4 may be used")
     a = ap.parse_args()
     seeds = [int(x) for x in a.seed.split(",")]
     train, test = ("1,2", "3,4") if a.split == "test" else ("1", "2")
     protocol = a.unknown == UNKNOWN
     mean = lambda xs: sum(xs) / len(xs)
     runs = {sd: [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, sd,
-                     a.unknown, a.filler) for s in range(1, 7)] for sd in seeds}
+                     a.unknown, a.filler,
+                     f"subject={s};trial={a.filler_trials}" if a.filler_trials else None) for s in range(1, 7)] for sd in seeds}
     everything = [r for rs in runs.values() for r in rs]
-    print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}" + (f" fillers {a.filler}" if a.filler else ""))
+    print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}" + (f" fillers {a.filler}" if a.filler else "")
+          + (f" (trials {a.filler_trials})" if a.filler_trials else ""))
     print("| action | CR | IR | NR |\n|---|---|---|---|")
     for act in ACTIONS.split(","):
         print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in everything]):.2f}" for k in ("cr", "ir", "nr")) + " |")

@@ -15,7 +15,7 @@ namespace mgtool {
 namespace {
 
 struct EvalArgs {
-  std::string manifest, train, test, actions, unknown, fillers, mode = "paper";
+  std::string manifest, train, test, actions, unknown, fillers, filler_train, mode = "paper";
   std::vector<std::string> settings;
   std::uint64_t seed = 1;
   double rest_s = 3.0;
@@ -73,6 +73,7 @@ int eval(const EvalArgs& a) {
   o.settings = mg::parse_search_settings(a.settings);
   if (!a.fillers.empty()) o.settings.emplace_back("fillers", a.fillers);
   mg::check_search_settings(o.mode, o.settings);  // before the long part
+  o.filler_train = a.filler_train;
   o.seed = a.seed;
   o.rest_s = a.rest_s;
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -110,6 +111,8 @@ Action add_eval_command(CLI::App& app) {
   e->add_option("--actions", a->actions, "comma-separated actions of the database")->required();
   e->add_option("--unknown", a->unknown, "comma-separated actions not in the database (Type II error)");
   e->add_option("--filler", a->fillers, "comma-separated actions whose train takes join the database as rivals never started (match mode)");
+  e->add_option("--filler-train", a->filler_train,
+                 "rows the fillers' takes come from (default: the train filter); they are never played, so e.g. 'subject=1'");
   e->add_option("--mode", a->mode, "search mode: paper (Cao and Kumar as published) or match (ours)")
       ->check(CLI::IsMember(mg::search_modes()));
   e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; match: window_s, threshold, margin, hold, ...)");

@@ -248,9 +248,19 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     if (actions.count(f) || unknown.count(f)) throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));
   for (const auto& u : unknown)
     if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
+  RowFilter filler_train = train;
+  if (!trimmed(options.filler_train).empty()) {
+    if (fillers.empty()) throw InvalidArgument("a filler train filter is given but no filler");
+    try {
+      filler_train = parse_row_filter(options.filler_train);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(fmt::format("filler train filter: {}", e.what()));
+    }
+  }
   std::vector<const SourceRow*> train_rows, test_rows;
   for (const auto& r : rows) {
-    if (train.matches(r.row) && (actions.count(r.row.action) || fillers.count(r.row.action))) train_rows.push_back(&r);
+    if ((train.matches(r.row) && actions.count(r.row.action)) || (filler_train.matches(r.row) && fillers.count(r.row.action)))
+      train_rows.push_back(&r);
     if (test.matches(r.row) && (actions.count(r.row.action) || unknown.count(r.row.action))) test_rows.push_back(&r);
   }
   std::set<std::string> trained;
@@ -258,7 +268,8 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   if (std::none_of(trained.begin(), trained.end(), [&](const std::string& a) { return actions.count(a) > 0; }))
     throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
   for (const auto& f : fillers)
-    if (!trained.count(f)) throw InvalidArgument(fmt::format("{}: no take matches the train filter with the filler '{}'", where, f));
+    if (!trained.count(f)) throw InvalidArgument(fmt::format("{}: no take matches the {}train filter with the filler '{}'", where,
+                                                          trimmed(options.filler_train).empty() ? "" : "filler ", f));
   if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
   for (const auto* a : train_rows)
     for (const auto* b : test_rows)

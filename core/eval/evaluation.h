@@ -43,6 +43,9 @@ struct EvalOptions {
   std::vector<std::string> unknown;
   std::string mode = "paper";
   SearchSettings settings;  ///< of the mode (make_search); empty: its defaults
+  /// Row filter the fillers' takes are chosen by (parse_row_filter); empty: the train filter.
+  /// Filler takes are never played, so they may come from trials the test filter selects.
+  std::string filler_train;
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   double grace_s = 1.0;

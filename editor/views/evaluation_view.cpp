@@ -55,6 +55,11 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Actions"), actions_);
   form->addRow(tr("Unknown actions"), unknown_);
   form->addRow(tr("Filler actions"), fillers_);
+  filler_train_ = new QLineEdit(this);
+  filler_train_->setPlaceholderText(tr("the train takes"));
+  filler_train_->setToolTip(tr("Which takes of the filler actions join the database, as a filter over the takes' columns "
+                               "(empty: the train takes). Filler takes are never played, so they may be any trial"));
+  form->addRow(tr("Filler takes"), filler_train_);
   settings_ = new SearchSettingsEdit(form, this);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout();
@@ -113,6 +118,7 @@ EvalOptions EvaluationView::options() const {
   o.actions = split_list(actions_->text());
   o.unknown = split_list(unknown_->text());
   o.mode = settings_->mode().toStdString();
+  o.filler_train = filler_train_->text().trimmed().toStdString();
   return o;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The evaluation report: the protocol's settings for the open project (train and test filters
-// over the takes' columns, the actions, the unknown actions, the filler actions, the search mode
+// over the takes' columns, the actions, the unknown actions, the filler actions and the takes they
+// come from, the search mode
 // and its settings),
 // Run with progress
 // and Cancel, then the per-action table (n, CR, IR, NR), the summary (accuracy, Type I and II,
@@ -44,6 +45,7 @@ class EvaluationView : public QWidget {
   QLineEdit* actions_edit() const { return actions_; }
   QLineEdit* unknown_edit() const { return unknown_; }
   QLineEdit* fillers_edit() const { return fillers_; }
+  QLineEdit* filler_train_edit() const { return filler_train_; }
   SearchSettingsEdit* settings_edit() const { return settings_; }
   QPushButton* run_button() const { return run_; }
   QTableWidget* action_table() const { return table_; }
@@ -60,7 +62,7 @@ class EvaluationView : public QWidget {
   void cancel_requested();
 
  private:
-  QLineEdit *train_, *test_, *actions_, *unknown_, *fillers_;
+  QLineEdit *train_, *test_, *actions_, *unknown_, *fillers_, *filler_train_;
   SearchSettingsEdit* settings_;
   QPushButton *run_, *csv_, *png_;
   QProgressBar* bar_;

@@ -246,15 +246,22 @@ TEST(Evaluation, TrainAndTestMustNotShareTakes) {
 // fillers neither does, the known takes are still recognised, no stream frame shows a filler,
 // the default pose stays in an action's take and the filler takes' test trials stay out of the
 // stream.
-TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
-  MG_REQUIRE_SHARED_DATA();
-  const std::string fillers = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave";
-  const auto manifest = test::data_file("utd-mhad/manifest.csv");
-  const auto train = parse_row_filter("subject=5;trial=1,2"), test = parse_row_filter("subject=5;trial=3,4");
+// Subject 5's same-subject split in the match mode, as the filler tests run it.
+EvalOptions subject5_match() {
   EvalOptions o;
   o.actions = kActions;
   o.unknown = kUnknown;
   o.mode = "match";
+  return o;
+}
+const RowFilter kTrain5 = parse_row_filter("subject=5;trial=1,2"), kTest5 = parse_row_filter("subject=5;trial=3,4");
+
+TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
+  MG_REQUIRE_SHARED_DATA();
+  const std::string fillers = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave";
+  const auto manifest = test::data_file("utd-mhad/manifest.csv");
+  const auto &train = kTrain5, &test = kTest5;
+  EvalOptions o = subject5_match();
   const Protocol plain = prepare_protocol(manifest, train, test, o);
   o.settings = {{"fillers", fillers}};
   const Protocol p = prepare_protocol(manifest, train, test, o);
@@ -295,6 +302,48 @@ TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
   EXPECT_THROW(prepare_protocol(manifest, train, test, o), InvalidArgument);
   EXPECT_THROW(make_search("match", plain.graph, plain.db, {{"fillers", "wave"}}), InvalidArgument);
   EXPECT_THROW(check_search_settings("paper", {{"fillers", "wave"}}), InvalidArgument);
+}
+
+// The fillers' takes may come from their own filter: never played, they may be trials the test
+// filter plays of the actions. The actions' takes still come from the train filter only, the
+// stream is unchanged, and a bad or useless filler filter is refused with a message that says so.
+TEST(Evaluation, FillerTakesMayComeFromTheirOwnFilter) {
+  MG_REQUIRE_SHARED_DATA();
+  const auto manifest = test::data_file("utd-mhad/manifest.csv");
+  const auto &train = kTrain5, &test = kTest5;
+  EvalOptions o = subject5_match();
+  o.settings = {{"fillers", "wave,clap"}};
+  o.filler_train = "subject=5";
+  const Protocol p = prepare_protocol(manifest, train, test, o);
+  int actions_12 = 0, fillers_12 = 0, fillers_34 = 0, other = 0;
+  for (const auto& take : p.train_takes) {
+    const bool late = take.ends_with("_t3") || take.ends_with("_t4");
+    const bool filler = take.starts_with("a03_") || take.starts_with("a04_");  // wave, clap
+    (filler ? (late ? fillers_34 : fillers_12) : (late ? other : actions_12))++;
+  }
+  EXPECT_EQ(actions_12, 16);
+  EXPECT_EQ(fillers_12, 4);
+  EXPECT_EQ(fillers_34, 4);
+  EXPECT_EQ(other, 0);
+  EXPECT_EQ(p.test_takes.size(), 20u);
+  for (const auto& take : p.test_takes) EXPECT_FALSE(take.starts_with("a03_") || take.starts_with("a04_")) << take;
+
+  auto message = [&](const EvalOptions& bad) {
+    try {
+      prepare_protocol(manifest, train, test, bad);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EvalOptions bad = o;
+  bad.filler_train = "subject";
+  EXPECT_NE(message(bad).find("filler train filter"), std::string::npos) << message(bad);
+  bad.filler_train = "subject=9";
+  EXPECT_NE(message(bad).find("filler train filter with the filler"), std::string::npos) << message(bad);
+  bad = o;
+  bad.settings.clear();
+  EXPECT_NE(message(bad).find("no filler"), std::string::npos) << message(bad);
 }
 
 // The running window sums equal a direct computation, long after the last exact recomputation,

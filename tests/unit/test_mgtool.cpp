@@ -329,6 +329,14 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   refused(split + " --mode paper --filler wave", "fillers");
   refused(split + " --mode match --filler wavve", "filler 'wavve'");
   refused(split + " --mode match --filler bowling", "filler 'bowling' is also an action");
+  // ... and may come from trials of their own, which are never played.
+  r = run(base + split + " --mode match --seed 3 --filler wave,clap --filler-train 'subject=2' --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto all = nlohmann::json::parse(r.out);
+  EXPECT_EQ(all["train_takes"].get<int>(), f["train_takes"].get<int>() + 4);
+  EXPECT_EQ(all["test_takes"], 8);
+  refused(split + " --mode match --filler-train 'subject=2'", "no filler");
+  refused(split + " --mode match --filler wave --filler-train 'trial'", "filler train filter");
 }
 
 }  // namespace
