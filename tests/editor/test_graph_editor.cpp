@@ -458,7 +458,14 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   ASSERT_TRUE(failed.wait(20000));
   EXPECT_TRUE(view->summary().contains(QStringLiteral("no_such_action"))) << view->summary().toStdString();
   EXPECT_EQ(view->result(), kept);
+  // So does a bad filter of the filler takes (the Filler takes field, as --filler-train).
   view->fillers_edit()->setText(QStringLiteral("lift_right"));
+  view->filler_train_edit()->setText(QStringLiteral("repetition"));
+  QTest::mouseClick(view->run_button(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_TRUE(view->summary().contains(QStringLiteral("filler train filter"))) << view->summary().toStdString();
+  EXPECT_EQ(view->result(), kept);
+  view->filler_train_edit()->clear();
   view->settings_edit()->mode_box()->setCurrentIndex(view->settings_edit()->mode_box()->findData(QStringLiteral("paper")));
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
   EXPECT_FALSE(win.w.evaluation_job()->running());
