@@ -248,8 +248,9 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     if (actions.count(f) || unknown.count(f)) throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));
   for (const auto& u : unknown)
     if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
+  const bool own_filler_filter = !trimmed(options.filler_train).empty();
   RowFilter filler_train = train;
-  if (!trimmed(options.filler_train).empty()) {
+  if (own_filler_filter) {
     if (fillers.empty()) throw InvalidArgument("a filler train filter is given but no filler");
     try {
       filler_train = parse_row_filter(options.filler_train);
@@ -269,7 +270,7 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
   for (const auto& f : fillers)
     if (!trained.count(f)) throw InvalidArgument(fmt::format("{}: no take matches the {}train filter with the filler '{}'", where,
-                                                          trimmed(options.filler_train).empty() ? "" : "filler ", f));
+                                                          own_filler_filter ? "filler " : "", f));
   if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
   for (const auto* a : train_rows)
     for (const auto* b : test_rows)

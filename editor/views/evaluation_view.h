@@ -1,12 +1,9 @@
 #pragma once
 // The evaluation report: the protocol's settings for the open project (train and test filters
 // over the takes' columns, the actions, the unknown actions, the filler actions and the takes they
-// come from, the search mode
-// and its settings),
-// Run with progress
-// and Cancel, then the per-action table (n, CR, IR, NR), the summary (accuracy, Type I and II,
-// lag) and the confusion matrix (take label against the label shown most); both export as CSV
-// and as a PNG of the report.
+// come from, the search mode and its settings), Run with progress and Cancel, then the
+// per-action table (n, CR, IR, NR), the summary (accuracy, Type I and II, lag) and the confusion
+// matrix (take label against the label shown most); both export as CSV and as a PNG of the report.
 #include <QWidget>
 #include <memory>
 
