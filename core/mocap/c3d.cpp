@@ -102,14 +102,25 @@ void read_parameters(const Bytes& b, std::size_t start, std::size_t end, C3dData
       p += 2;
       if (prm.type != -1 && prm.type != 1 && prm.type != 2 && prm.type != 4)
         b.fail(p - 2, fmt::format("parameter {} has data type {} (expected -1, 1, 2 or 4)", name, prm.type));
+      // The element count is the product of up to 255 dimensions of up to 255 each: it is
+      // checked against the bytes the file holds as it grows, so that it cannot overflow.
+      const std::size_t elem = static_cast<std::size_t>(std::abs(prm.type));
       std::size_t count = 1;
       for (int k = 0; k < ndims; ++k) {
         prm.dims.push_back(b.u8(p + static_cast<std::size_t>(k)));
         count *= static_cast<std::size_t>(prm.dims.back());
+        if (count * elem > b.size())
+          b.fail(p + static_cast<std::size_t>(k),
+                 fmt::format("parameter {} has dimensions whose product exceeds the file's {} bytes", name, b.size()));
       }
       p += static_cast<std::size_t>(ndims);
-      const std::size_t elem = static_cast<std::size_t>(std::abs(prm.type));
       b.need(p, count * elem, "parameter data");
+      // Records follow one another: a next-record offset that points into this record's data
+      // would let one stretch of bytes be decoded again by every record that overlaps it (a
+      // 64 KiB file could then cost gigabytes and minutes).
+      if (next != 0 && off_at + next < p + count * elem)
+        b.fail(off_at, fmt::format("parameter {}'s next-record offset {} points into its own data (which ends at byte {})",
+                                   name, next, p + count * elem));
       if (prm.type == -1) {
         const std::size_t len = prm.dims.empty() ? 1 : static_cast<std::size_t>(prm.dims[0]);
         const std::size_t cols = len == 0 ? 0 : count / len;

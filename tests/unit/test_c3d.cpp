@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/base/error.h"
@@ -148,6 +149,25 @@ TEST(C3d, CountsAbove32767AreReadAsUnsigned) {
   bytes[at] = static_cast<char>(0x00);
   bytes[at + 1] = static_cast<char>(0xB4);  // 0xB400 = -19456
   EXPECT_NE(error_of(bytes).find("of the 46080 frames its header announces"), std::string::npos) << error_of(bytes);
+}
+
+TEST(C3d, OverlappingParameterRecordsAreRefused) {
+  // Found by fuzz_c3d: records whose next offsets point into their own data made every record
+  // decode the same bytes again; a 64 KiB file of 3,594 such records took 10 s under ASan.
+  std::string bytes = test::make_c3d(two_marker_spec());
+  const std::size_t off_at = bytes.find("FRAMES") + 6;
+  bytes[off_at] = 3;  // the record's data (type, ndims, one int16) ends 6 bytes after off_at
+  EXPECT_EQ(error_of(bytes), fmt::format("bad.c3d:byte {}: parameter FRAMES's next-record offset 3 points into its own "
+                                         "data (which ends at byte {})", off_at, off_at + 6));
+}
+
+TEST(C3d, DimensionsBeyondTheFileAreRefusedBeforeTheirProductOverflows) {
+  std::string bytes = test::make_c3d(two_marker_spec());
+  const std::size_t dims_at = bytes.find("LABELS") + 6 + 2 + 2;
+  bytes[dims_at] = static_cast<char>(255);
+  bytes[dims_at + 1] = static_cast<char>(255);
+  EXPECT_EQ(error_of(bytes), fmt::format("bad.c3d:byte {}: parameter LABELS has dimensions whose product exceeds the "
+                                         "file's {} bytes", dims_at + 1, bytes.size()));
 }
 
 }  // namespace
