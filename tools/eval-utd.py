@@ -53,7 +53,7 @@ def line(m, unknown, protocol):
     t2 = (" / ".join(f"{u} {m[u]:.2f}" for u in unknown.split(",")) if protocol
           else f"mean {m['type2_mean']:.2f} (" + " / ".join(f"{u} {m.get(u, 0):.2f}" for u in UNKNOWN.split(",")) + ")")
     return (f"accuracy {m['accuracy']:.3f}  Type I {m['type1']:.3f}  Type II {t2}"
-            f"  lag median {m['lag']:.2f} s  p90 {m['p90']:.2f} s  search {m['us']:.1f} us/frame")
+            f"  lag median {m['lag']:.3f} s  p90 {m['p90']:.2f} s  search {m['us']:.1f} us/frame")
 
 
 def main():
