@@ -56,6 +56,14 @@ def line(m, unknown, protocol):
             f"  lag median {m['lag']:.3f} s  p90 {m['p90']:.2f} s  search {m['us']:.1f} us/frame")
 
 
+def filler_rows(a, subject):
+    """The filter the fillers' takes come from: the subject's own (or every subject's) given trials."""
+    who = "1,2,3,4,5,6" if a.filler_all_subjects else str(subject)
+    if not a.filler_trials and not a.filler_all_subjects:
+        return None  # the train filter
+    return f"subject={who}" + (f";trial={a.filler_trials}" if a.filler_trials else "")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--mode", default="match")
@@ -72,6 +80,8 @@ def main():
                     help=f"filler actions (default with the flag: {FILLERS})")
     ap.add_argument("--filler-trials", default=None,
                     help="trials the fillers' takes come from (default: the train trials); they are never played, so 1,2,3,4 may be used")
+    ap.add_argument("--filler-all-subjects", action="store_true",
+                    help="the fillers' takes come from every subject (of --filler-trials, default all four), not only the tested one")
     a = ap.parse_args()
     seeds = [int(x) for x in a.seed.split(",")]
     train, test = ("1,2", "3,4") if a.split == "test" else ("1", "2")
@@ -79,10 +89,11 @@ def main():
     mean = lambda xs: sum(xs) / len(xs)
     runs = {sd: [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, sd,
                      a.unknown, a.filler,
-                     f"subject={s};trial={a.filler_trials}" if a.filler_trials else None) for s in range(1, 7)] for sd in seeds}
+                     filler_rows(a, s)) for s in range(1, 7)] for sd in seeds}
     everything = [r for rs in runs.values() for r in rs]
     print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}" + (f" fillers {a.filler}" if a.filler else "")
-          + (f" (trials {a.filler_trials})" if a.filler_trials else ""))
+          + (f" (trials {a.filler_trials})" if a.filler_trials else "")
+          + (" (every subject)" if a.filler_all_subjects else ""))
     print("| action | CR | IR | NR |\n|---|---|---|---|")
     for act in ACTIONS.split(","):
         print(f"| {act} | " + " | ".join(f"{mean([r['actions'][act][k] for r in everything]):.2f}" for k in ("cr", "ir", "nr")) + " |")
