@@ -118,9 +118,10 @@ void read_parameters(const Bytes& b, std::size_t start, std::size_t end, C3dData
       // Records follow one another: a next-record offset that points into this record's data
       // would let one stretch of bytes be decoded again by every record that overlaps it (a
       // 64 KiB file could then cost gigabytes and minutes).
-      if (next != 0 && off_at + next < p + count * elem)
+      const std::size_t data_end = p + count * elem;
+      if (next != 0 && off_at + next < data_end)
         b.fail(off_at, fmt::format("parameter {}'s next-record offset {} points into its own data (which ends at byte {})",
-                                   name, next, p + count * elem));
+                                   name, next, data_end));
       if (prm.type == -1) {
         const std::size_t len = prm.dims.empty() ? 1 : static_cast<std::size_t>(prm.dims[0]);
         const std::size_t cols = len == 0 ? 0 : count / len;

@@ -152,8 +152,9 @@ TEST(C3d, CountsAbove32767AreReadAsUnsigned) {
 }
 
 TEST(C3d, OverlappingParameterRecordsAreRefused) {
-  // Found by fuzz_c3d: records whose next offsets point into their own data made every record
-  // decode the same bytes again; a 64 KiB file of 3,594 such records took 10 s under ASan.
+  // Records whose next offsets point into their own data made every record decode the same
+  // bytes again: a crafted 64 KiB file of 3,594 such records took 10.3 s under ASan, past the
+  // fuzzer's 10 s limit (the likely cause of a fuzz_c3d failure in CI).
   std::string bytes = test::make_c3d(two_marker_spec());
   const std::size_t off_at = bytes.find("FRAMES") + 6;
   bytes[off_at] = 3;  // the record's data (type, ndims, one int16) ends 6 bytes after off_at
