@@ -22,6 +22,7 @@ ACTIONS = "arm_curl,tennis_swing,tennis_serve,basketball_shoot,baseball_swing,bo
 UNKNOWN = "draw_circle_cw,jog"
 # The dataset's other right-arm actions, used as fillers with --filler (not draw_circle_ccw).
 FILLERS = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave"
+SUBJECTS = range(1, 7)  # the protocol's same-subject runs
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -58,9 +59,9 @@ def line(m, unknown, protocol):
 
 def filler_rows(a, subject):
     """The filter the fillers' takes come from: the subject's own (or every subject's) given trials."""
-    who = "1,2,3,4,5,6" if a.filler_all_subjects else str(subject)
     if not a.filler_trials and not a.filler_all_subjects:
         return None  # the train filter
+    who = ",".join(map(str, SUBJECTS)) if a.filler_all_subjects else str(subject)
     return f"subject={who}" + (f";trial={a.filler_trials}" if a.filler_trials else "")
 
 
@@ -89,7 +90,7 @@ def main():
     mean = lambda xs: sum(xs) / len(xs)
     runs = {sd: [run(a.mgtool, a.manifest, f"subject={s};trial={train}", f"subject={s};trial={test}", a.mode, a.set, sd,
                      a.unknown, a.filler,
-                     filler_rows(a, s)) for s in range(1, 7)] for sd in seeds}
+                     filler_rows(a, s)) for s in SUBJECTS] for sd in seeds}
     everything = [r for rs in runs.values() for r in rs]
     print(f"mode {a.mode} {' '.join(a.set)} split {a.split} seed {a.seed}" + (f" fillers {a.filler}" if a.filler else "")
           + (f" (trials {a.filler_trials})" if a.filler_trials else "")
