@@ -107,7 +107,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   distance_dock->raise();
   playback_job_ = new PlaybackJob(this);
   connect(playback_panel_, &PlaybackPanel::play_requested, this,
-          [this](int take, const QString& mode, const SearchSettings& settings) { start_playback(take, mode, settings); });
+          [this](int take, const SearchSettings& settings) { start_playback(take, settings); });
   connect(playback_panel_, &PlaybackPanel::cancel_requested, playback_job_, &PlaybackJob::cancel);
   connect(playback_job_, &PlaybackJob::progress, this, [this](double f) { playback_panel_->set_busy(true, f); });
   connect(playback_job_, &PlaybackJob::failed, this, [this](const QString& m) {
@@ -501,7 +501,7 @@ void MainWindow::fill_playback_takes() {
   playback_panel_->set_takes(names, indices);
 }
 
-bool MainWindow::start_playback(int take, const QString& mode, const SearchSettings& settings) {
+bool MainWindow::start_playback(int take, const SearchSettings& settings) {
   const auto graph = doc_->graph();
   const auto db = doc_->built().database;
   if (!graph || !db) {
@@ -512,7 +512,7 @@ bool MainWindow::start_playback(int take, const QString& mode, const SearchSetti
   set_playing(false);
   playback_panel_->set_busy(true, 0);
   playback_panel_->show_step(tr("Searching and synthesizing..."));
-  playback_job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, mode, settings);
+  playback_job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, settings);
   return true;
 }
 

@@ -60,10 +60,10 @@ class MainWindow : public QMainWindow {
   PlaybackPanel* playback_panel() const { return playback_panel_; }
   EvaluationView* evaluation_view() const { return evaluation_view_; }
   EvaluationJob* evaluation_job() const { return evaluation_job_; }
-  /// Plays project take `take`'s sensors through the graph with `mode` (in the background; the
-  /// synthesized motion then plays in the viewport). False with a status message when there is
+  /// Plays project take `take`'s sensors through the graph with the search the settings name (in
+  /// the background; the synthesized motion then plays in the viewport). False with a status message when there is
   /// no graph with its database yet or a playback is running.
-  bool start_playback(int take, const QString& mode, const SearchSettings& settings = {});
+  bool start_playback(int take, const SearchSettings& settings = {});
   /// The playback shown, or null.
   const Playback* playback() const { return playback_.get(); }
   /// Opens the build dialog (not modal); returns it.

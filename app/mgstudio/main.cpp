@@ -9,6 +9,7 @@
 #include <QLocale>
 #include <QTimer>
 #include <QTranslator>
+#include <clocale>
 #include <cstdio>
 
 #include "editor/main_window.h"
@@ -18,6 +19,10 @@
 int main(int argc, char** argv) {
   mg::editor::prepare_gl_environment();
   QApplication app(argc, argv);
+  // QApplication takes the user's locale for the C library too; numbers in files and settings
+  // are read with '.' whatever the desktop's language (our readers are locale-free; this keeps
+  // VTK's and any other library's number formatting the same).
+  std::setlocale(LC_NUMERIC, "C");
   QApplication::setApplicationName(QStringLiteral("Motion Graph Studio"));
   QApplication::setOrganizationName(QStringLiteral("Motion Graph Studio"));
   QApplication::setApplicationVersion(QStringLiteral(MG_VERSION));

@@ -72,13 +72,18 @@ int bench_search(const SearchBenchArgs& a) {
     auto rates = [&](int t) { return db.gyro_everywhere() ? &db.gyro((db.frames / 2 + t) % db.frames, 0) : nullptr; };
     nlohmann::ordered_json row{{"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
     for (const auto& mode : mg::search_modes()) {
-      auto search = mg::make_search(mode, built.graph, db);
+      mg::SearchSettings settings;
+      settings.mode = mg::search_mode_from_name(mode);
+      auto search = mg::make_search(built.graph, db, settings);
       const Cost c = time_steps([&](int t) { search->step(input(t), rates(t)); }, a.steps);
       row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
     }
     // Like for like with the baseline below: one tempo, accelerations only, incremental sums.
     {
-      auto plain = mg::make_search("match", built.graph, db, {{"tempi", "1"}, {"gyro_weight", "0"}});
+      mg::SearchSettings plain_settings;
+      plain_settings.match.tempi = {1.0};
+      plain_settings.match.gyro_weight = 0;
+      auto plain = mg::make_search(built.graph, db, plain_settings);
       const Cost c = time_steps([&](int t) { plain->step(input(t), rates(t)); }, a.steps);
       row["match_one_tempo_no_gyro"] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
     }
@@ -122,7 +127,7 @@ int bench_search(const SearchBenchArgs& a) {
     }
     const mg::Database db = mg::build_database(takes, entries, mg::DatabaseParams{});
     const auto built = mg::build_motion_graph(db, mg::GraphParams{});
-    auto search = mg::make_search("match", built.graph, db);
+    auto search = mg::make_search(built.graph, db);
     std::vector<int> shown;
     for (int f = 0; f < db.frames; ++f) shown.push_back(search->step(&db.sensor(f, 0)).frame);
     mg::Synthesizer synth(db);

@@ -29,7 +29,7 @@ struct BuildArgs {
   std::string project, out, threshold, joints;
   std::vector<std::string> default_poses;
   int window = 10;
-  bool json = false, per_label = false, largest_only = false, keep_project = false;
+  bool json = false, per_label = false, largest_only = false, keep_project = false, progress = false;
   int i = 0, j = 0;
 };
 
@@ -97,14 +97,16 @@ int build(const BuildArgs& a) {
   const auto result = mg::build_motion_graph(db, gp, [&](std::string_view stage, double f) {
     if (g_interrupted) return false;
     const int percent = static_cast<int>(f * 100);
-    if (tty && (stage != last_stage || percent != last_percent)) {
-      fmt::print(stderr, "\r{:<12} {:3d}%", stage, percent);
+    if ((tty || a.progress) && (stage != last_stage || percent != last_percent)) {
+      if (a.progress) fmt::print(stderr, "{} {}%\n", stage, percent);  // a line each, for scripts
+      else fmt::print(stderr, "\r{:<12} {:3d}%", stage, percent);
+      std::fflush(stderr);
       last_stage = stage;
       last_percent = percent;
     }
     return true;
   });
-  if (tty) fmt::print(stderr, "\r{:<20}\r", "");
+  if (tty && !a.progress) fmt::print(stderr, "\r{:<20}\r", "");
   mg::save_graph(result.graph, a.out);
   if (!a.keep_project) {
     p.graph = std::filesystem::absolute(a.out);
@@ -213,6 +215,7 @@ Action add_build_commands(CLI::App& app) {
   b->add_flag("--largest-only", a->largest_only, "keep only the largest strongly connected part (Kovar's rule)");
   b->add_flag("--keep-project", a->keep_project, "do not record the graph in the project");
   b->add_flag("--json", a->json, "print JSON");
+  b->add_flag("--progress", a->progress, "print each stage's progress on stderr as lines ('distance 42%'), also when it is no terminal");
   CLI::App* d = app.add_subcommand("distance", "Distance of two global frames' windows, with the alignment and both point clouds");
   d->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   d->add_option("I", a->i, "global frame at the database rate")->required();

@@ -17,5 +17,6 @@ Action add_demo_command(CLI::App& app);
 Action add_build_commands(CLI::App& app);
 Action add_eval_command(CLI::App& app);
 Action add_play_command(CLI::App& app);
+Action add_settings_command(CLI::App& app);
 
 }  // namespace mgtool

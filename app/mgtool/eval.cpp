@@ -8,30 +8,21 @@
 
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
+#include "core/base/text.h"
 #include "core/eval/evaluation.h"
-#include "core/runtime/local_search.h"
+#include "core/runtime/search_settings.h"
 
 namespace mgtool {
 namespace {
 
 struct EvalArgs {
-  std::string manifest, train, test, actions, unknown, fillers, filler_train, mode = "paper";
+  std::string manifest, train, test, actions, unknown, fillers, filler_train;
+  std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   std::vector<std::string> settings;
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   bool json = false;
 };
-
-std::vector<std::string> list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t a = 0;
-  while (a <= s.size()) {
-    const std::size_t b = std::min(s.find(',', a), s.size());
-    if (b > a) out.push_back(s.substr(a, b - a));
-    a = b + 1;
-  }
-  return out;
-}
 
 const char* outcome_name(mg::Outcome o) { return o == mg::Outcome::cr ? "cr" : o == mg::Outcome::ir ? "ir" : "nr"; }
 
@@ -45,7 +36,11 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
   nlohmann::ordered_json j;
   j["mode"] = r.mode;
   nlohmann::ordered_json set = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : settings) set[k] = v;
+  for (const auto& kv : mg::search_settings_text(settings)) {
+    const auto eq = kv.find('=');
+    set[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  if (!settings.fillers().empty()) set["fillers"] = settings.fillers();
   j["settings"] = set;
   j["actions"] = actions;
   j["accuracy"] = r.accuracy;
@@ -67,12 +62,11 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
 
 int eval(const EvalArgs& a) {
   mg::EvalOptions o;
-  o.actions = list(a.actions);
-  o.unknown = list(a.unknown);
-  o.mode = a.mode;
-  o.settings = mg::parse_search_settings(a.settings);
-  if (!a.fillers.empty()) o.settings.emplace_back("fillers", a.fillers);
-  mg::check_search_settings(o.mode, o.settings);  // before the long part
+  o.actions = mg::text::split_list(a.actions);
+  o.unknown = mg::text::split_list(a.unknown);
+  // Checked before the long part.
+  o.settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
+  o.settings.match.fillers = mg::text::split_list(a.fillers);
   o.filler_train = a.filler_train;
   o.seed = a.seed;
   o.rest_s = a.rest_s;
@@ -83,7 +77,7 @@ int eval(const EvalArgs& a) {
                                                 return true;
                                               });
   if (tty) fmt::print(stderr, "\r{:<20}\r", "");
-  const mg::EvalResult r = mg::run_evaluation(p.graph, p.db, p.stream, o.mode, o.actions, o.grace_s, nullptr, o.settings);
+  const mg::EvalResult r = mg::run_evaluation(p.graph, p.db, p.stream, o.settings, o.actions, o.grace_s);
   if (a.json) {
     fmt::print("{}\n", to_json(r, p, o.settings).dump(2));
     return 0;
@@ -113,9 +107,9 @@ Action add_eval_command(CLI::App& app) {
   e->add_option("--filler", a->fillers, "comma-separated actions whose train takes join the database as rivals never started (match mode)");
   e->add_option("--filler-train", a->filler_train,
                  "rows the fillers' takes come from (default: the train filter); they are never played, so e.g. 'subject=1'");
-  e->add_option("--mode", a->mode, "search mode: paper (Cao and Kumar as published) or match (ours)")
+  e->add_option("--mode", a->mode, "search mode: match (ours, default) or paper (Cao and Kumar as published)")
       ->check(CLI::IsMember(mg::search_modes()));
-  e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; match: window_s, threshold, margin, hold, ...)");
+  e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");
   e->add_option("--seed", a->seed, "order of the test takes and of the rest pieces (default 1)");
   e->add_option("--rest", a->rest_s, "seconds of rest before each test take (default 3)")->check(CLI::Range(0.5, 60.0));
   e->add_flag("--json", a->json, "print JSON");

@@ -15,7 +15,7 @@
 #include "core/database/project.h"
 #include "core/graph/graph_file.h"
 #include "core/mocap/bvh.h"
-#include "core/runtime/local_search.h"
+#include "core/runtime/search_settings.h"
 #include "core/runtime/playback.h"
 #include "core/sensors/accel_csv.h"
 #include "core/sensors/live_input.h"
@@ -26,7 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PlayArgs {
-  std::string graph, project, sensor, site, out, walk, mode = "match";
+  std::string graph, project, sensor, site, out, walk;
+  std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   std::vector<std::string> settings;
   bool json = false;
 };
@@ -50,8 +51,7 @@ fs::path find_project(const PlayArgs& a) {
 }
 
 int play(const PlayArgs& a) {
-  const mg::SearchSettings settings = mg::parse_search_settings(a.settings);
-  mg::check_search_settings(a.mode, settings);
+  const mg::SearchSettings settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(find_project(a));
   const mg::Database db = mg::build_database(project);
@@ -64,7 +64,7 @@ int play(const PlayArgs& a) {
     throw mg::InvalidArgument(a.sensor + ": " + e.what());
   }
   const mg::LiveFrames input = mg::to_live_frames(streams, db.rate_hz);
-  const mg::Playback played = mg::play_stream(graph, db, input, a.mode, settings);
+  const mg::Playback played = mg::play_stream(graph, db, input, settings);
 
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   int clip = -1, transitions = 0;
@@ -114,7 +114,7 @@ Action add_play_command(CLI::App& app) {
   p->add_option("--project", a->project, "the project the graph was built from (default: the one beside the graph that records it)")
       ->check(CLI::ExistingFile);
   p->add_option("--mode", a->mode, "search mode: match (ours, default) or paper")->check(CLI::IsMember(mg::search_modes()));
-  p->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable)");
+  p->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");
   p->add_flag("--json", a->json, "print a JSON summary");
   return [a]() { return play(*a); };
 }

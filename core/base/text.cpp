@@ -1,5 +1,6 @@
 #include "core/base/text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -64,6 +65,18 @@ std::vector<std::string_view> split_ws(std::string_view line) {
     const std::size_t start = i;
     while (i < line.size() && !is_blank(line[i])) ++i;
     if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+std::vector<std::string> split_list(std::string_view s, char sep, bool skip_empty) {
+  std::vector<std::string> out;
+  if (trim(s).empty()) return out;
+  for (std::size_t a = 0; a <= s.size();) {
+    const std::size_t b = std::min(s.find(sep, a), s.size());
+    const std::string_view item = trim(s.substr(a, b - a));
+    if (!item.empty() || !skip_empty) out.emplace_back(item);
+    a = b + 1;
   }
   return out;
 }

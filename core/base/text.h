@@ -23,6 +23,9 @@ std::string to_lower(std::string_view s);
 
 /// Splits on blanks (space, tab, CR, vertical tab, form feed).
 std::vector<std::string_view> split_ws(std::string_view line);
+/// Splits a list such as "a, b,c" on `sep`, each item trimmed of blanks; empty items are dropped
+/// when `skip_empty` ("a,,b" -> {"a", "b"}), else kept ("a,,b" -> {"a", "", "b"}; "" -> {}).
+std::vector<std::string> split_list(std::string_view s, char sep = ',', bool skip_empty = true);
 /// Splits one CSV record on commas; double quotes protect commas and "" is a quote. Fields are
 /// trimmed of blanks and CR.
 std::vector<std::string> split_csv(std::string_view line);

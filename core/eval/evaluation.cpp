@@ -18,24 +18,11 @@ namespace {
 
 std::string trimmed(std::string_view s) { return std::string(text::trim(s)); }
 
-std::vector<std::string> split(std::string_view s, char sep) {
-  std::vector<std::string> out;
-  std::size_t a = 0;
-  while (true) {
-    const std::size_t b = s.find(sep, a);
-    out.push_back(trimmed(s.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a)));
-    if (b == std::string_view::npos) break;
-    a = b + 1;
-  }
-  return out;
-}
-
+// Equal texts, or texts that read as the same number ("1" and "01"), under every locale.
 bool same_value(const std::string& a, const std::string& b) {
   if (a == b) return true;
-  char* ea = nullptr;
-  char* eb = nullptr;
-  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
-  return !a.empty() && !b.empty() && *ea == 0 && *eb == 0 && x == y;
+  const auto x = text::to_double(a), y = text::to_double(b);
+  return x && y && *x == *y;
 }
 
 std::string column(const ManifestRow& row, const std::string& name) {
@@ -68,13 +55,12 @@ bool RowFilter::matches(const ManifestRow& row) const {
 RowFilter parse_row_filter(std::string_view text) {
   RowFilter f;
   if (trimmed(text).empty()) return f;  // every row
-  for (const std::string& term : split(text, ';')) {
-    if (term.empty()) continue;
+  for (const std::string& term : text::split_list(text, ';')) {
     const auto eq = term.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == term.size())
       throw InvalidArgument(fmt::format("filter term '{}' is not COLUMN=VALUE[,VALUE...]", term));
-    auto values = split(std::string_view(term).substr(eq + 1), ',');
-    if (std::any_of(values.begin(), values.end(), [](const std::string& v) { return v.empty(); }))
+    auto values = text::split_list(std::string_view(term).substr(eq + 1), ',', false);
+    if (values.empty() || std::any_of(values.begin(), values.end(), [](const std::string& v) { return v.empty(); }))
       throw InvalidArgument(fmt::format("filter term '{}' has an empty value", term));
     f.terms.emplace_back(trimmed(std::string_view(term).substr(0, eq)), std::move(values));
   }
@@ -182,11 +168,11 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
   return r;
 }
 
-EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const std::string& mode,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out, const SearchSettings& settings) {
+EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const SearchSettings& settings,
+                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out) {
   if (stream.sites != db.sensor_count())
     throw InvalidArgument(fmt::format("the stream has {} sensor sites, the database {}", stream.sites, db.sensor_count()));
-  auto search = make_search(mode, graph, db, settings);
+  auto search = make_search(graph, db, settings);
   Walk walk;
   const auto T = static_cast<std::size_t>(stream.frames);
   walk.clip.resize(T), walk.frame.resize(T), walk.d_min.resize(T), walk.threshold.resize(T), walk.transition.resize(T);
@@ -199,7 +185,7 @@ EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const Te
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EvalResult r = score_walk(graph, db, stream, walk, actions, grace_s);
-  r.mode = mode;
+  r.mode = std::string(search_mode_name(settings.mode));
   r.search_us_per_frame = stream.frames ? seconds * 1e6 / stream.frames : 0;
   if (walk_out) *walk_out = std::move(walk);
   return r;
@@ -240,9 +226,11 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   if (options.actions.empty()) throw InvalidArgument("no actions to evaluate");
   const std::set<std::string> actions(options.actions.begin(), options.actions.end());
   const std::set<std::string> unknown(options.unknown.begin(), options.unknown.end());
-  // Fillers (the match mode's `fillers` setting): their train takes join the database as rivals
+  // Fillers (the match parameters' `fillers`): their train takes join the database as rivals
   // that are never started; their test takes stay out of the stream.
-  const std::vector<std::string> filler_list = search_fillers(options.mode, options.settings);
+  if (options.settings.mode != SearchMode::match && !options.settings.match.fillers.empty())
+    throw InvalidArgument("fillers are for the match search");
+  const std::vector<std::string>& filler_list = options.settings.fillers();
   const std::set<std::string> fillers(filler_list.begin(), filler_list.end());
   for (const auto& f : fillers)
     if (actions.count(f) || unknown.count(f)) throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));

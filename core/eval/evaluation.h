@@ -41,8 +41,7 @@ RowFilter parse_row_filter(std::string_view text);
 struct EvalOptions {
   std::vector<std::string> actions;
   std::vector<std::string> unknown;
-  std::string mode = "paper";
-  SearchSettings settings;  ///< of the mode (make_search); empty: its defaults
+  SearchSettings settings;  ///< the search mode and its parameters (with the match mode's fillers)
   /// Row filter the fillers' takes are chosen by (parse_row_filter); empty: the train filter.
   /// Filler takes are never played, so they may come from trials the test filter selects.
   std::string filler_train;
@@ -92,10 +91,9 @@ struct EvalResult {
   std::map<std::string, std::map<std::string, int>> confusion;  ///< take label -> shown ("" none) -> count
 };
 
-/// Runs a search mode over the stream (one step per frame) and scores it.
-EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const std::string& mode,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk = nullptr,
-                          const SearchSettings& settings = {});
+/// Runs the search the settings name over the stream (one step per frame) and scores it.
+EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const SearchSettings& settings,
+                          const std::vector<std::string>& actions, double grace_s, Walk* walk = nullptr);
 
 /// Scores a walk (see the rules above). `actions` are the labels that count as actions.
 EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestStream& stream, const Walk& walk,

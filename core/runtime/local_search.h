@@ -1,7 +1,7 @@
 #pragma once
 // The interface of every online search mode: one input sensor frame in, one database frame of
-// the graph out, at the database rate. Modes: `paper` (OnlineSearch, Cao and Kumar as
-// published) and `match` (MatchSearch, ours); make_search builds one by name.
+// the graph out, at the database rate. Modes: `paper` (PaperSearch, Cao and Kumar as
+// published) and `match` (MatchSearch, ours); make_search builds the one the settings name.
 #include <limits>
 #include <memory>
 #include <string>
@@ -12,6 +12,7 @@
 
 #include "core/database/database.h"
 #include "core/graph/motion_graph.h"
+#include "core/runtime/search_settings.h"
 
 namespace mg {
 
@@ -39,32 +40,22 @@ class LocalSearch {
 };
 
 /// What every mode needs of the graph: per node its alive clip out (or -1) and its alive other
-/// ways out (transitions and self loops).
+/// ways out (transitions and self loops), and where a walk starts.
 struct GraphWays {
   std::vector<int> clip_out;
   std::vector<std::vector<int>> ways;
+  /// The alive clip out of `node` (-1 for none, or for node -1).
+  int clip_leaving(int node) const { return node < 0 ? -1 : clip_out[static_cast<std::size_t>(node)]; }
+  /// Where a walk starts when it is given no node: the clip out of the first default ring's
+  /// gateway, else the first alive clip. Throws InvalidArgument when the graph has no clip.
+  int start_clip(const MotionGraph& graph) const;
 };
 /// Throws InvalidArgument when the graph was not built from this database or the database has
 /// no sensor frames to search with.
 GraphWays search_ways(const MotionGraph& graph, const Database& db);
 
-/// Names make_search accepts.
-const std::vector<std::string>& search_modes();
-/// Parameters by name, as text ("hold" -> "10"); see MatchParams and SearchParams for the keys.
-using SearchSettings = std::vector<std::pair<std::string, std::string>>;
-/// KEY=VALUE texts (as given on a command line) as settings; throws InvalidArgument for one
-/// without a key or '='.
-SearchSettings parse_search_settings(const std::vector<std::string>& key_values);
-/// Throws InvalidArgument for an unknown mode, key or value.
-void check_search_settings(std::string_view mode, const SearchSettings& settings);
-/// The keys a mode accepts.
-std::vector<std::string> search_setting_keys(std::string_view mode);
-/// The filler labels the settings name (`match`'s `fillers`; none for other modes): motions the
-/// database holds as rivals that are never started.
-std::vector<std::string> search_fillers(std::string_view mode, const SearchSettings& settings);
-/// Throws InvalidArgument for an unknown mode, an unknown key or a bad value, or a graph that
-/// does not fit the database.
-std::unique_ptr<LocalSearch> make_search(std::string_view mode, const MotionGraph& graph, const Database& db,
-                                         const SearchSettings& settings = {});
+/// The search of `settings.mode` with its parameters. Throws InvalidArgument for parameters out
+/// of range, or a graph that does not fit the database.
+std::unique_ptr<LocalSearch> make_search(const MotionGraph& graph, const Database& db, const SearchSettings& settings = {});
 
 }  // namespace mg

@@ -34,77 +34,53 @@
 // - calibrates the sensor's tilt: the input's gravity direction while still is turned onto the
 //   database's gravity direction at the default pose (the rest pose the session starts in).
 //
+// The parts, each readable and tested alone: the per-frame table (frame_table.h), the running
+// window distances and the input history (window_distances.h), the start decision (StartRule
+// below), and the graph navigation shared with the paper mode (GraphWays, local_search.h).
+//
 // Labels are the graph's: a frame belongs to the action label that covers it; unlabelled frames
 // (the still starts and ends of takes) and ring frames are rest. With no labels, each take is
 // its own motion.
-#include <array>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "core/runtime/frame_table.h"
 #include "core/runtime/local_search.h"
+#include "core/runtime/search_settings.h"
+#include "core/runtime/window_distances.h"
 
 namespace mg {
 
-struct MatchParams {
-  double window_s = 0.4;     ///< input window matched
-  double horizon_s = 6.0;    ///< how far into a destination chain a match may lie
-  double threshold = 0.5;    ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
-  double margin = 0.8;       ///< best label's d must be below margin x the next label's
-  /// Novelty gate: d must also be below fit x the variance of the matched database window (the
-  /// part of the recorded motion the user's window leaves unexplained; 0: off). A motion the
-  /// database does not hold can come close in absolute terms to the start of one it does, but
-  /// rarely explains most of its variance.
-  double fit = 0;
-  /// Consistency at rest: since the input's onset, the best motion must have been the best in at
-  /// least this fraction of the frames (0: off). A repetition of a known motion is closest to
-  /// that motion from its first frames on; an unknown one drifts between the motions whose
-  /// starts it resembles.
-  double stability = 0.4;
-  /// Phase at rest (s; 0: off): a motion started from rest begins where the recorded motion
-  /// begins. The matched frame's time since its recorded motion's onset (since_motion_onset) must
-  /// lie within phase_s of the user's time since onset stretched by one of the tempi (between the
-  /// slowest and the fastest): a window that matches the middle of a recorded motion is not its start.
-  double phase_s = 0.5;
-  /// At rest a motion starts only within this long of the input's onset (s; 0: no limit): an
-  /// activity that went on this long without looking like the start of a known motion is not one.
-  double start_within_s = 3.0;
-  /// At rest a motion starts only this long after the input's onset (s; 0: at once): a commit
-  /// delay that waits for the evidence to part motions whose starts look alike, at that cost in
-  /// lag. The `hold` streak counts during the delay, so a motion confident by then starts at once.
-  double start_after_s = 0;
-  int hold = 10;             ///< consecutive frames the same label must win
-  /// Evidence (0: off): at rest a label that has won for at least `hold_min` frames in a row
-  /// starts before `hold` once the sum over those frames of ln(rival's d / its d) reaches this.
-  /// A clear win is then taken at once and only a narrow one waits the full hold (with the
-  /// margin 0.8 each confident frame adds at least ln 1.25 = 0.22, so 3 is about 13 frames of
-  /// the narrowest wins: the rule never delays a start).
-  double evidence = 0;
-  int hold_min = 4;          ///< the least frames a label must win when `evidence` starts it
-  bool interrupt = true;     ///< another motion winning clearly cuts the playing one short
-  int hold_interrupt = 6;    ///< ... for this many consecutive frames
-  /// > 0: the interrupting motion must beat the shown one where it is shown (the best match
-  /// within this many seconds of the frame on screen); 0: beat the shown motion's best anywhere.
-  double track_window_s = 0;
-  double still_g = 0.03;     ///< input window still: RMS deviation from its mean below this, g
-  double onset_g = 0.05;     ///< a motion may start only when the input window's RMS deviation reaches this, g
-  double still_s = 0.25;     ///< input below the onset level this long ends an action
-  bool align_gravity = false; ///< calibrate tilt on the first still input window
-  /// Weight of angular-rate differences, g^2 per (rad/s)^2, when both sides have gyroscopes
-  /// (0: accelerations only).
-  double gyro_weight = 0.05;
-  /// Tempi the database is matched at (1: as recorded; 1.25: the user 25 % faster); a frame's
-  /// distance is the least over them.
-  std::vector<double> tempi{0.8, 1.0, 1.25};
-  /// Labels of filler motions (other gestures of the performer's, recorded so that the search
-  /// knows them): their frames are rivals like rest's, never started, interrupting or played on
-  /// the way back to rest. Each must be a label of the database, and not every label may be one.
-  std::vector<std::string> fillers;
+/// The decision to start a motion, or to interrupt the one playing: confidence with hysteresis.
+/// Each frame the best motion is `confident` when it passes every gate (onset, threshold,
+/// margin over its rival, and the novelty, stability and timing rules); the same motion confident
+/// frame after frame builds a streak, and with the evidence rule the summed ln(rival / d) of the
+/// streak. Any frame that is not confident ends the streak.
+class StartRule {
+ public:
+  explicit StartRule(const MatchParams& p)
+      : hold_(p.hold), hold_min_(p.hold_min), hold_interrupt_(p.hold_interrupt), evidence_level_(p.evidence) {}
+  /// One frame of the contest. True when `motion` is sure: its streak has reached `hold`
+  /// (`hold_interrupt` while another motion plays), or at rest `hold_min` frames with the
+  /// evidence reached.
+  bool push(bool confident, int motion, double d, double rival, bool playing);
+  void clear() { candidate_ = -1, streak_ = 0, evidence_ = 0; }
+  int streak() const { return streak_; }
+
+ private:
+  int hold_, hold_min_, hold_interrupt_;
+  double evidence_level_;
+  int candidate_ = -1, streak_ = 0;
+  double evidence_ = 0;  ///< sum of ln(rival / d) over the streak
 };
 
 class MatchSearch final : public LocalSearch {
  public:
+  /// Throws InvalidArgument for parameters out of range, fillers that are not labels of the
+  /// database, or a graph that does not fit it.
   MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params = {});
   void reset(int node = -1) override;
   SearchStep step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro = nullptr) override;
@@ -122,7 +98,7 @@ class MatchSearch final : public LocalSearch {
   const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
   const MatchParams& params() const { return params_; }
   /// The motion class a database frame belongs to (-1: rest), as the search counts them.
-  int motion_of(int frame) const { return frame < 0 || frame >= db_.frames ? -1 : frame_label_[static_cast<std::size_t>(frame)]; }
+  int motion_of(int frame) const { return frame < 0 || frame >= db_.frames ? -1 : table_.motion[static_cast<std::size_t>(frame)]; }
   /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
   /// input is below the onset level): what `stability` is compared with.
   double best_share(int motion) const;
@@ -130,26 +106,44 @@ class MatchSearch final : public LocalSearch {
   /// the onset level: the time to the next onset in its take): what `phase_s` compares with the
   /// user's time since onset. An onset is where the window reaches the onset level, the same rule
   /// as the input's, so each repetition of a take has its own.
-  double since_motion_onset(int frame) const { return since_onset_[static_cast<std::size_t>(frame)]; }
+  double since_motion_onset(int frame) const { return table_.since_onset[static_cast<std::size_t>(frame)]; }
 
  private:
+  /// The best match of one motion class among the candidates.
   struct Best {
     double d = std::numeric_limits<double>::infinity();
     int way = -1, frame = -1;
   };
-  int clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
-  int clip_at(int node, int frame) const;
-  bool same_take(int a, int b) const;  ///< clip of the chain from node that holds frame
-  void update_distances();
-  void store_input(int slot);  ///< copies history slot into hist_
-  struct Candidate {
+  /// The candidates ranked by motion class: each class's best, the best class and the next
+  /// class's d, and rest's (still windows and fillers).
+  struct Ranking {
+    std::vector<Best> best;
+    int first = -1;
+    double second = std::numeric_limits<double>::infinity();
+    double rest = std::numeric_limits<double>::infinity();
+  };
+  /// A database frame in the first horizon_s of a chain a way out of a node leads to.
+  struct ChainFrame {
     int frame, way;
   };
-  const std::vector<Candidate>& candidates(int node) const;
-  mutable std::unordered_map<int, std::vector<Candidate>> candidates_;
-  double input_rms() const;  ///< RMS deviation of the input window from its mean, worst site, g
+
+  int clip_leaving(int node) const { return ways_.clip_leaving(node); }
+  /// The clip of the chain from `node` that holds `frame`, or -1.
+  int clip_at(int node, int frame) const;
+  bool same_take(int a, int b) const;
+  const std::vector<ChainFrame>& chain_frames(int node) const;
+  void calibrate(const Eigen::Vector3f* input);
+  Ranking rank(int from);
+  /// What the best motion must beat by the margin: at rest the next motion and rest (the default
+  /// pose included); during an action the motion playing (near the frame shown, with track_window_s).
+  double rival_of(const Ranking& r, int playing) const;
+  /// The gates of a start from rest besides the distances: stability, and the phase and timing
+  /// rules after an onset at rest (`early`: the commit delay has not passed).
+  bool stable(int motion, int playing) const;
+  bool timely(const Best& b, int playing, bool* early) const;
+  /// At the end of the clip playing: on along the take, back to rest, or to a destination.
+  void play_on(const GraphEdge& c, SearchStep& out);
   void enter(int clip, int frame);
-  void play_from_start();  ///< the first ring's gateway, else the first clip
   int way_to_rest(int node) const;
   int continue_way(int node) const;
   bool shows_filler(int clip) const;  ///< the clip holds a frame of a filler motion
@@ -158,45 +152,21 @@ class MatchSearch final : public LocalSearch {
   const Database& db_;
   MatchParams params_;
   int W_ = 1, H_ = 1, S_ = 1, still_frames_ = 1;
-  std::vector<std::vector<int>> ways_;
-  std::vector<int> clip_out_;
-  std::vector<int> frame_label_;  ///< per database frame: motion class, -1 rest
-  std::vector<int> frame_take_;
-  std::vector<std::uint8_t> moving_;  ///< per database frame: its window is not still
-  std::vector<std::uint8_t> filler_;  ///< per database frame: a filler motion's
-  /// per database frame: variance of its window about the window's mean (the units of d),
-  /// accelerations only and with the weighted rates
-  std::vector<float> variance_acc_, variance_full_;
-  int classes_ = 0;
-  int ring_node_ = -1;            ///< gateway of the first default ring (its exits reach every motion)
-  std::vector<int> take_first_;   ///< per database frame: first frame of its take
-  std::vector<float> since_onset_;  ///< per database frame: since_motion_onset
-  struct Tempo {
-    double rate = 1;
-    int frames = 0;
-    std::vector<Eigen::Vector3f> acc_v, gyro;  ///< construction only
-    std::vector<float> acc;     ///< frames x (3 x sites): accelerations
-    std::vector<float> full;    ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
-    std::vector<int> first;     ///< per copy frame: first copy frame of its take
-    std::vector<int> of_frame;  ///< per database frame: its copy frame
-    std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
-    int base = 0;               ///< (-t) mod frames for the newest input t
-  };
-  std::vector<Tempo> tempi_;     ///< the database's signals at each tempo
+  GraphWays ways_;
+  FrameTable table_;
+  int ring_node_ = -1;  ///< gateway of the first default ring (its exits reach every motion)
+  WindowDistances distances_;
+  InputHistory history_;
+  mutable std::unordered_map<int, std::vector<ChainFrame>> chain_frames_;
   double slow_tempo_ = 1, fast_tempo_ = 1;  ///< the least and greatest of params_.tempi
-  std::vector<Eigen::Vector3f> history_;  ///< last W + 1 input frames (calibrated), ring buffer
-  std::vector<Eigen::Vector3f> history_gyro_;  ///< their angular rates, rad/s
-  std::vector<float> hist_;                    ///< the same as one float row per slot (store_input)
   bool db_gyro_ = false, use_gyro_ = false;
-  int t_ = 0;                     ///< input frames taken
-  std::vector<Eigen::Vector3f> rest_gravity_;  ///< database, per site
-  std::vector<Eigen::Quaternionf> tilt_;        ///< per site
+  int t_ = 0;  ///< input frames taken
+  std::vector<Eigen::Quaternionf> tilt_;  ///< per site
   bool calibrated_ = false, exact_next_ = false;
   std::vector<Eigen::Vector3f> raw_;  ///< uncalibrated input before calibration, window-long
 
   int clip_ = -1, frame_ = -1;
-  int candidate_ = -1, streak_ = 0;
-  double evidence_ = 0;  ///< sum of ln(rival / d) over the streak
+  StartRule start_;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;  ///< input frames in a row below the onset level
   int onset_run_ = 0;  ///< input frames in a row at or above it (since the user's onset)

@@ -4,11 +4,11 @@
 
 namespace mg {
 
-Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input, std::string_view mode,
-                     const SearchSettings& settings, bool synthesize, const std::function<bool(int, int)>& progress) {
+Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input, const SearchSettings& settings,
+                     bool synthesize, const std::function<bool(int, int)>& progress) {
   if (input.sites != db.sensor_count())
     throw InvalidArgument("the stream has " + std::to_string(input.sites) + " sensor sites, the database " + std::to_string(db.sensor_count()));
-  auto search = make_search(mode, graph, db, settings);
+  auto search = make_search(graph, db, settings);
   std::optional<Synthesizer> synth;
   if (synthesize) synth.emplace(db);
   Playback out;

@@ -24,11 +24,11 @@ struct Playback {
   std::optional<Motion> motion;   ///< one frame per input frame; empty when not synthesized
 };
 
-/// Runs `mode` over every frame of `input` and, when `synthesize`, the Synthesizer over what it
-/// shows. `progress(done, total)` is called every 256 frames and may return false to cancel
+/// Runs the search the settings name over every frame of `input` and, when `synthesize`, the
+/// Synthesizer over what it shows. `progress(done, total)` is called every 256 frames and may return false to cancel
 /// (throws Cancelled). Throws InvalidArgument when the input's sites are not the database's.
-Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input, std::string_view mode,
-                     const SearchSettings& settings = {}, bool synthesize = true,
+Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input, const SearchSettings& settings = {},
+                     bool synthesize = true,
                      const std::function<bool(int, int)>& progress = {});
 
 /// The streams of `sensors` for each of `sites`, in that order: the one whose site or name is

@@ -12,8 +12,8 @@ void EvaluationJob::start(const Project& project, const EvaluationRequest& reque
         };
         const Protocol p = prepare_protocol(project, parse_row_filter(request.train), parse_row_filter(request.test), request.options, report);
         report("search", 0);
-        return std::make_shared<const EvalResult>(run_evaluation(p.graph, p.db, p.stream, request.options.mode, request.options.actions,
-                                                                 request.options.grace_s, nullptr, request.options.settings));
+        return std::make_shared<const EvalResult>(run_evaluation(p.graph, p.db, p.stream, request.options.settings,
+                                                                 request.options.actions, request.options.grace_s));
       },
       tr("Evaluation cancelled"),
       [this](std::shared_ptr<const EvalResult> result, QString error) {

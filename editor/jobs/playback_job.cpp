@@ -3,14 +3,13 @@
 namespace mg::editor {
 
 void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
-                        const QString& mode, const SearchSettings& settings) {
-  const std::string m = mode.toStdString();
+                        const SearchSettings& settings) {
   launch<Playback>(
-      [this, entry, graph, db, m, settings]() {
+      [this, entry, graph, db, settings]() {
         try {
           const Take take = load_take(entry);
           const LiveFrames input = to_live_frames(streams_for_sites(take.sensors, db->sensor_sites), db->rate_hz);
-          return std::make_shared<const Playback>(play_stream(*graph, *db, input, m, settings, true, [this](int done, int total) {
+          return std::make_shared<const Playback>(play_stream(*graph, *db, input, settings, true, [this](int done, int total) {
             QMetaObject::invokeMethod(this, [this, done, total]() { emit progress(static_cast<double>(done) / std::max(1, total)); },
                                       Qt::QueuedConnection);
             return !cancelled();

@@ -14,20 +14,14 @@
 #include <QVBoxLayout>
 #include <set>
 
+#include "core/base/text.h"
 #include "editor/views/search_settings_edit.h"
 
 namespace mg::editor {
 
 namespace {
 
-std::vector<std::string> split_list(const QString& text) {
-  std::vector<std::string> out;
-  for (const QString& part : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
-    const QString t = part.trimmed();
-    if (!t.isEmpty()) out.push_back(t.toStdString());
-  }
-  return out;
-}
+std::vector<std::string> split_list(const QString& text) { return text::split_list(text.toStdString()); }
 
 QTableWidgetItem* cell(const QString& text, Qt::Alignment align = Qt::AlignRight | Qt::AlignVCenter) {
   auto* item = new QTableWidgetItem(text);
@@ -117,22 +111,15 @@ EvalOptions EvaluationView::options() const {
   EvalOptions o;
   o.actions = split_list(actions_->text());
   o.unknown = split_list(unknown_->text());
-  o.mode = settings_->mode().toStdString();
   o.filler_train = filler_train_->text().trimmed().toStdString();
   return o;
 }
 
 bool EvaluationView::search_settings(SearchSettings* out, QString* error) const {
   if (!settings_->settings(out, error)) return false;
-  const std::vector<std::string> fillers = split_list(fillers_->text());
-  if (fillers.empty()) return true;
-  std::string joined;
-  for (const auto& f : fillers) joined += (joined.empty() ? "" : ",") + f;
-  out->emplace_back("fillers", joined);
-  try {
-    check_search_settings(settings_->mode().toStdString(), *out);
-  } catch (const std::exception& e) {
-    if (error) *error = tr("Filler actions: %1").arg(QString::fromStdString(e.what()));
+  out->match.fillers = split_list(fillers_->text());
+  if (!out->match.fillers.empty() && out->mode != SearchMode::match) {
+    if (error) *error = tr("Filler actions: fillers are for the match search (choose it, or clear the fillers)");
     return false;
   }
   return true;

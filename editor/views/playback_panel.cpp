@@ -43,7 +43,7 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
       show_step(error);
       return;
     }
-    emit play_requested(indices_[static_cast<std::size_t>(i)], settings_->mode(), settings);
+    emit play_requested(indices_[static_cast<std::size_t>(i)], settings);
   });
   set_ready(false);
 }

@@ -5,7 +5,7 @@
 // panel shows, for the frame on screen, the clip, the node it leads to, d_min and the threshold.
 #include <QWidget>
 
-#include "core/runtime/local_search.h"
+#include "core/runtime/search_settings.h"
 
 class QComboBox;
 class QLabel;
@@ -33,7 +33,7 @@ class PlaybackPanel : public QWidget {
 
  signals:
   /// Emitted with settings already checked for the mode.
-  void play_requested(int take, const QString& mode, const mg::SearchSettings& settings);
+  void play_requested(int take, const mg::SearchSettings& settings);
   void cancel_requested();
 
  private:

@@ -2,7 +2,6 @@
 
 #include <QComboBox>
 #include <QFormLayout>
-#include <QRegularExpression>
 #include <exception>
 
 namespace mg::editor {
@@ -10,6 +9,7 @@ namespace mg::editor {
 SearchSettingsEdit::SearchSettingsEdit(QFormLayout* form, QWidget* parent) : QLineEdit(parent), mode_(new QComboBox(parent)) {
   mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
   mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
+  mode_->setCurrentIndex(mode_->findData(QString::fromUtf8(search_mode_name(kDefaultSearchMode).data())));
   setPlaceholderText(tr("defaults (e.g. start_after_s=0.6 margin=0.7)"));
   setClearButtonEnabled(true);
   follow_mode();
@@ -18,27 +18,36 @@ SearchSettingsEdit::SearchSettingsEdit(QFormLayout* form, QWidget* parent) : QLi
   form->addRow(tr("Settings"), this);
 }
 
-QString SearchSettingsEdit::mode() const { return mode_->currentData().toString(); }
-
-void SearchSettingsEdit::follow_mode() {
-  QStringList keys;
-  for (const auto& k : search_setting_keys(mode().toStdString())) keys << QString::fromStdString(k);
-  setToolTip(tr("Settings of the %1 search, KEY=VALUE separated by spaces: %2 (docs/evaluation-protocol.md)")
-                 .arg(mode(), keys.join(QStringLiteral(", "))));
+SearchMode SearchSettingsEdit::mode() const {
+  return mode_->currentData().toString() == QStringLiteral("paper") ? SearchMode::paper : SearchMode::match;
 }
 
-bool SearchSettingsEdit::settings(SearchSettings* out, QString* error) const {
-  std::vector<std::string> pairs;
-  for (const QString& p : text().split(QRegularExpression(QStringLiteral("[\\s;]+")), Qt::SkipEmptyParts)) pairs.push_back(p.toStdString());
+void SearchSettingsEdit::follow_mode() {
+  QString rows;
+  for (const auto& i : search_setting_info(mode()))
+    rows += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td><td>%3</td></tr>")
+                .arg(QString::fromStdString(i.key), QString::fromStdString(i.default_text), QString::fromStdString(i.doc).toHtmlEscaped());
+  setToolTip(tr("<p>Settings of the %1 search, KEY=VALUE separated by spaces ('.' is the decimal point); "
+                "empty: the defaults. <code>mgtool settings</code> lists the ranges.</p>"
+                "<table><tr><th align=left>key</th><th align=left>default</th><th align=left>meaning</th></tr>%2</table>")
+                 .arg(QString::fromUtf8(search_mode_name(mode()).data()), rows));
+}
+
+bool SearchSettingsEdit::settings(SearchSettings* out, QString* error, const SearchSettings& base) const {
   try {
-    SearchSettings s = parse_search_settings(pairs);
-    check_search_settings(mode().toStdString(), s);
-    *out = std::move(s);
+    *out = parse_search_settings_line(mode(), text().toStdString(), base);
     return true;
   } catch (const std::exception& e) {
     if (error) *error = tr("Search settings: %1").arg(QString::fromUtf8(e.what()));
     return false;
   }
+}
+
+void SearchSettingsEdit::set_settings(const SearchSettings& settings) {
+  mode_->setCurrentIndex(mode_->findData(QString::fromUtf8(search_mode_name(settings.mode).data())));
+  QStringList items;
+  for (const auto& kv : search_settings_text(settings)) items << QString::fromStdString(kv);
+  setText(items.join(QLatin1Char(' ')));
 }
 
 }  // namespace mg::editor

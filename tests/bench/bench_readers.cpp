@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 
@@ -72,7 +73,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::AddCustomContext("data", mg::test::shared_data().string());
-  benchmark::RunSpecifiedBenchmarks();
+  const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (ran == 0) {  // a filter that matches nothing, or no recordings: nothing was measured
+    std::fprintf(stderr, "bench_readers: no benchmark ran (filter, or recordings missing at %s)\n", mg::test::shared_data().c_str());
+    return 1;
+  }
   return 0;
 }

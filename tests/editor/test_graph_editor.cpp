@@ -7,6 +7,7 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QFormLayout>
 #include <QFile>
 #include <QLineEdit>
 #include <QTableWidget>
@@ -278,7 +279,7 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   PlaybackPanel* panel = win.w.playback_panel();
   ASSERT_NE(panel, nullptr);
   EXPECT_FALSE(panel->play()->isEnabled());  // no graph yet
-  EXPECT_FALSE(win.w.start_playback(0, QStringLiteral("match")));
+  EXPECT_FALSE(win.w.start_playback(0));
   win.build();
   ASSERT_TRUE(panel->play()->isEnabled());
   // Every demo take has sensors; choose the right curls.
@@ -470,6 +471,36 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
   EXPECT_FALSE(win.w.evaluation_job()->running());
   EXPECT_TRUE(view->summary().contains(QStringLiteral("fillers"))) << view->summary().toStdString();
+}
+
+// The settings field under a German desktop: QApplication has set the user's locale, whose
+// decimal point is ','. "margin=0.7" is still 0.7, a duplicate or out-of-range value is named,
+// and a project's settings shown in the field read back the same.
+TEST(GraphEditor, SearchSettingsReadTheSameUnderAGermanLocale) {
+  test::GermanNumericLocale german;
+  ASSERT_TRUE(german.active()) << "no German locale: install Debian's locales package";
+  QWidget host;
+  auto* form = new QFormLayout(&host);
+  SearchSettingsEdit edit(form, &host);
+  EXPECT_EQ(edit.mode(), kDefaultSearchMode);
+  SearchSettings s;
+  QString error;
+  edit.setText(QStringLiteral("margin=0.7  start_after_s=0.6"));
+  ASSERT_TRUE(edit.settings(&s, &error)) << error.toStdString();
+  EXPECT_DOUBLE_EQ(s.match.margin, 0.7);
+  EXPECT_DOUBLE_EQ(s.match.start_after_s, 0.6);
+  edit.setText(QStringLiteral("margin=0.7 margin=0.8"));
+  EXPECT_FALSE(edit.settings(&s, &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("given twice"))) << error.toStdString();
+  edit.setText(QStringLiteral("window_s=100000"));
+  EXPECT_FALSE(edit.settings(&s, &error));
+  EXPECT_TRUE(error.contains(QStringLiteral("(0, 5]"))) << error.toStdString();
+  SearchSettings stored = parse_search_settings(SearchMode::match, {"evidence=2.5", "tempi=0.9,1.1"});
+  edit.set_settings(stored);
+  EXPECT_EQ(edit.text(), QStringLiteral("evidence=2.5 tempi=0.9,1.1"));
+  ASSERT_TRUE(edit.settings(&s, &error)) << error.toStdString();
+  EXPECT_TRUE(s == stored);
+  EXPECT_TRUE(edit.toolTip().contains(QStringLiteral("margin")));
 }
 
 }  // namespace

@@ -1,22 +1,27 @@
-// libFuzzer target for AMC motion against a fixed Acclaim skeleton (a root and a chain with
-// one, two and three rotation dofs and a translation dof), so that mutations reach every dof path.
+// libFuzzer target for AMC motion: every input is read against a fixed Acclaim skeleton
+// (fuzz_skeleton.h) and, when MG_FUZZ_ASF names one (the test sets it to HDM05's), against a
+// real one, so that the seeds cut from real takes parse and mutations reach the dof paths.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <optional>
 #include <string_view>
 
 #include "core/base/error.h"
 #include "core/mocap/asf_amc.h"
+#include "tests/fuzz/fuzz_skeleton.h"
 
 namespace {
-const char* kAsf =
-    ":version 1.10\n:name fuzz\n:units\n  mass 1.0\n  length 0.45\n  angle deg\n:root\n   order TX TY TZ RX RY RZ\n"
-    "   axis XYZ\n   position 0 0 0\n   orientation 0 0 0\n:bonedata\n"
-    "  begin\n     id 1\n     name lowerback\n     direction 0 1 0\n     length 2\n     axis 0 0 0 XYZ\n    dof rx ry rz\n  end\n"
-    "  begin\n     id 2\n     name lhumerus\n     direction 1 0 0\n     length 5\n     axis 180 -30 -90 XYZ\n    dof rx rz\n  end\n"
-    "  begin\n     id 3\n     name lradius\n     direction 1 0 0\n     length 4\n     axis 0 0 90 XYZ\n    dof rx tx l\n  end\n"
-    ":hierarchy\n  begin\n    root lowerback\n    lowerback lhumerus\n    lhumerus lradius\n  end\n";
 const mg::AsfData& skeleton() {
-  static const mg::AsfData asf = mg::parse_asf(kAsf, "fuzz.asf");
+  static const mg::AsfData asf = mg::parse_asf(mg::fuzz::kAsf, "fuzz.asf");
+  return asf;
+}
+const std::optional<mg::AsfData>& real_skeleton() {
+  static const std::optional<mg::AsfData> asf = []() -> std::optional<mg::AsfData> {
+    const char* path = std::getenv("MG_FUZZ_ASF");
+    if (!path || !*path) return std::nullopt;
+    return mg::read_asf(path);
+  }();
   return asf;
 }
 }  // namespace
@@ -27,5 +32,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)mg::parse_amc(text, "fuzz.amc", skeleton());
   } catch (const mg::ParseError&) {
   }
+  if (real_skeleton()) try {
+      (void)mg::parse_amc(text, "fuzz.amc", *real_skeleton());
+    } catch (const mg::ParseError&) {
+    }
   return 0;
 }

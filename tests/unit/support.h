@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the tests: where the real recordings are, and skipping without them.
+#include <clocale>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -60,6 +62,33 @@ inline std::filesystem::path small_utd_manifest(const std::filesystem::path& dir
   std::ofstream(dir / "manifest.csv") << out;
   return dir / "manifest.csv";
 }
+
+/// Switches the process's numeric locale to German (decimal comma), as QApplication does for a
+/// user whose desktop is German, and back when it goes. The locale is compiled with localedef
+/// (Debian's `locales` package, in packaging/debian-packages.txt) into a scratch folder when the
+/// system has none, so the test needs no setup of the machine.
+class GermanNumericLocale {
+ public:
+  GermanNumericLocale() {
+    const char* now = std::setlocale(LC_NUMERIC, nullptr);
+    previous_ = now ? now : "C";
+    if (std::setlocale(LC_NUMERIC, "de_DE.UTF-8")) return;
+    const auto dir = std::filesystem::temp_directory_path() / ("mg_test_locale_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string cmd = "localedef -i de_DE -f UTF-8 '" + (dir / "de_DE.UTF-8").string() + "' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0 && !std::filesystem::exists(dir / "de_DE.UTF-8" / "LC_NUMERIC")) return;
+    ::setenv("LOCPATH", dir.c_str(), 1);
+    std::setlocale(LC_NUMERIC, "de_DE.UTF-8");
+  }
+  ~GermanNumericLocale() { std::setlocale(LC_NUMERIC, previous_.c_str()); }
+  GermanNumericLocale(const GermanNumericLocale&) = delete;
+  GermanNumericLocale& operator=(const GermanNumericLocale&) = delete;
+  /// The decimal point is now ',' (false: no German locale could be had).
+  bool active() const { return std::localeconv()->decimal_point[0] == ','; }
+
+ private:
+  std::string previous_;
+};
 
 }  // namespace mg::test
 

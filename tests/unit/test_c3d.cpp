@@ -4,6 +4,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/mocap/c3d.h"
+#include "tests/unit/alloc_probe.h"
 #include "tests/unit/c3d_writer.h"
 #include "tests/unit/support.h"
 
@@ -139,7 +140,12 @@ TEST(C3d, AbsurdFrameCountIsRefusedWithoutAllocating) {
   const auto at = bytes.find("FRAMES");
   bytes[at + 6 + 2 + 2] = 0;
   bytes[at + 6 + 2 + 3] = 0;
-  EXPECT_NE(error_of(bytes).find("frames its header announces"), std::string::npos) << error_of(bytes);
+  test::AllocationProbe probe;
+  const std::string error = error_of(bytes);
+  EXPECT_NE(error.find("frames its header announces"), std::string::npos) << error;
+  // 65535 frames of three markers would be 3 MiB; the file holds 5 frames and the reader asks for
+  // no more than they need before it refuses.
+  EXPECT_LT(probe.largest(), std::size_t{1} << 16) << probe.largest() << " bytes asked for";
 }
 
 TEST(C3d, CountsAbove32767AreReadAsUnsigned) {

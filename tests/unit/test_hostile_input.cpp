@@ -11,6 +11,7 @@
 #include "core/mocap/c3d.h"
 #include "core/mocap/nexus_csv.h"
 #include "core/sensors/accel_csv.h"
+#include "tests/unit/alloc_probe.h"
 #include "tests/unit/c3d_writer.h"
 #include "tests/unit/support.h"
 
@@ -83,25 +84,39 @@ TEST(HostileInput, C3d) {
   EXPECT_GT(o.errors, 30);
 }
 
+// The CSV readers accept a file cut at a row boundary (it is still a valid, shorter recording),
+// so fewer of the damaged versions are errors than for the binary and structured formats; but
+// the whole file reads, garbage and the empty file do not, and neither does a corrupted number.
 TEST(HostileInput, NexusCsv) {
-  const std::string fallback = "Trajectories\n100\n,,S:A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n2,0,1,2,3\n";
-  damage(shared_or("utd-mhad/a01_s1_t1.trajectories.csv", fallback), [](const std::string& b) { parse_nexus_csv(b, "x.csv"); });
+  MG_REQUIRE_SHARED_DATA();
+  const std::string text = read_file(test::data_file("utd-mhad/a01_s1_t1.trajectories.csv"));
+  const Outcome o = damage(text, [](const std::string& b) { parse_nexus_csv(b, "x.csv"); });
+  EXPECT_GE(o.ok, 1);
+  EXPECT_GT(o.errors, 30) << o.ok << " read";
 }
 
 TEST(HostileInput, AccelCsv) {
-  const std::string fallback = "time_s,acc_x_g,acc_y_g,acc_z_g\n0,0,1,0\n0.02,0,1,0\n";
-  damage(shared_or("utd-mhad/a01_s1_t1.accel.csv", fallback), [](const std::string& b) { parse_accel_csv(b, "x.csv"); });
+  MG_REQUIRE_SHARED_DATA();
+  const std::string text = read_file(test::data_file("utd-mhad/a01_s1_t1.accel.csv"));
+  const Outcome o = damage(text, [](const std::string& b) { parse_accel_csv(b, "x.csv"); });
+  EXPECT_GE(o.ok, 1);
+  EXPECT_GT(o.errors, 30) << o.ok << " read";
 }
 
 TEST(HostileInput, HugeFrameClaimsFailFastWithoutAllocating) {
   const std::string bvh =
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 2147483648\n"
       "Frame Time: 0.01\n0 0 0\n";
-  EXPECT_THROW(parse_bvh(bvh, "x.bvh"), ParseError);
   const std::string bvh2 =
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 1e300\n"
       "Frame Time: 0.01\n0 0 0\n";
-  EXPECT_THROW(parse_bvh(bvh2, "x.bvh"), ParseError);
+  {
+    // 2^31 frames of 3 channels would be 48 GiB of doubles: refused before any of it is asked for.
+    test::AllocationProbe probe;
+    EXPECT_THROW(parse_bvh(bvh, "x.bvh"), ParseError);
+    EXPECT_THROW(parse_bvh(bvh2, "x.bvh"), ParseError);
+    EXPECT_LT(probe.largest(), std::size_t{1} << 16) << "a 100-byte file made the reader ask for " << probe.largest() << " bytes";
+  }
   const std::string neg = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS -3 Xrotation\n}\n";
   EXPECT_THROW(parse_bvh(neg, "x.bvh"), ParseError);
   // Deep nesting is refused instead of exhausting the stack.

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -141,13 +143,54 @@ TEST(Mgtool, ProjectCreateInfoAndSync) {
   ASSERT_EQ(r.status, 0) << r.out;
   j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["takes"].size(), 12u);
+  std::map<std::string, double> offset;
   for (const auto& t : j["takes"]) {
     for (const char* key : {"take", "offset_s", "rate_ratio", "confidence"}) EXPECT_TRUE(t.contains(key)) << key;
-    EXPECT_LT(std::abs(t["offset_s"].get<double>()), 2.01);
+    offset[t["take"].get<std::string>()] = t["offset_s"].get<double>();
   }
   // The offsets are stored: info now counts every sensor as synchronised.
   r = run("project info --json " + proj);
   EXPECT_EQ(nlohmann::json::parse(r.out)["synchronised_sensors"], 12);
+
+  // The same takes with every sensor clock 0.4 s late: each offset comes back 0.4 s smaller,
+  // within a frame of the database (30 Hz), wherever the shifted offset stays inside the +-2 s
+  // the synchronisation searches.
+  const double shift = 0.4;
+  std::ifstream in(manifest);
+  std::string line, shifted_manifest;
+  std::getline(in, line);
+  shifted_manifest = line + "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    std::ifstream sensor(c[3]);
+    std::string row, text;
+    std::getline(sensor, row);
+    text = row + "\n";
+    while (std::getline(sensor, row)) {
+      const auto comma = row.find(',');
+      text += std::to_string(std::stod(row.substr(0, comma)) + shift) + row.substr(comma) + "\n";
+    }
+    c[3] = (dir / (c[0] + ".late.csv")).string();
+    std::ofstream(c[3]) << text;
+    for (std::size_t k = 0; k < c.size(); ++k) shifted_manifest += (k ? "," : "") + c[k];
+    shifted_manifest += "\n";
+  }
+  std::ofstream(dir / "late.csv") << shifted_manifest;
+  const std::string late = (dir / "late.mgproj").string();
+  ASSERT_EQ(run("project create " + late + " --manifest " + (dir / "late.csv").string() + " --rate 30").status, 0);
+  r = run("sync --json " + late);
+  ASSERT_EQ(r.status, 0) << r.out;
+  int compared = 0;
+  const auto shifted = nlohmann::json::parse(r.out);
+  for (const auto& t : shifted["takes"]) {
+    const double before = offset.at(t["take"].get<std::string>());
+    if (std::abs(before - shift) > 1.9) continue;
+    ++compared;
+    EXPECT_NEAR(t["offset_s"].get<double>(), before - shift, 1.0 / 30) << t["take"];
+  }
+  EXPECT_GE(compared, 9);
 }
 
 TEST(Mgtool, CorruptProjectIsOneLineAndExitStatusOne) {
@@ -264,18 +307,35 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
   const auto graph = dir / "utd.mggraph";
   { std::ofstream(graph) << "the previous graph"; }
   const std::string tool = MGTOOL_PATH, out = graph.string();
-  std::vector<std::string> args{tool, "build", proj, "-o", out};
+  std::vector<std::string> args{tool, "build", proj, "-o", out, "--progress"};
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
+  // Its progress lines come through a pipe: interrupt once the distance stage is under way.
+  int pipe_fd[2];
+  ASSERT_EQ(pipe(pipe_fd), 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  kill(pid, SIGINT);
+  ASSERT_EQ(posix_spawn(&pid, tool.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fd[1]);
+  FILE* progress = fdopen(pipe_fd[0], "r");
+  ASSERT_NE(progress, nullptr);
+  std::string seen;
+  char line[256];
+  while (seen.find("distance") == std::string::npos && std::fgets(line, sizeof line, progress)) seen += line;
+  ASSERT_NE(seen.find("distance"), std::string::npos) << "no distance progress before the end: " << seen;
   int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the build ended before it could be interrupted";
+  kill(pid, SIGINT);
+  while (std::fgets(line, sizeof line, progress)) seen += line;  // drain, so it never blocks on the pipe
+  std::fclose(progress);
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << seen;
   EXPECT_EQ(slurp(graph), "the previous graph");
   EXPECT_EQ(nlohmann::json::parse(slurp(proj)).value("graph", std::string()), "");
   for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary left behind

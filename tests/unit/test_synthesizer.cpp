@@ -58,8 +58,10 @@ TEST(Synthesizer, NoJointTurnsFasterAtATransitionThanInItsTakes) {
       fastest_step = std::max(fastest_step, Eigen::Vector2d(b.x() - a.x(), b.z() - a.z()).norm());
     }
   int discontinuities = 0, blended = 0;
-  for (const std::string mode : {"paper", "match"}) {
-    auto search = make_search(mode, d.graph, db);
+  for (const SearchMode mode : {SearchMode::paper, SearchMode::match}) {
+    SearchSettings settings;
+    settings.mode = mode;
+    auto search = make_search(d.graph, db, settings);
     Synthesizer synth(db);
     std::vector<int> shown;
     // Every action take's own sensor frames, one after another.
@@ -92,10 +94,10 @@ TEST(Synthesizer, NoJointTurnsFasterAtATransitionThanInItsTakes) {
         double limit = SynthParams{}.still_speed / db.rate_hz;
         for (int t : takes) limit = std::max(limit, fastest[static_cast<std::size_t>(t)][static_cast<std::size_t>(j)]);
         EXPECT_LE(m.rotation(i - 1, j).angularDistance(m.rotation(i, j)), limit + 1e-9)
-            << mode << " frame " << i << " joint " << synth.skeleton().joints[static_cast<std::size_t>(j)].name;
+            << search_mode_name(mode) << " frame " << i << " joint " << synth.skeleton().joints[static_cast<std::size_t>(j)].name;
       }
       const Eigen::Vector3d p = m.translation(i - 1, 0), q = m.translation(i, 0);
-      EXPECT_LE(Eigen::Vector2d(q.x() - p.x(), q.z() - p.z()).norm(), fastest_step + 1e-9) << mode << " frame " << i;
+      EXPECT_LE(Eigen::Vector2d(q.x() - p.x(), q.z() - p.z()).norm(), fastest_step + 1e-9) << search_mode_name(mode) << " frame " << i;
     }
   }
   EXPECT_GT(discontinuities, 40);

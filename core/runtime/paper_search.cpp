@@ -1,37 +1,28 @@
-#include "core/runtime/online_search.h"
+#include "core/runtime/paper_search.h"
 
 #include "core/base/error.h"
 
 namespace mg {
 
-OnlineSearch::OnlineSearch(const MotionGraph& graph, const Database& db, SearchParams params) : g_(graph), db_(db), params_(params) {
-  if (params_.csw < 1) throw InvalidArgument("the search window must be at least one frame");
-  GraphWays w = search_ways(g_, db_);
-  ways_ = std::move(w.ways);
-  clip_out_ = std::move(w.clip_out);
+PaperSearch::PaperSearch(const MotionGraph& graph, const Database& db, PaperParams params) : g_(graph), db_(db), params_(params) {
+  check_params(params_);
+  ways_ = search_ways(g_, db_);
   window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()), Eigen::Vector3f::Zero());
   reset();
 }
 
-int OnlineSearch::clip_leaving(int node) const { return node < 0 ? -1 : clip_out_[static_cast<std::size_t>(node)]; }
-
-int OnlineSearch::destination_clip(int edge) const {
+int PaperSearch::destination_clip(int edge) const {
   const auto& e = g_.edges[static_cast<std::size_t>(edge)];
   return clip_leaving(e.kind == EdgeKind::self_loop ? e.from : e.to);
 }
 
-void OnlineSearch::reset(int node) {
+void PaperSearch::reset(int node) {
   filled_ = head_ = 0;
-  int clip = clip_leaving(node);
-  if (clip < 0 && !g_.rings.empty()) clip = clip_leaving(g_.rings.front().nodes.front());
-  for (std::size_t e = 0; clip < 0 && e < g_.edges.size(); ++e)
-    if (g_.edges[e].alive() && g_.edges[e].kind == EdgeKind::clip && g_.nodes[static_cast<std::size_t>(g_.edges[e].from)].alive())
-      clip = static_cast<int>(e);
-  if (clip < 0) throw InvalidArgument("the graph has no clip to play");
-  enter(clip);
+  const int clip = clip_leaving(node);
+  enter(clip >= 0 ? clip : ways_.start_clip(g_));
 }
 
-void OnlineSearch::enter(int clip) {
+void PaperSearch::enter(int clip) {
   clip_ = clip;
   frame_ = g_.edges[static_cast<std::size_t>(clip)].first;
   chosen_ = best_ = -1;
@@ -39,7 +30,7 @@ void OnlineSearch::enter(int clip) {
   decided_ = false;
 }
 
-double OnlineSearch::distance_to(int node) const {
+double PaperSearch::distance_to(int node) const {
   const int clip = clip_leaving(node);
   if (clip < 0 || filled_ == 0) return std::numeric_limits<double>::infinity();
   const auto& c = g_.edges[static_cast<std::size_t>(clip)];
@@ -56,7 +47,7 @@ double OnlineSearch::distance_to(int node) const {
   return d / csw;
 }
 
-SearchStep OnlineSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f* /*gyro*/) {
+SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f* /*gyro*/) {
   const int S = db_.sensor_count(), csw = params_.csw;
   for (int s = 0; s < S; ++s) window_[static_cast<std::size_t>(head_) * S + s] = input[s];
   head_ = (head_ + 1) % csw;
@@ -69,7 +60,7 @@ SearchStep OnlineSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3
   const int middle = c.first + (c.last - c.first - 1) / 2;
   // Search while the first half plays.
   if (!decided_ && frame_ <= middle) {
-    for (int e : ways_[static_cast<std::size_t>(node)]) {
+    for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
       const int dest = destination_clip(e);
       if (dest < 0) continue;
       const double d = distance_to(g_.edges[static_cast<std::size_t>(dest)].from);
@@ -82,12 +73,12 @@ SearchStep OnlineSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3
         chosen_ = best_;
       } else {
         // Not recognised: into a default ring if this node has a way there, else play on.
-        for (int e : ways_[static_cast<std::size_t>(node)]) {
+        for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
           const auto& to = g_.nodes[static_cast<std::size_t>(g_.edges[static_cast<std::size_t>(e)].to)];
           if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::transition && to.gateway && destination_clip(e) >= 0) chosen_ = e;
         }
         if (chosen_ < 0)
-          for (int e : ways_[static_cast<std::size_t>(node)])
+          for (int e : ways_.ways[static_cast<std::size_t>(node)])
             if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::self_loop && destination_clip(e) >= 0) chosen_ = e;
         if (chosen_ < 0 && best_ >= 0) chosen_ = best_;
       }

@@ -18,17 +18,12 @@
 
 namespace mg {
 
-struct SearchParams {
-  int csw = 30;            ///< sliding window, frames (0.5 s at 60 Hz)
-  double threshold = 0.5;  ///< on d = sum_i |cs_i - cs'_i|^2 / CSW, g^2 summed over the sensor sites
-};
-
-
-class OnlineSearch final : public LocalSearch {
+class PaperSearch final : public LocalSearch {
  public:
   /// The graph and the database it was built from (sensor frames per database frame).
-  /// Throws InvalidArgument when they do not match or the graph has no clip to play.
-  OnlineSearch(const MotionGraph& graph, const Database& db, SearchParams params = {});
+  /// Throws InvalidArgument when they do not match, the graph has no clip to play or a
+  /// parameter is out of range.
+  PaperSearch(const MotionGraph& graph, const Database& db, PaperParams params = {});
 
   /// Starts at a node (its outgoing clip plays from its first frame); -1: the first default
   /// ring's gateway, or the first alive clip when there is no ring.
@@ -41,18 +36,17 @@ class OnlineSearch final : public LocalSearch {
   /// d of the current input window against the start of the clip leaving `node`.
   double distance_to(int node) const;
   int current_clip() const { return clip_; }
-  const SearchParams& params() const { return params_; }
+  const PaperParams& params() const { return params_; }
 
  private:
-  int clip_leaving(int node) const;  ///< alive clip edge out of a node, or -1
+  int clip_leaving(int node) const { return ways_.clip_leaving(node); }
   int destination_clip(int edge) const;
   void enter(int clip);
 
   const MotionGraph& g_;
   const Database& db_;
-  SearchParams params_;
-  std::vector<std::vector<int>> ways_;  ///< per node: alive transitions and self loops out of it
-  std::vector<int> clip_out_;           ///< per node: alive clip out of it, or -1
+  PaperParams params_;
+  GraphWays ways_;
   std::vector<Eigen::Vector3f> window_; ///< ring buffer, csw x sensor_count
   int filled_ = 0, head_ = 0;
   int clip_ = -1, frame_ = -1;

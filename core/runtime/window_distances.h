@@ -1,0 +1,73 @@
+#pragma once
+// The match search's running window distances: for each input frame, d of the input's last W
+// frames against the window ending at every database frame, at several tempi, kept up to date
+// in O(frames x sites) per input frame. Each diagonal of the (input time, database frame) table
+// is a running sum: one term added and one removed per step, recomputed exactly every
+// kExactEvery steps (and after a calibration changes the stored input) so that rounding cannot
+// drift.
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/database/database.h"
+
+namespace mg {
+
+/// The input's last W + 1 frames as the search stores them (turned by the tilt calibration), as
+/// vectors per site and as one float row per frame (accelerations, then sqrt(gyro_weight) x
+/// rates), a ring buffer indexed by input time.
+class InputHistory {
+ public:
+  InputHistory(int window, int sites, double gyro_weight);
+  /// Stores input frame `t` (turned by `tilt`); at t = 0 the window before the first frame
+  /// repeats it. `gyro` may be null (rates zero).
+  void put(int t, const Eigen::Vector3f* acc, const Eigen::Vector3f* gyro, const std::vector<Eigen::Quaternionf>& tilt);
+  /// Turns every stored frame by `tilt` (the calibration found after they came).
+  void turn(const std::vector<Eigen::Quaternionf>& tilt);
+  /// RMS deviation from their mean of the accelerations of the last min(t, W) frames before
+  /// input time t, worst site, g (0 with fewer than two).
+  double rms(int t) const;
+  /// The float row of input frame u (u < 0: the first frame's slot).
+  const float* row(int u) const;
+  int window() const { return W_; }
+  int sites() const { return S_; }
+
+ private:
+  void store_row(int slot);
+  int W_, S_;
+  float wg_;                               ///< sqrt(gyro_weight)
+  std::vector<Eigen::Vector3f> acc_, gyro_;  ///< (W + 1) x sites
+  std::vector<float> rows_;                ///< (W + 1) x (6 x sites)
+};
+
+class WindowDistances {
+ public:
+  /// Steps between exact recomputations of the running sums.
+  static constexpr int kExactEvery = 4096;
+
+  /// The database's signals resampled per take at each tempo (copy frame k of a take stands for
+  /// its frame k x tempo), with the rates weighted by sqrt(gyro_weight) when the database has
+  /// gyroscopes everywhere.
+  WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight);
+  /// Adds input frame t (already in `history`) to every running sum; `exact` recomputes them.
+  void update(const InputHistory& history, int t, bool use_gyro, bool exact);
+  /// Sum over the window of squared differences against the window ending at database `frame`,
+  /// least over the tempi (after update for input time t). Not divided by W x sites.
+  double sum_at(int frame) const;
+
+ private:
+  struct Tempo {
+    double rate = 1;
+    int frames = 0;
+    std::vector<float> acc;     ///< frames x (3 x sites): accelerations
+    std::vector<float> full;    ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
+    std::vector<int> first;     ///< per copy frame: first copy frame of its take
+    std::vector<int> of_frame;  ///< per database frame: its copy frame
+    std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
+    int base = 0;               ///< (-t) mod frames for the newest input t
+  };
+  int W_, S_;
+  std::vector<Tempo> tempi_;
+};
+
+}  // namespace mg
