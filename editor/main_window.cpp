@@ -188,19 +188,19 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     const auto g = doc_->graph();
     if (!g || v < 0) return;
     scene_->clear_overlay();
-    select_global_frame(g->nodes[static_cast<std::size_t>(v)].frame);
+    select_global_frame(g->node(v).frame);
     statusBar()->showMessage(graph_view_->describe_node(v));
   });
   connect(graph_view_, &GraphView::edge_selected, this, [this](int e) {
     const auto g = doc_->graph();
     if (!g || e < 0) return;
-    const auto& edge = g->edges[static_cast<std::size_t>(e)];
+    const auto& edge = g->edge(e);
     statusBar()->showMessage(graph_view_->describe_edge(e));
     if (edge.kind == EdgeKind::transition) {
       show_pair(edge.source, edge.target);
     } else {
       scene_->clear_overlay();
-      select_global_frame(edge.kind == EdgeKind::clip ? edge.first : g->nodes[static_cast<std::size_t>(edge.from)].frame);
+      select_global_frame(edge.kind == EdgeKind::clip ? edge.first : g->node(edge.from).frame);
     }
   });
   connect(graph_view_, &GraphView::delete_requested, this, [this](int e) {
@@ -530,8 +530,8 @@ void MainWindow::update_playback_step() {
   QString labels;
   if (g && f.clip >= 0 && f.clip < static_cast<int>(g->edges.size())) {
     QStringList l;
-    for (const auto& name : g->edges[static_cast<std::size_t>(f.clip)].labels) l << QString::fromStdString(name);
-    labels = g->edges[static_cast<std::size_t>(f.clip)].ring ? tr("default pose") : l.join(QStringLiteral(", "));
+    for (const auto& name : g->edge(f.clip).labels) l << QString::fromStdString(name);
+    labels = g->edge(f.clip).ring ? tr("default pose") : l.join(QStringLiteral(", "));
   }
   playback_panel_->show_step(tr("clip %1 (%2)\nnode %3\nd_min %4   threshold %5")
                                  .arg(f.clip)

@@ -71,7 +71,7 @@ int play(const PlayArgs& a) {
   for (std::size_t t = 0; t < played.walk.size(); ++t) {
     const mg::PlayedFrame& s = played.walk[t];
     if (s.clip != clip) {
-      const auto& e = graph.edges[static_cast<std::size_t>(s.clip)];
+      const auto& e = graph.edge(s.clip);
       nlohmann::ordered_json row{{"time_s", static_cast<double>(t) / db.rate_hz}, {"clip", s.clip}, {"from_node", e.from}, {"to_node", e.to},
                                  {"frame", s.frame}, {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
                                  {"labels", e.labels}, {"ring", e.ring}};

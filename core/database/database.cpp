@@ -75,6 +75,24 @@ int Database::take_of(int frame) const {
   return static_cast<int>(it - takes.begin()) - 1;
 }
 
+std::vector<int> Database::take_per_frame() const {
+  std::vector<int> out(static_cast<std::size_t>(frames), 0);
+  for (std::size_t t = 0; t < takes.size(); ++t)
+    std::fill(out.begin() + takes[t].first, out.begin() + takes[t].first + takes[t].frames, static_cast<int>(t));
+  return out;
+}
+
+std::vector<int> Database::label_per_frame(const std::vector<std::string>& names) const {
+  std::vector<int> out(static_cast<std::size_t>(frames), -1);
+  for (const auto& l : labels) {
+    const auto it = std::find(names.begin(), names.end(), l.name);
+    if (it == names.end()) continue;
+    const int id = static_cast<int>(it - names.begin());
+    for (int f = std::max(0, l.begin); f < std::min(frames, l.end); ++f) out[static_cast<std::size_t>(f)] = id;
+  }
+  return out;
+}
+
 Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries, const DatabaseParams& params,
                         const std::function<bool(std::size_t, std::size_t)>& progress) {
   if (takes.size() != entries.size()) throw InvalidArgument("takes and project entries differ in number");

@@ -60,6 +60,11 @@ struct Database {
   bool gyro_everywhere() const;
   /// Index of the take holding a global frame.
   int take_of(int frame) const;
+  /// take_of for every frame, as a table (for loops over all frames).
+  std::vector<int> take_per_frame() const;
+  /// Per frame, the index in `names` of the label that covers it (the last in `labels` when
+  /// several do), -1 where none of those names does.
+  std::vector<int> label_per_frame(const std::vector<std::string>& names) const;
 };
 
 /// Builds the database from loaded takes and their project entries (same order). Sensors are

@@ -71,17 +71,12 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
                       const std::vector<std::string>& actions, double grace_s) {
   if (static_cast<int>(walk.frame.size()) != stream.frames) throw InvalidArgument("the walk does not cover the stream");
   // Label shown per stream frame: index into actions, -1 rest.
-  std::vector<int> frame_label(static_cast<std::size_t>(db.frames), -1);
-  for (const auto& l : db.labels) {
-    const auto it = std::find(actions.begin(), actions.end(), l.name);
-    if (it == actions.end()) continue;
-    for (int f = std::max(0, l.begin); f < std::min(db.frames, l.end); ++f) frame_label[static_cast<std::size_t>(f)] = static_cast<int>(it - actions.begin());
-  }
+  const std::vector<int> frame_label = db.label_per_frame(actions);
   const int T = stream.frames;
   std::vector<int> shown(static_cast<std::size_t>(T), -1), onset(static_cast<std::size_t>(T), -1);
   for (int t = 0; t < T; ++t) {
     const int clip = walk.clip[static_cast<std::size_t>(t)];
-    const bool ring = clip >= 0 && graph.edges[static_cast<std::size_t>(clip)].ring;
+    const bool ring = clip >= 0 && graph.edge(clip).ring;
     const int f = walk.frame[static_cast<std::size_t>(t)];
     shown[static_cast<std::size_t>(t)] = ring || f < 0 ? -1 : frame_label[static_cast<std::size_t>(f)];
     // A stretch begins where the label changes.

@@ -1,6 +1,7 @@
 #include "core/graph/graph_build.h"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -58,8 +59,8 @@ std::vector<std::string> labels_over(const Database& db, int first, int last) {
 std::vector<std::vector<int>> successors(const MotionGraph& g) {
   std::vector<std::vector<int>> out(g.nodes.size());
   for (const auto& e : g.edges)
-    if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.nodes[static_cast<std::size_t>(e.from)].alive() &&
-        g.nodes[static_cast<std::size_t>(e.to)].alive())
+    if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() &&
+        g.node(e.to).alive())
       out[static_cast<std::size_t>(e.from)].push_back(e.to);
   return out;
 }
@@ -67,8 +68,8 @@ std::vector<std::vector<int>> successors(const MotionGraph& g) {
 void remove_edges_of_removed_nodes(MotionGraph& g) {
   for (auto& e : g.edges)
     if (e.alive()) {
-      const auto& a = g.nodes[static_cast<std::size_t>(e.from)];
-      const auto& b = g.nodes[static_cast<std::size_t>(e.to)];
+      const auto& a = g.node(e.from);
+      const auto& b = g.node(e.to);
       if (!a.alive()) e.removed = a.removed;
       else if (!b.alive()) e.removed = b.removed;
     }
@@ -78,7 +79,7 @@ void add_self_loop(MotionGraph& g, int node) {
   GraphEdge e;
   e.kind = EdgeKind::self_loop;
   e.from = e.to = node;
-  e.ring = g.nodes[static_cast<std::size_t>(node)].ring >= 0;
+  e.ring = g.node(node).ring >= 0;
   g.add_edge(std::move(e));
 }
 
@@ -152,7 +153,7 @@ MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candida
         e.kind = EdgeKind::clip;
         e.from = prev;
         e.to = n;
-        e.first = g.nodes[static_cast<std::size_t>(prev)].frame;
+        e.first = g.node(prev).frame;
         e.last = c;
         e.labels = labels_over(db, e.first, e.last);
         g.add_edge(std::move(e));
@@ -185,7 +186,7 @@ std::vector<int> strongly_connected_components(const MotionGraph& g, int* count)
   std::vector<std::pair<int, std::size_t>> call;  // (node, next successor) instead of recursion
   int next_index = 0, components = 0;
   for (int root = 0; root < n; ++root) {
-    if (!g.nodes[static_cast<std::size_t>(root)].alive() || index[static_cast<std::size_t>(root)] >= 0) continue;
+    if (!g.node(root).alive() || index[static_cast<std::size_t>(root)] >= 0) continue;
     call.push_back({root, 0});
     while (!call.empty()) {
       auto& [v, it] = call.back();
@@ -236,8 +237,8 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
     std::vector<int> out_degree(g.nodes.size(), 0);
     std::vector<std::vector<int>> pred(g.nodes.size());
     for (const auto& e : g.edges)
-      if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.nodes[static_cast<std::size_t>(e.from)].alive() &&
-          g.nodes[static_cast<std::size_t>(e.to)].alive()) {
+      if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() &&
+          g.node(e.to).alive()) {
         ++out_degree[static_cast<std::size_t>(e.from)];
         pred[static_cast<std::size_t>(e.to)].push_back(e.from);
       }
@@ -250,7 +251,7 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
   while (!queue.empty()) {
     const int v = queue.back();
     queue.pop_back();
-    auto& node = g.nodes[static_cast<std::size_t>(v)];
+    auto& node = g.node(v);
     if (!node.alive()) continue;
     node.removed = Removal::dead_end;
     ++r.dead_end_nodes;
@@ -313,7 +314,7 @@ void transition_ends(const MotionGraph& g, std::vector<char>& departs, std::vect
 // The node of a run to keep: nearest the middle among those whose cut keeps every window valid.
 int pick_representative(const MotionGraph& g, const std::vector<int>& run, const std::vector<char>& departs,
                         const std::vector<char>& arrives, int k) {
-  const auto& take = g.takes[static_cast<std::size_t>(g.nodes[static_cast<std::size_t>(run[0])].take)];
+  const auto& take = g.takes[static_cast<std::size_t>(g.node(run[0]).take)];
   bool any_departs = false, any_arrives = false;
   for (int v : run) {
     any_departs |= departs[static_cast<std::size_t>(v)] != 0;
@@ -323,7 +324,7 @@ int pick_representative(const MotionGraph& g, const std::vector<int>& run, const
   for (int off = 0; off <= mid + 1; ++off)
     for (int q : {mid - off, mid + off}) {
       if (q < 0 || q >= static_cast<int>(run.size())) continue;
-      const int f = g.nodes[static_cast<std::size_t>(run[static_cast<std::size_t>(q)])].frame;
+      const int f = g.node(run[static_cast<std::size_t>(q)]).frame;
       if ((!any_departs || f + k <= take.first + take.frames) && (!any_arrives || f - k >= take.first))
         return run[static_cast<std::size_t>(q)];
     }
@@ -335,14 +336,14 @@ int pick_representative(const MotionGraph& g, const std::vector<int>& run, const
 // recomputed for the new cut; jumps inside the run become "stay" (the self loop).
 void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<int>& run, int rep) {
   const int k = engine.window();
-  const int rf = g.nodes[static_cast<std::size_t>(rep)].frame;
+  const int rf = g.node(rep).frame;
   const std::set<int> group(run.begin(), run.end());
   for (int v : run) {
     if (v == rep) continue;
-    auto& n = g.nodes[static_cast<std::size_t>(v)];
+    auto& n = g.node(v);
     n.removed = Removal::merged;
     n.merged_into = rep;
-    g.nodes[static_cast<std::size_t>(rep)].merged_frames.push_back(n.frame);
+    g.node(rep).merged_frames.push_back(n.frame);
   }
   const int gfirst = run.front(), glast = run.back();
   for (auto& e : g.edges) {
@@ -382,8 +383,8 @@ void drop_duplicate_transitions(MotionGraph& g) {
     auto it = best.find(key);
     if (it == best.end()) {
       best[key] = static_cast<int>(i);
-    } else if (e.distance < g.edges[static_cast<std::size_t>(it->second)].distance) {
-      g.edges[static_cast<std::size_t>(it->second)].removed = Removal::merged;
+    } else if (e.distance < g.edge(it->second).distance) {
+      g.edge(it->second).removed = Removal::merged;
       it->second = static_cast<int>(i);
     } else {
       e.removed = Removal::merged;
@@ -397,7 +398,7 @@ std::vector<std::vector<int>> nodes_by_take(const MotionGraph& g) {
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
     if (g.nodes[v].alive() && g.nodes[v].ring < 0) by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
   for (auto& list : by_take)
-    std::sort(list.begin(), list.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+    std::sort(list.begin(), list.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   return by_take;
 }
 
@@ -414,7 +415,7 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
   for (std::size_t t = 0; t < g.takes.size(); ++t) {
     const auto& nodes = by_take[t];
     const int first = g.takes[t].first, end = g.takes[t].first + g.takes[t].frames;
-    auto frame = [&](int v) { return g.nodes[static_cast<std::size_t>(v)].frame; };
+    auto frame = [&](int v) { return g.node(v).frame; };
     // Take boundaries stay where they are; only interior cuts merge.
     std::size_t a = 0;
     while (a < nodes.size()) {
@@ -447,22 +448,22 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
 int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> nodes) {
   if (nodes.size() < 2) throw InvalidArgument("select at least two nodes to merge");
   for (int v : nodes) {
-    if (v < 0 || v >= static_cast<int>(g.nodes.size()) || !g.nodes[static_cast<std::size_t>(v)].alive())
+    if (v < 0 || v >= static_cast<int>(g.nodes.size()) || !g.node(v).alive())
       throw InvalidArgument("node " + std::to_string(v) + " is not in the graph");
-    if (g.nodes[static_cast<std::size_t>(v)].ring >= 0) throw InvalidArgument("default-ring nodes do not merge");
+    if (g.node(v).ring >= 0) throw InvalidArgument("default-ring nodes do not merge");
   }
-  const int take = g.nodes[static_cast<std::size_t>(nodes[0])].take;
+  const int take = g.node(nodes[0]).take;
   for (int v : nodes)
-    if (g.nodes[static_cast<std::size_t>(v)].take != take) throw InvalidArgument("nodes to merge must lie in one take");
+    if (g.node(v).take != take) throw InvalidArgument("nodes to merge must lie in one take");
   const auto by_take = nodes_by_take(g);
   const auto& order = by_take[static_cast<std::size_t>(take)];
-  std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+  std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   const auto at = std::find(order.begin(), order.end(), nodes[0]);
   if (at == order.end() || static_cast<std::size_t>(order.end() - at) < nodes.size() || !std::equal(nodes.begin(), nodes.end(), at))
     throw InvalidArgument("nodes to merge must follow one another in their take");
   const auto& t = g.takes[static_cast<std::size_t>(take)];
   for (int v : nodes) {
-    const int f = g.nodes[static_cast<std::size_t>(v)].frame;
+    const int f = g.node(v).frame;
     if (f == t.first || f == t.first + t.frames) throw InvalidArgument("the first and last node of a take stay where they are");
   }
   std::vector<char> departs, arrives;
@@ -476,7 +477,7 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
 
 void delete_transition(MotionGraph& g, int edge) {
   if (edge < 0 || edge >= static_cast<int>(g.edges.size())) throw InvalidArgument("no edge " + std::to_string(edge));
-  auto& e = g.edges[static_cast<std::size_t>(edge)];
+  auto& e = g.edge(edge);
   if (e.kind != EdgeKind::transition || !e.alive()) throw InvalidArgument("edge " + std::to_string(edge) + " is not a transition in the graph");
   e.removed = Removal::user;
 }
@@ -487,13 +488,28 @@ double pose_tolerance(const Database& db, double rms_m) {
   return w * rms_m * rms_m;
 }
 
+namespace {
+/// A frame is still when its RMS point speed (after aligning its neighbours) is below this, m/s:
+/// a held pose sways by a few cm/s, the slowest deliberate motion moves faster.
+constexpr double kStillSpeedMps = 0.1;
+/// Still runs are sampled every this fraction of the ring's length.
+constexpr int kSamplesPerRun = 4;
+/// At most this many samples are grouped (the grouping compares every pair); more are thinned evenly.
+constexpr std::size_t kMaxPoseSamples = 400;
+/// At most this many default poses, each of a group holding at least 1 / kMinGroupShare of the samples.
+constexpr std::size_t kMaxDefaultPoses = 3;
+constexpr int kMinGroupShare = 10;
+/// Speed given to frames that have no neighbour to compare with (one-frame takes): never still.
+constexpr double kNoSpeed = 1e9;
+}  // namespace
+
 std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose, double default_run_s, double tolerance) {
   const int L = std::max(2, static_cast<int>(std::lround(default_run_s * db.rate_hz)));
   double weight_sum = 0;
   for (float w : db.weights) weight_sum += w;
   // RMS point speed after aligning the neighbouring frames: a performer who sways or turns on
   // the spot in a held pose is still, whatever the heading does.
-  std::vector<double> speed(static_cast<std::size_t>(db.frames), 1e9);
+  std::vector<double> speed(static_cast<std::size_t>(db.frames), kNoSpeed);
   for (const auto& t : db.takes)
     for (int f = t.first; f < t.first + t.frames; ++f) {
       const int a = std::max(t.first, f - 1), b = std::min(t.first + t.frames - 1, f + 1);
@@ -502,15 +518,15 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
     }
   std::vector<int> samples;
   int slowest = -1;
-  double slowest_speed = 1e30;
+  double slowest_speed = std::numeric_limits<double>::infinity();
   for (const auto& t : db.takes) {
     int run = 0;
     double sum = 0;
     std::deque<double> window;
     for (int f = t.first; f < t.first + t.frames; ++f) {
       const double v = speed[static_cast<std::size_t>(f)];
-      run = v < 0.1 ? run + 1 : 0;
-      if (run >= L && (run - L) % std::max(1, L / 4) == 0) samples.push_back(f - L / 2);
+      run = v < kStillSpeedMps ? run + 1 : 0;
+      if (run >= L && (run - L) % std::max(1, L / kSamplesPerRun) == 0) samples.push_back(f - L / 2);
       window.push_back(v);
       sum += v;
       if (static_cast<int>(window.size()) > L) sum -= window.front(), window.pop_front();
@@ -518,9 +534,9 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
     }
   }
   if (samples.empty()) return slowest >= 0 ? std::vector<int>{slowest} : std::vector<int>{};
-  if (samples.size() > 400) {  // keeps the pairwise step small; evenly thinned
+  if (samples.size() > kMaxPoseSamples) {
     std::vector<int> thin;
-    for (std::size_t i = 0; i < 400; ++i) thin.push_back(samples[i * samples.size() / 400]);
+    for (std::size_t i = 0; i < kMaxPoseSamples; ++i) thin.push_back(samples[i * samples.size() / kMaxPoseSamples]);
     samples.swap(thin);
   }
   const std::size_t n = samples.size();
@@ -529,7 +545,7 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
     for (std::size_t b = a; b < n; ++b) close[a][b] = close[b][a] = pose(samples[a], samples[b]) <= tolerance;
   std::vector<char> taken(n, 0);
   std::vector<int> poses;
-  while (poses.size() < 3) {
+  while (poses.size() < kMaxDefaultPoses) {
     std::size_t best = n;
     int best_count = 0;
     for (std::size_t a = 0; a < n; ++a) {
@@ -538,7 +554,7 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
       for (std::size_t b = 0; b < n; ++b) c += !taken[b] && close[a][b];
       if (c > best_count) best_count = c, best = a;
     }
-    if (best == n || (!poses.empty() && best_count * 10 < static_cast<int>(n))) break;
+    if (best == n || (!poses.empty() && best_count * kMinGroupShare < static_cast<int>(n))) break;
     poses.push_back(samples[best]);
     for (std::size_t b = 0; b < n; ++b)
       if (close[best][b]) taken[b] = 1;
@@ -576,10 +592,10 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   const int take = g.take_of(ring.first);
   for (int m = 0; m < L; ++m) {
     const int v = g.add_node(take, ring.first + m);
-    g.nodes[static_cast<std::size_t>(v)].ring = index;
+    g.node(v).ring = index;
     ring.nodes.push_back(v);
   }
-  g.nodes[static_cast<std::size_t>(ring.nodes[0])].gateway = true;
+  g.node(ring.nodes[0]).gateway = true;
   auto transition = [&](int from, int to, int source, int target, bool in_ring) {
     GraphEdge e;
     e.kind = EdgeKind::transition;
@@ -588,8 +604,8 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     e.source = source;
     e.target = target;
     e.blend = k;
-    e.alignment = clamped_window(db, k, source, g.nodes[static_cast<std::size_t>(from)].take, target,
-                                 g.nodes[static_cast<std::size_t>(to)].take);
+    e.alignment = clamped_window(db, k, source, g.node(from).take, target,
+                                 g.node(to).take);
     e.distance = e.alignment.distance;
     e.ring = in_ring;
     g.add_edge(std::move(e));
@@ -617,8 +633,8 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   std::map<int, std::pair<float, std::size_t>> closest_end;  // take -> (distance, clip)
   for (std::size_t i = 0; i < edges_now; ++i) {
     const auto e = g.edges[i];
-    if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.nodes[static_cast<std::size_t>(e.to)].alive()) continue;
-    const int of = g.nodes[static_cast<std::size_t>(e.to)].take;
+    if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.node(e.to).alive()) continue;
+    const int of = g.node(e.to).take;
     const float d = row[static_cast<std::size_t>(e.last - 1)];
     auto [it, added] = closest_end.emplace(of, std::make_pair(d, i));
     if (!added && d < it->second.first) it->second = {d, i};
@@ -635,7 +651,7 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   std::vector<std::pair<float, int>> exits;
   for (std::size_t i = 0; i < edges_now; ++i) {
     const auto& e = g.edges[i];
-    if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.nodes[static_cast<std::size_t>(e.from)].alive()) continue;
+    if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.node(e.from).alive()) continue;
     exits.push_back({row[static_cast<std::size_t>(e.first)], e.from});
   }
   std::sort(exits.begin(), exits.end());
@@ -644,9 +660,9 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   std::vector<int> targets;
   for (const auto& [d, v] : exits) {
     if (d > tolerance && targets.size() >= 3) break;
-    const auto& n = g.nodes[static_cast<std::size_t>(v)];
+    const auto& n = g.node(v);
     const bool near_one = std::any_of(targets.begin(), targets.end(), [&](int u) {
-      const auto& o = g.nodes[static_cast<std::size_t>(u)];
+      const auto& o = g.node(u);
       return o.take == n.take && std::abs(o.frame - n.frame) < L;
     });
     if (!near_one) targets.push_back(v);
@@ -655,12 +671,12 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   // motion the default pose cannot reach could never be played from it (live control starts and
   // rests there); the blend into it bridges the difference.
   std::set<int> reached;
-  for (int v : targets) reached.insert(g.nodes[static_cast<std::size_t>(v)].take);
+  for (int v : targets) reached.insert(g.node(v).take);
   for (const auto& [d, v] : exits)
-    if (reached.insert(g.nodes[static_cast<std::size_t>(v)].take).second) targets.push_back(v);
+    if (reached.insert(g.node(v).take).second) targets.push_back(v);
   for (int m = 0; m < L; ++m)
     for (int v : targets) {
-      const int f = g.nodes[static_cast<std::size_t>(v)].frame;
+      const int f = g.node(v).frame;
       transition(ring.nodes[static_cast<std::size_t>(m)], v, ring.first + m, f - k, false);
     }
   g.rings.push_back(ring);
@@ -671,7 +687,7 @@ void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistanc
   for (auto& n : g.nodes)
     if (n.ring >= 0 && n.alive()) n.removed = Removal::replaced;
   for (auto& e : g.edges)
-    if (e.alive() && (e.ring || !g.nodes[static_cast<std::size_t>(e.from)].alive() || !g.nodes[static_cast<std::size_t>(e.to)].alive()))
+    if (e.alive() && (e.ring || !g.node(e.from).alive() || !g.node(e.to).alive()))
       e.removed = Removal::replaced;
   for (auto& n : g.nodes) n.ring = n.removed == Removal::replaced ? -2 : n.ring;  // old rings keep no index
   g.rings.clear();

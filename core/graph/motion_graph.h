@@ -104,6 +104,12 @@ struct MotionGraph {
   std::vector<GraphEdge> edges;
   std::vector<DefaultRing> rings;
 
+  /// Node and edge by id (ids are ints throughout; these spare every caller the cast).
+  GraphNode& node(int v) { return nodes[static_cast<std::size_t>(v)]; }
+  const GraphNode& node(int v) const { return nodes[static_cast<std::size_t>(v)]; }
+  GraphEdge& edge(int e) { return edges[static_cast<std::size_t>(e)]; }
+  const GraphEdge& edge(int e) const { return edges[static_cast<std::size_t>(e)]; }
+
   int add_node(int take, int frame);
   int add_edge(GraphEdge e);
   int alive_nodes() const;

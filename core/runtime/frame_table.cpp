@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <map>
-#include <set>
 #include <string>
 
 #include <fmt/format.h>
@@ -34,29 +32,23 @@ FrameTable make_frame_table(const MotionGraph& g, const Database& db, const Matc
   auto at = [](int f) { return static_cast<std::size_t>(f); };
 
   // Motion classes: the labels over frames, else the takes.
-  t.motion.assign(N, -1);
-  t.take.assign(N, 0);
-  t.take_first.assign(N, 0);
-  for (std::size_t k = 0; k < db.takes.size(); ++k)
-    for (int f = db.takes[k].first; f < db.takes[k].first + db.takes[k].frames; ++f) {
-      t.take[at(f)] = static_cast<int>(k);
-      t.take_first[at(f)] = db.takes[k].first;
-    }
-  std::map<std::string, int> ids;
+  t.take = db.take_per_frame();
+  t.take_first.resize(N);
+  for (std::size_t f = 0; f < N; ++f) t.take_first[f] = db.takes[static_cast<std::size_t>(t.take[f])].first;
+  // The motions, numbered in the order their labels first appear; the fillers apart.
+  std::vector<std::string> motions;
+  for (const auto& l : db.labels)
+    if (std::find(params.fillers.begin(), params.fillers.end(), l.name) == params.fillers.end() &&
+        std::find(motions.begin(), motions.end(), l.name) == motions.end())
+      motions.push_back(l.name);
+  t.motion = db.label_per_frame(motions);
+  const std::vector<int> filler = db.label_per_frame(params.fillers);
   t.filler.assign(N, 0);
-  std::set<std::string> fillers_seen;
-  for (const auto& l : db.labels) {
-    if (std::find(params.fillers.begin(), params.fillers.end(), l.name) != params.fillers.end()) {
-      fillers_seen.insert(l.name);
-      for (int f = std::max(0, l.begin); f < std::min(db.frames, l.end); ++f) t.filler[at(f)] = 1;
-      continue;
-    }
-    const auto [it, added] = ids.emplace(l.name, static_cast<int>(ids.size()));
-    for (int f = std::max(0, l.begin); f < std::min(db.frames, l.end); ++f) t.motion[at(f)] = it->second;
-  }
+  for (std::size_t f = 0; f < N; ++f) t.filler[f] = filler[f] >= 0;
   for (const auto& name : params.fillers)
-    if (!fillers_seen.count(name)) throw InvalidArgument(fmt::format("filler '{}' is not a label of the database", name));
-  t.classes = static_cast<int>(ids.size());
+    if (std::none_of(db.labels.begin(), db.labels.end(), [&](const Label& l) { return l.name == name; }))
+      throw InvalidArgument(fmt::format("filler '{}' is not a label of the database", name));
+  t.classes = static_cast<int>(motions.size());
   if (t.classes == 0 && !params.fillers.empty())
     throw InvalidArgument("every label of the database is a filler: there is no motion to start");
   if (t.classes == 0) {

@@ -19,7 +19,7 @@ GraphWays search_ways(const MotionGraph& g, const Database& db) {
   w.clip_out.assign(g.nodes.size(), -1);
   for (std::size_t e = 0; e < g.edges.size(); ++e) {
     const auto& edge = g.edges[e];
-    if (!edge.alive() || !g.nodes[static_cast<std::size_t>(edge.from)].alive() || !g.nodes[static_cast<std::size_t>(edge.to)].alive())
+    if (!edge.alive() || !g.node(edge.from).alive() || !g.node(edge.to).alive())
       continue;
     if (edge.kind == EdgeKind::clip) w.clip_out[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
     else w.ways[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
@@ -33,7 +33,7 @@ int GraphWays::start_clip(const MotionGraph& g) const {
     if (clip >= 0) return clip;
   }
   for (std::size_t e = 0; e < g.edges.size(); ++e)
-    if (g.edges[e].alive() && g.edges[e].kind == EdgeKind::clip && g.nodes[static_cast<std::size_t>(g.edges[e].from)].alive())
+    if (g.edges[e].alive() && g.edges[e].kind == EdgeKind::clip && g.node(g.edges[e].from).alive())
       return static_cast<int>(e);
   throw InvalidArgument("the graph has no clip to play");
 }

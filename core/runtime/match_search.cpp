@@ -68,11 +68,11 @@ const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) 
   std::vector<ChainFrame> out;
   std::vector<char> seen_frame(static_cast<std::size_t>(db_.frames), 0);
   for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
-    const auto& way = g_.edges[static_cast<std::size_t>(e)];
-    if (way.kind != EdgeKind::transition || way.ring || g_.nodes[static_cast<std::size_t>(way.to)].gateway) continue;
+    const auto& way = g_.edge(e);
+    if (way.kind != EdgeKind::transition || way.ring || g_.node(way.to).gateway) continue;
     int seen = 0;
-    for (int k = clip_leaving(way.to); k >= 0 && seen < H_; k = clip_leaving(g_.edges[static_cast<std::size_t>(k)].to)) {
-      const auto& ck = g_.edges[static_cast<std::size_t>(k)];
+    for (int k = clip_leaving(way.to); k >= 0 && seen < H_; k = clip_leaving(g_.edge(k).to)) {
+      const auto& ck = g_.edge(k);
       if (ck.ring) break;
       for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen)
         if (!seen_frame[static_cast<std::size_t>(f)]) {
@@ -90,7 +90,7 @@ bool MatchSearch::same_take(int a, int b) const {
 
 int MatchSearch::clip_at(int node, int frame) const {
   for (int c = clip_leaving(node), n = 0; c >= 0 && n < kMaxChainClips; ++n) {
-    const auto& e = g_.edges[static_cast<std::size_t>(c)];
+    const auto& e = g_.edge(c);
     if (frame >= e.first && frame < e.last) return c;
     if (frame < e.first) return -1;
     c = clip_leaving(e.to);
@@ -101,7 +101,7 @@ int MatchSearch::clip_at(int node, int frame) const {
 void MatchSearch::reset(int node) {
   const int clip = clip_leaving(node);
   const int start = clip >= 0 ? clip : ways_.start_clip(g_);
-  enter(start, g_.edges[static_cast<std::size_t>(start)].first);
+  enter(start, g_.edge(start).first);
   t_ = 0;
   calibrated_ = !params_.align_gravity;
   exact_next_ = false;
@@ -136,14 +136,14 @@ double MatchSearch::variance_at(int frame) const {
 
 int MatchSearch::way_to_rest(int node) const {
   for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
-    const auto& edge = g_.edges[static_cast<std::size_t>(e)];
-    if (edge.kind == EdgeKind::transition && g_.nodes[static_cast<std::size_t>(edge.to)].gateway && clip_leaving(edge.to) >= 0) return e;
+    const auto& edge = g_.edge(e);
+    if (edge.kind == EdgeKind::transition && g_.node(edge.to).gateway && clip_leaving(edge.to) >= 0) return e;
   }
   return -1;
 }
 
 bool MatchSearch::shows_filler(int clip) const {
-  const auto& c = g_.edges[static_cast<std::size_t>(clip)];
+  const auto& c = g_.edge(clip);
   return std::any_of(table_.filler.begin() + c.first, table_.filler.begin() + c.last, [](std::uint8_t f) { return f != 0; });
 }
 
@@ -151,7 +151,7 @@ int MatchSearch::continue_way(int node) const {
   if (clip_leaving(node) >= 0) return clip_leaving(node);
   // The end of a ring: its closing transition.
   for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
-    const auto& edge = g_.edges[static_cast<std::size_t>(e)];
+    const auto& edge = g_.edge(e);
     if (edge.ring && edge.kind == EdgeKind::transition && clip_leaving(edge.to) >= 0) return clip_leaving(edge.to);
   }
   return -1;
@@ -268,7 +268,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   quiet_run_ = onset ? 0 : quiet_run_ + 1;
   if (!onset) best_since_onset_.assign(static_cast<std::size_t>(table_.classes), 0);
 
-  const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
+  const auto& c = g_.edge(clip_);
   out.clip = clip_;
   out.frame = frame_;
   out.node = c.to;
@@ -296,7 +296,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained &&
                              stable(c1, playing) && on_time;
       if (start_.push(confident, c1, b.d, rival, playing >= 0) && !early) {
-        const int to = g_.edges[static_cast<std::size_t>(b.way)].to;
+        const int to = g_.edge(b.way).to;
         // The user is at b.frame: show its successor next.
         int f = b.frame + 1;
         int k = clip_at(to, f);
@@ -322,8 +322,8 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   const bool action_over = quiet_run_ >= still_frames_ || table_.motion[static_cast<std::size_t>(c.last - 1)] < 0;
   auto take = [&](int e) {
     out.decided = true, out.chosen = e, out.transition = true;
-    const int k = clip_leaving(g_.edges[static_cast<std::size_t>(e)].to);
-    enter(k, g_.edges[static_cast<std::size_t>(k)].first);
+    const int k = clip_leaving(g_.edge(e).to);
+    enter(k, g_.edge(k).first);
   };
   if (!c.ring && action_over) {
     const int e = way_to_rest(node);
@@ -331,7 +331,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   }
   const int on = continue_way(node);
   if (on >= 0 && !shows_filler(on)) {
-    const auto& k = g_.edges[static_cast<std::size_t>(on)];
+    const auto& k = g_.edge(on);
     out.transition = k.first != c.last;
     return enter(on, k.first);
   }
@@ -343,10 +343,10 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
     if (chosen >= 0 && action_over) break;
-    const auto& way = g_.edges[static_cast<std::size_t>(e)];
+    const auto& way = g_.edge(e);
     const int k = clip_leaving(way.to);
     if (k < 0 || way.kind != EdgeKind::transition) continue;
-    const auto& clip = g_.edges[static_cast<std::size_t>(k)];
+    const auto& clip = g_.edge(k);
     if (shows_filler(k)) continue;  // a filler is never played; at rest neither is an action
     if (action_over && !clip.ring &&
         std::any_of(table_.motion.begin() + clip.first, table_.motion.begin() + clip.last, [](int l) { return l >= 0; }))
@@ -357,7 +357,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   if (chosen < 0) chosen = way_to_rest(node);
   if (chosen < 0) {
     const int start = ways_.start_clip(g_);
-    return enter(start, g_.edges[static_cast<std::size_t>(start)].first);
+    return enter(start, g_.edge(start).first);
   }
   take(chosen);
 }

@@ -12,7 +12,7 @@ PaperSearch::PaperSearch(const MotionGraph& graph, const Database& db, PaperPara
 }
 
 int PaperSearch::destination_clip(int edge) const {
-  const auto& e = g_.edges[static_cast<std::size_t>(edge)];
+  const auto& e = g_.edge(edge);
   return clip_leaving(e.kind == EdgeKind::self_loop ? e.from : e.to);
 }
 
@@ -24,7 +24,7 @@ void PaperSearch::reset(int node) {
 
 void PaperSearch::enter(int clip) {
   clip_ = clip;
-  frame_ = g_.edges[static_cast<std::size_t>(clip)].first;
+  frame_ = g_.edge(clip).first;
   chosen_ = best_ = -1;
   d_min_ = std::numeric_limits<double>::infinity();
   decided_ = false;
@@ -33,7 +33,7 @@ void PaperSearch::enter(int clip) {
 double PaperSearch::distance_to(int node) const {
   const int clip = clip_leaving(node);
   if (clip < 0 || filled_ == 0) return std::numeric_limits<double>::infinity();
-  const auto& c = g_.edges[static_cast<std::size_t>(clip)];
+  const auto& c = g_.edge(clip);
   const int S = db_.sensor_count(), csw = params_.csw;
   const int take_end = db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].first + db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].frames;
   // The buffered frames, oldest first, against the destination's first frames (clamped to its take).
@@ -55,7 +55,7 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
 
   SearchStep out;
   out.threshold = params_.threshold;
-  const auto& c = g_.edges[static_cast<std::size_t>(clip_)];
+  const auto& c = g_.edge(clip_);
   const int node = c.to;
   const int middle = c.first + (c.last - c.first - 1) / 2;
   // Search while the first half plays.
@@ -63,7 +63,7 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
       const int dest = destination_clip(e);
       if (dest < 0) continue;
-      const double d = distance_to(g_.edges[static_cast<std::size_t>(dest)].from);
+      const double d = distance_to(g_.edge(dest).from);
       if (d < d_min_) d_min_ = d, best_ = e;
     }
     if (frame_ == middle) {
@@ -74,12 +74,12 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       } else {
         // Not recognised: into a default ring if this node has a way there, else play on.
         for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
-          const auto& to = g_.nodes[static_cast<std::size_t>(g_.edges[static_cast<std::size_t>(e)].to)];
-          if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::transition && to.gateway && destination_clip(e) >= 0) chosen_ = e;
+          const auto& to = g_.node(g_.edge(e).to);
+          if (g_.edge(e).kind == EdgeKind::transition && to.gateway && destination_clip(e) >= 0) chosen_ = e;
         }
         if (chosen_ < 0)
           for (int e : ways_.ways[static_cast<std::size_t>(node)])
-            if (g_.edges[static_cast<std::size_t>(e)].kind == EdgeKind::self_loop && destination_clip(e) >= 0) chosen_ = e;
+            if (g_.edge(e).kind == EdgeKind::self_loop && destination_clip(e) >= 0) chosen_ = e;
         if (chosen_ < 0 && best_ >= 0) chosen_ = best_;
       }
     }
@@ -93,7 +93,7 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   // Advance; at the clip's end follow the chosen way (or restart at the default ring).
   if (++frame_ >= c.last) {
     const int next = chosen_ >= 0 ? destination_clip(chosen_) : -1;
-    const bool jump = chosen_ >= 0 && g_.edges[static_cast<std::size_t>(chosen_)].kind == EdgeKind::transition;
+    const bool jump = chosen_ >= 0 && g_.edge(chosen_).kind == EdgeKind::transition;
     if (next >= 0) enter(next);
     else reset(-1);
     out.transition = jump;

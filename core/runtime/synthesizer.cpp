@@ -51,11 +51,8 @@ Synthesizer::Synthesizer(const Database& db, SynthParams params) : db_(db), para
   if (!(params_.min_blend_s > 0 && params_.max_blend_s >= params_.min_blend_s && params_.still_speed > 0))
     throw InvalidArgument("blend lengths must be positive and ordered, the still speed positive");
   skeleton_ = *first->skeleton;
-  take_of_.assign(static_cast<std::size_t>(db_.frames), 0);
-  for (std::size_t t = 0; t < db_.takes.size(); ++t) {
-    for (int f = db_.takes[t].first; f < db_.takes[t].first + db_.takes[t].frames; ++f) take_of_[static_cast<std::size_t>(f)] = static_cast<int>(t);
-    fastest_.push_back(joint_speeds(*db_.takes[t].motion, 0, db_.takes[t].frames));
-  }
+  take_of_ = db_.take_per_frame();
+  for (const auto& t : db_.takes) fastest_.push_back(joint_speeds(*t.motion, 0, t.frames));
   reset();
 }
 

@@ -42,10 +42,10 @@ void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
   // Selections of elements that are gone are dropped.
   std::set<int> keep;
   for (int v : selected_nodes_)
-    if (graph_ && v < static_cast<int>(graph_->nodes.size()) && graph_->nodes[static_cast<std::size_t>(v)].alive()) keep.insert(v);
+    if (graph_ && v < static_cast<int>(graph_->nodes.size()) && graph_->node(v).alive()) keep.insert(v);
   selected_nodes_ = keep;
   if (!graph_ || selected_edge_ >= static_cast<int>(graph_->edges.size()) ||
-      (selected_edge_ >= 0 && !graph_->edges[static_cast<std::size_t>(selected_edge_)].alive()))
+      (selected_edge_ >= 0 && !graph_->edge(selected_edge_).alive()))
     selected_edge_ = -1;
   update();
 }
@@ -84,7 +84,7 @@ double GraphView::frame_x(int take, int frame) const {
 }
 
 QPointF GraphView::ring_position(int node) const {
-  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  const auto& n = graph_->node(node);
   const auto& ring = graph_->rings[static_cast<std::size_t>(n.ring)];
   const auto at = std::find(ring.nodes.begin(), ring.nodes.end(), node) - ring.nodes.begin();
   const double r = 40, a = -M_PI / 2 + 2 * M_PI * static_cast<double>(at) / static_cast<double>(ring.nodes.size());
@@ -93,13 +93,13 @@ QPointF GraphView::ring_position(int node) const {
 }
 
 QPointF GraphView::node_position(int node) const {
-  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  const auto& n = graph_->node(node);
   if (n.ring >= 0 && n.ring < static_cast<int>(graph_->rings.size())) return ring_position(node);
   return {frame_x(n.take, n.frame), lane_y(n.take)};
 }
 
 std::vector<QPointF> GraphView::edge_polyline(int edge) const {
-  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  const auto& e = graph_->edge(edge);
   const QPointF a = node_position(e.from), b = node_position(e.to);
   if (e.kind == EdgeKind::self_loop) {
     std::vector<QPointF> loop;
@@ -126,9 +126,9 @@ std::vector<QPointF> GraphView::edge_polyline(int edge) const {
 bool GraphView::drawn(int edge) const {
   // Jumps into and out of a default ring would cover everything (every ring node leaves to
   // every node near the pose): drawn only when one of their nodes is selected.
-  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  const auto& e = graph_->edge(edge);
   const bool touches_ring = e.kind == EdgeKind::transition && !e.ring &&
-                            (graph_->nodes[static_cast<std::size_t>(e.from)].ring >= 0 || graph_->nodes[static_cast<std::size_t>(e.to)].ring >= 0);
+                            (graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0);
   return !touches_ring || selected_nodes_.count(e.from) || selected_nodes_.count(e.to) || edge == selected_edge_;
 }
 
@@ -153,7 +153,7 @@ std::pair<int, int> GraphView::hit(const QPointF& pos) const {
   int edge = -1;
   for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
     const auto& e = graph_->edges[i];
-    if (!visible(e.alive()) || graph_->nodes[static_cast<std::size_t>(e.from)].ring < -1 || !drawn(static_cast<int>(i))) continue;
+    if (!visible(e.alive()) || graph_->node(e.from).ring < -1 || !drawn(static_cast<int>(i))) continue;
     const auto pts = edge_polyline(static_cast<int>(i));
     for (std::size_t s = 1; s < pts.size(); ++s) {
       const double d = distance_to_segment(pos, pts[s - 1], pts[s]);
@@ -164,7 +164,7 @@ std::pair<int, int> GraphView::hit(const QPointF& pos) const {
 }
 
 QString GraphView::describe_node(int node) const {
-  const auto& n = graph_->nodes[static_cast<std::size_t>(node)];
+  const auto& n = graph_->node(node);
   const auto& t = graph_->takes[static_cast<std::size_t>(n.take)];
   QString s = tr("node %1: %2, frame %3").arg(node).arg(QString::fromStdString(t.name)).arg(n.frame - t.first);
   if (n.ring >= 0) s += n.gateway ? tr(", gateway of default ring %1").arg(n.ring) : tr(", default ring %1").arg(n.ring);
@@ -174,10 +174,10 @@ QString GraphView::describe_node(int node) const {
 }
 
 QString GraphView::describe_edge(int edge) const {
-  const auto& e = graph_->edges[static_cast<std::size_t>(edge)];
+  const auto& e = graph_->edge(edge);
   QString s;
   if (e.kind == EdgeKind::clip) {
-    const auto& t = graph_->takes[static_cast<std::size_t>(graph_->nodes[static_cast<std::size_t>(e.from)].take)];
+    const auto& t = graph_->takes[static_cast<std::size_t>(graph_->node(e.from).take)];
     QStringList labels;
     for (const auto& l : e.labels) labels << QString::fromStdString(l);
     s = tr("clip %1: %2 frames %3-%4").arg(edge).arg(QString::fromStdString(t.name)).arg(e.first - t.first).arg(e.last - t.first);
@@ -227,7 +227,7 @@ void GraphView::paintEvent(QPaintEvent*) {
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
       const auto& e = graph_->edges[i];
-      if (graph_->nodes[static_cast<std::size_t>(e.from)].ring < -1 || graph_->nodes[static_cast<std::size_t>(e.to)].ring < -1) continue;
+      if (graph_->node(e.from).ring < -1 || graph_->node(e.to).ring < -1) continue;
       if ((pass == 0) == e.alive() || !visible(e.alive())) continue;
       if (!drawn(static_cast<int>(i))) continue;
       draw_edge(i);
@@ -313,7 +313,7 @@ void GraphView::keyPressEvent(QKeyEvent* e) {
 void GraphView::contextMenuEvent(QContextMenuEvent* e) {
   QMenu menu(this);
   QAction* del = menu.addAction(tr("Delete transition"), this, [this]() { emit delete_requested(selected_edge_); });
-  del->setEnabled(graph_ && selected_edge_ >= 0 && graph_->edges[static_cast<std::size_t>(selected_edge_)].kind == EdgeKind::transition);
+  del->setEnabled(graph_ && selected_edge_ >= 0 && graph_->edge(selected_edge_).kind == EdgeKind::transition);
   QAction* merge = menu.addAction(tr("Merge selected nodes"), this,
                                   [this]() { emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()}); });
   merge->setEnabled(selected_nodes_.size() >= 2);

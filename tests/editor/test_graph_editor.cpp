@@ -206,7 +206,7 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, view->node_position(node).toPoint());
   ASSERT_EQ(view->selected_nodes(), std::set<int>{node});
   EXPECT_EQ(win.w.take()->name, g->takes[3].name);
-  EXPECT_NEAR(win.w.global_frame(), g->nodes[static_cast<std::size_t>(node)].frame, 1);
+  EXPECT_NEAR(win.w.global_frame(), g->node(node).frame, 1);
   QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
   view->grab().save(QStringLiteral(MG_ACTUAL_DIR "/graph_view.png"));
 
@@ -218,14 +218,14 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   view->setFocus();
   QTest::keyClick(view, Qt::Key_Delete);
   EXPECT_EQ(doc->graph()->alive_edges(EdgeKind::transition), transitions - 1);
-  EXPECT_EQ(doc->graph()->edges[static_cast<std::size_t>(t)].removed, Removal::user);
+  EXPECT_EQ(doc->graph()->edge(t).removed, Removal::user);
 
   // Merge two neighbouring interior nodes (Ctrl+click, then M).
   const auto cur = doc->graph();
   std::vector<int> lane;
   for (std::size_t v = 0; v < cur->nodes.size(); ++v)
     if (cur->nodes[v].alive() && cur->nodes[v].ring < 0 && cur->nodes[v].take == 2) lane.push_back(static_cast<int>(v));
-  std::sort(lane.begin(), lane.end(), [&](int a, int b) { return cur->nodes[static_cast<std::size_t>(a)].frame < cur->nodes[static_cast<std::size_t>(b)].frame; });
+  std::sort(lane.begin(), lane.end(), [&](int a, int b) { return cur->node(a).frame < cur->node(b).frame; });
   ASSERT_GE(lane.size(), 4u);
   view->select_node(lane[1]);
   view->select_node(lane[2], true);

@@ -34,7 +34,7 @@ inline std::vector<std::set<std::string>> play(LocalSearch& search, const Databa
   std::vector<std::set<std::string>> played;
   for (int f = t.first; f < t.first + t.frames; ++f) {
     const SearchStep s = search.step(&db.sensor(f, 0));
-    const auto& labels = g.edges[static_cast<std::size_t>(s.clip)].labels;
+    const auto& labels = g.edge(s.clip).labels;
     played.emplace_back(labels.begin(), labels.end());
   }
   return played;

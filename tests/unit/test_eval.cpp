@@ -439,7 +439,7 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
       a.x() += static_cast<float>(0.04 * std::sqrt(2.0) * std::sin(2 * std::numbers::pi * 5 * k / hz));
       input.push_back(a);
       s = ms.step(&a, &zero);
-      const int l = p.graph.edges[static_cast<std::size_t>(s.clip)].ring ? -1 : label[static_cast<std::size_t>(s.frame)];
+      const int l = p.graph.edge(s.clip).ring ? -1 : label[static_cast<std::size_t>(s.frame)];
       // An action stretch that begins a second after the take ended is a false start.
       if (l >= 0 && l != shown && k >= hz) ++starts;
       shown = l;
@@ -476,7 +476,7 @@ TEST(MatchSearch, NoveltyGateStartsOnlyWhatTheDatabaseWindowExplains) {
       const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
       // A confident start: decided on the best way while the avatar was at rest; it entered the
       // successor of the matched frame (or the matched frame at a clip's end).
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring) {
         ++starts;
         const double v = std::max(ms.variance_at(s.frame - 1), ms.variance_at(s.frame));
         EXPECT_LT(prev.d_min, fit * v) << "t " << t;
@@ -507,7 +507,7 @@ TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
     std::vector<double> share;
     for (int t = 0; t < p.stream.frames; ++t) {
       const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring) {
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring) {
         const int motion = ms.motion_of(s.frame);
         ASSERT_GE(motion, 0) << "t " << t;
         ++starts[stability];
@@ -568,12 +568,12 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
     double prev_user = 0;
     for (int t = 0; t < p.stream.frames; ++t) {
       const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-      const bool at_rest = p.graph.edges[static_cast<std::size_t>(s.clip)].ring || ms.motion_of(s.frame) < 0;
+      const bool at_rest = p.graph.edge(s.clip).ring || ms.motion_of(s.frame) < 0;
       const int n = std::min(t + 1, W);
       const bool onset = n >= 2 && rms([&](int u) { return p.stream.acc_at(u)[0]; }, t - n + 1, t) >= q.onset_g;
       onset_run = onset ? onset_run + 1 : 0;
       if (onset_run == 1) onset_at_rest = at_rest;
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edges[static_cast<std::size_t>(prev.clip)].ring &&
+      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring &&
           prev_onset_at_rest) {
         ++timed;
         EXPECT_LE(prev_user, q.start_within_s + 1e-9) << "t " << t;
@@ -611,7 +611,7 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
       const int f = k < 2 * hz ? take.first : from + k - static_cast<int>(2 * hz);
       const Eigen::Vector3f a = p.db.sensor(f, 0), g = p.db.gyro(f, 0);
       const SearchStep s = search.step(&a, &g);
-      if (k > 0 && before.decided && before.chosen == before.best && p.graph.edges[static_cast<std::size_t>(before.clip)].ring &&
+      if (k > 0 && before.decided && before.chosen == before.best && p.graph.edge(before.clip).ring &&
           search.motion_of(s.frame) == motion)
         ++own[rules];
       before = s;

@@ -34,7 +34,7 @@ std::set<int> reach(const MotionGraph& g, int start, bool forward) {
     q.pop();
     for (const auto& e : g.edges) {
       if (!e.alive() || e.kind == EdgeKind::self_loop) continue;
-      if (!g.nodes[static_cast<std::size_t>(e.from)].alive() || !g.nodes[static_cast<std::size_t>(e.to)].alive()) continue;
+      if (!g.node(e.from).alive() || !g.node(e.to).alive()) continue;
       const int a = forward ? e.from : e.to, b = forward ? e.to : e.from;
       if (a == v && seen.insert(b).second) q.push(b);
     }
@@ -67,8 +67,8 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
   // Every take is covered by its clips, in order, without gaps.
   std::vector<int> covered(static_cast<std::size_t>(db.frames), 0);
   for (const auto& e : g.edges) {
-    const auto& from = g.nodes[static_cast<std::size_t>(e.from)];
-    const auto& to = g.nodes[static_cast<std::size_t>(e.to)];
+    const auto& from = g.node(e.from);
+    const auto& to = g.node(e.to);
     if (e.kind == EdgeKind::clip) {
       EXPECT_EQ(from.frame, e.first);
       EXPECT_EQ(to.frame, e.last);
@@ -102,8 +102,8 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
   }
   EXPECT_EQ(with_clip, with_loop);
   // The reverse transition of a pair carries the inverse alignment: composing both is identity.
-  const auto& fwd = g.edges[static_cast<std::size_t>(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop))];
-  const auto& back = g.edges[static_cast<std::size_t>(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop) + 1)];
+  const auto& fwd = g.edge(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop));
+  const auto& back = g.edge(g.alive_edges(EdgeKind::clip) + g.alive_edges(EdgeKind::self_loop) + 1);
   ASSERT_EQ(fwd.source, back.target);
   const Eigen::Vector3d p(0.3, 1.0, -0.7);
   const Eigen::Vector3d round_trip = apply_alignment(back.alignment, apply_alignment(fwd.alignment, p));
@@ -120,7 +120,7 @@ TEST(Graph, PruningLeavesOneStronglyConnectedGraphWithoutDeadEnds) {
     for (auto& n : g.nodes)
       if (n.ring >= 0) n.removed = Removal::user;
     for (auto& e : g.edges)
-      if (e.ring || (e.alive() && (g.nodes[static_cast<std::size_t>(e.from)].ring >= 0 || g.nodes[static_cast<std::size_t>(e.to)].ring >= 0)))
+      if (e.ring || (e.alive() && (g.node(e.from).ring >= 0 || g.node(e.to).ring >= 0)))
         e.removed = Removal::user;
     int start = -1;
     for (std::size_t v = 0; v < g.nodes.size() && start < 0; ++v)
@@ -209,14 +209,14 @@ TEST(Graph, MergingKeepsEveryTransitionChoice) {
   std::vector<Choice> before;
   for (const auto& e : g.edges)
     if (e.alive() && e.kind == EdgeKind::transition)
-      before.push_back({e.from, e.to, g.nodes[static_cast<std::size_t>(e.to)].take, e.target});
+      before.push_back({e.from, e.to, g.node(e.to).take, e.target});
   const MergeReport m = merge_similar_nodes(g, engine, params.window / 2, threshold / 2);
   EXPECT_GT(m.merged_nodes, 0);
   EXPECT_EQ(m.nodes_after, m.nodes_before - m.merged_nodes);
   EXPECT_LT(m.edges_after, m.edges_before);
   for (const auto& c : before) {
     const int a = g.representative(c.from), b = g.representative(c.to);
-    ASSERT_TRUE(g.nodes[static_cast<std::size_t>(a)].alive());
+    ASSERT_TRUE(g.node(a).alive());
     bool found = false;
     if (a == b) {  // the jump now stays in place: the self loop plays on
       for (const auto& e : g.edges) found |= e.alive() && e.kind == EdgeKind::self_loop && e.from == a;
@@ -230,7 +230,7 @@ TEST(Graph, MergingKeepsEveryTransitionChoice) {
   // The alive clips of every take still run end to end.
   std::map<int, std::vector<std::pair<int, int>>> clips;
   for (const auto& e : g.edges)
-    if (e.alive() && e.kind == EdgeKind::clip) clips[g.nodes[static_cast<std::size_t>(e.from)].take].push_back({e.first, e.last});
+    if (e.alive() && e.kind == EdgeKind::clip) clips[g.node(e.from).take].push_back({e.first, e.last});
   for (auto& [take, list] : clips) {
     std::sort(list.begin(), list.end());
     for (std::size_t i = 1; i < list.size(); ++i)
@@ -252,7 +252,7 @@ TEST(Graph, MergingKeepsEveryTransitionChoice) {
 
 void check_ring(const MotionGraph& g, const DefaultRing& ring, double tolerance) {
   const int gateway = ring.nodes[0];
-  ASSERT_TRUE(g.nodes[static_cast<std::size_t>(gateway)].gateway);
+  ASSERT_TRUE(g.node(gateway).gateway);
   std::set<int> members(ring.nodes.begin(), ring.nodes.end());
   // A cycle: ring edges from each node lead to the next, the last back to the gateway.
   int v = gateway;
@@ -401,7 +401,7 @@ TEST(GraphEdit, DeleteMergeAndRebuildTheRings) {
   const int before = g.alive_edges(EdgeKind::transition);
   delete_transition(g, t);
   EXPECT_EQ(g.alive_edges(EdgeKind::transition), before - 1);
-  EXPECT_EQ(g.edges[static_cast<std::size_t>(t)].removed, Removal::user);
+  EXPECT_EQ(g.edge(t).removed, Removal::user);
   EXPECT_THROW(delete_transition(g, t), InvalidArgument);
   EXPECT_THROW(delete_transition(g, 0), InvalidArgument);  // a clip
 
@@ -409,7 +409,7 @@ TEST(GraphEdit, DeleteMergeAndRebuildTheRings) {
   std::vector<int> take0;
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
     if (g.nodes[v].alive() && g.nodes[v].ring < 0 && g.nodes[v].take == 4) take0.push_back(static_cast<int>(v));
-  std::sort(take0.begin(), take0.end(), [&](int a, int b) { return g.nodes[static_cast<std::size_t>(a)].frame < g.nodes[static_cast<std::size_t>(b)].frame; });
+  std::sort(take0.begin(), take0.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   ASSERT_GE(take0.size(), 4u);
   const int nodes_before = g.alive_nodes();
   EXPECT_THROW(merge_nodes(g, engine, {take0[1], take0[3]}), InvalidArgument);  // not neighbours

@@ -203,14 +203,14 @@ TEST(GraphWays, StartClipIsTheRingsGatewayElseTheFirstClip) {
   const GraphWays w = search_ways(d.graph, d.db);
   ASSERT_FALSE(d.graph.rings.empty());
   const int start = w.start_clip(d.graph);
-  EXPECT_EQ(d.graph.edges[static_cast<std::size_t>(start)].from, d.graph.rings.front().nodes.front());
+  EXPECT_EQ(d.graph.edge(start).from, d.graph.rings.front().nodes.front());
   MotionGraph no_ring = d.graph;
   no_ring.rings.clear();
   const int first = search_ways(no_ring, d.db).start_clip(no_ring);
-  EXPECT_EQ(d.graph.edges[static_cast<std::size_t>(first)].kind, EdgeKind::clip);
+  EXPECT_EQ(d.graph.edge(first).kind, EdgeKind::clip);
   for (int e = 0; e < first; ++e)
-    EXPECT_FALSE(no_ring.edges[static_cast<std::size_t>(e)].alive() && no_ring.edges[static_cast<std::size_t>(e)].kind == EdgeKind::clip &&
-                 no_ring.nodes[static_cast<std::size_t>(no_ring.edges[static_cast<std::size_t>(e)].from)].alive());
+    EXPECT_FALSE(no_ring.edge(e).alive() && no_ring.edge(e).kind == EdgeKind::clip &&
+                 no_ring.node(no_ring.edge(e).from).alive());
   MotionGraph none = no_ring;
   for (auto& e : none.edges)
     if (e.kind == EdgeKind::clip) e.removed = Removal::dead_end;

@@ -35,7 +35,7 @@ TEST(PaperSearch, WhenNothingMatchesTheAvatarIdlesInTheDefaultRing) {
   const auto& take = d.db.takes[5];
   for (int f = take.first; f < take.first + take.frames; ++f) {
     const SearchStep s = search.step(&d.db.sensor(f, 0));
-    outside += d.graph.nodes[static_cast<std::size_t>(d.graph.edges[static_cast<std::size_t>(s.clip)].from)].ring < 0;
+    outside += d.graph.node(d.graph.edge(s.clip).from).ring < 0;
   }
   EXPECT_EQ(outside, 0);
   for (const auto& labels : played)
@@ -49,19 +49,19 @@ TEST(PaperSearch, DecidesAtTheMiddleOfEachClipAndTakesTheBestWayUnderTheThreshol
   int decisions = 0;
   for (int f = take.first; f < take.first + take.frames; ++f) {
     const int clip = search.current_clip();
-    const auto& c = d.graph.edges[static_cast<std::size_t>(clip)];
+    const auto& c = d.graph.edge(clip);
     const SearchStep s = search.step(&d.db.sensor(f, 0));
     ASSERT_EQ(s.clip, clip);
     if (!s.decided) continue;
     ++decisions;
     EXPECT_EQ(s.frame, c.first + (c.last - c.first - 1) / 2);  // the middle frame
     ASSERT_GE(s.chosen, 0);
-    const auto& way = d.graph.edges[static_cast<std::size_t>(s.chosen)];
+    const auto& way = d.graph.edge(s.chosen);
     EXPECT_EQ(way.from, c.to);
     if (s.d_min < search.params().threshold) {
       EXPECT_EQ(s.chosen, s.best);
     } else {  // not recognised: a ring gateway or the self loop
-      EXPECT_TRUE(way.kind == EdgeKind::self_loop || d.graph.nodes[static_cast<std::size_t>(way.to)].gateway);
+      EXPECT_TRUE(way.kind == EdgeKind::self_loop || d.graph.node(way.to).gateway);
     }
   }
   EXPECT_GT(decisions, 20);
