@@ -1,6 +1,7 @@
 #include "editor/main_window.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QApplication>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -360,7 +361,36 @@ void MainWindow::show_sensors(const Take& take, const TakeEntry* entry) {
   viewport_->update();
 }
 
+bool MainWindow::confirm_discard(const QString& what) {
+  if (!doc_->is_open() || doc_->undo_stack()->isClean()) return true;
+  QMessageBox::StandardButton answer = QMessageBox::Cancel;
+  if (unsaved_prompt_) {
+    answer = unsaved_prompt_(what);
+  } else if (error_dialogs_) {
+    answer = QMessageBox::question(
+        this, tr("Unsaved changes"),
+        tr("%1 has changes that are not saved. Save them before %2?")
+            .arg(QString::fromStdString(doc_->project().path.filename().string()), what),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  }
+  if (answer == QMessageBox::Discard) return true;
+  if (answer != QMessageBox::Save) return false;
+  QString error;
+  if (doc_->save(&error)) return true;
+  report_load_error(tr("Save project"), error);  // not saved: stay, nothing is lost
+  return false;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (confirm_discard(tr("closing"))) event->accept();
+  else event->ignore();
+}
+
 void MainWindow::open_project(const QString& path) {
+  if (!confirm_discard(tr("opening %1").arg(QFileInfo(path).fileName()))) {
+    statusBar()->showMessage(tr("Kept the open project (its changes are not saved)"));
+    return;
+  }
   QString error;
   if (!doc_->open(path, &error)) {
     report_load_error(tr("Open project"), error);
@@ -472,12 +502,11 @@ void MainWindow::graph_edit_failed(const QString& message) {
   emit load_failed(message);
 }
 
-void MainWindow::on_graph_changed() {
+void MainWindow::on_graph_changed(GraphChange what) {
   graph_view_->set_graph(doc_->graph());
   playback_panel_->set_ready(doc_->graph() && doc_->built().database);
   const auto& b = doc_->built();
-  if (b.scan.get() != shown_scan_) {
-    shown_scan_ = b.scan.get();
+  if (has(what, GraphChange::distances)) {
     if (b.scan && b.database) {
       std::vector<int> starts;
       for (const auto& t : b.database->takes) starts.push_back(t.first);

@@ -2,12 +2,15 @@
 // The main window: the 3-D viewport with the take, a play/pause control and a frame slider.
 #include <QElapsedTimer>
 #include <QMainWindow>
+#include <QMessageBox>
+#include <functional>
 #include <QTimer>
 #include <memory>
 
 #include "core/database/project.h"
 #include "core/database/take.h"
 #include "core/runtime/playback.h"
+#include "editor/document/document.h"
 
 class QDockWidget;
 class QLabel;
@@ -47,6 +50,13 @@ class MainWindow : public QMainWindow {
   bool playing() const { return timer_.isActive(); }
   /// Whether load errors also open a (non-blocking) message box; off for --screenshot runs.
   void set_error_dialogs(bool on) { error_dialogs_ = on; }
+  /// What the user answers when the open project has unsaved changes and is about to be closed
+  /// or replaced: Save, Discard or Cancel. By default a question box (with dialogs off: Cancel,
+  /// so that nothing is ever lost unasked); tests give their own answer.
+  using UnsavedPrompt = std::function<QMessageBox::StandardButton(const QString& what)>;
+  void set_unsaved_prompt(UnsavedPrompt prompt) { unsaved_prompt_ = std::move(prompt); }
+  /// True when the project may be closed: no unsaved changes, or they were saved or discarded.
+  bool confirm_discard(const QString& what);
 
   VtkViewport* viewport() const { return viewport_; }
   TakeScene* scene() const { return scene_.get(); }
@@ -84,6 +94,7 @@ class MainWindow : public QMainWindow {
   void on_loaded(std::shared_ptr<const Take> take, const QString& path);
   void show_take(std::shared_ptr<const Take> take, const QString& title);
   void open_project(const QString& path);
+  void closeEvent(QCloseEvent* event) override;
   void show_sensors(const Take& take, const TakeEntry* entry);
   void report_load_error(const QString& title, const QString& message);
   void fill_browser();
@@ -92,7 +103,7 @@ class MainWindow : public QMainWindow {
   void on_tick();
   void update_frame_label();
   void choose_file();
-  void on_graph_changed();
+  void on_graph_changed(GraphChange what);
   void select_global_frame(int frame);
   void graph_edit_failed(const QString& message);
   void fill_playback_takes();
@@ -109,6 +120,7 @@ class MainWindow : public QMainWindow {
   QElapsedTimer clock_;
   int play_start_frame_ = 0;
   bool error_dialogs_ = true;
+  UnsavedPrompt unsaved_prompt_;
   Document* doc_ = nullptr;
   QTreeWidget* browser_ = nullptr;
   SignalPlot* plot_ = nullptr;
@@ -116,7 +128,6 @@ class MainWindow : public QMainWindow {
   QDockWidget* graph_dock_ = nullptr;
   DistanceView* distance_view_ = nullptr;
   BuildDialog* build_dialog_ = nullptr;
-  const void* shown_scan_ = nullptr;
   int current_take_ = -1, current_sensor_ = -1;
   PlaybackPanel* playback_panel_ = nullptr;
   EvaluationView* evaluation_view_ = nullptr;

@@ -705,7 +705,8 @@ BuildResult build_motion_graph(const Database& db, const GraphParams& params, co
     if (progress && !progress(stage, f)) throw Cancelled();
   };
   report("distance", 0);
-  const DistanceEngine engine(db, params.window);
+  out.engine = std::make_shared<const DistanceEngine>(db, params.window);
+  const DistanceEngine& engine = *out.engine;
   ScanParams sp;
   sp.trivial_gap = std::max(0, static_cast<int>(std::lround(params.trivial_gap_s * db.rate_hz)));
   out.scan = scan_distances(engine, sp, [&](std::size_t done, std::size_t total) {

@@ -4,6 +4,7 @@
 // function so that the editor can re-run one (after a threshold change, a deletion, a new
 // default pose) and tests can check its invariants.
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -116,6 +117,9 @@ struct BuildResult {
   MotionGraph graph;
   BuildStats stats;
   DistanceScan scan;
+  /// The engine the build measured with (at params.window; it refers to the database, which
+  /// must outlive it): the editor keeps it for merges and the distance view.
+  std::shared_ptr<const DistanceEngine> engine;
 };
 
 /// The whole pipeline. `progress(stage, fraction)` may return false to cancel (throws

@@ -32,20 +32,23 @@ class SetSyncCommand : public QUndoCommand {
   SensorSync before_, after_;
 };
 
-// Graph changes keep both versions: undo and redo swap them whole, so an undone edit is the
-// graph as it was, byte for byte.
+// Graph changes keep both states: undo and redo swap them whole (the graph with the database,
+// engine and scan it belongs to), so an undone edit is the graph as it was, byte for byte, and
+// an undone rebuild brings back what the old graph was built from.
 class GraphCommand : public QUndoCommand {
  public:
-  GraphCommand(Document* doc, const QString& text, std::shared_ptr<const MotionGraph> before, std::shared_ptr<const MotionGraph> after)
-      : doc_(doc), before_(std::move(before)), after_(std::move(after)) {
+  GraphCommand(Document* doc, const QString& text, std::shared_ptr<BuiltGraph> before, std::shared_ptr<BuiltGraph> after,
+               GraphChange what)
+      : doc_(doc), before_(std::move(before)), after_(std::move(after)), what_(what) {
     setText(text);
   }
-  void redo() override { doc_->apply_graph(after_); }
-  void undo() override { doc_->apply_graph(before_); }
+  void redo() override { doc_->apply_state(after_, what_); }
+  void undo() override { doc_->apply_state(before_, what_); }
 
  private:
   Document* doc_;
-  std::shared_ptr<const MotionGraph> before_, after_;
+  std::shared_ptr<BuiltGraph> before_, after_;
+  GraphChange what_;
 };
 
 }  // namespace
@@ -55,12 +58,16 @@ Document::Document(QObject* parent) : QObject(parent) {}
 void Document::prepare_database(const GraphParams& params) {
   delete prepare_;  // a preparation for an earlier project is cancelled and waited for
   prepare_ = new BuildGraphJob(this);
-  connect(prepare_, &BuildGraphJob::finished, this, [this](std::shared_ptr<BuiltGraph> b) {
-    built_.database = b->database;
-    built_.engine = b->engine;
-    built_.scan = b->scan;
+  const std::weak_ptr<BuiltGraph> loaded = state_;
+  connect(prepare_, &BuildGraphJob::finished, this, [this, loaded](std::shared_ptr<const BuiltGraph> b) {
+    const auto s = loaded.lock();
+    if (!s) return;  // the project was closed, or the state undone away for good
+    s->database = b->database;
+    s->engine = b->engine;
+    s->scan = b->scan;
+    if (s != state_) return;  // a rebuild came first: an undo back to the loaded graph will find them
     emit database_ready();
-    emit graph_changed();  // the views pick up the distances
+    emit graph_changed(GraphChange::distances);  // the views pick up the distances
   });
   connect(prepare_, &BuildGraphJob::failed, this, &Document::graph_error);
   prepare_->start(project_, params, false);
@@ -78,29 +85,28 @@ bool Document::open(const QString& path, QString* error) {
   takes_.clear();
   virtual_.clear();
   undo_.clear();
-  graph_.reset();
-  built_ = {};
+  state_ = std::make_shared<BuiltGraph>();
   QString graph_error_text;
   if (!project_.graph.empty()) {
     try {
-      graph_ = std::make_shared<const MotionGraph>(load_graph(project_.graph));
+      state_->graph = std::make_shared<const MotionGraph>(load_graph(project_.graph));
       // Edits need the database the graph was built from: prepared in the background.
-      prepare_database(graph_->params);
+      prepare_database(state_->graph->params);
     } catch (const std::exception& e) {
       graph_error_text = QString::fromUtf8(e.what());
     }
   }
   emit project_opened();
-  emit graph_changed();
+  emit graph_changed(GraphChange::all);
   if (!graph_error_text.isEmpty()) emit graph_error(graph_error_text);
   return true;
 }
 
 bool Document::save(QString* error) {
   try {
-    if (graph_) {
+    if (state_->graph) {
       const auto path = graph_path();
-      save_graph(*graph_, path);
+      save_graph(*state_->graph, path);
       project_.graph = std::filesystem::absolute(path);
     }
     save_project(project_, project_.path);
@@ -149,36 +155,39 @@ std::filesystem::path Document::graph_path() const {
   return p.replace_extension(".mggraph");
 }
 
-std::string Document::serialised_graph() const { return graph_ ? graph_to_json(*graph_) : std::string(); }
+std::string Document::serialised_graph() const { return state_->graph ? graph_to_json(*state_->graph) : std::string(); }
 
-void Document::apply_graph(std::shared_ptr<const MotionGraph> graph) {
-  graph_ = std::move(graph);
-  emit graph_changed();
+void Document::apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what) {
+  const bool had_database = state_->database != nullptr;
+  state_ = std::move(state);
+  emit graph_changed(what);
+  if (!had_database && state_->database) emit database_ready();
 }
 
-void Document::take_build(const std::shared_ptr<BuiltGraph>& built) {
+void Document::take_build(const std::shared_ptr<const BuiltGraph>& built) {
   if (!built || !built->graph) return;
-  built_ = *built;
-  undo_.push(new GraphCommand(this, tr("Build motion graph"), graph_, built->graph));
+  undo_.push(new GraphCommand(this, tr("Build motion graph"), state_, std::make_shared<BuiltGraph>(*built), GraphChange::all));
 }
 
 bool Document::edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error) {
-  if (!graph_) {
+  if (!state_->graph) {
     if (error) *error = tr("There is no motion graph yet: build one first.");
     return false;
   }
-  if (!built_.database || !built_.engine) {
+  if (!state_->database || !state_->engine) {
     if (error) *error = tr("The takes of the graph are still loading; try again in a moment.");
     return false;
   }
-  auto next = std::make_shared<MotionGraph>(*graph_);
+  auto next = std::make_shared<MotionGraph>(*state_->graph);
   try {
     change(*next);
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }
-  undo_.push(new GraphCommand(this, text, graph_, next));
+  auto after = std::make_shared<BuiltGraph>(*state_);  // the same database, engine and scan
+  after->graph = std::move(next);
+  undo_.push(new GraphCommand(this, text, state_, std::move(after), GraphChange::graph));
   return true;
 }
 
@@ -187,13 +196,13 @@ bool Document::delete_transition(int edge, QString* error) {
 }
 
 bool Document::merge_nodes(const std::vector<int>& nodes, QString* error) {
-  return edit(tr("Merge nodes"), [&](MotionGraph& g) { mg::merge_nodes(g, *built_.engine, nodes); }, error);
+  return edit(tr("Merge nodes"), [&](MotionGraph& g) { mg::merge_nodes(g, *state_->engine, nodes); }, error);
 }
 
 bool Document::set_default_poses(const std::vector<int>& poses, QString* error) {
   return edit(tr("Set default poses"), [&](MotionGraph& g) {
-    const PoseDistance pose(*built_.database);
-    rebuild_default_rings(g, *built_.database, pose, poses);
+    const PoseDistance pose(*state_->database);
+    rebuild_default_rings(g, *state_->database, pose, poses);
   }, error);
 }
 

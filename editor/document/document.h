@@ -15,6 +15,14 @@
 
 namespace mg::editor {
 
+/// What changed when graph_changed is emitted.
+enum class GraphChange : unsigned {
+  graph = 1,      ///< the graph (an edit, an undo or redo of one)
+  distances = 2,  ///< the database, distance engine and scan (a build, a loaded graph's preparation)
+  all = 3,
+};
+inline bool has(GraphChange set, GraphChange bit) { return (static_cast<unsigned>(set) & static_cast<unsigned>(bit)) != 0; }
+
 class Document : public QObject {
   Q_OBJECT
  public:
@@ -43,15 +51,17 @@ class Document : public QObject {
 
   // ---- the motion graph ----
   /// The graph, or null before one is built or loaded.
-  std::shared_ptr<const MotionGraph> graph() const { return graph_; }
+  std::shared_ptr<const MotionGraph> graph() const { return state_->graph; }
   /// The graph as it would be saved ("" without one).
   std::string serialised_graph() const;
-  /// The database, distance engine and scan of the last build (or of the database prepared
-  /// for a loaded graph); null fields until then.
-  const BuiltGraph& built() const { return built_; }
-  /// Takes a finished build: its database and scan are kept, its graph replaces the current one
-  /// through an undoable command.
-  void take_build(const std::shared_ptr<BuiltGraph>& built);
+  /// The graph with the database, distance engine and scan it was built from (of a loaded
+  /// graph: prepared in the background, null fields until then). A build and everything derived
+  /// from it is one undo state: undoing a rebuild brings back the old graph with its own
+  /// database and engine, so an edit after it uses them.
+  const BuiltGraph& built() const { return *state_; }
+  /// Takes a finished build: it replaces the current graph and what it was built from through
+  /// an undoable command.
+  void take_build(const std::shared_ptr<const BuiltGraph>& built);
   /// Undoable graph edits; false with a message when the edit does not apply (nothing changes).
   bool delete_transition(int edge, QString* error);
   bool merge_nodes(const std::vector<int>& nodes, QString* error);
@@ -62,12 +72,12 @@ class Document : public QObject {
 
   /// Used by commands only.
   void apply_sync(int take, int sensor, const SensorSync& sync);
-  void apply_graph(std::shared_ptr<const MotionGraph> graph);
+  void apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what);
 
  signals:
   void project_opened();
   void sync_changed(int take, int sensor);
-  void graph_changed();
+  void graph_changed(mg::editor::GraphChange what);
   /// The database of a loaded graph is ready: graph edits are possible.
   void database_ready();
   void graph_error(const QString& message);
@@ -78,8 +88,10 @@ class Document : public QObject {
   QUndoStack undo_;
   std::map<int, std::shared_ptr<const Take>> takes_;
   std::map<std::pair<int, int>, std::shared_ptr<const SensorStream>> virtual_;
-  std::shared_ptr<const MotionGraph> graph_;
-  BuiltGraph built_;
+  /// The current graph state. Undo commands hold the states before and after them; a loaded
+  /// graph's state is filled in place when its database is ready, so every command holding it
+  /// sees the database.
+  std::shared_ptr<BuiltGraph> state_ = std::make_shared<BuiltGraph>();
   BuildGraphJob* prepare_ = nullptr;  ///< builds the database for a graph loaded from a file
   bool edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error);
   void prepare_database(const GraphParams& params);

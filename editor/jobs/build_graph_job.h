@@ -1,59 +1,45 @@
 #pragma once
-// Builds the database and the motion graph of a project on a worker thread. Progress arrives
-// on the GUI thread as signals; cancel() stops the work at the next check (a tile of the
-// distance stage, a take of the import) and nothing of it is kept.
-#include <QFuture>
+// Builds the database and the motion graph of a project on a worker thread (a BackgroundJob).
+// Progress arrives on the GUI thread as signals; cancel() stops the work at the next check (a
+// tile of the distance stage, a take of the import) and nothing of it is kept.
 #include <QObject>
 #include <QString>
-#include <atomic>
 #include <memory>
 
 #include "core/database/database.h"
 #include "core/graph/graph_build.h"
+#include "editor/jobs/background.h"
 
 namespace mg::editor {
 
 /// What a build leaves: the graph and what the views need to inspect it.
 struct BuiltGraph {
   std::shared_ptr<const Database> database;
-  std::shared_ptr<const DistanceEngine> engine;  ///< at the graph's window
+  std::shared_ptr<const DistanceEngine> engine;  ///< at the graph's window, the one the build used
   std::shared_ptr<const DistanceScan> scan;
   std::shared_ptr<const MotionGraph> graph;      ///< null when only the database was asked for
   BuildStats stats;
 };
 
-class BuildGraphJob : public QObject {
+class BuildGraphJob : public BackgroundJob {
   Q_OBJECT
  public:
-  explicit BuildGraphJob(QObject* parent = nullptr);
-  /// Cancels a running build and waits for it (at most one tile of work).
-  ~BuildGraphJob() override;
+  using BackgroundJob::BackgroundJob;
 
   /// Starts a build of `project` with `params` (both copied). `graph_too` false: the database, its
   /// distance engine and the distance scan only (for a graph loaded from a file: to edit it and to
   /// show its distance matrix). Ignored while running.
   void start(const Project& project, const GraphParams& params, bool graph_too = true);
-  void cancel();
-  bool running() const { return running_; }
 
  signals:
   void progress(const QString& stage, double fraction);
-  void finished(std::shared_ptr<mg::editor::BuiltGraph> result);
+  void finished(std::shared_ptr<const mg::editor::BuiltGraph> result);
   void failed(const QString& message);
   void cancelled();
 
  private:
-  struct Outcome {
-    std::shared_ptr<BuiltGraph> built;
-    QString error;
-    bool cancelled = false;
-  };
-  Outcome run(const Project& project, const GraphParams& params, bool graph_too);
+  std::shared_ptr<const BuiltGraph> run(const Project& project, const GraphParams& params, bool graph_too);
   void report(const QString& stage, double fraction);
-
-  std::atomic<bool> cancel_{false};
-  bool running_ = false;
-  QFuture<Outcome> future_;
 };
 
 }  // namespace mg::editor

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -104,26 +105,46 @@ std::string cut_c3d(const std::string& bytes, int frames) {
   const std::size_t params = (static_cast<std::size_t>(static_cast<unsigned char>(b[0])) - 1) * 512;
   const int first = u16(b, 6);
   put16(b, 8, first + frames - 1);
-  // Walk the parameter records: the POINT group's id, then its FRAMES parameter.
-  int point_group = 0;
+  // Walk the parameter records: group ids by name, then each parameter's place.
+  struct Record {
+    std::size_t at;
+    int group;
+    std::string name;
+  };
+  std::map<std::string, int> groups;
+  std::vector<Record> records;
   std::size_t at = params + 4;
-  std::vector<std::pair<std::size_t, int>> records;  // offset, group id
   while (at + 2 < b.size()) {
     const int len = std::abs(static_cast<signed char>(b[at]));
     const int gid = static_cast<signed char>(b[at + 1]);
     if (len == 0) break;
-    const std::string name = b.substr(at + 2, static_cast<std::size_t>(len));
-    if (gid < 0 && mg::text::iequals(name, "POINT")) point_group = -gid;
-    records.emplace_back(at, gid);
+    const std::string name = mg::text::to_lower(b.substr(at + 2, static_cast<std::size_t>(len)));
+    if (gid < 0) groups[name] = -gid;
+    else records.push_back({at, gid, name});
     const int next = static_cast<std::int16_t>(u16(b, at + 2 + static_cast<std::size_t>(len)));
     if (next <= 0) break;
     at += 2 + static_cast<std::size_t>(len) + static_cast<std::size_t>(next);
   }
-  for (const auto& [off, gid] : records) {
-    const int len = std::abs(static_cast<signed char>(b[off]));
-    if (gid != point_group || !mg::text::iequals(b.substr(off + 2, static_cast<std::size_t>(len)), "FRAMES")) continue;
-    const std::size_t type_at = off + 2 + static_cast<std::size_t>(len) + 2;
-    if (static_cast<signed char>(b[type_at]) == 2 && b[type_at + 1] == 0) put16(b, type_at + 2, frames);
+  // The data of an int16 parameter (type 2): where its first value is, or npos.
+  auto data_of = [&](const std::string& group, const std::string& name) -> std::size_t {
+    const auto g = groups.find(group);
+    if (g == groups.end()) return std::string::npos;
+    for (const auto& r : records)
+      if (r.group == g->second && r.name == name) {
+        const std::size_t type_at = r.at + 2 + r.name.size() + 2;
+        if (static_cast<signed char>(b[type_at]) != 2) return std::string::npos;
+        return type_at + 2 + static_cast<std::size_t>(static_cast<unsigned char>(b[type_at + 1]));
+      }
+    return std::string::npos;
+  };
+  if (const auto f = data_of("point", "frames"); f != std::string::npos) put16(b, f, frames);
+  // Files of more than 65535 frames give the range as two words (low, high) in TRIAL.
+  const auto start = data_of("trial", "actual_start_field"), stop = data_of("trial", "actual_end_field");
+  if (start != std::string::npos && stop != std::string::npos) {
+    const long first_field = u16(b, start) | (static_cast<long>(u16(b, start + 2)) << 16);
+    const long last_field = first_field + frames - 1;
+    put16(b, stop, static_cast<int>(last_field & 0xFFFF));
+    put16(b, stop + 2, static_cast<int>(last_field >> 16));
   }
   const std::size_t data = (static_cast<std::size_t>(u16(b, 16)) - 1) * 512;
   const int analog_per_frame =
