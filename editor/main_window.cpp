@@ -24,6 +24,7 @@
 #include <QUndoStack>
 
 #include "core/graph/graph_build.h"
+#include "editor/controllers/evaluation_controller.h"
 #include "editor/document/document.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/distance_view.h"
@@ -108,7 +109,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   distance_dock->raise();
   playback_job_ = new PlaybackJob(this);
   connect(playback_panel_, &PlaybackPanel::play_requested, this,
-          [this](int take, const SearchSettings& settings) { start_playback(take, settings); });
+          [this](int take, const SearchSettings& settings) {
+            doc_->set_search_settings(settings);  // what is played with is what the project stores
+            start_playback(take, settings);
+          });
+  auto show_search = [this]() { playback_panel_->set_settings(doc_->project().search); };
+  connect(doc_, &Document::project_opened, this, show_search);
+  connect(doc_, &Document::settings_changed, this, show_search);
   connect(playback_panel_, &PlaybackPanel::cancel_requested, playback_job_, &PlaybackJob::cancel);
   connect(playback_job_, &PlaybackJob::progress, this, [this](double f) { playback_panel_->set_busy(true, f); });
   connect(playback_job_, &PlaybackJob::failed, this, [this](const QString& m) {
@@ -132,35 +139,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     show_take(take, tr("Playback through the graph"));
     set_playing(true);
   });
-  // The evaluation report, beside them.
-  evaluation_view_ = new EvaluationView(this);
-  auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_view_), Qt::RightDockWidgetArea, playback_dock);
+  // The evaluation report, beside them (its controller owns the view and the job).
+  evaluation_ = new EvaluationController(doc_, this);
+  auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_->view()), Qt::RightDockWidgetArea, playback_dock);
   distance_dock->raise();
-  evaluation_job_ = new EvaluationJob(this);
-  connect(evaluation_view_, &EvaluationView::run_requested, this, [this]() {
-    if (evaluation_job_->running()) return;
-    EvaluationRequest r;
-    r.train = evaluation_view_->train_filter();
-    r.test = evaluation_view_->test_filter();
-    r.options = evaluation_view_->options();
-    QString error;
-    if (!evaluation_view_->search_settings(&r.options.settings, &error)) {
-      evaluation_view_->show_error(error);
-      return;
-    }
-    evaluation_view_->set_busy(true, tr("import"), 0);
-    evaluation_job_->start(doc_->project(), r);
-  });
-  connect(evaluation_view_, &EvaluationView::cancel_requested, evaluation_job_, &EvaluationJob::cancel);
-  connect(evaluation_job_, &EvaluationJob::progress, this, [this](const QString& stage, double f) { evaluation_view_->set_busy(true, stage, f); });
-  connect(evaluation_job_, &EvaluationJob::failed, this, [this](const QString& m) {
-    evaluation_view_->set_busy(false);
-    evaluation_view_->show_error(m);
-  });
-  connect(evaluation_job_, &EvaluationJob::finished, this, [this](std::shared_ptr<const EvalResult> r) {
-    evaluation_view_->set_busy(false);
-    evaluation_view_->show_result(std::move(r));
-  });
   // The graph views belong to projects: hidden until one is open.
   graph_dock->hide();
   distance_dock->hide();
@@ -172,11 +154,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     playback_dock->show();
     evaluation_dock->show();
     fill_playback_takes();
-    QStringList labels;
-    for (const auto& t : doc_->project().takes)
-      for (const auto& l : t.labels)
-        if (!labels.contains(QString::fromStdString(l.name))) labels << QString::fromStdString(l.name);
-    evaluation_view_->set_labels(labels);
   });
   connect(doc_, &Document::graph_changed, this, &MainWindow::on_graph_changed);
   connect(doc_, &Document::graph_error, this, [this](const QString& m) { report_load_error(tr("Motion graph"), m); });
@@ -284,6 +261,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() = default;
+
+EvaluationView* MainWindow::evaluation_view() const { return evaluation_->view(); }
+EvaluationJob* MainWindow::evaluation_job() const { return evaluation_->job(); }
 
 void MainWindow::choose_file() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Open take"), {},

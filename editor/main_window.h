@@ -22,6 +22,7 @@ class QTreeWidgetItem;
 namespace mg::editor {
 
 class BuildDialog;
+class EvaluationController;
 class DistanceView;
 class Document;
 class GraphView;
@@ -68,8 +69,8 @@ class MainWindow : public QMainWindow {
   GraphView* graph_view() const { return graph_view_; }
   DistanceView* distance_view() const { return distance_view_; }
   PlaybackPanel* playback_panel() const { return playback_panel_; }
-  EvaluationView* evaluation_view() const { return evaluation_view_; }
-  EvaluationJob* evaluation_job() const { return evaluation_job_; }
+  EvaluationView* evaluation_view() const;
+  EvaluationJob* evaluation_job() const;
   /// Plays project take `take`'s sensors through the graph with the search the settings name (in
   /// the background; the synthesized motion then plays in the viewport). False with a status message when there is
   /// no graph with its database yet or a playback is running.
@@ -130,8 +131,7 @@ class MainWindow : public QMainWindow {
   BuildDialog* build_dialog_ = nullptr;
   int current_take_ = -1, current_sensor_ = -1;
   PlaybackPanel* playback_panel_ = nullptr;
-  EvaluationView* evaluation_view_ = nullptr;
-  EvaluationJob* evaluation_job_ = nullptr;
+  EvaluationController* evaluation_ = nullptr;
   PlaybackJob* playback_job_ = nullptr;
   std::shared_ptr<const Playback> playback_;
   std::shared_ptr<const Take> playback_take_;  ///< the synthesized motion, as shown

@@ -1,11 +1,13 @@
 #include "core/database/project.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/text.h"
 #include "core/database/manifest.h"
 
 namespace mg {
@@ -102,6 +104,78 @@ Project project_from_manifest(const std::filesystem::path& manifest) {
   return p;
 }
 
+namespace {
+
+// The search settings as JSON: the mode, each mode's values that differ from its defaults (as
+// numbers, booleans and arrays of numbers) and the fillers. Read back through the settings'
+// parser, so a value out of range is refused with its key and range.
+json search_to_json(const SearchSettings& s) {
+  json out;
+  out["mode"] = std::string(search_mode_name(s.mode));
+  for (const SearchMode mode : {SearchMode::paper, SearchMode::match}) {
+    SearchSettings one = s;
+    one.mode = mode;
+    const auto info = search_setting_info(mode);
+    json values = json::object();
+    for (const auto& kv : search_settings_text(one)) {
+      const auto eq = kv.find('=');
+      const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+      const auto i = std::find_if(info.begin(), info.end(), [&](const SettingInfo& x) { return x.key == key; });
+      switch (i->kind) {
+        case SettingInfo::Kind::flag: values[key] = value == "true"; break;
+        case SettingInfo::Kind::whole: values[key] = text::to_int(value).value_or(0); break;
+        case SettingInfo::Kind::real: values[key] = text::to_double(value).value_or(0); break;
+        case SettingInfo::Kind::reals: {
+          json items = json::array();
+          for (const auto& x : text::split_list(value)) items.push_back(text::to_double(x).value_or(0));
+          values[key] = items;
+          break;
+        }
+      }
+    }
+    out[std::string(search_mode_name(mode))] = values;
+  }
+  out["fillers"] = s.match.fillers;
+  return out;
+}
+
+std::string value_text(const std::string& where, const json& v) {
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return fmt::format("{}", v.get<std::int64_t>());
+  if (v.is_number()) return fmt::format("{}", v.get<double>());
+  if (v.is_array()) {
+    std::string out;
+    for (const json& x : v) {
+      if (!x.is_number()) throw std::invalid_argument(where + " must hold numbers");
+      out += (out.empty() ? "" : ",") + fmt::format("{}", x.get<double>());
+    }
+    return out;
+  }
+  throw std::invalid_argument(where + " must be a number, true or false, or a list of numbers");
+}
+
+SearchSettings search_from_json(const json& j) {
+  SearchSettings s;
+  if (!j.is_object()) throw std::invalid_argument("search must be an object");
+  for (const SearchMode mode : {SearchMode::paper, SearchMode::match}) {
+    const std::string name(search_mode_name(mode));
+    std::vector<std::string> kv;
+    const json values = j.value(name, json::object());
+    if (!values.is_object()) throw std::invalid_argument("search." + name + " must be an object");
+    for (const auto& [key, v] : values.items()) kv.push_back(key + "=" + value_text("search." + name + "." + key, v));
+    try {
+      s = parse_search_settings(mode, kv, s);
+    } catch (const InvalidArgument& e) {
+      throw std::invalid_argument("search." + name + ": " + e.what());
+    }
+  }
+  s.match.fillers = j.value("fillers", std::vector<std::string>{});
+  s.mode = search_mode_from_name(j.value("mode", std::string(search_mode_name(kDefaultSearchMode))));
+  return s;
+}
+
+}  // namespace
+
 std::string project_to_json(const Project& p, const std::filesystem::path& base) {
   json j;
   j["format_version"] = kProjectFormatVersion;
@@ -111,6 +185,10 @@ std::string project_to_json(const Project& p, const std::filesystem::path& base)
                    {"point_weights", p.database.point_weights},
                    {"fill_missing_sensors", p.database.fill_missing_sensors}};
   j["graph"] = relative_to(p.graph, base);
+  j["search"] = search_to_json(p.search);
+  const EvaluationSetup& ev = p.evaluation;
+  j["evaluation"] = {{"train", ev.train},     {"test", ev.test},     {"actions", ev.actions},
+                     {"unknown", ev.unknown}, {"filler_train", ev.filler_train}, {"seed", ev.seed}, {"rest_s", ev.rest_s}};
   json takes = json::array();
   for (const TakeEntry& t : p.takes) {
     json e;
@@ -172,6 +250,18 @@ Project project_from_json(const std::string& text, const std::string& file, cons
     p.database.point_weights = d.value("point_weights", std::vector<double>{});
     p.database.fill_missing_sensors = d.value("fill_missing_sensors", true);
     p.graph = resolve(j.value("graph", std::string()), base);
+    if (j.contains("search")) p.search = search_from_json(j.at("search"));
+    if (j.contains("evaluation")) {
+      const json& ev = j.at("evaluation");
+      p.evaluation.train = ev.value("train", std::string());
+      p.evaluation.test = ev.value("test", std::string());
+      p.evaluation.actions = ev.value("actions", std::vector<std::string>{});
+      p.evaluation.unknown = ev.value("unknown", std::vector<std::string>{});
+      p.evaluation.filler_train = ev.value("filler_train", std::string());
+      p.evaluation.seed = ev.value("seed", std::uint64_t{1});
+      p.evaluation.rest_s = ev.value("rest_s", 3.0);
+      if (!(p.evaluation.rest_s >= 0.5 && p.evaluation.rest_s <= 60)) throw std::invalid_argument("evaluation rest_s must lie in [0.5, 60]");
+    }
     for (const json& e : j.at("takes")) {
       TakeEntry t;
       t.name = e.at("name").get<std::string>();

@@ -2,6 +2,7 @@
 // The project: which takes make up the database and every decision the user made about them
 // (sensor sites, synchronisation, labels, parameters). Stored as versioned JSON (.mgproj) with
 // paths relative to the project file, saved atomically.
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "core/database/import.h"
 #include "core/database/manifest.h"
 #include "core/database/take.h"
+#include "core/runtime/search_settings.h"
 
 namespace mg {
 
@@ -55,11 +57,24 @@ struct DatabaseParams {
   bool fill_missing_sensors = true;  ///< use the virtual signal where a take has no sensor
 };
 
+/// How the project's recognition is evaluated (the editor's Evaluation dock, as mgtool eval
+/// takes it): which takes train and test, and which actions count.
+struct EvaluationSetup {
+  std::string train, test;                  ///< row filters over the takes' columns ("subject=1;trial=1,2")
+  std::vector<std::string> actions, unknown;
+  std::string filler_train;                 ///< row filter of the fillers' takes ("": the train takes)
+  std::uint64_t seed = 1;                   ///< order of the test takes and of the rest pieces
+  double rest_s = 3.0;                      ///< seconds of rest before each test take
+  bool operator==(const EvaluationSetup&) const = default;
+};
+
 struct Project {
   std::filesystem::path path;  ///< where it was loaded from or saved to
   std::vector<TakeEntry> takes;
   DatabaseParams database;
   std::filesystem::path graph;  ///< the motion graph file, if built
+  SearchSettings search;        ///< the search mode and its settings (playback, evaluation, live)
+  EvaluationSetup evaluation;
 
   const TakeEntry* find(const std::string& take) const;
   TakeEntry* find(const std::string& take);

@@ -291,12 +291,10 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     e.labels.erase(std::remove_if(e.labels.begin(), e.labels.end(), [](const Label& l) { return l.end <= l.begin; }), e.labels.end());
   }
   report("database", 0);
-  DatabaseParams dp;
-  dp.rate_hz = options.rate_hz;
-  p.db = build_database(takes, project.takes, dp);
+  p.db = build_database(takes, project.takes, options.database);
 
   report("graph", 0);
-  GraphParams gp;
+  GraphParams gp = options.graph;
   std::vector<int> heads;
   for (std::size_t i = 0; i < takes.size(); ++i) {
     if (fillers.count(train_rows[i]->row.action)) continue;  // the avatar rests in a pose of the actions' takes
@@ -349,6 +347,23 @@ Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter
     rows.push_back(std::move(r));
   }
   return prepare_rows(rows, manifest.string(), train, test, options, progress);
+}
+
+EvalOptions evaluation_options(const Project& project, const MotionGraph* graph) {
+  EvalOptions o;
+  const EvaluationSetup& e = project.evaluation;
+  o.actions = e.actions;
+  o.unknown = e.unknown;
+  o.settings = project.search;
+  o.filler_train = e.filler_train;
+  o.seed = e.seed;
+  o.rest_s = e.rest_s;
+  o.database = project.database;
+  if (graph) {
+    o.graph = graph->params;
+    o.graph.default_poses.clear();  // the protocol picks its own from the train takes
+  }
+  return o;
 }
 
 Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,

@@ -48,7 +48,11 @@ struct EvalOptions {
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   double grace_s = 1.0;
-  double rate_hz = 60;
+  /// The database and graph the protocol builds from the train takes (a project's own, in the
+  /// editor; mgtool eval's defaults otherwise). The graph's default pose is always the protocol's
+  /// (the still start of a train take), whatever graph.default_poses says.
+  DatabaseParams database;
+  GraphParams graph;
   StillParams still;
 };
 
@@ -114,6 +118,10 @@ struct Protocol {
 /// to cancel (throws Cancelled).
 Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
                           const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress = {});
+/// The protocol's options as a project stores them: its evaluation setup and search settings,
+/// its database parameters, and the graph parameters of `graph` (the project's graph; null:
+/// the defaults).
+EvalOptions evaluation_options(const Project& project, const MotionGraph* graph);
 /// The same on a project's takes: a take's columns are its metadata (the manifest's extra
 /// columns), `take` (its name) and `action` (its first label).
 Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,

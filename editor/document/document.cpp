@@ -32,6 +32,24 @@ class SetSyncCommand : public QUndoCommand {
   SensorSync before_, after_;
 };
 
+// The project's search settings and evaluation setup, before and after.
+class SetSettingsCommand : public QUndoCommand {
+ public:
+  SetSettingsCommand(Document* doc, const QString& text, SearchSettings search_before, EvaluationSetup eval_before,
+                     SearchSettings search_after, EvaluationSetup eval_after)
+      : doc_(doc), search_before_(std::move(search_before)), search_after_(std::move(search_after)),
+        eval_before_(std::move(eval_before)), eval_after_(std::move(eval_after)) {
+    setText(text);
+  }
+  void redo() override { doc_->apply_settings(search_after_, eval_after_); }
+  void undo() override { doc_->apply_settings(search_before_, eval_before_); }
+
+ private:
+  Document* doc_;
+  SearchSettings search_before_, search_after_;
+  EvaluationSetup eval_before_, eval_after_;
+};
+
 // Graph changes keep both states: undo and redo swap them whole (the graph with the database,
 // engine and scan it belongs to), so an undone edit is the graph as it was, byte for byte, and
 // an undone rebuild brings back what the old graph was built from.
@@ -147,6 +165,23 @@ void Document::set_sync_offset(int take_index, int sensor, double offset_s) {
 void Document::apply_sync(int take_index, int sensor, const SensorSync& sync) {
   project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).sync = sync;
   emit sync_changed(take_index, sensor);
+}
+
+void Document::set_search_settings(const SearchSettings& settings) {
+  if (settings == project_.search) return;
+  undo_.push(new SetSettingsCommand(this, tr("Change search settings"), project_.search, project_.evaluation, settings,
+                                    project_.evaluation));
+}
+
+void Document::set_evaluation(const EvaluationSetup& setup) {
+  if (setup == project_.evaluation) return;
+  undo_.push(new SetSettingsCommand(this, tr("Change evaluation setup"), project_.search, project_.evaluation, project_.search, setup));
+}
+
+void Document::apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation) {
+  project_.search = search;
+  project_.evaluation = evaluation;
+  emit settings_changed();
 }
 
 std::filesystem::path Document::graph_path() const {

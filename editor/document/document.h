@@ -46,6 +46,11 @@ class Document : public QObject {
   /// changes of the same sensor (a drag) merge into one undo step.
   void set_sync_offset(int take, int sensor, double offset_s);
 
+  /// Undoable changes of the search settings and the evaluation setup stored in the project
+  /// (nothing is pushed when they are what the project holds). Emit settings_changed.
+  void set_search_settings(const SearchSettings& settings);
+  void set_evaluation(const EvaluationSetup& setup);
+
   /// The project as it would be saved: what undo tests compare.
   std::string serialised() const;
 
@@ -72,11 +77,14 @@ class Document : public QObject {
 
   /// Used by commands only.
   void apply_sync(int take, int sensor, const SensorSync& sync);
+  void apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation);
   void apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what);
 
  signals:
   void project_opened();
   void sync_changed(int take, int sensor);
+  /// The project's search settings or evaluation setup changed (an edit, undo or redo).
+  void settings_changed();
   void graph_changed(mg::editor::GraphChange what);
   /// The database of a loaded graph is ready: graph edits are possible.
   void database_ready();

@@ -102,21 +102,43 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   });
 }
 
-void EvaluationView::set_labels(const QStringList& labels) { actions_->setText(labels.join(QStringLiteral(","))); }
+namespace {
+QString joined(const std::vector<std::string>& items) {
+  QStringList l;
+  for (const auto& s : items) l << QString::fromStdString(s);
+  return l.join(QStringLiteral(","));
+}
+}  // namespace
+
+void EvaluationView::set_setup(const EvaluationSetup& setup, const SearchSettings& search) {
+  train_->setText(QString::fromStdString(setup.train));
+  test_->setText(QString::fromStdString(setup.test));
+  actions_->setText(joined(setup.actions));
+  unknown_->setText(joined(setup.unknown));
+  filler_train_->setText(QString::fromStdString(setup.filler_train));
+  fillers_->setText(joined(search.match.fillers));
+  settings_->set_settings(search);
+  seed_ = setup.seed;
+  rest_s_ = setup.rest_s;
+}
+
+EvaluationSetup EvaluationView::setup() const {
+  EvaluationSetup s;
+  s.train = train_filter();
+  s.test = test_filter();
+  s.actions = split_list(actions_->text());
+  s.unknown = split_list(unknown_->text());
+  s.filler_train = filler_train_->text().trimmed().toStdString();
+  s.seed = seed_;
+  s.rest_s = rest_s_;
+  return s;
+}
 
 std::string EvaluationView::train_filter() const { return train_->text().trimmed().toStdString(); }
 std::string EvaluationView::test_filter() const { return test_->text().trimmed().toStdString(); }
 
-EvalOptions EvaluationView::options() const {
-  EvalOptions o;
-  o.actions = split_list(actions_->text());
-  o.unknown = split_list(unknown_->text());
-  o.filler_train = filler_train_->text().trimmed().toStdString();
-  return o;
-}
-
-bool EvaluationView::search_settings(SearchSettings* out, QString* error) const {
-  if (!settings_->settings(out, error)) return false;
+bool EvaluationView::search_settings(SearchSettings* out, QString* error, const SearchSettings& base) const {
+  if (!settings_->settings(out, error, base)) return false;
   out->match.fillers = split_list(fillers_->text());
   if (!out->match.fillers.empty() && out->mode != SearchMode::match) {
     if (error) *error = tr("Filler actions: fillers are for the match search (choose it, or clear the fillers)");

@@ -23,8 +23,10 @@ class EvaluationView : public QWidget {
   Q_OBJECT
  public:
   explicit EvaluationView(QWidget* parent = nullptr);
-  /// Prefills the actions with the project's labels.
-  void set_labels(const QStringList& labels);
+  /// Shows a project's evaluation setup and search settings in the fields.
+  void set_setup(const EvaluationSetup& setup, const SearchSettings& search);
+  /// The setup as entered (filters trimmed, lists split at commas).
+  EvaluationSetup setup() const;
   void set_busy(bool busy, const QString& stage = {}, double fraction = 0);
   void show_result(std::shared_ptr<const EvalResult> result);
   void show_error(const QString& message);
@@ -33,9 +35,9 @@ class EvaluationView : public QWidget {
   /// The settings as entered (throws nothing; empty fields stay empty).
   std::string train_filter() const;
   std::string test_filter() const;
-  EvalOptions options() const;
-  /// The search settings as entered, checked for the chosen mode; false with a message.
-  bool search_settings(SearchSettings* out, QString* error) const;
+  /// The search settings as entered (over `base`, the project's), with the Filler actions,
+  /// checked for the chosen mode; false with a message.
+  bool search_settings(SearchSettings* out, QString* error, const SearchSettings& base = {}) const;
 
   QLineEdit* train_edit() const { return train_; }
   QLineEdit* test_edit() const { return test_; }
@@ -68,6 +70,8 @@ class EvaluationView : public QWidget {
   QWidget* report_;
   std::shared_ptr<const EvalResult> result_;
   bool busy_ = false;
+  std::uint64_t seed_ = 1;  ///< kept from the project (no field yet)
+  double rest_s_ = 3.0;
 };
 
 }  // namespace mg::editor

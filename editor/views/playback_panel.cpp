@@ -39,7 +39,7 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
     if (i < 0 || i >= static_cast<int>(indices_.size())) return;
     SearchSettings settings;
     QString error;
-    if (!settings_->settings(&settings, &error)) {
+    if (!settings_->settings(&settings, &error, base_)) {
       show_step(error);
       return;
     }
@@ -53,6 +53,11 @@ void PlaybackPanel::set_takes(const QStringList& names, const std::vector<int>& 
   takes_->addItems(names);
   indices_ = indices;
   set_ready(ready_);
+}
+
+void PlaybackPanel::set_settings(const SearchSettings& settings) {
+  base_ = settings;
+  settings_->set_settings(settings);
 }
 
 void PlaybackPanel::set_ready(bool ready) {

@@ -23,6 +23,9 @@ class PlaybackPanel : public QWidget {
   /// Takes that can be played: their names and project indices.
   void set_takes(const QStringList& names, const std::vector<int>& indices);
   void set_ready(bool ready);  ///< a graph and its database are there
+  /// Shows the project's search settings; what is typed is read over them (their fillers and
+  /// the other mode's parameters are kept).
+  void set_settings(const SearchSettings& settings);
   void set_busy(bool busy, double fraction = 0);
   /// What the frame on screen is in the walk.
   void show_step(const QString& text);
@@ -43,6 +46,7 @@ class PlaybackPanel : public QWidget {
   QProgressBar* bar_;
   QLabel* step_;
   std::vector<int> indices_;
+  SearchSettings base_;
   bool ready_ = false, busy_ = false;
 };
 

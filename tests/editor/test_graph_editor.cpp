@@ -452,6 +452,57 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
 namespace mg::editor {
 namespace {
 
+// What the Evaluation dock runs is stored in the project: Run records the setup and the search
+// settings as one undo step (undo puts the fields back), the evaluation uses the project's own
+// database rate, and the saved project reopens with the same fields.
+TEST(GraphEditor, EvaluationSettingsAreTheProjectsUndoableAndSaved) {
+  const auto dir = test::scratch_dir("ge_eval_store");
+  demo::DemoOptions o;
+  o.split_repetitions = true;
+  o.repetitions = 3;
+  Project project = project_from_manifest(demo::write_demo(dir, o));
+  project.database.rate_hz = 30;  // not the protocol's default 60
+  const QString path = QString::fromStdString((dir / "demo.mgproj").string());
+  save_project(project, dir / "demo.mgproj");
+  {
+    Window win(path);
+    Document* doc = win.w.document();
+    EvaluationView* view = win.w.evaluation_view();
+    view->actions_edit()->setText(QStringLiteral("curl_right,curl_left"));
+    view->unknown_edit()->setText(QStringLiteral("golf_swing"));
+    view->train_edit()->setText(QStringLiteral("repetition=1,2"));
+    view->test_edit()->setText(QStringLiteral("repetition=3"));
+    view->settings_edit()->setText(QStringLiteral("margin=0.7"));
+    QSignalSpy done(win.w.evaluation_job(), &EvaluationJob::finished);
+    QTest::mouseClick(view->run_button(), Qt::LeftButton);
+    ASSERT_TRUE(done.wait(120000)) << view->summary().toStdString();
+    EXPECT_EQ(view->result()->rate_hz, 30);  // the project's database, not a default one
+    EXPECT_EQ(doc->project().evaluation.train, "repetition=1,2");
+    EXPECT_EQ(doc->project().evaluation.actions, (std::vector<std::string>{"curl_right", "curl_left"}));
+    EXPECT_DOUBLE_EQ(doc->project().search.match.margin, 0.7);
+    EXPECT_EQ(doc->undo_stack()->count(), 1);
+    // Run again unchanged: nothing new to undo.
+    QTest::mouseClick(view->run_button(), Qt::LeftButton);
+    ASSERT_TRUE(done.wait(120000));
+    EXPECT_EQ(doc->undo_stack()->count(), 1);
+    doc->undo_stack()->undo();
+    EXPECT_TRUE(view->train_edit()->text().isEmpty());
+    EXPECT_TRUE(view->settings_edit()->text().isEmpty());
+    doc->undo_stack()->redo();
+    EXPECT_EQ(view->train_edit()->text(), QStringLiteral("repetition=1,2"));
+    EXPECT_EQ(view->settings_edit()->text(), QStringLiteral("margin=0.7"));
+    QString error;
+    ASSERT_TRUE(doc->save(&error)) << error.toStdString();
+  }
+  Window again(path);
+  EvaluationView* view = again.w.evaluation_view();
+  EXPECT_EQ(view->train_edit()->text(), QStringLiteral("repetition=1,2"));
+  EXPECT_EQ(view->test_edit()->text(), QStringLiteral("repetition=3"));
+  EXPECT_EQ(view->actions_edit()->text(), QStringLiteral("curl_right,curl_left"));
+  EXPECT_EQ(view->settings_edit()->text(), QStringLiteral("margin=0.7"));
+  EXPECT_EQ(again.w.playback_panel()->settings_edit()->text(), QStringLiteral("margin=0.7"));  // one setting for both docks
+}
+
 TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   // The demo performer with one take per repetition, as a project.
   const auto dir = test::scratch_dir("ge_eval");

@@ -73,10 +73,18 @@ class GermanNumericLocale {
     const char* now = std::setlocale(LC_NUMERIC, nullptr);
     previous_ = now ? now : "C";
     if (std::setlocale(LC_NUMERIC, "de_DE.UTF-8")) return;
-    const auto dir = std::filesystem::temp_directory_path() / ("mg_test_locale_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    const std::string cmd = "localedef -i de_DE -f UTF-8 '" + (dir / "de_DE.UTF-8").string() + "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0 && !std::filesystem::exists(dir / "de_DE.UTF-8" / "LC_NUMERIC")) return;
+    // Compiled once per machine (a second or so) into a folder the test processes share: made
+    // under a name of its own, then renamed into place, so that parallel tests never see half.
+    const auto dir = std::filesystem::temp_directory_path() / "mg_test_locale";
+    if (!std::filesystem::exists(dir / "de_DE.UTF-8" / "LC_NUMERIC")) {
+      const auto mine = std::filesystem::temp_directory_path() / ("mg_test_locale_" + std::to_string(::getpid()));
+      std::filesystem::create_directories(mine);
+      const std::string cmd = "localedef -i de_DE -f UTF-8 '" + (mine / "de_DE.UTF-8").string() + "' > /dev/null 2>&1";
+      (void)std::system(cmd.c_str());  // exit status 1 for warnings; what counts is the file
+      std::error_code ec;
+      if (std::filesystem::exists(mine / "de_DE.UTF-8" / "LC_NUMERIC")) std::filesystem::rename(mine, dir, ec);
+      std::filesystem::remove_all(mine, ec);
+    }
     ::setenv("LOCPATH", dir.c_str(), 1);
     std::setlocale(LC_NUMERIC, "de_DE.UTF-8");
   }

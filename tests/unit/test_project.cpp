@@ -40,6 +40,59 @@ TEST(Project, SavedProjectsReopenIdentically) {
   EXPECT_NE(text.find("\"format_version\": 1"), std::string::npos);
 }
 
+// The search settings and the evaluation setup are the project's: saved as typed JSON (numbers,
+// booleans, lists), reopened identically under any locale, and a stored value out of range is
+// refused with the file, the key and the range.
+TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
+  const auto dir = test::scratch_dir("project_settings");
+  Project p;
+  p.search = parse_search_settings(SearchMode::paper, {"csw=24"});
+  p.search = parse_search_settings(SearchMode::match, {"margin=0.7", "tempi=0.9,1.1", "interrupt=false", "hold=7"}, p.search);
+  p.search.match.fillers = {"wave", "clap"};
+  p.evaluation.train = "subject=1;trial=1,2";
+  p.evaluation.test = "subject=1;trial=3,4";
+  p.evaluation.actions = {"boxing", "throw"};
+  p.evaluation.unknown = {"jog"};
+  p.evaluation.filler_train = "subject=1";
+  p.evaluation.seed = 7;
+  p.evaluation.rest_s = 2.5;
+  save_project(p, dir / "p.mgproj");
+  const std::string text = read_file(dir / "p.mgproj");
+  EXPECT_NE(text.find("\"margin\": 0.7"), std::string::npos) << text;  // a number, not a text
+  EXPECT_NE(text.find("\"interrupt\": false"), std::string::npos) << text;
+  Project q;
+  {
+    test::GermanNumericLocale german;
+    ASSERT_TRUE(german.active());
+    q = load_project(dir / "p.mgproj");
+  }
+  EXPECT_TRUE(q.search == p.search);
+  EXPECT_EQ(q.search.mode, SearchMode::match);
+  EXPECT_EQ(q.search.paper.csw, 24);
+  EXPECT_DOUBLE_EQ(q.search.match.margin, 0.7);
+  EXPECT_EQ(q.search.match.fillers, p.search.match.fillers);
+  EXPECT_TRUE(q.evaluation == p.evaluation);
+  EXPECT_EQ(project_to_json(q, dir), project_to_json(p, dir));
+  // A project without the sections (written before them) has the defaults.
+  const Project old = project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": []})", "old.mgproj", dir);
+  EXPECT_TRUE(old.search == SearchSettings{});
+  EXPECT_TRUE(old.evaluation == EvaluationSetup{});
+  auto refusal = [&](const std::string& search) {
+    try {
+      project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": [], "search": )" + search + "}", "bad.mgproj", dir);
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(refusal(R"({"match": {"window_s": 100000}})").find("window_s must lie in (0, 5]"), std::string::npos)
+      << refusal(R"({"match": {"window_s": 100000}})");
+  EXPECT_NE(refusal(R"({"match": {"margni": 0.7}})").find("no setting 'margni'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"match": {"margin": "wide"}})").find("search.match.margin must be a number"), std::string::npos);
+  EXPECT_NE(refusal(R"({"mode": "fast"})").find("unknown search mode 'fast'"), std::string::npos);
+  EXPECT_EQ(refusal(R"({"match": {"window_s": 100000}})").rfind("bad.mgproj", 0), 0u);
+}
+
 TEST(Project, MovingTheFolderKeepsItWorking) {
   MG_REQUIRE_SHARED_DATA();
   const auto dir = test::scratch_dir("project_move");
