@@ -55,6 +55,18 @@ QString graph_demo_project(const std::string& name) {
   return QString::fromStdString((dir / "demo.mgproj").string());
 }
 
+// The demo performer with three repetitions, one take per repetition, as a project at `rate_hz`.
+QString split_demo_project(const std::string& name, double rate_hz = 60) {
+  const auto dir = test::scratch_dir(name);
+  demo::DemoOptions o;
+  o.split_repetitions = true;
+  o.repetitions = 3;
+  Project project = project_from_manifest(demo::write_demo(dir, o));
+  project.database.rate_hz = rate_hz;
+  save_project(project, dir / "demo.mgproj");
+  return QString::fromStdString((dir / "demo.mgproj").string());
+}
+
 struct Window {
   MainWindow w;
   explicit Window(const QString& project) {
@@ -456,14 +468,7 @@ namespace {
 // settings as one undo step (undo puts the fields back), the evaluation uses the project's own
 // database rate, and the saved project reopens with the same fields.
 TEST(GraphEditor, EvaluationSettingsAreTheProjectsUndoableAndSaved) {
-  const auto dir = test::scratch_dir("ge_eval_store");
-  demo::DemoOptions o;
-  o.split_repetitions = true;
-  o.repetitions = 3;
-  Project project = project_from_manifest(demo::write_demo(dir, o));
-  project.database.rate_hz = 30;  // not the protocol's default 60
-  const QString path = QString::fromStdString((dir / "demo.mgproj").string());
-  save_project(project, dir / "demo.mgproj");
+  const QString path = split_demo_project("ge_eval_store", 30);  // not the protocol's default 60 Hz
   {
     Window win(path);
     Document* doc = win.w.document();
@@ -504,14 +509,7 @@ TEST(GraphEditor, EvaluationSettingsAreTheProjectsUndoableAndSaved) {
 }
 
 TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
-  // The demo performer with one take per repetition, as a project.
-  const auto dir = test::scratch_dir("ge_eval");
-  demo::DemoOptions o;
-  o.split_repetitions = true;
-  o.repetitions = 3;
-  Project project = project_from_manifest(demo::write_demo(dir, o));
-  save_project(project, dir / "demo.mgproj");
-  Window win(QString::fromStdString((dir / "demo.mgproj").string()));
+  Window win(split_demo_project("ge_eval"));
   EvaluationView* view = win.w.evaluation_view();
   ASSERT_NE(view, nullptr);
   // The actions are prefilled from the project's labels; keep the ones with repetitions.
@@ -554,8 +552,8 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   };
   EXPECT_EQ(confusion_total(), 5);
   // Exports.
-  const QString csv = QString::fromStdString((dir / "report.csv").string());
-  const QString png = QString::fromStdString((dir / "report.png").string());
+  const QString csv = QString::fromStdString((test::scratch_dir("ge_eval_export") / "report.csv").string());
+  const QString png = QString::fromStdString((std::filesystem::path(csv.toStdString()).parent_path() / "report.png").string());
   QString error;
   ASSERT_TRUE(view->export_csv(csv, &error)) << error.toStdString();
   ASSERT_TRUE(view->export_png(png, &error)) << error.toStdString();
