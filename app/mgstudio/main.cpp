@@ -2,6 +2,7 @@
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDockWidget>
 #include <QDir>
 #include <QFileInfo>
 #include <QIcon>
@@ -12,6 +13,7 @@
 #include <clocale>
 #include <cstdio>
 
+#include "editor/document/document.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/vtk_viewport.h"
@@ -42,7 +44,10 @@ int main(int argc, char** argv) {
                                  QStringLiteral("0"));
   const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size (default 1280x800)."), QStringLiteral("WxH"),
                                 QStringLiteral("1280x800"));
-  cli.addOptions({shot, frame, size});
+  const QCommandLineOption dock(QStringLiteral("dock"),
+                                QStringLiteral("Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation)."),
+                                QStringLiteral("name"));
+  cli.addOptions({shot, frame, size, dock});
   cli.process(app);
 
   mg::editor::MainWindow window;
@@ -76,7 +81,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", qPrintable(message));
     if (!out.isEmpty()) QApplication::exit(1);
   });
-  if (!out.isEmpty()) QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, save_and_quit);
+  // A project's graph is shown once its database is ready (the graph and distance views fill
+  // then), so a screenshot waits for that too.
+  auto when_ready = [&]() {
+    for (const QString& name : cli.values(dock))
+      if (auto* d = window.findChild<QDockWidget*>(name)) d->raise();
+    mg::editor::Document* doc = window.document();
+    if (doc->graph() && !doc->built().database)
+      QObject::connect(doc, &mg::editor::Document::database_ready, &app, save_and_quit, Qt::SingleShotConnection);
+    else
+      save_and_quit();
+  };
+  if (!out.isEmpty()) QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();
   if (!files.isEmpty()) window.open_file(files.front());
