@@ -2,8 +2,10 @@
 # One entry point for developers and CI. Each command installs what is missing first.
 #   ./build.sh studio [FILE]   build and start mgstudio on FILE, or on the built-in demo
 #                              project (written to build/demo by `mgtool demo`, synchronised)
-#   ./build.sh test            build and run the whole test suite (unit, CLI, GUI under Xvfb,
-#                              then core tests and bounded fuzzing under ASan + UBSan)
+#   ./build.sh test            check the formatting, build and run the whole test suite (unit,
+#                              CLI, GUI under Xvfb, then core tests and bounded fuzzing under
+#                              ASan + UBSan)
+#   ./build.sh lint            clang-format and clang-tidy over the sources (tools/check-style.sh)
 #   ./build.sh bench           build and run the reader benchmark, then mgtool bench distance
 #   ./build.sh build           just build the dev preset
 set -euo pipefail
@@ -47,16 +49,20 @@ case "$cmd" in
     fi
     exec build/dev/app/mgstudio/mgstudio "$@" ;;
   test)
+    tools/check-style.sh --format-only
     configure_and_build dev
     # GUI tests need an X server: one Xvfb for the whole run.
     xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset dev
     configure_and_build asan
     ctest --preset asan ;;
+  lint)
+    configure_and_build dev
+    tools/check-style.sh ;;
   bench)
     configure_and_build dev --target bench_readers mgtool
     build/dev/tests/bench/bench_readers "$@"
     build/dev/app/mgtool/mgtool bench distance ;;
   *)
-    echo "usage: ./build.sh studio [FILE] | test | bench | build" >&2
+    echo "usage: ./build.sh studio [FILE] | test | lint | bench | build" >&2
     exit 2 ;;
 esac

@@ -1,15 +1,15 @@
 #include "editor/main_window.h"
 
 #include <QAction>
-#include <QCloseEvent>
 #include <QApplication>
+#include <QCloseEvent>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QScrollArea>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScrollArea>
 #include <QSlider>
 #include <QStatusBar>
 #include <QStyle>
@@ -26,17 +26,17 @@
 #include "core/graph/graph_build.h"
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/document/document.h"
+#include "editor/jobs/evaluation_job.h"
+#include "editor/jobs/load_take_job.h"
+#include "editor/jobs/playback_job.h"
+#include "editor/viewport/take_scene.h"
+#include "editor/viewport/vtk_viewport.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/distance_view.h"
-#include "editor/jobs/evaluation_job.h"
-#include "editor/jobs/playback_job.h"
 #include "editor/views/evaluation_view.h"
 #include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
-#include "editor/jobs/load_take_job.h"
 #include "editor/views/signal_plot.h"
-#include "editor/viewport/take_scene.h"
-#include "editor/viewport/vtk_viewport.h"
 
 namespace mg::editor {
 
@@ -52,8 +52,8 @@ QWidget* scrolled(QWidget* panel) {
 
 // A dock of `window` holding `widget`, named for the saved layout, in `area` or as a tab beside
 // `beside`.
-QDockWidget* add_dock(QMainWindow* window, const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area,
-                      QDockWidget* beside = nullptr) {
+QDockWidget* add_dock(QMainWindow* window, const QString& title, const char* name, QWidget* widget,
+                      Qt::DockWidgetArea area, QDockWidget* beside = nullptr) {
   auto* dock = new QDockWidget(title, window);
   dock->setObjectName(QString::fromLatin1(name));
   dock->setWidget(widget);
@@ -100,19 +100,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* plot_dock = add_dock(this, tr("Sensor signal"), "signal", plot_, Qt::BottomDockWidgetArea);
   // Graph views: the graph on the timelines beside the signal plot, the distance matrix right.
   graph_view_ = new GraphView(this);
-  auto* graph_dock = graph_dock_ = add_dock(this, tr("Motion graph"), "graph", graph_view_, Qt::BottomDockWidgetArea, plot_dock);
+  auto* graph_dock = graph_dock_ =
+      add_dock(this, tr("Motion graph"), "graph", graph_view_, Qt::BottomDockWidgetArea, plot_dock);
   distance_view_ = new DistanceView(this);
   auto* distance_dock = add_dock(this, tr("Distance matrix"), "distance", distance_view_, Qt::RightDockWidgetArea);
   // Playback through the graph, beside the distance matrix.
   playback_panel_ = new PlaybackPanel(this);
-  auto* playback_dock = add_dock(this, tr("Playback"), "playback", scrolled(playback_panel_), Qt::RightDockWidgetArea, distance_dock);
+  auto* playback_dock =
+      add_dock(this, tr("Playback"), "playback", scrolled(playback_panel_), Qt::RightDockWidgetArea, distance_dock);
   distance_dock->raise();
   playback_job_ = new PlaybackJob(this);
-  connect(playback_panel_, &PlaybackPanel::play_requested, this,
-          [this](int take, const SearchSettings& settings) {
-            doc_->set_search_settings(settings);  // what is played with is what the project stores
-            start_playback(take, settings);
-          });
+  connect(playback_panel_, &PlaybackPanel::play_requested, this, [this](int take, const SearchSettings& settings) {
+    doc_->set_search_settings(settings);  // what is played with is what the project stores
+    start_playback(take, settings);
+  });
   auto show_search = [this]() { playback_panel_->set_settings(doc_->project().search); };
   connect(doc_, &Document::project_opened, this, show_search);
   connect(doc_, &Document::settings_changed, this, show_search);
@@ -141,7 +142,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   // The evaluation report, beside them (its controller owns the view and the job).
   evaluation_ = new EvaluationController(doc_, this);
-  auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_->view()), Qt::RightDockWidgetArea, playback_dock);
+  auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_->view()),
+                                   Qt::RightDockWidgetArea, playback_dock);
   distance_dock->raise();
   // The graph views belong to projects: hidden until one is open.
   graph_dock->hide();
@@ -161,7 +163,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->showMessage(tr("Graph ready for editing"));
     playback_panel_->set_ready(doc_->graph() && doc_->built().database);
   });
-  connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this, [this](int i, int j) { show_pair(i, j); });
+  connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this,
+          [this](int i, int j) { show_pair(i, j); });
   connect(graph_view_, &GraphView::node_selected, this, [this](int v) {
     const auto g = doc_->graph();
     if (!g || v < 0) return;
@@ -211,7 +214,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     update_sensor_item(t, s);
     if (t == current_take_ && take_) show_sensors(*take_, &doc_->project().takes[static_cast<std::size_t>(t)]);
     if (t == current_take_ && s == current_sensor_)
-      plot_->set_offset(doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)].sync.offset_s);
+      plot_->set_offset(
+          doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)].sync.offset_s);
   });
   loader_ = new LoadTakeJob(this);
   connect(loader_, &LoadTakeJob::loaded, this, &MainWindow::on_loaded);
@@ -230,8 +234,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   QAction* save = file->addAction(tr("&Save project"), this, [this]() {
     QString error;
     if (!doc_->is_open()) return;
-    if (doc_->save(&error)) statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(doc_->project().path.string())));
-    else QMessageBox::warning(this, tr("Save project"), error);
+    if (doc_->save(&error))
+      statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(doc_->project().path.string())));
+    else
+      QMessageBox::warning(this, tr("Save project"), error);
   });
   save->setShortcut(QKeySequence::Save);
   file->addSeparator();
@@ -247,7 +253,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   QMenu* graph = menuBar()->addMenu(tr("&Graph"));
   QAction* build = graph->addAction(tr("&Build motion graph..."), this, [this]() { open_build_dialog(); });
   build->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_B));
-  QAction* removed = graph->addAction(tr("Show &removed elements"), this, [this](bool on) { graph_view_->set_show_removed(on); });
+  QAction* removed =
+      graph->addAction(tr("Show &removed elements"), this, [this](bool on) { graph_view_->set_show_removed(on); });
   removed->setCheckable(true);
   removed->setChecked(true);
   QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -266,8 +273,8 @@ EvaluationView* MainWindow::evaluation_view() const { return evaluation_->view()
 EvaluationJob* MainWindow::evaluation_job() const { return evaluation_->job(); }
 
 void MainWindow::choose_file() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open take"), {},
-                                                    tr("Takes and projects (*.mgproj *.bvh *.amc *.asf *.c3d *.csv);;All files (*)"));
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open take"), {}, tr("Takes and projects (*.mgproj *.bvh *.amc *.asf *.c3d *.csv);;All files (*)"));
   if (!path.isEmpty()) open_file(path);
 }
 
@@ -299,9 +306,10 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   setWindowTitle(tr("%1 - Motion Graph Studio").arg(title));
   QString what;
   if (take_->skeleton) what = tr("%1 joints").arg(take_->skeleton->joint_count());
-  if (take_->markers) what += (what.isEmpty() ? QString() : QStringLiteral(", ")) + tr("%1 markers").arg(take_->markers->markers());
-  statusBar()->showMessage(tr("%1: %2 frames at %3 Hz, %4").arg(title).arg(take_->frames())
-                               .arg(take_->rate_hz(), 0, 'g', 4).arg(what));
+  if (take_->markers)
+    what += (what.isEmpty() ? QString() : QStringLiteral(", ")) + tr("%1 markers").arg(take_->markers->markers());
+  statusBar()->showMessage(
+      tr("%1: %2 frames at %3 Hz, %4").arg(title).arg(take_->frames()).arg(take_->rate_hz(), 0, 'g', 4).arg(what));
   update_frame_label();
   update_playback_step();
   viewport_->update();
@@ -347,11 +355,10 @@ bool MainWindow::confirm_discard(const QString& what) {
   if (unsaved_prompt_) {
     answer = unsaved_prompt_(what);
   } else if (error_dialogs_) {
-    answer = QMessageBox::question(
-        this, tr("Unsaved changes"),
-        tr("%1 has changes that are not saved. Save them before %2?")
-            .arg(QString::fromStdString(doc_->project().path.filename().string()), what),
-        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    answer = QMessageBox::question(this, tr("Unsaved changes"),
+                                   tr("%1 has changes that are not saved. Save them before %2?")
+                                       .arg(QString::fromStdString(doc_->project().path.filename().string()), what),
+                                   QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
   }
   if (answer == QMessageBox::Discard) return true;
   if (answer != QMessageBox::Save) return false;
@@ -362,8 +369,10 @@ bool MainWindow::confirm_discard(const QString& what) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (confirm_discard(tr("closing"))) event->accept();
-  else event->ignore();
+  if (confirm_discard(tr("closing")))
+    event->accept();
+  else
+    event->ignore();
 }
 
 void MainWindow::open_project(const QString& path) {
@@ -399,7 +408,8 @@ void MainWindow::fill_browser() {
       child->setData(0, Qt::UserRole, static_cast<int>(t));
       child->setData(0, Qt::UserRole + 1, static_cast<int>(s));
     }
-    for (std::size_t s = 0; s < p.takes[t].sensors.size(); ++s) update_sensor_item(static_cast<int>(t), static_cast<int>(s));
+    for (std::size_t s = 0; s < p.takes[t].sensors.size(); ++s)
+      update_sensor_item(static_cast<int>(t), static_cast<int>(s));
   }
   browser_->expandAll();
 }
@@ -410,9 +420,12 @@ void MainWindow::update_sensor_item(int t, int s) {
   const SensorEntry& e = doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)];
   QTreeWidgetItem* item = take_item->child(s);
   item->setText(0, QStringLiteral("%1 @ %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
-  const char* source = e.sync.source == SensorSync::Source::manual ? "manual"
-                       : e.sync.source == SensorSync::Source::automatic ? "auto" : "not synchronised";
-  item->setText(1, tr("%1 s (%2, confidence %3)").arg(e.sync.offset_s, 0, 'f', 3).arg(QString::fromLatin1(source))
+  const char* source = e.sync.source == SensorSync::Source::manual      ? "manual"
+                       : e.sync.source == SensorSync::Source::automatic ? "auto"
+                                                                        : "not synchronised";
+  item->setText(1, tr("%1 s (%2, confidence %3)")
+                       .arg(e.sync.offset_s, 0, 'f', 3)
+                       .arg(QString::fromLatin1(source))
                        .arg(e.sync.confidence, 0, 'f', 2));
 }
 
@@ -452,8 +465,10 @@ void MainWindow::select(int t, int s) {
     if (stream.name == se.name) measured = &stream;
   try {
     const auto reference = doc_->virtual_sensor(t, current_sensor_);
-    if (measured && reference) plot_->set_signals(*measured, *reference, se.sync.offset_s, se.sync.rate_ratio);
-    else plot_->clear();
+    if (measured && reference)
+      plot_->set_signals(*measured, *reference, se.sync.offset_s, se.sync.rate_ratio);
+    else
+      plot_->clear();
   } catch (const std::exception& e) {
     plot_->clear();
     statusBar()->showMessage(QString::fromUtf8(e.what()));
@@ -616,7 +631,11 @@ bool MainWindow::show_pair(int i, int j) {
   scene_->set_overlay(pa, pb, bones);
   viewport_->update();
   statusBar()->showMessage(tr("Frames %1 and %2: D = %3, window %4 aligned by %5 deg")
-                               .arg(i).arg(j).arg(t.distance, 0, 'g', 4).arg(b.engine->window()).arg(t.theta * 180 / M_PI, 0, 'f', 1));
+                               .arg(i)
+                               .arg(j)
+                               .arg(t.distance, 0, 'g', 4)
+                               .arg(b.engine->window())
+                               .arg(t.theta * 180 / M_PI, 0, 'f', 1));
   return true;
 }
 
@@ -661,8 +680,8 @@ void MainWindow::update_frame_label() {
     return;
   }
   const double rate = take_->rate_hz() > 0 ? take_->rate_hz() : 1.0;
-  frame_label_->setText(tr("frame %1 / %2   %3 s").arg(scene_->frame() + 1).arg(scene_->frames())
-                            .arg(scene_->frame() / rate, 0, 'f', 2));
+  frame_label_->setText(
+      tr("frame %1 / %2   %3 s").arg(scene_->frame() + 1).arg(scene_->frames()).arg(scene_->frame() / rate, 0, 'f', 2));
 }
 
 }  // namespace mg::editor

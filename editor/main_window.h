@@ -3,8 +3,8 @@
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QMessageBox>
-#include <functional>
 #include <QTimer>
+#include <functional>
 #include <memory>
 
 #include "core/database/project.h"

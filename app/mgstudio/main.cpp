@@ -2,8 +2,8 @@
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QDockWidget>
 #include <QDir>
+#include <QDockWidget>
 #include <QFileInfo>
 #include <QIcon>
 #include <QImage>
@@ -37,16 +37,19 @@ int main(int argc, char** argv) {
   cli.setApplicationDescription(QStringLiteral("Build, inspect and test motion graphs from studio recordings."));
   cli.addHelpOption();
   cli.addVersionOption();
-  cli.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A take: BVH, AMC (ASF beside it), ASF, C3D, Nexus CSV"));
-  const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Render one frame, save the window to PNG, exit."),
+  cli.addPositionalArgument(QStringLiteral("file"),
+                            QStringLiteral("A take: BVH, AMC (ASF beside it), ASF, C3D, Nexus CSV"));
+  const QCommandLineOption shot(QStringLiteral("screenshot"),
+                                QStringLiteral("Render one frame, save the window to PNG, exit."),
                                 QStringLiteral("out.png"));
-  const QCommandLineOption frame(QStringLiteral("frame"), QStringLiteral("Frame to show first (default 0)."), QStringLiteral("n"),
-                                 QStringLiteral("0"));
-  const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size (default 1280x800)."), QStringLiteral("WxH"),
-                                QStringLiteral("1280x800"));
-  const QCommandLineOption dock(QStringLiteral("dock"),
-                                QStringLiteral("Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation)."),
-                                QStringLiteral("name"));
+  const QCommandLineOption frame(QStringLiteral("frame"), QStringLiteral("Frame to show first (default 0)."),
+                                 QStringLiteral("n"), QStringLiteral("0"));
+  const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size (default 1280x800)."),
+                                QStringLiteral("WxH"), QStringLiteral("1280x800"));
+  const QCommandLineOption dock(
+      QStringLiteral("dock"),
+      QStringLiteral("Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation)."),
+      QStringLiteral("name"));
   cli.addOptions({shot, frame, size, dock});
   cli.process(app);
 
@@ -92,10 +95,13 @@ int main(int argc, char** argv) {
     else
       save_and_quit();
   };
-  if (!out.isEmpty()) QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
+  if (!out.isEmpty())
+    QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();
-  if (!files.isEmpty()) window.open_file(files.front());
-  else if (!out.isEmpty()) QTimer::singleShot(0, &app, save_and_quit);
+  if (!files.isEmpty())
+    window.open_file(files.front());
+  else if (!out.isEmpty())
+    QTimer::singleShot(0, &app, save_and_quit);
   return QApplication::exec();
 }

@@ -1,9 +1,9 @@
 // mgtool bench sync: virtual accelerometers and synchronisation over every take of a manifest,
 // timed stage by stage, with the distribution of the estimated offsets and, per action, the
 // correlation of measured and virtual acceleration magnitudes after synchronisation.
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -16,7 +16,6 @@
 
 namespace mgtool {
 namespace {
-
 
 struct BenchArgs {
   std::string manifest;
@@ -53,36 +52,46 @@ int bench_sync(const BenchArgs& a) {
   j["machine"] = machine_json();
   j["trials"] = takes.size();
   j["seconds"] = {{"import", secs(t1 - t0)}, {"virtual", secs(t2 - t1)}, {"sync", secs(t3 - t2)}};
-  j["ms_per_trial"] = {{"import", 1e3 * secs(t1 - t0) / n}, {"virtual", 1e3 * secs(t2 - t1) / n}, {"sync", 1e3 * secs(t3 - t2) / n}};
+  j["ms_per_trial"] = {
+      {"import", 1e3 * secs(t1 - t0) / n}, {"virtual", 1e3 * secs(t2 - t1) / n}, {"sync", 1e3 * secs(t3 - t2) / n}};
   j["offset_s"] = {{"p10", quantile(offsets, 0.1)}, {"median", quantile(offsets, 0.5)}, {"p90", quantile(offsets, 0.9)},
-                   {"min", quantile(offsets, 0)}, {"max", quantile(offsets, 1)}, {"beyond_0_5_s", far}};
-  j["confident_offset_s"] = {{"n", sure.size()}, {"p10", quantile(sure, 0.1)}, {"median", quantile(sure, 0.5)}, {"p90", quantile(sure, 0.9)}};
-  j["confidence"] = {{"p10", quantile(confidence, 0.1)}, {"median", quantile(confidence, 0.5)}, {"p90", quantile(confidence, 0.9)}};
+                   {"min", quantile(offsets, 0)},   {"max", quantile(offsets, 1)},      {"beyond_0_5_s", far}};
+  j["confident_offset_s"] = {
+      {"n", sure.size()}, {"p10", quantile(sure, 0.1)}, {"median", quantile(sure, 0.5)}, {"p90", quantile(sure, 0.9)}};
+  j["confidence"] = {
+      {"p10", quantile(confidence, 0.1)}, {"median", quantile(confidence, 0.5)}, {"p90", quantile(confidence, 0.9)}};
   nlohmann::json per_action;
   for (const auto& [action, rs] : r_by_action) per_action[action] = {{"n", rs.size()}, {"median_r", quantile(rs, 0.5)}};
   j["magnitude_correlation_by_action"] = per_action;
   nlohmann::json trials = nlohmann::json::array();
   for (std::size_t i = 0; i < res.size(); ++i)
-    trials.push_back({{"take", rows[i].take}, {"action", rows[i].action}, {"offset_s", res[i].offset_s},
-                      {"correlation", res[i].correlation}, {"confidence", res[i].confidence}});
+    trials.push_back({{"take", rows[i].take},
+                      {"action", rows[i].action},
+                      {"offset_s", res[i].offset_s},
+                      {"correlation", res[i].correlation},
+                      {"confidence", res[i].confidence}});
   j["per_trial"] = trials;
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
     return 0;
   }
-  fmt::print("machine: {}, {} hardware threads (single-threaded run)\n", cpu_model(), std::thread::hardware_concurrency());
+  fmt::print("machine: {}, {} hardware threads (single-threaded run)\n", cpu_model(),
+             std::thread::hardware_concurrency());
   fmt::print("{} trials from {}\n", takes.size(), a.manifest);
-  fmt::print("  import   {:7.3f} s  {:6.3f} ms/trial  (baseline: reading the files)\n", secs(t1 - t0), 1e3 * secs(t1 - t0) / n);
+  fmt::print("  import   {:7.3f} s  {:6.3f} ms/trial  (baseline: reading the files)\n", secs(t1 - t0),
+             1e3 * secs(t1 - t0) / n);
   fmt::print("  virtual  {:7.3f} s  {:6.3f} ms/trial\n", secs(t2 - t1), 1e3 * secs(t2 - t1) / n);
   fmt::print("  sync     {:7.3f} s  {:6.3f} ms/trial\n", secs(t3 - t2), 1e3 * secs(t3 - t2) / n);
   fmt::print("offsets: p10 {:+.3f}  median {:+.3f}  p90 {:+.3f}  min {:+.3f}  max {:+.3f} s; {} beyond 0.5 s\n",
-             quantile(offsets, 0.1), quantile(offsets, 0.5), quantile(offsets, 0.9), quantile(offsets, 0), quantile(offsets, 1), far);
-  fmt::print("offsets with confidence >= {}: {} trials, p10 {:+.3f}  median {:+.3f}  p90 {:+.3f} s\n", mg::kMinSyncConfidence,
-             sure.size(), quantile(sure, 0.1), quantile(sure, 0.5), quantile(sure, 0.9));
-  fmt::print("confidence: p10 {:.2f}  median {:.2f}  p90 {:.2f}\n", quantile(confidence, 0.1), quantile(confidence, 0.5),
-             quantile(confidence, 0.9));
+             quantile(offsets, 0.1), quantile(offsets, 0.5), quantile(offsets, 0.9), quantile(offsets, 0),
+             quantile(offsets, 1), far);
+  fmt::print("offsets with confidence >= {}: {} trials, p10 {:+.3f}  median {:+.3f}  p90 {:+.3f} s\n",
+             mg::kMinSyncConfidence, sure.size(), quantile(sure, 0.1), quantile(sure, 0.5), quantile(sure, 0.9));
+  fmt::print("confidence: p10 {:.2f}  median {:.2f}  p90 {:.2f}\n", quantile(confidence, 0.1),
+             quantile(confidence, 0.5), quantile(confidence, 0.9));
   fmt::print("median correlation of |a| (measured vs virtual, after sync) by action:\n");
-  for (const auto& [action, rs] : r_by_action) fmt::print("  {:<18} {:3} trials  r {:.2f}\n", action, rs.size(), quantile(rs, 0.5));
+  for (const auto& [action, rs] : r_by_action)
+    fmt::print("  {:<18} {:3} trials  r {:.2f}\n", action, rs.size(), quantile(rs, 0.5));
   return 0;
 }
 
@@ -96,27 +105,35 @@ Action add_bench_commands(CLI::App& app) {
   CLI::App* s = bench->add_subcommand("sync", "Virtual accelerometers and synchronisation on every take of a manifest");
   s->add_option("--manifest", a->manifest, "manifest CSV")->required()->check(CLI::ExistingFile);
   s->add_flag("--json", a->json, "print JSON");
-  CLI::App* dist = bench->add_subcommand("distance", "All-pairs frame distance: fast path, naive reference and GEMM throughput");
-  dist->add_option("--takes", d->takes, "motion files of the database (default: the CMU 131 BVH takes in ../shared/data)")
+  CLI::App* dist =
+      bench->add_subcommand("distance", "All-pairs frame distance: fast path, naive reference and GEMM throughput");
+  dist->add_option("--takes", d->takes,
+                   "motion files of the database (default: the CMU 131 BVH takes in ../shared/data)")
       ->check(CLI::ExistingFile);
   dist->add_option("--frames", d->frames, "database frames (beyond the takes: re-timed, turned copies of them)")
       ->check(CLI::Range(16, 200000));
   dist->add_option("--window", d->window, "window k in frames")->check(CLI::Range(1, 240));
   dist->add_option("--threads", d->threads, "threads (0: all)")->check(CLI::Range(0, 256));
   dist->add_option("--rate", d->rate, "database frame rate, Hz")->check(CLI::Range(10.0, 480.0));
-  dist->add_option("--naive-rows", d->naive_rows, "rows of the matrix the naive reference computes")->check(CLI::Range(1, 100000));
+  dist->add_option("--naive-rows", d->naive_rows, "rows of the matrix the naive reference computes")
+      ->check(CLI::Range(1, 100000));
   dist->add_option("--table", d->table, "database sizes of the table (each in a fresh process)");
   dist->add_flag("--no-table", d->no_table, "skip the table");
   dist->add_flag("--single", d->single, "measure one size only and print it as one JSON line");
   dist->add_flag("--json", d->json, "print JSON");
   auto q = std::make_shared<SearchBenchArgs>();
-  CLI::App* search = bench->add_subcommand("search", "Online search cost per input frame (both modes) against direct matching");
-  search->add_option("--manifest", q->manifest, "manifest whose right_wrist takes make the databases (default: UTD-MHAD)")
+  CLI::App* search =
+      bench->add_subcommand("search", "Online search cost per input frame (both modes) against direct matching");
+  search
+      ->add_option("--manifest", q->manifest, "manifest whose right_wrist takes make the databases (default: UTD-MHAD)")
       ->check(CLI::ExistingFile);
-  search->add_option("--frames", q->sizes, "database sizes (default 1000 10000 100000)")->check(CLI::Range(100, 200000));
+  search->add_option("--frames", q->sizes, "database sizes (default 1000 10000 100000)")
+      ->check(CLI::Range(100, 200000));
   search->add_option("--steps", q->steps, "input frames timed per mode (default 3000)")->check(CLI::Range(10, 1000000));
   search->add_flag("--json", q->json, "print JSON");
-  return [a, d, q, dist, search]() { return dist->parsed() ? bench_distance(*d) : search->parsed() ? bench_search(*q) : bench_sync(*a); };
+  return [a, d, q, dist, search]() {
+    return dist->parsed() ? bench_distance(*d) : search->parsed() ? bench_search(*q) : bench_sync(*a);
+  };
 }
 
 }  // namespace mgtool

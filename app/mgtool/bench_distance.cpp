@@ -12,9 +12,9 @@
 #include <fstream>
 #include <thread>
 
-#include <Eigen/Core>
 #include <cblas.h>
 #include <fmt/format.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/bench_common.h"
@@ -50,7 +50,8 @@ mg::Database bench_database(const std::vector<std::string>& files, double rate, 
       if (db.frames >= frames) break;
       const double tempo = copy == 0 ? 1.0 : 0.85 + 0.3 * std::fmod(0.618034 * copy, 1.0);
       const double turn = 2.399963 * copy, c = std::cos(turn), s = std::sin(turn);
-      const Eigen::Vector3f shift(static_cast<float>(1.5 * std::sin(copy)), 0.f, static_cast<float>(1.5 * std::cos(copy)));
+      const Eigen::Vector3f shift(static_cast<float>(1.5 * std::sin(copy)), 0.f,
+                                  static_cast<float>(1.5 * std::cos(copy)));
       const int n = std::min(frames - db.frames, std::max(2, static_cast<int>((t.frames - 1) / tempo) + 1));
       mg::DatabaseTake dt;
       dt.name = fmt::format("{}#{}", t.name, copy);
@@ -61,7 +62,8 @@ mg::Database bench_database(const std::vector<std::string>& files, double rate, 
         const int f0 = static_cast<int>(src), f1 = std::min(f0 + 1, t.frames - 1);
         const float u = static_cast<float>(src - f0);
         for (std::size_t q = 0; q < J; ++q) {
-          const Eigen::Vector3f a = real.point(t.first + f0, static_cast<int>(q)), b = real.point(t.first + f1, static_cast<int>(q));
+          const Eigen::Vector3f a = real.point(t.first + f0, static_cast<int>(q)),
+                                b = real.point(t.first + f1, static_cast<int>(q));
           const Eigen::Vector3f v = a + u * (b - a);
           db.clouds.emplace_back(static_cast<float>(c * v.x() + s * v.z()) + shift.x(), v.y(),
                                  static_cast<float>(-s * v.x() + c * v.z()) + shift.z());
@@ -78,7 +80,8 @@ mg::Database bench_database(const std::vector<std::string>& files, double rate, 
 double sgemm_gflops(int n, int threads) {
   std::vector<float> a(static_cast<std::size_t>(n) * n, 0.5f), b(a.size(), 0.25f), c(a.size());
   openblas_set_num_threads(threads);
-  cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.f, a.data(), n, b.data(), n, 0.f, c.data(), n);  // warm up
+  cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.f, a.data(), n, b.data(), n, 0.f, c.data(),
+              n);  // warm up
   double best = 1e30;
   for (int r = 0; r < 3; ++r) {
     const auto t = Clock::now();
@@ -112,7 +115,8 @@ double naive_seconds_per_pair(const mg::Database& db, const mg::DistanceEngine& 
     if (e.valid(i)) starts.push_back(i);
   const int stride = std::max<int>(1, static_cast<int>(starts.size()) / rows);
   std::vector<int> picked;
-  for (std::size_t r = 0; r < starts.size() && static_cast<int>(picked.size()) < rows; r += static_cast<std::size_t>(stride))
+  for (std::size_t r = 0; r < starts.size() && static_cast<int>(picked.size()) < rows;
+       r += static_cast<std::size_t>(stride))
     picked.push_back(starts[r]);
   std::atomic<std::size_t> next{0};
   std::vector<double> sink(static_cast<std::size_t>(threads));
@@ -166,8 +170,9 @@ Run run_fast(const mg::Database& db, int window, int threads) {
 }
 
 nlohmann::json run_json(const Run& r) {
-  return {{"frames", r.frames}, {"seconds", r.seconds}, {"pairs_per_s", r.pairs_per_s}, {"gflops", r.gflops},
-          {"refined_fraction", r.refined}, {"minima", r.minima}, {"peak_rss_mb", r.peak_rss_mb}};
+  return {{"frames", r.frames},          {"seconds", r.seconds},          {"pairs_per_s", r.pairs_per_s},
+          {"gflops", r.gflops},          {"refined_fraction", r.refined}, {"minima", r.minima},
+          {"peak_rss_mb", r.peak_rss_mb}};
 }
 
 // Runs this command for one size in a child process and reads its JSON.
@@ -195,8 +200,10 @@ int bench_distance(const DistanceBenchArgs& a) {
   }
   nlohmann::json j;
   j["machine"] = machine_json();
-  j["machine"]["openblas"] = {{"core", openblas_get_corename()}, {"config", openblas_get_config()},
-                              {"OPENBLAS_CORETYPE", env_or_unset("OPENBLAS_CORETYPE")}, {"OPENBLAS_L2_SIZE", env_or_unset("OPENBLAS_L2_SIZE")}};
+  j["machine"]["openblas"] = {{"core", openblas_get_corename()},
+                              {"config", openblas_get_config()},
+                              {"OPENBLAS_CORETYPE", env_or_unset("OPENBLAS_CORETYPE")},
+                              {"OPENBLAS_L2_SIZE", env_or_unset("OPENBLAS_L2_SIZE")}};
   j["data"] = a.takes;
   j["threads"] = threads;
 
@@ -205,7 +212,8 @@ int bench_distance(const DistanceBenchArgs& a) {
   const Run fast = run_fast(db, a.window, threads);
   const mg::DistanceEngine engine(db, a.window);
   const double naive_pair = naive_seconds_per_pair(db, engine, a.naive_rows, threads);
-  const double naive_total = naive_pair * fast.valid * (fast.valid + 1.0) / 2.0;  // the naive code would use symmetry too
+  const double naive_total =
+      naive_pair * fast.valid * (fast.valid + 1.0) / 2.0;  // the naive code would use symmetry too
   const double gemm = std::max(gemm_blas, gemm_eigen);
 
   j["frames"] = db.frames;
@@ -233,21 +241,25 @@ int bench_distance(const DistanceBenchArgs& a) {
     fmt::print("{}\n", j.dump(2));
     return 0;
   }
-  fmt::print("machine: {}; {} threads; OpenBLAS core {} (OPENBLAS_CORETYPE={})\n", j["machine"]["cpu"].get<std::string>(), threads,
-             openblas_get_corename(), env_or_unset("OPENBLAS_CORETYPE"));
-  fmt::print("database: {} frames, {} points, window {}, {} valid windows\n", db.frames, db.point_count(), a.window, fast.valid);
-  fmt::print("fast path     {:8.3f} s  {:7.1f} M pairs/s  {:6.1f} GFLOP/s  ({:.1f} % of pairs recomputed in double)\n", fast.seconds,
-             fast.pairs_per_s / 1e6, fast.gflops, 100 * fast.refined);
-  fmt::print("naive (scaled from {} rows) {:8.3f} s  -> fast path is {:.0f}x faster\n", a.naive_rows, naive_total, naive_total / fast.seconds);
-  fmt::print("SGEMM         OpenBLAS {:6.1f} GFLOP/s, Eigen {:6.1f} GFLOP/s -> fast path at {:.0f} % of the better\n", gemm_blas,
-             gemm_eigen, 100 * fast.gflops / gemm);
+  fmt::print("machine: {}; {} threads; OpenBLAS core {} (OPENBLAS_CORETYPE={})\n",
+             j["machine"]["cpu"].get<std::string>(), threads, openblas_get_corename(),
+             env_or_unset("OPENBLAS_CORETYPE"));
+  fmt::print("database: {} frames, {} points, window {}, {} valid windows\n", db.frames, db.point_count(), a.window,
+             fast.valid);
+  fmt::print("fast path     {:8.3f} s  {:7.1f} M pairs/s  {:6.1f} GFLOP/s  ({:.1f} % of pairs recomputed in double)\n",
+             fast.seconds, fast.pairs_per_s / 1e6, fast.gflops, 100 * fast.refined);
+  fmt::print("naive (scaled from {} rows) {:8.3f} s  -> fast path is {:.0f}x faster\n", a.naive_rows, naive_total,
+             naive_total / fast.seconds);
+  fmt::print("SGEMM         OpenBLAS {:6.1f} GFLOP/s, Eigen {:6.1f} GFLOP/s -> fast path at {:.0f} % of the better\n",
+             gemm_blas, gemm_eigen, 100 * fast.gflops / gemm);
   fmt::print("peak memory   {:.0f} MB\n", fast.peak_rss_mb);
   if (!table.empty()) {
-    fmt::print("\n{:>8} {:>9} {:>12} {:>9} {:>9} {:>10}\n", "frames", "seconds", "M pairs/s", "GFLOP/s", "refined", "peak MB");
+    fmt::print("\n{:>8} {:>9} {:>12} {:>9} {:>9} {:>10}\n", "frames", "seconds", "M pairs/s", "GFLOP/s", "refined",
+               "peak MB");
     for (const auto& r : table)
-      fmt::print("{:>8} {:>9.3f} {:>12.1f} {:>9.1f} {:>8.1f}% {:>10.0f}\n", r["frames"].get<int>(), r["seconds"].get<double>(),
-                 r["pairs_per_s"].get<double>() / 1e6, r["gflops"].get<double>(), 100 * r["refined_fraction"].get<double>(),
-                 r["peak_rss_mb"].get<double>());
+      fmt::print("{:>8} {:>9.3f} {:>12.1f} {:>9.1f} {:>8.1f}% {:>10.0f}\n", r["frames"].get<int>(),
+                 r["seconds"].get<double>(), r["pairs_per_s"].get<double>() / 1e6, r["gflops"].get<double>(),
+                 100 * r["refined_fraction"].get<double>(), r["peak_rss_mb"].get<double>());
   }
   return 0;
 }

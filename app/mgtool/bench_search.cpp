@@ -13,9 +13,9 @@
 #include "app/mgtool/bench_common.h"
 #include "core/database/database.h"
 #include "core/database/manifest.h"
+#include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
 #include "core/runtime/local_search.h"
-#include "core/demo/demo.h"
 #include "core/runtime/match_search.h"
 #include "core/runtime/synthesizer.h"
 
@@ -70,7 +70,8 @@ int bench_search(const SearchBenchArgs& a) {
     const int S = db.sensor_count();
     auto input = [&](int t) { return &db.sensor((db.frames / 2 + t) % db.frames, 0); };
     auto rates = [&](int t) { return db.gyro_everywhere() ? &db.gyro((db.frames / 2 + t) % db.frames, 0) : nullptr; };
-    nlohmann::ordered_json row{{"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
+    nlohmann::ordered_json row{
+        {"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
     for (const auto& mode : mg::search_modes()) {
       mg::SearchSettings settings;
       settings.mode = mg::search_mode_from_name(mode);
@@ -91,7 +92,8 @@ int bench_search(const SearchBenchArgs& a) {
     const int W = static_cast<int>(std::lround(mg::MatchParams{}.window_s * db.rate_hz));
     std::vector<double> d(static_cast<std::size_t>(db.frames));
     volatile double sink = 0;  // keeps the baseline's sums from being optimised away
-    const int baseline_steps = std::max(20, std::min(a.steps, static_cast<int>(2e8 / (static_cast<double>(db.frames) * W))));
+    const int baseline_steps =
+        std::max(20, std::min(a.steps, static_cast<int>(2e8 / (static_cast<double>(db.frames) * W))));
     const Cost base = time_steps(
         [&](int t) {
           for (int j = 0; j < db.frames; ++j) {
@@ -99,7 +101,8 @@ int bench_search(const SearchBenchArgs& a) {
             double s = 0;
             for (int i = 0; i < W; ++i)
               for (int k = 0; k < S; ++k)
-                s += (input(std::max(0, t - i))[k].cast<double>() - db.sensor(std::max(first, j - i), k).cast<double>()).squaredNorm();
+                s += (input(std::max(0, t - i))[k].cast<double>() - db.sensor(std::max(first, j - i), k).cast<double>())
+                         .squaredNorm();
             d[static_cast<std::size_t>(j)] = s;
           }
           sink = sink + d[static_cast<std::size_t>(t % db.frames)];
@@ -107,7 +110,8 @@ int bench_search(const SearchBenchArgs& a) {
         baseline_steps);
     row["gyro"] = db.gyro_everywhere();
     row["direct_matching"] = {{"median_us", base.median}, {"p99_us", base.p99}, {"steps", baseline_steps}};
-    row["incremental_speedup"] = base.median / std::max(1e-9, row["match_one_tempo_no_gyro"]["median_us"].get<double>());
+    row["incremental_speedup"] =
+        base.median / std::max(1e-9, row["match_one_tempo_no_gyro"]["median_us"].get<double>());
     rows.push_back(row);
   }
   // Synthesis: its cost per frame depends on the skeleton and the blends, not on the graph's size;
@@ -121,7 +125,11 @@ int bench_search(const SearchBenchArgs& a) {
       mg::TakeEntry e;
       e.name = t.take.name;
       e.labels = t.take.labels;
-      for (const auto& s : t.take.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {mg::SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0}});
+      for (const auto& s : t.take.sensors)
+        e.sensors.push_back({s.name,
+                             s.site,
+                             Eigen::Quaterniond::Identity(),
+                             {mg::SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0}});
       entries.push_back(e);
       takes.push_back(std::move(t.take));
     }
@@ -133,9 +141,12 @@ int bench_search(const SearchBenchArgs& a) {
     mg::Synthesizer synth(db);
     int jumps = 0;
     for (std::size_t i = 1; i < shown.size(); ++i) jumps += shown[i] != shown[i - 1] + 1;
-    const Cost c = time_steps([&](int t) { synth.push(shown[static_cast<std::size_t>(t)]); }, static_cast<int>(shown.size()));
-    synth_row = {{"frames", db.frames}, {"joints", synth.skeleton().size()}, {"pushed", shown.size()}, {"discontinuities", jumps},
-                 {"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
+    const Cost c =
+        time_steps([&](int t) { synth.push(shown[static_cast<std::size_t>(t)]); }, static_cast<int>(shown.size()));
+    synth_row = {{"frames", db.frames},    {"joints", synth.skeleton().size()},
+                 {"pushed", shown.size()}, {"discontinuities", jumps},
+                 {"median_us", c.median},  {"p99_us", c.p99},
+                 {"max_us", c.max}};
   }
   nlohmann::ordered_json j;
   j["machine"] = machine_json();
@@ -149,16 +160,19 @@ int bench_search(const SearchBenchArgs& a) {
     return 0;
   }
   fmt::print("{}\n", j["machine"].dump());
-  fmt::print("{:>8} {:>6} {:>13} {:>13} {:>13} {:>13} {:>15} {:>15}\n", "frames", "nodes", "paper med us", "paper p99 us",
-             "match med us", "match p99 us", "1-tempo med us", "direct med us");
+  fmt::print("{:>8} {:>6} {:>13} {:>13} {:>13} {:>13} {:>15} {:>15}\n", "frames", "nodes", "paper med us",
+             "paper p99 us", "match med us", "match p99 us", "1-tempo med us", "direct med us");
   for (const auto& r : rows)
-    fmt::print("{:>8} {:>6} {:>13.2f} {:>13.2f} {:>13.1f} {:>13.1f} {:>15.1f} {:>15.0f}\n", r["frames"].get<int>(), r["nodes"].get<int>(),
-               r["paper"]["median_us"].get<double>(), r["paper"]["p99_us"].get<double>(), r["match"]["median_us"].get<double>(),
-               r["match"]["p99_us"].get<double>(), r["match_one_tempo_no_gyro"]["median_us"].get<double>(),
+    fmt::print("{:>8} {:>6} {:>13.2f} {:>13.2f} {:>13.1f} {:>13.1f} {:>15.1f} {:>15.0f}\n", r["frames"].get<int>(),
+               r["nodes"].get<int>(), r["paper"]["median_us"].get<double>(), r["paper"]["p99_us"].get<double>(),
+               r["match"]["median_us"].get<double>(), r["match"]["p99_us"].get<double>(),
+               r["match_one_tempo_no_gyro"]["median_us"].get<double>(),
                r["direct_matching"]["median_us"].get<double>());
-  fmt::print("synthesis (demo performer, {} frames, {} joints, {} discontinuities): median {:.1f} us, p99 {:.1f} us, max {:.0f} us\n",
-             synth_row["frames"].get<int>(), synth_row["joints"].get<int>(), synth_row["discontinuities"].get<int>(),
-             synth_row["median_us"].get<double>(), synth_row["p99_us"].get<double>(), synth_row["max_us"].get<double>());
+  fmt::print(
+      "synthesis (demo performer, {} frames, {} joints, {} discontinuities): median {:.1f} us, p99 {:.1f} us, max "
+      "{:.0f} us\n",
+      synth_row["frames"].get<int>(), synth_row["joints"].get<int>(), synth_row["discontinuities"].get<int>(),
+      synth_row["median_us"].get<double>(), synth_row["p99_us"].get<double>(), synth_row["max_us"].get<double>());
   fmt::print("one frame at 60 fps: {:.0f} us\n", 1e6 / 60);
   return 0;
 }

@@ -2,12 +2,12 @@
 // needed to check it by hand).
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/bench_common.h"
@@ -44,7 +44,8 @@ void apply_joints(mg::Project& p, const std::string& list) {
 // TAKE:FRAME (frame at the database rate, from the take's start) or TAKE:SECONDSs.
 int default_pose_frame(const mg::Database& db, const std::string& spec) {
   const auto colon = spec.rfind(':');
-  if (colon == std::string::npos || colon == 0) throw mg::InvalidArgument("--default-pose '" + spec + "': expected TAKE:FRAME or TAKE:SECONDSs");
+  if (colon == std::string::npos || colon == 0)
+    throw mg::InvalidArgument("--default-pose '" + spec + "': expected TAKE:FRAME or TAKE:SECONDSs");
   const std::string take = spec.substr(0, colon), at = spec.substr(colon + 1);
   for (const auto& t : db.takes) {
     if (t.name != take) continue;
@@ -59,7 +60,8 @@ int default_pose_frame(const mg::Database& db, const std::string& spec) {
       f = static_cast<int>(std::clamp<std::int64_t>(*n, -1, 1 << 30));
     }
     if (f < 0 || f >= t.frames)
-      throw mg::InvalidArgument(fmt::format("--default-pose '{}': take {} has frames 0 to {} at {} Hz", spec, take, t.frames - 1, db.rate_hz));
+      throw mg::InvalidArgument(fmt::format("--default-pose '{}': take {} has frames 0 to {} at {} Hz", spec, take,
+                                            t.frames - 1, db.rate_hz));
     return t.first + f;
   }
   throw mg::InvalidArgument("--default-pose '" + spec + "': no take named " + take);
@@ -86,9 +88,12 @@ int build(const BuildArgs& a) {
   if (!a.threshold.empty()) {
     const bool quantile = a.threshold.back() == '%';
     const auto v = mg::text::to_double(quantile ? a.threshold.substr(0, a.threshold.size() - 1) : a.threshold);
-    if (!v || !(*v > 0) || (quantile && *v >= 100)) throw mg::InvalidArgument("--threshold '" + a.threshold + "': expected D > 0 or P% (0 < P < 100)");
-    if (quantile) gp.threshold_quantile = *v / 100;
-    else gp.threshold = *v;
+    if (!v || !(*v > 0) || (quantile && *v >= 100))
+      throw mg::InvalidArgument("--threshold '" + a.threshold + "': expected D > 0 or P% (0 < P < 100)");
+    if (quantile)
+      gp.threshold_quantile = *v / 100;
+    else
+      gp.threshold = *v;
   }
   for (const auto& s : a.default_poses) gp.default_poses.push_back(default_pose_frame(db, s));
 
@@ -98,8 +103,10 @@ int build(const BuildArgs& a) {
     if (g_interrupted) return false;
     const int percent = static_cast<int>(f * 100);
     if ((tty || a.progress) && (stage != last_stage || percent != last_percent)) {
-      if (a.progress) fmt::print(stderr, "{} {}%\n", stage, percent);  // a line each, for scripts
-      else fmt::print(stderr, "\r{:<12} {:3d}%", stage, percent);
+      if (a.progress)
+        fmt::print(stderr, "{} {}%\n", stage, percent);  // a line each, for scripts
+      else
+        fmt::print(stderr, "\r{:<12} {:3d}%", stage, percent);
       std::fflush(stderr);
       last_stage = stage;
       last_percent = percent;
@@ -129,11 +136,19 @@ int build(const BuildArgs& a) {
                          {"merged_nodes", s.merged_nodes},
                          {"default_nodes", s.default_nodes},
                          {"default_poses", result.graph.params.default_poses},
-                         {"merge", {{"nodes_before", s.merge.nodes_before}, {"nodes_after", s.merge.nodes_after},
-                                    {"edges_before", s.merge.edges_before}, {"edges_after", s.merge.edges_after}}},
-                         {"seconds", {{"distance", s.seconds.distance}, {"candidates", s.seconds.candidates}, {"graph", s.seconds.graph},
-                                      {"prune", s.seconds.prune}, {"merge", s.seconds.merge}, {"default", s.seconds.default_},
-                                      {"total", s.seconds.total}}},
+                         {"merge",
+                          {{"nodes_before", s.merge.nodes_before},
+                           {"nodes_after", s.merge.nodes_after},
+                           {"edges_before", s.merge.edges_before},
+                           {"edges_after", s.merge.edges_after}}},
+                         {"seconds",
+                          {{"distance", s.seconds.distance},
+                           {"candidates", s.seconds.candidates},
+                           {"graph", s.seconds.graph},
+                           {"prune", s.seconds.prune},
+                           {"merge", s.seconds.merge},
+                           {"default", s.seconds.default_},
+                           {"total", s.seconds.total}}},
                          {"peak_rss_mb", peak_rss_mb()}};
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
@@ -144,12 +159,14 @@ int build(const BuildArgs& a) {
   fmt::print("  threshold D <= {:.4g}: {} candidates of {} pairs\n", s.threshold, s.candidates, s.pairs);
   fmt::print("  pruning: {} transitions above threshold, {} dead-end nodes, {} nodes outside the kept part; {} kept\n",
              s.prune.above_threshold, s.dead_ends_removed, s.prune.outside_scc_nodes, s.scc_nodes);
-  fmt::print("  merging: {} nodes folded; nodes {} -> {}, edges {} -> {}\n", s.merged_nodes, s.merge.nodes_before, s.merge.nodes_after,
-             s.merge.edges_before, s.merge.edges_after);
+  fmt::print("  merging: {} nodes folded; nodes {} -> {}, edges {} -> {}\n", s.merged_nodes, s.merge.nodes_before,
+             s.merge.nodes_after, s.merge.edges_before, s.merge.edges_after);
   fmt::print("  default poses: {} ring nodes for {} pose(s)\n", s.default_nodes, result.graph.rings.size());
-  fmt::print("  seconds: distance {:.3f}, candidates {:.3f}, graph {:.3f}, prune {:.3f}, merge {:.3f}, default {:.3f}, total {:.3f}\n",
-             s.seconds.distance, s.seconds.candidates, s.seconds.graph, s.seconds.prune, s.seconds.merge, s.seconds.default_,
-             s.seconds.total);
+  fmt::print(
+      "  seconds: distance {:.3f}, candidates {:.3f}, graph {:.3f}, prune {:.3f}, merge {:.3f}, default {:.3f}, total "
+      "{:.3f}\n",
+      s.seconds.distance, s.seconds.candidates, s.seconds.graph, s.seconds.prune, s.seconds.merge, s.seconds.default_,
+      s.seconds.total);
   fmt::print("  peak memory {:.0f} MB\n", peak_rss_mb());
   return 0;
 }
@@ -161,8 +178,9 @@ int distance(const BuildArgs& a) {
   const mg::DistanceEngine engine(db, a.window);
   for (int f : {a.i, a.j})
     if (!engine.valid(f))
-      throw mg::InvalidArgument(fmt::format("frame {} does not start a window of {} frames inside one take (database: {} frames)", f,
-                                            a.window, db.frames));
+      throw mg::InvalidArgument(
+          fmt::format("frame {} does not start a window of {} frames inside one take (database: {} frames)", f,
+                      a.window, db.frames));
   const mg::Alignment t = engine.pair(a.i, a.j);
   std::vector<Eigen::Vector3f> pi, pj;
   engine.window_points(a.i, pi);
@@ -193,10 +211,10 @@ int distance(const BuildArgs& a) {
     return 0;
   }
   fmt::print("D({}, {}) = {:.6g} over {} frames x {} points\n", a.i, a.j, t.distance, a.window, db.point_count());
-  fmt::print("  {} frame {} against {} frame {}\n", db.takes[take_i].name, a.i - db.takes[take_i].first, db.takes[take_j].name,
-             a.j - db.takes[take_j].first);
-  fmt::print("  window j moved by theta {:.4f} rad, dx {:.4f} m, dz {:.4f} m (--json lists the points and weights)\n", t.theta,
-             t.dx, t.dz);
+  fmt::print("  {} frame {} against {} frame {}\n", db.takes[take_i].name, a.i - db.takes[take_i].first,
+             db.takes[take_j].name, a.j - db.takes[take_j].first);
+  fmt::print("  window j moved by theta {:.4f} rad, dx {:.4f} m, dz {:.4f} m (--json lists the points and weights)\n",
+             t.theta, t.dx, t.dz);
   return 0;
 }
 
@@ -207,16 +225,23 @@ Action add_build_commands(CLI::App& app) {
   CLI::App* b = app.add_subcommand("build", "Build the motion graph of a project and write it (.mggraph)");
   b->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   b->add_option("-o,--output", a->out, "graph file to write (.mggraph)")->required();
-  b->add_option("--window", a->window, "window k in frames at the database rate (default 10)")->check(CLI::Range(1, 600));
-  b->add_option("--threshold", a->threshold, "candidate threshold: a distance D, or P% for the P % quantile of all pairs (default 5%)");
-  b->add_option("--joints", a->joints, "comma-separated joints or markers of the distance (default: all the takes share)");
-  b->add_option("--default-pose", a->default_poses, "TAKE:FRAME or TAKE:SECONDSs (repeatable; default: picked from still frames)");
-  b->add_flag("--per-label", a->per_label, "also keep the largest strongly connected part holding each label (the default)");
+  b->add_option("--window", a->window, "window k in frames at the database rate (default 10)")
+      ->check(CLI::Range(1, 600));
+  b->add_option("--threshold", a->threshold,
+                "candidate threshold: a distance D, or P% for the P % quantile of all pairs (default 5%)");
+  b->add_option("--joints", a->joints,
+                "comma-separated joints or markers of the distance (default: all the takes share)");
+  b->add_option("--default-pose", a->default_poses,
+                "TAKE:FRAME or TAKE:SECONDSs (repeatable; default: picked from still frames)");
+  b->add_flag("--per-label", a->per_label,
+              "also keep the largest strongly connected part holding each label (the default)");
   b->add_flag("--largest-only", a->largest_only, "keep only the largest strongly connected part (Kovar's rule)");
   b->add_flag("--keep-project", a->keep_project, "do not record the graph in the project");
   b->add_flag("--json", a->json, "print JSON");
-  b->add_flag("--progress", a->progress, "print each stage's progress on stderr as lines ('distance 42%'), also when it is no terminal");
-  CLI::App* d = app.add_subcommand("distance", "Distance of two global frames' windows, with the alignment and both point clouds");
+  b->add_flag("--progress", a->progress,
+              "print each stage's progress on stderr as lines ('distance 42%'), also when it is no terminal");
+  CLI::App* d = app.add_subcommand("distance",
+                                   "Distance of two global frames' windows, with the alignment and both point clouds");
   d->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   d->add_option("I", a->i, "global frame at the database rate")->required();
   d->add_option("J", a->j, "global frame at the database rate")->required();

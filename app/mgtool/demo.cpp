@@ -27,11 +27,14 @@ Action add_demo_command(CLI::App& app) {
     o.repetitions = a->repetitions;
     o.split_repetitions = a->split;
     const auto manifest = mg::demo::write_demo(a->out, o);
-    const std::size_t takes = mg::demo::action_names().size() * (a->split ? static_cast<std::size_t>(a->repetitions) : 1) +
-                              mg::demo::default_pose_names().size();
-    if (a->json) fmt::print("{}\n", nlohmann::json{{"manifest", manifest.string()}, {"takes", takes}}.dump(2));
-    else fmt::print("{}: {} takes ({} actions x {} repetitions, {} default poses)\n", manifest.string(), takes,
-                    mg::demo::action_names().size(), a->repetitions, mg::demo::default_pose_names().size());
+    const std::size_t takes =
+        mg::demo::action_names().size() * (a->split ? static_cast<std::size_t>(a->repetitions) : 1) +
+        mg::demo::default_pose_names().size();
+    if (a->json)
+      fmt::print("{}\n", nlohmann::json{{"manifest", manifest.string()}, {"takes", takes}}.dump(2));
+    else
+      fmt::print("{}: {} takes ({} actions x {} repetitions, {} default poses)\n", manifest.string(), takes,
+                 mg::demo::action_names().size(), a->repetitions, mg::demo::default_pose_names().size());
     return 0;
   };
 }

@@ -31,8 +31,13 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
   for (const auto& a : r.actions) actions[a.action] = {{"n", a.n}, {"cr", a.cr}, {"ir", a.ir}, {"nr", a.nr}};
   nlohmann::ordered_json takes = nlohmann::ordered_json::array();
   for (const auto& t : r.takes)
-    takes.push_back({{"take", t.take}, {"label", t.label}, {"unknown", t.kind == mg::SegmentKind::unknown},
-                     {"outcome", outcome_name(t.outcome)}, {"shown", t.shown}, {"lag_s", t.lag_s}, {"start_s", t.first / r.rate_hz}});
+    takes.push_back({{"take", t.take},
+                     {"label", t.label},
+                     {"unknown", t.kind == mg::SegmentKind::unknown},
+                     {"outcome", outcome_name(t.outcome)},
+                     {"shown", t.shown},
+                     {"lag_s", t.lag_s},
+                     {"start_s", t.first / r.rate_hz}});
   nlohmann::ordered_json j;
   j["mode"] = r.mode;
   nlohmann::ordered_json set = nlohmann::ordered_json::object();
@@ -52,8 +57,11 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
   j["frames"] = r.frames;
   j["rate_hz"] = r.rate_hz;
   j["database_frames"] = p.db.frames;
-  j["graph"] = {{"nodes", p.build.nodes}, {"edges", p.build.edges}, {"transitions", p.build.transitions},
-                {"default_nodes", p.build.default_nodes}, {"threshold", p.build.threshold}};
+  j["graph"] = {{"nodes", p.build.nodes},
+                {"edges", p.build.edges},
+                {"transitions", p.build.transitions},
+                {"default_nodes", p.build.default_nodes},
+                {"threshold", p.build.threshold}};
   j["train_takes"] = p.train_takes.size();
   j["test_takes"] = p.test_takes.size();
   j["takes"] = takes;
@@ -71,8 +79,8 @@ int eval(const EvalArgs& a) {
   o.seed = a.seed;
   o.rest_s = a.rest_s;
   const bool tty = isatty(fileno(stderr)) != 0;
-  const mg::Protocol p = mg::prepare_protocol(a.manifest, mg::parse_row_filter(a.train), mg::parse_row_filter(a.test), o,
-                                              [&](std::string_view stage, double f) {
+  const mg::Protocol p = mg::prepare_protocol(a.manifest, mg::parse_row_filter(a.train), mg::parse_row_filter(a.test),
+                                              o, [&](std::string_view stage, double f) {
                                                 if (tty) fmt::print(stderr, "\r{:<12} {:3.0f} %", stage, 100 * f);
                                                 return true;
                                               });
@@ -82,13 +90,15 @@ int eval(const EvalArgs& a) {
     fmt::print("{}\n", to_json(r, p, o.settings).dump(2));
     return 0;
   }
-  fmt::print("mode {}: {} train takes ({} frames), {} test takes, stream {:.1f} s\n", r.mode, p.train_takes.size(), p.db.frames,
-             p.test_takes.size(), r.frames / r.rate_hz);
+  fmt::print("mode {}: {} train takes ({} frames), {} test takes, stream {:.1f} s\n", r.mode, p.train_takes.size(),
+             p.db.frames, p.test_takes.size(), r.frames / r.rate_hz);
   fmt::print("{:<20} {:>3} {:>6} {:>6} {:>6}\n", "action", "n", "CR", "IR", "NR");
-  for (const auto& s : r.actions) fmt::print("{:<20} {:>3} {:>6.2f} {:>6.2f} {:>6.2f}\n", s.action, s.n, s.cr, s.ir, s.nr);
+  for (const auto& s : r.actions)
+    fmt::print("{:<20} {:>3} {:>6.2f} {:>6.2f} {:>6.2f}\n", s.action, s.n, s.cr, s.ir, s.nr);
   fmt::print("accuracy {:.3f}   Type I {:.3f} ({} rest segments)", r.accuracy, r.type1_error, r.rest_segments);
   for (const auto& [u, e] : r.type2_error) fmt::print("   Type II {} {:.2f}", u, e);
-  fmt::print("\nlag median {:.2f} s, p90 {:.2f} s   search {:.1f} us/frame\n", r.lag_median_s, r.lag_p90_s, r.search_us_per_frame);
+  fmt::print("\nlag median {:.2f} s, p90 {:.2f} s   search {:.1f} us/frame\n", r.lag_median_s, r.lag_p90_s,
+             r.search_us_per_frame);
   return 0;
 }
 
@@ -104,9 +114,11 @@ Action add_eval_command(CLI::App& app) {
   e->add_option("--test", a->test, "rows played as the live stream, e.g. 'subject=1;trial=3,4'")->required();
   e->add_option("--actions", a->actions, "comma-separated actions of the database")->required();
   e->add_option("--unknown", a->unknown, "comma-separated actions not in the database (Type II error)");
-  e->add_option("--filler", a->fillers, "comma-separated actions whose train takes join the database as rivals never started (match mode)");
-  e->add_option("--filler-train", a->filler_train,
-                 "rows the fillers' takes come from (default: the train filter); they are never played, so e.g. 'subject=1'");
+  e->add_option("--filler", a->fillers,
+                "comma-separated actions whose train takes join the database as rivals never started (match mode)");
+  e->add_option(
+      "--filler-train", a->filler_train,
+      "rows the fillers' takes come from (default: the train filter); they are never played, so e.g. 'subject=1'");
   e->add_option("--mode", a->mode, "search mode: match (ours, default) or paper (Cao and Kumar as published)")
       ->check(CLI::IsMember(mg::search_modes()));
   e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");

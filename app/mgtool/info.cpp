@@ -1,7 +1,7 @@
 // mgtool info: what a file (or a manifest) holds.
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -63,8 +63,10 @@ nlohmann::json manifest_info(const std::filesystem::path& path, const mg::Import
     markers = std::max(markers, t.markers ? t.markers->markers() : 0);
     sensors += static_cast<int>(t.sensors.size());
     for (const auto& s : t.sensors) samples += s.samples();
-    if (!rate) rate = t.rate_hz();
-    else if (std::abs(*rate - t.rate_hz()) > 1e-9) same_rate = false;
+    if (!rate)
+      rate = t.rate_hz();
+    else if (std::abs(*rate - t.rate_hz()) > 1e-9)
+      same_rate = false;
     for (const auto& l : t.labels) ++actions[l.name];
   }
   j["frames"] = frames;
@@ -109,9 +111,12 @@ Action add_info_command(CLI::App& app) {
     if (args->bvh_unit > 0) opt.bvh_metres_per_unit = args->bvh_unit;
     const std::filesystem::path path(args->file);
     const mg::FileFormat f = mg::detect_format(path);
-    const nlohmann::json j = f == mg::FileFormat::manifest ? manifest_info(path, opt) : take_info(mg::import_take(path, opt), f);
-    if (args->json) fmt::print("{}\n", j.dump(2));
-    else print_text(j, args->file);
+    const nlohmann::json j =
+        f == mg::FileFormat::manifest ? manifest_info(path, opt) : take_info(mg::import_take(path, opt), f);
+    if (args->json)
+      fmt::print("{}\n", j.dump(2));
+    else
+      print_text(j, args->file);
     return 0;
   };
 }

@@ -15,8 +15,8 @@
 #include "core/database/project.h"
 #include "core/graph/graph_file.h"
 #include "core/mocap/bvh.h"
-#include "core/runtime/search_settings.h"
 #include "core/runtime/playback.h"
+#include "core/runtime/search_settings.h"
 #include "core/sensors/accel_csv.h"
 #include "core/sensors/live_input.h"
 
@@ -47,7 +47,8 @@ fs::path find_project(const PlayArgs& a) {
       // not a project this graph belongs to
     }
   }
-  throw mg::InvalidArgument(fmt::format("{}: no project beside it records this graph; give it with --project", a.graph));
+  throw mg::InvalidArgument(
+      fmt::format("{}: no project beside it records this graph; give it with --project", a.graph));
 }
 
 int play(const PlayArgs& a) {
@@ -72,9 +73,14 @@ int play(const PlayArgs& a) {
     const mg::PlayedFrame& s = played.walk[t];
     if (s.clip != clip) {
       const auto& e = graph.edge(s.clip);
-      nlohmann::ordered_json row{{"time_s", static_cast<double>(t) / db.rate_hz}, {"clip", s.clip}, {"from_node", e.from}, {"to_node", e.to},
-                                 {"frame", s.frame}, {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
-                                 {"labels", e.labels}, {"ring", e.ring}};
+      nlohmann::ordered_json row{{"time_s", static_cast<double>(t) / db.rate_hz},
+                                 {"clip", s.clip},
+                                 {"from_node", e.from},
+                                 {"to_node", e.to},
+                                 {"frame", s.frame},
+                                 {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
+                                 {"labels", e.labels},
+                                 {"ring", e.ring}};
       row["d_min"] = std::isfinite(s.d_min) ? nlohmann::ordered_json(s.d_min) : nlohmann::ordered_json(nullptr);
       row["threshold"] = s.threshold;
       steps.push_back(row);
@@ -86,7 +92,7 @@ int play(const PlayArgs& a) {
     }
   }
   mg::write_bvh(a.out, *played.skeleton, *played.motion);
-  nlohmann::ordered_json summary{{"frames", input.frames},       {"rate_hz", db.rate_hz}, {"mode", a.mode},
+  nlohmann::ordered_json summary{{"frames", input.frames},        {"rate_hz", db.rate_hz},      {"mode", a.mode},
                                  {"clips_entered", steps.size()}, {"transitions", transitions}, {"bvh", a.out}};
   if (!a.walk.empty()) {
     nlohmann::ordered_json w = summary;
@@ -96,8 +102,11 @@ int play(const PlayArgs& a) {
     mg::write_file_atomic(a.walk, w.dump(1) + "\n");
     summary["walk"] = a.walk;
   }
-  if (a.json) fmt::print("{}\n", summary.dump(2));
-  else fmt::print("{}: {} frames at {} Hz through {} clips ({} transitions), mode {}\n", a.out, input.frames, db.rate_hz, steps.size(), transitions, a.mode);
+  if (a.json)
+    fmt::print("{}\n", summary.dump(2));
+  else
+    fmt::print("{}: {} frames at {} Hz through {} clips ({} transitions), mode {}\n", a.out, input.frames, db.rate_hz,
+               steps.size(), transitions, a.mode);
   return 0;
 }
 
@@ -105,15 +114,20 @@ int play(const PlayArgs& a) {
 
 Action add_play_command(CLI::App& app) {
   auto a = std::make_shared<PlayArgs>();
-  CLI::App* p = app.add_subcommand("play", "Drive a motion graph with a recorded sensor stream; write the motion (BVH) and the walk");
+  CLI::App* p = app.add_subcommand(
+      "play", "Drive a motion graph with a recorded sensor stream; write the motion (BVH) and the walk");
   p->add_option("GRAPH", a->graph, "motion graph (.mggraph)")->required()->check(CLI::ExistingFile);
-  p->add_option("--sensor", a->sensor, "accelerometer CSV (with gyroscope columns when there are)")->required()->check(CLI::ExistingFile);
+  p->add_option("--sensor", a->sensor, "accelerometer CSV (with gyroscope columns when there are)")
+      ->required()
+      ->check(CLI::ExistingFile);
   p->add_option("--site", a->site, "database site the file's single sensor is worn at (when its name does not say)");
   p->add_option("-o,--output", a->out, "BVH file to write")->required();
   p->add_option("--walk", a->walk, "JSON file for the walk: each clip entered with its time, d_min and threshold");
-  p->add_option("--project", a->project, "the project the graph was built from (default: the one beside the graph that records it)")
+  p->add_option("--project", a->project,
+                "the project the graph was built from (default: the one beside the graph that records it)")
       ->check(CLI::ExistingFile);
-  p->add_option("--mode", a->mode, "search mode: match (ours, default) or paper")->check(CLI::IsMember(mg::search_modes()));
+  p->add_option("--mode", a->mode, "search mode: match (ours, default) or paper")
+      ->check(CLI::IsMember(mg::search_modes()));
   p->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");
   p->add_flag("--json", a->json, "print a JSON summary");
   return [a]() { return play(*a); };

@@ -1,10 +1,10 @@
 // mgtool project create | info, and mgtool sync.
 #include <unistd.h>
 
-#include <cmath>
-#include <cstdio>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -27,8 +27,10 @@ int create(const ProjectArgs& a) {
   mg::Project p = mg::project_from_manifest(a.manifest);
   p.database.rate_hz = a.rate;
   mg::save_project(p, a.out);
-  if (a.json) fmt::print("{}\n", nlohmann::json{{"project", a.out}, {"takes", p.takes.size()}}.dump(2));
-  else fmt::print("{}: {} takes from {}\n", a.out, p.takes.size(), a.manifest);
+  if (a.json)
+    fmt::print("{}\n", nlohmann::json{{"project", a.out}, {"takes", p.takes.size()}}.dump(2));
+  else
+    fmt::print("{}: {} takes from {}\n", a.out, p.takes.size(), a.manifest);
   return 0;
 }
 
@@ -43,15 +45,19 @@ int info(const ProjectArgs& a) {
     for (const auto& s : e.sensors) synced += s.sync.source != mg::SensorSync::Source::none;
     for (const auto& l : e.labels) labels.insert(l.name);
   }
-  const nlohmann::json j{{"takes", p.takes.size()}, {"frames", db.frames}, {"rate_hz", p.database.rate_hz},
-                         {"sensors", sensors}, {"synchronised_sensors", synced}, {"labels", labels.size()},
-                         {"label_names", labels}, {"points", db.points}, {"sensor_sites", db.sensor_sites}};
+  const nlohmann::json j{{"takes", p.takes.size()},        {"frames", db.frames},
+                         {"rate_hz", p.database.rate_hz},  {"sensors", sensors},
+                         {"synchronised_sensors", synced}, {"labels", labels.size()},
+                         {"label_names", labels},          {"points", db.points},
+                         {"sensor_sites", db.sensor_sites}};
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
   } else {
-    fmt::print("{}\n  takes    {}\n  frames   {} at {} Hz ({:.1f} s)\n  points   {}\n  sensors  {} ({} synchronised) at {}\n  labels   {}\n",
-               a.project, p.takes.size(), db.frames, p.database.rate_hz, db.frames / p.database.rate_hz, db.points.size(),
-               sensors, synced, fmt::join(db.sensor_sites, ", "), labels.size());
+    fmt::print(
+        "{}\n  takes    {}\n  frames   {} at {} Hz ({:.1f} s)\n  points   {}\n  sensors  {} ({} synchronised) at {}\n  "
+        "labels   {}\n",
+        a.project, p.takes.size(), db.frames, p.database.rate_hz, db.frames / p.database.rate_hz, db.points.size(),
+        sensors, synced, fmt::join(db.sensor_sites, ", "), labels.size());
   }
   return 0;
 }
@@ -61,19 +67,25 @@ int sync(const ProjectArgs& a) {
   mg::SyncOptions o;
   o.estimate_drift = !a.no_drift;
   const bool tty = isatty(fileno(stderr)) != 0;
-  const auto reports = mg::synchronise_project(p, o, a.override_manual, a.threads, [&](std::size_t done, std::size_t total) {
-    if (tty) fmt::print(stderr, "\rsynchronising {}/{}", done, total);
-    return true;
-  });
+  const auto reports =
+      mg::synchronise_project(p, o, a.override_manual, a.threads, [&](std::size_t done, std::size_t total) {
+        if (tty) fmt::print(stderr, "\rsynchronising {}/{}", done, total);
+        return true;
+      });
   if (tty) fmt::print(stderr, "\n");
   mg::save_project(p, a.project);
   nlohmann::json takes = nlohmann::json::array();
   int failed = 0;
   for (const auto& r : reports) {
-    nlohmann::json e{{"take", r.take}, {"sensor", r.sensor}, {"offset_s", r.result.offset_s},
-                     {"rate_ratio", r.result.rate_ratio}, {"confidence", r.result.confidence},
-                     {"correlation", r.result.correlation}, {"drift_estimated", r.result.drift_estimated},
-                     {"kept_manual", r.kept_manual}, {"low_confidence", r.low_confidence}};
+    nlohmann::json e{{"take", r.take},
+                     {"sensor", r.sensor},
+                     {"offset_s", r.result.offset_s},
+                     {"rate_ratio", r.result.rate_ratio},
+                     {"confidence", r.result.confidence},
+                     {"correlation", r.result.correlation},
+                     {"drift_estimated", r.result.drift_estimated},
+                     {"kept_manual", r.kept_manual},
+                     {"low_confidence", r.low_confidence}};
     if (!r.error.empty()) {
       e["error"] = r.error;
       ++failed;
@@ -84,10 +96,14 @@ int sync(const ProjectArgs& a) {
     fmt::print("{}\n", nlohmann::json{{"takes", takes}}.dump(2));
   } else {
     for (const auto& r : reports) {
-      if (!r.error.empty()) fmt::print("{:<16} {:<16} error: {}\n", r.take, r.sensor, r.error);
-      else fmt::print("{:<16} {:<16} offset {:+.3f} s  ratio {:.5f}  confidence {:.2f}{}\n", r.take, r.sensor, r.result.offset_s,
-                      r.result.rate_ratio, r.result.confidence,
-                      r.kept_manual ? "  (manual, kept)" : r.low_confidence ? "  (unsure: session offset used)" : "");
+      if (!r.error.empty())
+        fmt::print("{:<16} {:<16} error: {}\n", r.take, r.sensor, r.error);
+      else
+        fmt::print("{:<16} {:<16} offset {:+.3f} s  ratio {:.5f}  confidence {:.2f}{}\n", r.take, r.sensor,
+                   r.result.offset_s, r.result.rate_ratio, r.result.confidence,
+                   r.kept_manual      ? "  (manual, kept)"
+                   : r.low_confidence ? "  (unsure: session offset used)"
+                                      : "");
     }
   }
   return failed > 0 ? 1 : 0;
@@ -112,7 +128,8 @@ Action add_project_commands(CLI::App& app) {
 
 Action add_sync_command(CLI::App& app) {
   auto a = std::make_shared<ProjectArgs>();
-  CLI::App* s = app.add_subcommand("sync", "Estimate sensor clock offsets (and drift) against the motion; store them in the project");
+  CLI::App* s = app.add_subcommand(
+      "sync", "Estimate sensor clock offsets (and drift) against the motion; store them in the project");
   s->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   s->add_flag("--json", a->json, "print JSON");
   s->add_flag("--override-manual", a->override_manual, "re-estimate sensors the user synchronised by hand");

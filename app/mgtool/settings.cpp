@@ -16,7 +16,8 @@ struct SettingsArgs {
 
 std::string range(const mg::SettingInfo& i) {
   if (i.kind == mg::SettingInfo::Kind::flag) return "true or false";
-  return fmt::format("{}{}, {}]{}", i.min_excluded ? "(" : "[", i.min, i.max, i.kind == mg::SettingInfo::Kind::whole ? " whole" : "");
+  return fmt::format("{}{}, {}]{}", i.min_excluded ? "(" : "[", i.min, i.max,
+                     i.kind == mg::SettingInfo::Kind::whole ? " whole" : "");
 }
 
 int settings(const SettingsArgs& a) {
@@ -27,7 +28,11 @@ int settings(const SettingsArgs& a) {
     if (a.json) {
       nlohmann::ordered_json keys = nlohmann::ordered_json::array();
       for (const auto& i : mg::search_setting_info(mode))
-        keys.push_back({{"key", i.key}, {"default", i.default_text}, {"min", i.min}, {"max", i.max}, {"min_excluded", i.min_excluded},
+        keys.push_back({{"key", i.key},
+                        {"default", i.default_text},
+                        {"min", i.min},
+                        {"max", i.max},
+                        {"min_excluded", i.min_excluded},
                         {"kind", i.kind == mg::SettingInfo::Kind::flag    ? "flag"
                                  : i.kind == mg::SettingInfo::Kind::whole ? "whole"
                                  : i.kind == mg::SettingInfo::Kind::reals ? "reals"
@@ -36,7 +41,8 @@ int settings(const SettingsArgs& a) {
       j[name] = {{"default_mode", mode == mg::kDefaultSearchMode}, {"keys", keys}};
       continue;
     }
-    fmt::print("{} search{}: --mode {} --set KEY=VALUE\n", name, mode == mg::kDefaultSearchMode ? " (the default)" : "", name);
+    fmt::print("{} search{}: --mode {} --set KEY=VALUE\n", name, mode == mg::kDefaultSearchMode ? " (the default)" : "",
+               name);
     for (const auto& i : mg::search_setting_info(mode))
       fmt::print("  {:<15} {:<15} {:<20} {}\n", i.key, i.default_text, range(i), i.doc);
   }
@@ -48,7 +54,8 @@ int settings(const SettingsArgs& a) {
 
 Action add_settings_command(CLI::App& app) {
   auto a = std::make_shared<SettingsArgs>();
-  CLI::App* s = app.add_subcommand("settings", "The settings of each search mode (for --set): defaults, ranges, meanings");
+  CLI::App* s =
+      app.add_subcommand("settings", "The settings of each search mode (for --set): defaults, ranges, meanings");
   s->add_option("--mode", a->mode, "only this mode's")->check(CLI::IsMember(mg::search_modes()));
   s->add_flag("--json", a->json, "print JSON");
   return [a]() { return settings(*a); };

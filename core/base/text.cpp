@@ -16,9 +16,7 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string_view strip_utf8_bom(std::string_view s) {
-  return s.substr(0, 3) == "\xEF\xBB\xBF" ? s.substr(3) : s;
-}
+std::string_view strip_utf8_bom(std::string_view s) { return s.substr(0, 3) == "\xEF\xBB\xBF" ? s.substr(3) : s; }
 
 std::optional<double> to_double(std::string_view s) {
   s = trim(s);
@@ -119,10 +117,14 @@ std::string sanitize_utf8(std::string_view s) {
   while (i < s.size()) {
     const unsigned char c = u[i];
     std::size_t len = 0;
-    if (c < 0x80) len = 1;
-    else if ((c & 0xE0) == 0xC0 && c >= 0xC2) len = 2;
-    else if ((c & 0xF0) == 0xE0) len = 3;
-    else if ((c & 0xF8) == 0xF0 && c <= 0xF4) len = 4;
+    if (c < 0x80)
+      len = 1;
+    else if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+      len = 2;
+    else if ((c & 0xF0) == 0xE0)
+      len = 3;
+    else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+      len = 4;
     bool ok = len > 0 && i + len <= s.size();
     for (std::size_t k = 1; ok && k < len; ++k) ok = (u[i + k] & 0xC0) == 0x80;
     if (ok && len == 1 && c < 0x20 && c != '\t') ok = false;  // control characters

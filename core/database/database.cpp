@@ -31,7 +31,8 @@ bool has_point(const Take& t, const std::string& name) {
 }
 
 // Positions of the named points at the given times (seconds from the take's start).
-std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, const std::vector<std::string>& points, double rate) {
+std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, const std::vector<std::string>& points,
+                                      double rate) {
   std::vector<Eigen::Vector3f> out;
   out.reserve(static_cast<std::size_t>(dt.frames) * points.size());
   if (dt.motion) {
@@ -71,7 +72,8 @@ std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, con
 }  // namespace
 
 int Database::take_of(int frame) const {
-  const auto it = std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const DatabaseTake& t) { return f < t.first; });
+  const auto it =
+      std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const DatabaseTake& t) { return f < t.first; });
   return static_cast<int>(it - takes.begin()) - 1;
 }
 
@@ -93,8 +95,8 @@ std::vector<int> Database::label_per_frame(const std::vector<std::string>& names
   return out;
 }
 
-Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries, const DatabaseParams& params,
-                        const std::function<bool(std::size_t, std::size_t)>& progress) {
+Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries,
+                        const DatabaseParams& params, const std::function<bool(std::size_t, std::size_t)>& progress) {
   if (takes.size() != entries.size()) throw InvalidArgument("takes and project entries differ in number");
   if (!(params.rate_hz > 0)) throw InvalidArgument("database rate must be positive");
   Database db;
@@ -105,7 +107,8 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
   db.points = params.points;
   if (db.points.empty()) {
     for (const auto& n : point_names_of(takes.front()))
-      if (std::all_of(takes.begin(), takes.end(), [&](const Take& t) { return has_point(t, n); })) db.points.push_back(n);
+      if (std::all_of(takes.begin(), takes.end(), [&](const Take& t) { return has_point(t, n); }))
+        db.points.push_back(n);
     if (db.points.empty()) throw InvalidArgument("the takes share no joint or marker name for the point cloud");
   }
   for (const auto& t : takes)
@@ -175,7 +178,8 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
         frames[static_cast<std::size_t>(f) * ns + si] = values.acc_g[static_cast<std::size_t>(f)].cast<float>();
         source[static_cast<std::size_t>(f) * ns + si] = src;
         if (values.has_gyro()) {
-          gyro[static_cast<std::size_t>(f) * ns + si] = (values.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
+          gyro[static_cast<std::size_t>(f) * ns + si] =
+              (values.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
           gyro_ok[static_cast<std::size_t>(f) * ns + si] = 1;
         }
       }
@@ -198,7 +202,8 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
 }
 
 bool Database::gyro_everywhere() const {
-  return !gyro_measured.empty() && std::all_of(gyro_measured.begin(), gyro_measured.end(), [](std::uint8_t m) { return m != 0; });
+  return !gyro_measured.empty() &&
+         std::all_of(gyro_measured.begin(), gyro_measured.end(), [](std::uint8_t m) { return m != 0; });
 }
 
 Database build_database(const Project& project, const std::function<bool(std::size_t, std::size_t)>& progress) {

@@ -23,7 +23,7 @@ enum class SensorSource : std::uint8_t { measured = 0, virtual_signal = 1, missi
 
 struct DatabaseTake {
   std::string name;
-  int first = 0;    ///< first global frame
+  int first = 0;  ///< first global frame
   int frames = 0;
   std::optional<Skeleton> skeleton;
   std::optional<Motion> motion;  ///< resampled to the database rate (skeletal takes)
@@ -33,17 +33,17 @@ struct Database {
   double rate_hz = 60.0;
   int frames = 0;
   std::vector<DatabaseTake> takes;
-  std::vector<std::string> points;       ///< joints or markers of the point cloud
-  std::vector<float> weights;            ///< parallel to points
-  std::vector<Eigen::Vector3f> clouds;   ///< frames * points, metres, Y up
-  std::vector<std::string> sensor_sites; ///< fixed order of the sensor frame
+  std::vector<std::string> points;             ///< joints or markers of the point cloud
+  std::vector<float> weights;                  ///< parallel to points
+  std::vector<Eigen::Vector3f> clouds;         ///< frames * points, metres, Y up
+  std::vector<std::string> sensor_sites;       ///< fixed order of the sensor frame
   std::vector<Eigen::Vector3f> sensor_frames;  ///< frames * sensor_sites, g
   std::vector<SensorSource> sensor_source;     ///< frames * sensor_sites
   /// frames * sensor_sites, rad/s in the sensor's frame, where a measured sensor has a gyroscope
   /// (zero elsewhere; virtual sensors have none).
   std::vector<Eigen::Vector3f> sensor_gyro;
-  std::vector<std::uint8_t> gyro_measured;     ///< frames * sensor_sites: 1 where sensor_gyro is measured
-  std::vector<Label> labels;             ///< in global frames
+  std::vector<std::uint8_t> gyro_measured;  ///< frames * sensor_sites: 1 where sensor_gyro is measured
+  std::vector<Label> labels;                ///< in global frames
 
   int point_count() const { return static_cast<int>(points.size()); }
   int sensor_count() const { return static_cast<int>(sensor_sites.size()); }
@@ -72,7 +72,8 @@ struct Database {
 /// below the database Nyquist frequency) and resampled to the frame times; a site a take has no
 /// sensor for gets its virtual signal when params.fill_missing_sensors, flagged as such.
 /// Throws InvalidArgument when the takes share no point names or a named point is missing.
-Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries, const DatabaseParams& params,
+Database build_database(const std::vector<Take>& takes, const std::vector<TakeEntry>& entries,
+                        const DatabaseParams& params,
                         const std::function<bool(std::size_t, std::size_t)>& progress = {});
 
 /// Loads every take of the project and builds its database.

@@ -1,7 +1,7 @@
 #include "core/database/import.h"
 
-#include <fstream>
 #include <fmt/format.h>
+#include <fstream>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -16,14 +16,22 @@ namespace mg {
 
 std::string_view format_name(FileFormat f) {
   switch (f) {
-    case FileFormat::bvh: return "bvh";
-    case FileFormat::asf: return "asf";
-    case FileFormat::amc: return "asf_amc";
-    case FileFormat::c3d: return "c3d";
-    case FileFormat::nexus_csv: return "nexus_csv";
-    case FileFormat::accel_csv: return "accel_csv";
-    case FileFormat::manifest: return "manifest";
-    case FileFormat::unknown: break;
+    case FileFormat::bvh:
+      return "bvh";
+    case FileFormat::asf:
+      return "asf";
+    case FileFormat::amc:
+      return "asf_amc";
+    case FileFormat::c3d:
+      return "c3d";
+    case FileFormat::nexus_csv:
+      return "nexus_csv";
+    case FileFormat::accel_csv:
+      return "accel_csv";
+    case FileFormat::manifest:
+      return "manifest";
+    case FileFormat::unknown:
+      break;
   }
   return "unknown";
 }
@@ -38,7 +46,8 @@ FileFormat detect_format(const std::filesystem::path& path, std::string_view hea
     const std::string_view t = text::trim(text::strip_utf8_bom(line));
     if (t.empty()) continue;
     if (text::iequals(t, "HIERARCHY")) return FileFormat::bvh;
-    if (text::istarts_with(t, ":FULLY-SPECIFIED") || text::istarts_with(t, ":DEGREES") || text::istarts_with(t, ":RADIANS"))
+    if (text::istarts_with(t, ":FULLY-SPECIFIED") || text::istarts_with(t, ":DEGREES") ||
+        text::istarts_with(t, ":RADIANS"))
       return FileFormat::amc;
     if (text::istarts_with(t, ":version") || text::istarts_with(t, ":name") || text::istarts_with(t, ":units") ||
         text::istarts_with(t, ":root") || text::istarts_with(t, ":bonedata"))
@@ -66,7 +75,8 @@ FileFormat detect_format(const std::filesystem::path& path, std::string_view hea
 
 FileFormat detect_format(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw ParseError(path.string(), {}, "file not found or not a regular file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ParseError(path.string(), {}, "file not found or not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(path.string(), {}, "cannot open the file for reading");
   std::string head(4096, '\0');
@@ -147,7 +157,9 @@ Take import_take(const std::filesystem::path& path, const ImportOptions& options
     case FileFormat::amc: {
       std::optional<std::filesystem::path> asf = options.skeleton;
       if (!asf) asf = find_skeleton_for(path);
-      if (!asf) throw ParseError(path.string(), {}, "AMC motion needs its ASF skeleton: none found beside it (give it with --skeleton)");
+      if (!asf)
+        throw ParseError(path.string(), {},
+                         "AMC motion needs its ASF skeleton: none found beside it (give it with --skeleton)");
       AcclaimOptions ao;
       if (options.amc_rate_hz) ao.rate_hz = *options.amc_rate_hz;
       AcclaimData d = read_asf_amc(*asf, path, ao);
@@ -160,7 +172,8 @@ Take import_take(const std::filesystem::path& path, const ImportOptions& options
     case FileFormat::c3d: {
       C3dData d = read_c3d(path);
       take.first_frame = d.markers.first_frame;
-      take.metadata["up_axis"] = d.up_axis + (d.up_axis_from_data ? " (from the markers; the file says otherwise)" : "");
+      take.metadata["up_axis"] =
+          d.up_axis + (d.up_axis_from_data ? " (from the markers; the file says otherwise)" : "");
       take.markers = std::move(d.markers);
       break;
     }

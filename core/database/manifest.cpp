@@ -14,9 +14,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
   text_in = text::strip_utf8_bom(text_in);
   text::LineReader lines(text_in);
   std::string_view line;
-  auto fail = [&](const std::string& msg) {
-    throw ParseError(file, FileLocation::at_line(lines.line_number()), msg);
-  };
+  auto fail = [&](const std::string& msg) { throw ParseError(file, FileLocation::at_line(lines.line_number()), msg); };
   if (!lines.next(line)) throw ParseError(file, FileLocation::at_line(1), "empty manifest, expected a header line");
   std::vector<std::string> header = text::split_csv(line);
   for (auto& h : header) h = text::to_lower(h);
@@ -57,7 +55,8 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
       if (text::trim(item).empty()) continue;
       const auto colon = item.rfind(':'), dash = item.rfind('-');
       const auto b = colon != std::string::npos && dash != std::string::npos && dash > colon
-                         ? text::to_int(std::string_view(item).substr(colon + 1, dash - colon - 1)) : std::nullopt;
+                         ? text::to_int(std::string_view(item).substr(colon + 1, dash - colon - 1))
+                         : std::nullopt;
       const auto e = b ? text::to_int(std::string_view(item).substr(dash + 1)) : std::nullopt;
       if (!b || !e || *b < 0 || *e < *b || *e > 100'000'000 || colon == 0)
         fail(fmt::format("label '{}': expected name:begin-end with frames begin <= end", item));
@@ -65,7 +64,8 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
     }
     for (std::size_t i = 0; i < header.size(); ++i) {
       const int ii = static_cast<int>(i);
-      if (ii == c_take || ii == c_motion || ii == c_action || ii == c_sensor || ii == c_site || ii == c_labels) continue;
+      if (ii == c_take || ii == c_motion || ii == c_action || ii == c_sensor || ii == c_site || ii == c_labels)
+        continue;
       r.metadata[header[i]] = text::sanitize_utf8(cells[i]);
     }
     rows.push_back(std::move(r));
@@ -89,7 +89,8 @@ Take import_manifest_row(const ManifestRow& row, const ImportOptions& options) {
   if (!row.labels.empty()) {
     for (const Label& l : row.labels) {
       if (l.end > t.frames())
-        throw ParseError(row.motion.string(), {}, fmt::format("label '{}' ends at frame {}, the take has {}", l.name, l.end, t.frames()));
+        throw ParseError(row.motion.string(), {},
+                         fmt::format("label '{}' ends at frame {}, the take has {}", l.name, l.end, t.frames()));
       t.labels.push_back(l);
     }
   } else if (!row.action.empty()) {

@@ -18,8 +18,8 @@ struct ManifestRow {
   std::int64_t line = 0;
   std::string take;
   std::string action;
-  std::filesystem::path motion;   ///< resolved against the manifest folder
-  std::filesystem::path sensor;   ///< empty if none
+  std::filesystem::path motion;  ///< resolved against the manifest folder
+  std::filesystem::path sensor;  ///< empty if none
   std::string sensor_site;
   std::vector<Label> labels;  ///< from the labels column; empty: the action covers the take
   std::map<std::string, std::string> metadata;

@@ -1,8 +1,8 @@
 #include "core/database/project.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
@@ -29,9 +29,12 @@ std::filesystem::path resolve(const std::string& s, const std::filesystem::path&
 
 const char* source_name(SensorSync::Source s) {
   switch (s) {
-    case SensorSync::Source::automatic: return "automatic";
-    case SensorSync::Source::manual: return "manual";
-    case SensorSync::Source::none: break;
+    case SensorSync::Source::automatic:
+      return "automatic";
+    case SensorSync::Source::manual:
+      return "manual";
+    case SensorSync::Source::none:
+      break;
   }
   return "none";
 }
@@ -48,7 +51,8 @@ SensorSync::Source source_from(const std::string& s) {
 // adds `if (version == 1) { ...; version = 2; }`.
 void migrate(json& j, int& version) {
   (void)j;
-  if (version < 1) throw std::invalid_argument(fmt::format("format_version {} was never written by Motion Graph Studio", version));
+  if (version < 1)
+    throw std::invalid_argument(fmt::format("format_version {} was never written by Motion Graph Studio", version));
 }
 
 }  // namespace
@@ -85,7 +89,8 @@ std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& ma
   try {
     t = import_manifest_row(row);
   } catch (const ParseError& err) {
-    throw ParseError(manifest.string(), FileLocation::at_line(row.line), fmt::format("take '{}': {}", row.take, err.what()));
+    throw ParseError(manifest.string(), FileLocation::at_line(row.line),
+                     fmt::format("take '{}': {}", row.take, err.what()));
   }
   TakeEntry e;
   e.name = row.take;
@@ -122,9 +127,15 @@ json search_to_json(const SearchSettings& s) {
       const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
       const auto i = std::find_if(info.begin(), info.end(), [&](const SettingInfo& x) { return x.key == key; });
       switch (i->kind) {
-        case SettingInfo::Kind::flag: values[key] = value == "true"; break;
-        case SettingInfo::Kind::whole: values[key] = text::to_int(value).value_or(0); break;
-        case SettingInfo::Kind::real: values[key] = text::to_double(value).value_or(0); break;
+        case SettingInfo::Kind::flag:
+          values[key] = value == "true";
+          break;
+        case SettingInfo::Kind::whole:
+          values[key] = text::to_int(value).value_or(0);
+          break;
+        case SettingInfo::Kind::real:
+          values[key] = text::to_double(value).value_or(0);
+          break;
         case SettingInfo::Kind::reals: {
           json items = json::array();
           for (const auto& x : text::split_list(value)) items.push_back(text::to_double(x).value_or(0));
@@ -187,8 +198,13 @@ std::string project_to_json(const Project& p, const std::filesystem::path& base)
   j["graph"] = relative_to(p.graph, base);
   j["search"] = search_to_json(p.search);
   const EvaluationSetup& ev = p.evaluation;
-  j["evaluation"] = {{"train", ev.train},     {"test", ev.test},     {"actions", ev.actions},
-                     {"unknown", ev.unknown}, {"filler_train", ev.filler_train}, {"seed", ev.seed}, {"rest_s", ev.rest_s}};
+  j["evaluation"] = {{"train", ev.train},
+                     {"test", ev.test},
+                     {"actions", ev.actions},
+                     {"unknown", ev.unknown},
+                     {"filler_train", ev.filler_train},
+                     {"seed", ev.seed},
+                     {"rest_s", ev.rest_s}};
   json takes = json::array();
   for (const TakeEntry& t : p.takes) {
     json e;
@@ -226,7 +242,8 @@ Project project_from_json(const std::string& text, const std::string& file, cons
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)), "not valid JSON: " + std::string(e.what()));
+    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)),
+                     "not valid JSON: " + std::string(e.what()));
   } catch (const json::exception& e) {  // e.g. a number too large for any type (found by fuzz_project)
     throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
   }
@@ -236,16 +253,20 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       throw std::invalid_argument("not a Motion Graph Studio project (no format_version)");
     const json& fv = j.at("format_version");
     // A JSON integer in range: converting a float or a huge number to int is undefined.
-    if (!fv.is_number_integer() || (fv.is_number_unsigned() ? fv.get<std::uint64_t>() > 1000000 : (fv.get<std::int64_t>() < 0 || fv.get<std::int64_t>() > 1000000)))
+    if (!fv.is_number_integer() ||
+        (fv.is_number_unsigned() ? fv.get<std::uint64_t>() > 1000000
+                                 : (fv.get<std::int64_t>() < 0 || fv.get<std::int64_t>() > 1000000)))
       throw std::invalid_argument("format_version must be a small whole number");
     int version = static_cast<int>(fv.get<std::int64_t>());
     if (version > kProjectFormatVersion)
-      throw std::invalid_argument(fmt::format("written by a newer Motion Graph Studio (format_version {}, this one reads up to {})",
-                                              version, kProjectFormatVersion));
+      throw std::invalid_argument(
+          fmt::format("written by a newer Motion Graph Studio (format_version {}, this one reads up to {})", version,
+                      kProjectFormatVersion));
     migrate(j, version);
     const json& d = j.at("database");
     p.database.rate_hz = d.at("rate_hz").get<double>();
-    if (!(p.database.rate_hz > 0 && p.database.rate_hz <= 1000)) throw std::invalid_argument("database rate_hz must lie in (0, 1000]");
+    if (!(p.database.rate_hz > 0 && p.database.rate_hz <= 1000))
+      throw std::invalid_argument("database rate_hz must lie in (0, 1000]");
     p.database.points = d.value("points", std::vector<std::string>{});
     p.database.point_weights = d.value("point_weights", std::vector<double>{});
     p.database.fill_missing_sensors = d.value("fill_missing_sensors", true);
@@ -260,7 +281,8 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       p.evaluation.filler_train = ev.value("filler_train", std::string());
       p.evaluation.seed = ev.value("seed", std::uint64_t{1});
       p.evaluation.rest_s = ev.value("rest_s", 3.0);
-      if (!(p.evaluation.rest_s >= 0.5 && p.evaluation.rest_s <= 60)) throw std::invalid_argument("evaluation rest_s must lie in [0.5, 60]");
+      if (!(p.evaluation.rest_s >= 0.5 && p.evaluation.rest_s <= 60))
+        throw std::invalid_argument("evaluation rest_s must lie in [0.5, 60]");
     }
     for (const json& e : j.at("takes")) {
       TakeEntry t;
@@ -290,7 +312,8 @@ Project project_from_json(const std::string& text, const std::string& file, cons
         se.sync.offset_s = sy.value("offset_s", 0.0);
         se.sync.rate_ratio = sy.value("rate_ratio", 1.0);
         se.sync.confidence = sy.value("confidence", 0.0);
-        if (!(se.sync.rate_ratio > 0.5 && se.sync.rate_ratio < 2.0)) throw std::invalid_argument("rate_ratio out of range");
+        if (!(se.sync.rate_ratio > 0.5 && se.sync.rate_ratio < 2.0))
+          throw std::invalid_argument("rate_ratio out of range");
         t.sensors.push_back(se);
       }
       p.takes.push_back(std::move(t));

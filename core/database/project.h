@@ -32,8 +32,8 @@ struct SensorSync {
 
 /// One sensor stream of a take: where it was worn and how it is synchronised.
 struct SensorEntry {
-  std::string name;   ///< stream name as imported
-  std::string site;   ///< joint or marker name
+  std::string name;                                                 ///< stream name as imported
+  std::string site;                                                 ///< joint or marker name
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< on its segment (calibration)
   SensorSync sync;
 };
@@ -51,20 +51,20 @@ struct TakeEntry {
 };
 
 struct DatabaseParams {
-  double rate_hz = 60.0;             ///< common frame rate of the database
-  std::vector<std::string> points;   ///< joints or markers of the distance metric; empty: all shared
-  std::vector<double> point_weights; ///< parallel to points; empty: all 1
-  bool fill_missing_sensors = true;  ///< use the virtual signal where a take has no sensor
+  double rate_hz = 60.0;              ///< common frame rate of the database
+  std::vector<std::string> points;    ///< joints or markers of the distance metric; empty: all shared
+  std::vector<double> point_weights;  ///< parallel to points; empty: all 1
+  bool fill_missing_sensors = true;   ///< use the virtual signal where a take has no sensor
 };
 
 /// How the project's recognition is evaluated (the editor's Evaluation dock, as mgtool eval
 /// takes it): which takes train and test, and which actions count.
 struct EvaluationSetup {
-  std::string train, test;                  ///< row filters over the takes' columns ("subject=1;trial=1,2")
+  std::string train, test;  ///< row filters over the takes' columns ("subject=1;trial=1,2")
   std::vector<std::string> actions, unknown;
-  std::string filler_train;                 ///< row filter of the fillers' takes ("": the train takes)
-  std::uint64_t seed = 1;                   ///< order of the test takes and of the rest pieces
-  double rest_s = 3.0;                      ///< seconds of rest before each test take
+  std::string filler_train;  ///< row filter of the fillers' takes ("": the train takes)
+  std::uint64_t seed = 1;    ///< order of the test takes and of the rest pieces
+  double rest_s = 3.0;       ///< seconds of rest before each test take
   bool operator==(const EvaluationSetup&) const = default;
 };
 

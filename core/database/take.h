@@ -24,13 +24,13 @@ struct Label {
 
 struct Take {
   std::string name;
-  std::string format;                     ///< of the motion source: bvh, asf_amc, c3d, nexus_csv
-  std::filesystem::path motion_path;      ///< source files (absolute or as given)
-  std::filesystem::path skeleton_path;    ///< ASF for asf_amc takes
+  std::string format;                   ///< of the motion source: bvh, asf_amc, c3d, nexus_csv
+  std::filesystem::path motion_path;    ///< source files (absolute or as given)
+  std::filesystem::path skeleton_path;  ///< ASF for asf_amc takes
   std::vector<std::filesystem::path> sensor_paths;
   std::optional<std::int64_t> first_frame;  ///< frame number of frame 0 in the source, if stored
 
-  std::optional<Skeleton> skeleton;       ///< set together with motion
+  std::optional<Skeleton> skeleton;  ///< set together with motion
   std::optional<Motion> motion;
   std::optional<MarkerSet> markers;
   std::vector<SensorStream> sensors;

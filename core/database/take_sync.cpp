@@ -22,7 +22,8 @@ SensorStream virtual_sensor(const Take& take, const std::string& site) {
 }
 
 std::vector<TakeSyncReport> synchronise_project(Project& project, const SyncOptions& options, bool override_manual,
-                                                unsigned threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
+                                                unsigned threads,
+                                                const std::function<bool(std::size_t, std::size_t)>& progress) {
   const std::size_t n = project.takes.size();
   std::vector<std::vector<TakeSyncReport>> per_take(n);
   std::atomic<std::size_t> next{0}, done{0};
@@ -85,7 +86,8 @@ std::vector<TakeSyncReport> synchronise_project(Project& project, const SyncOpti
   std::map<std::string, std::vector<double>> confident;
   for (const auto& v : per_take)
     for (const auto& r : v)
-      if (r.error.empty() && !r.kept_manual && r.result.confidence >= kMinSyncConfidence) confident[r.site].push_back(r.result.offset_s);
+      if (r.error.empty() && !r.kept_manual && r.result.confidence >= kMinSyncConfidence)
+        confident[r.site].push_back(r.result.offset_s);
   std::map<std::string, double> prior;
   for (auto& [name, offsets] : confident) {
     std::nth_element(offsets.begin(), offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2), offsets.end());

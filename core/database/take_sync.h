@@ -21,9 +21,9 @@ struct TakeSyncReport {
   std::string sensor;
   std::string site;
   SyncResult result;
-  bool kept_manual = false;  ///< a manual offset was kept (not re-estimated)
+  bool kept_manual = false;     ///< a manual offset was kept (not re-estimated)
   bool low_confidence = false;  ///< the estimate was unsure; the session's offset was used instead
-  std::string error;         ///< empty on success
+  std::string error;            ///< empty on success
 };
 
 /// Estimates the offset (and drift, for long takes) of every sensor and stores it in the

@@ -1,8 +1,8 @@
 #include "core/demo/demo.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -16,9 +16,15 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Eigen::Quaterniond rx(double deg) { return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitX())); }
-Eigen::Quaterniond ry(double deg) { return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitY())); }
-Eigen::Quaterniond rz(double deg) { return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitZ())); }
+Eigen::Quaterniond rx(double deg) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitX()));
+}
+Eigen::Quaterniond ry(double deg) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitY()));
+}
+Eigen::Quaterniond rz(double deg) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitZ()));
+}
 
 double bell(double s) { return s <= 0 || s >= 1 ? 0.0 : std::pow(std::sin(M_PI * s), 2); }
 double smooth(double s) {
@@ -87,7 +93,8 @@ Pose action_pose(const std::string& action, double s, double a) {
     p.knee = 20 * std::min(1.0, 4 * b);
     p.spine_pitch = 15 * std::min(1.0, 4 * b);
   } else if (action == "basketball_shot") {
-    const double load = bell(std::min(1.0, s / 0.5)), push = smooth((s - 0.35) / 0.25), settle = smooth((s - 0.7) / 0.3);
+    const double load = bell(std::min(1.0, s / 0.5)), push = smooth((s - 0.35) / 0.25),
+                 settle = smooth((s - 0.7) / 0.3);
     for (int side = 0; side < 2; ++side) {
       p.arm_fwd[side] = (60 * load + 110 * push) * (1 - settle) * a;
       p.elbow[side] = 5 + 110 * load * (1 - push) + 10 * push * (1 - settle);
@@ -154,7 +161,8 @@ void apply(const Skeleton& sk, const Pose& p, Motion& m, int f, double sway) {
   m.translation(f, 0) = Eigen::Vector3d(0, p.lift - drop, 0);
 }
 
-SensorStream wii_like(const SensorStream& virt, const std::string& name, double rate, double offset, SeededRandom& rng) {
+SensorStream wii_like(const SensorStream& virt, const std::string& name, double rate, double offset,
+                      SeededRandom& rng) {
   // The sensor's sample i is taken at motion time i / rate + offset.
   std::vector<double> times;
   const double end = virt.times_s.back();
@@ -169,7 +177,8 @@ SensorStream wii_like(const SensorStream& virt, const std::string& name, double 
   // 9 bits over +-3 g: 511 levels, -255 .. 255 steps; the converter saturates beyond them.
   const double step = 6.0 / 511.0;
   for (auto& a : s.acc_g)
-    for (int k = 0; k < 3; ++k) a[k] = std::clamp(std::round((a[k] + 0.015 * rng.normal()) / step), -255.0, 255.0) * step;
+    for (int k = 0; k < 3; ++k)
+      a[k] = std::clamp(std::round((a[k] + 0.015 * rng.normal()) / step), -255.0, 255.0) * step;
   for (double& t : s.times_s) t -= offset;  // the sensor's own clock
   classify_sample_times(s);
   return s;
@@ -184,7 +193,9 @@ DemoTake build_take(const std::string& name, bool is_default, int kind, const De
   std::vector<Segment> reps;
   double t = 1.0 + rng.uniform(0, 0.3);  // still start, for default-pose detection
   if (!is_default) {
-    const double base = name == "basketball_dribble" ? 2.4 : name.rfind("curl", 0) == 0 || name.rfind("lift", 0) == 0 ? 1.8 : 2.0;
+    const double base = name == "basketball_dribble"                               ? 2.4
+                        : name.rfind("curl", 0) == 0 || name.rfind("lift", 0) == 0 ? 1.8
+                                                                                   : 2.0;
     for (int r = 0; r < o.repetitions; ++r) {
       const double dur = base * rng.uniform(0.85, 1.15);
       reps.push_back({t, dur, rng.uniform(0.9, 1.1)});
@@ -228,7 +239,8 @@ DemoTake build_take(const std::string& name, bool is_default, int kind, const De
     out.take.labels.push_back({name, 0, out.take.motion->frames});
   } else {
     for (const Segment& s : reps)
-      out.take.labels.push_back({name, static_cast<int>(std::lround(s.start * r)), static_cast<int>(std::lround((s.start + s.duration) * r))});
+      out.take.labels.push_back({name, static_cast<int>(std::lround(s.start * r)),
+                                 static_cast<int>(std::lround((s.start + s.duration) * r))});
   }
   out.take.metadata["performer"] = "demo";
   out.take.metadata["repetitions"] = std::to_string(is_default ? 1 : o.repetitions);
@@ -238,8 +250,9 @@ DemoTake build_take(const std::string& name, bool is_default, int kind, const De
 }  // namespace
 
 const std::vector<std::string>& action_names() {
-  static const std::vector<std::string> names = {"curl_right",   "curl_left",          "lift_right",      "lift_left", "tennis_forehand",
-                                                 "tennis_serve", "basketball_dribble", "basketball_shot", "golf_swing"};
+  static const std::vector<std::string> names = {"curl_right",         "curl_left",       "lift_right",
+                                                 "lift_left",          "tennis_forehand", "tennis_serve",
+                                                 "basketball_dribble", "basketball_shot", "golf_swing"};
   return names;
 }
 
@@ -350,12 +363,14 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw ParseError(dir.string(), {}, "cannot create the folder: " + ec.message());
-  std::string manifest = o.split_repetitions ? "take,action,motion,sensor,sensor_site,labels,performer,repetition,true_offset_s\n"
-                                             : "take,action,motion,sensor,sensor_site,labels,performer,repetitions,true_offset_s\n";
+  std::string manifest = o.split_repetitions
+                             ? "take,action,motion,sensor,sensor_site,labels,performer,repetition,true_offset_s\n"
+                             : "take,action,motion,sensor,sensor_site,labels,performer,repetitions,true_offset_s\n";
   std::vector<DemoTake> takes;
   for (DemoTake& d : generate(o)) {
     const bool held = d.take.metadata.at("repetitions") == "1" && d.take.labels.size() == 1 &&
-                      std::find(default_pose_names().begin(), default_pose_names().end(), d.take.labels.front().name) != default_pose_names().end();
+                      std::find(default_pose_names().begin(), default_pose_names().end(), d.take.labels.front().name) !=
+                          default_pose_names().end();
     if (!o.split_repetitions || held) {
       if (o.split_repetitions) d.take.metadata["repetition"] = "0";
       takes.push_back(std::move(d));
@@ -372,14 +387,17 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
     const std::size_t n = std::min(t.sensors[0].acc_g.size(), t.sensors[1].acc_g.size());
     for (std::size_t i = 0; i < n; ++i) {
       csv += fmt::format("{:.4f}", t.sensors[0].times_s[i]);
-      for (const auto& s : t.sensors) csv += fmt::format(",{:.5f},{:.5f},{:.5f}", s.acc_g[i].x(), s.acc_g[i].y(), s.acc_g[i].z());
+      for (const auto& s : t.sensors)
+        csv += fmt::format(",{:.5f},{:.5f},{:.5f}", s.acc_g[i].x(), s.acc_g[i].y(), s.acc_g[i].z());
       csv += "\n";
     }
     write_file_atomic(dir / (t.name + ".accel.csv"), csv);
     std::string labels;
-    for (const Label& l : t.labels) labels += fmt::format("{}{}:{}-{}", labels.empty() ? "" : ";", l.name, l.begin, l.end);
-    manifest += fmt::format("{},{},{}.bvh,{}.accel.csv,,{},{},{},{:.6f}\n", t.name, t.labels.front().name, t.name, t.name, labels,
-                            t.metadata.at("performer"), t.metadata.at(o.split_repetitions ? "repetition" : "repetitions"), d.sensor_offset_s);
+    for (const Label& l : t.labels)
+      labels += fmt::format("{}{}:{}-{}", labels.empty() ? "" : ";", l.name, l.begin, l.end);
+    manifest += fmt::format("{},{},{}.bvh,{}.accel.csv,,{},{},{},{:.6f}\n", t.name, t.labels.front().name, t.name,
+                            t.name, labels, t.metadata.at("performer"),
+                            t.metadata.at(o.split_repetitions ? "repetition" : "repetitions"), d.sensor_offset_s);
   }
   write_file_atomic(dir / "manifest.csv", manifest);
   return dir / "manifest.csv";

@@ -36,8 +36,8 @@ struct DemoOptions {
 };
 
 struct DemoTake {
-  Take take;                    ///< skeleton + motion + two sensor streams, labels per repetition
-  double sensor_offset_s = 0;   ///< the injected clock offset (seconds to add to sensor times)
+  Take take;                   ///< skeleton + motion + two sensor streams, labels per repetition
+  double sensor_offset_s = 0;  ///< the injected clock offset (seconds to add to sensor times)
 };
 
 /// Generates every take (actions, then default poses).

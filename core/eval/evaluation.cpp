@@ -47,7 +47,8 @@ double quantile(std::vector<double> v, double q) {
 bool RowFilter::matches(const ManifestRow& row) const {
   for (const auto& [name, values] : terms) {
     const std::string v = column(row, name);
-    if (std::none_of(values.begin(), values.end(), [&](const std::string& w) { return same_value(v, w); })) return false;
+    if (std::none_of(values.begin(), values.end(), [&](const std::string& w) { return same_value(v, w); }))
+      return false;
   }
   return true;
 }
@@ -163,10 +164,12 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
   return r;
 }
 
-EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const SearchSettings& settings,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk_out) {
+EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream,
+                          const SearchSettings& settings, const std::vector<std::string>& actions, double grace_s,
+                          Walk* walk_out) {
   if (stream.sites != db.sensor_count())
-    throw InvalidArgument(fmt::format("the stream has {} sensor sites, the database {}", stream.sites, db.sensor_count()));
+    throw InvalidArgument(
+        fmt::format("the stream has {} sensor sites, the database {}", stream.sites, db.sensor_count()));
   auto search = make_search(graph, db, settings);
   Walk walk;
   const auto T = static_cast<std::size_t>(stream.frames);
@@ -213,8 +216,9 @@ struct SourceRow {
   std::function<std::pair<Take, TakeEntry>()> load;
 };
 
-Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& where, const RowFilter& train, const RowFilter& test,
-                      const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
+Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& where, const RowFilter& train,
+                      const RowFilter& test, const EvalOptions& options,
+                      const std::function<bool(std::string_view, double)>& progress) {
   auto report = [&](std::string_view stage, double f) {
     if (progress && !progress(stage, f)) throw Cancelled();
   };
@@ -228,7 +232,8 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   const std::vector<std::string>& filler_list = options.settings.fillers();
   const std::set<std::string> fillers(filler_list.begin(), filler_list.end());
   for (const auto& f : fillers)
-    if (actions.count(f) || unknown.count(f)) throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));
+    if (actions.count(f) || unknown.count(f))
+      throw InvalidArgument(fmt::format("filler '{}' is also an action or unknown", f));
   for (const auto& u : unknown)
     if (actions.count(u)) throw InvalidArgument(fmt::format("action '{}' is both known and unknown", u));
   const bool own_filler_filter = !trimmed(options.filler_train).empty();
@@ -243,7 +248,8 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   }
   std::vector<const SourceRow*> train_rows, test_rows;
   for (const auto& r : rows) {
-    if ((train.matches(r.row) && actions.count(r.row.action)) || (filler_train.matches(r.row) && fillers.count(r.row.action)))
+    if ((train.matches(r.row) && actions.count(r.row.action)) ||
+        (filler_train.matches(r.row) && fillers.count(r.row.action)))
       train_rows.push_back(&r);
     if (test.matches(r.row) && (actions.count(r.row.action) || unknown.count(r.row.action))) test_rows.push_back(&r);
   }
@@ -252,12 +258,15 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
   if (std::none_of(trained.begin(), trained.end(), [&](const std::string& a) { return actions.count(a) > 0; }))
     throw InvalidArgument(fmt::format("{}: no take matches the train filter with one of the actions", where));
   for (const auto& f : fillers)
-    if (!trained.count(f)) throw InvalidArgument(fmt::format("{}: no take matches the {}train filter with the filler '{}'", where,
-                                                          own_filler_filter ? "filler " : "", f));
-  if (test_rows.empty()) throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
+    if (!trained.count(f))
+      throw InvalidArgument(fmt::format("{}: no take matches the {}train filter with the filler '{}'", where,
+                                        own_filler_filter ? "filler " : "", f));
+  if (test_rows.empty())
+    throw InvalidArgument(fmt::format("{}: no take matches the test filter with one of the actions", where));
   for (const auto* a : train_rows)
     for (const auto* b : test_rows)
-      if (a->row.take == b->row.take) throw InvalidArgument(fmt::format("take '{}' is in both the train and the test set", a->row.take));
+      if (a->row.take == b->row.take)
+        throw InvalidArgument(fmt::format("take '{}' is in both the train and the test set", a->row.take));
   Protocol p;
   // Train takes: import, synchronise, cut the labels to the motion.
   Project project;
@@ -282,13 +291,17 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     const StillEnds still = still_ends(s, options.still);
     if (still.head >= s.samples()) continue;  // never moves: keep the label as it is
     const auto& sync = e.sensors.front().sync;
-    auto to_frame = [&](double ts) { return static_cast<int>(std::lround((sync.rate_ratio * ts + sync.offset_s) * t.rate_hz())); };
+    auto to_frame = [&](double ts) {
+      return static_cast<int>(std::lround((sync.rate_ratio * ts + sync.offset_s) * t.rate_hz()));
+    };
     const int n = t.frames();
     const int begin = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head)]), 0, n);
-    const int end = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(s.samples() - 1 - still.tail)]) + 1, begin, n);
+    const int end =
+        std::clamp(to_frame(s.times_s[static_cast<std::size_t>(s.samples() - 1 - still.tail)]) + 1, begin, n);
     head_frames[i] = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head / 2)]), 0, std::max(0, n - 1));
     for (auto& l : e.labels) l.begin = std::max(l.begin, begin), l.end = std::min(l.end, end);
-    e.labels.erase(std::remove_if(e.labels.begin(), e.labels.end(), [](const Label& l) { return l.end <= l.begin; }), e.labels.end());
+    e.labels.erase(std::remove_if(e.labels.begin(), e.labels.end(), [](const Label& l) { return l.end <= l.begin; }),
+                   e.labels.end());
   }
   report("database", 0);
   p.db = build_database(takes, project.takes, options.database);
@@ -303,14 +316,16 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     heads.push_back(dt.first + std::clamp(f, 0, dt.frames - 1));
   }
   gp.default_poses = {choose_default_pose(p.db, heads)};
-  BuildResult built = build_motion_graph(p.db, gp, [&](std::string_view, double f) { return !progress || progress("graph", f); });
+  BuildResult built =
+      build_motion_graph(p.db, gp, [&](std::string_view, double f) { return !progress || progress("graph", f); });
   p.graph = std::move(built.graph);
   p.build = built.stats;
 
   report("stream", 0);
   std::vector<TestTake> tests;
   for (std::size_t i = 0; i < test_rows.size(); ++i) {
-    report("import", static_cast<double>(train_rows.size() + i) / static_cast<double>(train_rows.size() + test_rows.size()));
+    report("import",
+           static_cast<double>(train_rows.size() + i) / static_cast<double>(train_rows.size() + test_rows.size()));
     const ManifestRow& row = test_rows[i]->row;
     Take t = test_rows[i]->load().first;
     TestTake tt;
@@ -318,10 +333,14 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
     tt.label = row.action;
     tt.unknown = unknown.count(row.action) > 0;
     for (const auto& site : p.db.sensor_sites) {
-      const auto it = std::find_if(t.sensors.begin(), t.sensors.end(), [&](const SensorStream& s) { return s.site == site; });
-      if (it != t.sensors.end()) tt.sensors.push_back(*it);
-      else if (t.sensors.size() == 1 && p.db.sensor_sites.size() == 1) tt.sensors.push_back(t.sensors.front());  // worn elsewhere: fed as is
-      else throw InvalidArgument(fmt::format("{}: test take '{}' has no sensor at site '{}'", where, row.take, site));
+      const auto it =
+          std::find_if(t.sensors.begin(), t.sensors.end(), [&](const SensorStream& s) { return s.site == site; });
+      if (it != t.sensors.end())
+        tt.sensors.push_back(*it);
+      else if (t.sensors.size() == 1 && p.db.sensor_sites.size() == 1)
+        tt.sensors.push_back(t.sensors.front());  // worn elsewhere: fed as is
+      else
+        throw InvalidArgument(fmt::format("{}: test take '{}' has no sensor at site '{}'", where, row.take, site));
     }
     tests.push_back(std::move(tt));
     p.test_takes.push_back(row.take);
@@ -366,8 +385,8 @@ EvalOptions evaluation_options(const Project& project, const MotionGraph* graph)
   return o;
 }
 
-Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,
-                          const std::function<bool(std::string_view, double)>& progress) {
+Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test,
+                          const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress) {
   std::vector<SourceRow> rows;
   for (const auto& e : project.takes) {
     SourceRow r;
@@ -378,7 +397,8 @@ Protocol prepare_protocol(const Project& project, const RowFilter& train, const 
     r.load = [e]() { return std::pair<Take, TakeEntry>(load_take(e), e); };
     rows.push_back(std::move(r));
   }
-  return prepare_rows(rows, project.path.empty() ? std::string("the project") : project.path.string(), train, test, options, progress);
+  return prepare_rows(rows, project.path.empty() ? std::string("the project") : project.path.string(), train, test,
+                      options, progress);
 }
 
 }  // namespace mg

@@ -62,8 +62,8 @@ struct TakeResult {
   std::string take, label;
   SegmentKind kind = SegmentKind::action;
   Outcome outcome = Outcome::nr;
-  std::string shown;        ///< label shown most ("" for none)
-  double lag_s = -1;        ///< -1 when the take's label was never shown
+  std::string shown;          ///< label shown most ("" for none)
+  double lag_s = -1;          ///< -1 when the take's label was never shown
   int first = 0, frames = 0;  ///< in the stream
 };
 
@@ -96,8 +96,9 @@ struct EvalResult {
 };
 
 /// Runs the search the settings name over the stream (one step per frame) and scores it.
-EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream, const SearchSettings& settings,
-                          const std::vector<std::string>& actions, double grace_s, Walk* walk = nullptr);
+EvalResult run_evaluation(const MotionGraph& graph, const Database& db, const TestStream& stream,
+                          const SearchSettings& settings, const std::vector<std::string>& actions, double grace_s,
+                          Walk* walk = nullptr);
 
 /// Scores a walk (see the rules above). `actions` are the labels that count as actions.
 EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestStream& stream, const Walk& walk,
@@ -117,14 +118,16 @@ struct Protocol {
 /// see choose_default_pose), and the test stream. `progress(stage, fraction)` may return false
 /// to cancel (throws Cancelled).
 Protocol prepare_protocol(const std::filesystem::path& manifest, const RowFilter& train, const RowFilter& test,
-                          const EvalOptions& options, const std::function<bool(std::string_view, double)>& progress = {});
+                          const EvalOptions& options,
+                          const std::function<bool(std::string_view, double)>& progress = {});
 /// The protocol's options as a project stores them: its evaluation setup and search settings,
 /// its database parameters, and the graph parameters of `graph` (the project's graph; null:
 /// the defaults).
 EvalOptions evaluation_options(const Project& project, const MotionGraph* graph);
 /// The same on a project's takes: a take's columns are its metadata (the manifest's extra
 /// columns), `take` (its name) and `action` (its first label).
-Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test, const EvalOptions& options,
+Protocol prepare_protocol(const Project& project, const RowFilter& train, const RowFilter& test,
+                          const EvalOptions& options,
                           const std::function<bool(std::string_view, double)>& progress = {});
 
 }  // namespace mg

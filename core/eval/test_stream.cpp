@@ -12,7 +12,6 @@
 
 namespace mg {
 
-
 namespace {
 
 bool still_at(const SensorStream& s, int i, int half, const StillParams& p) {
@@ -47,13 +46,18 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   if (sites == 0) throw InvalidArgument(fmt::format("test take {} has no sensor", takes.front().name));
   const double rate = takes.front().sensors.front().rate_hz;
   for (const auto& t : takes) {
-    if (t.sensors.size() != sites) throw InvalidArgument(fmt::format("test take {} has {} sensors, the others {}", t.name, t.sensors.size(), sites));
+    if (t.sensors.size() != sites)
+      throw InvalidArgument(fmt::format("test take {} has {} sensors, the others {}", t.name, t.sensors.size(), sites));
     for (const auto& s : t.sensors)
       if (s.samples() < 2 || std::abs(s.rate_hz - rate) > 1e-6 * rate)
-        throw InvalidArgument(fmt::format("test take {}: sensor {} is not at {} Hz like the first take's", t.name, s.name, rate));
+        throw InvalidArgument(
+            fmt::format("test take {}: sensor {} is not at {} Hz like the first take's", t.name, s.name, rate));
   }
   // Still pieces, per site the same samples (sites of a take are worn together).
-  struct Piece { std::size_t take; int first, count; };
+  struct Piece {
+    std::size_t take;
+    int first, count;
+  };
   std::vector<Piece> pieces;
   const int min_piece = std::max(2, static_cast<int>(std::ceil(kMinStillPiece_s * rate)));
   for (std::size_t t = 0; t < takes.size(); ++t) {
@@ -66,7 +70,8 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     if (e.head >= min_piece) pieces.push_back({t, 0, std::min(e.head, n)});
     if (e.tail >= min_piece && e.head < n) pieces.push_back({t, n - e.tail, e.tail});
   }
-  if (pieces.empty()) throw InvalidArgument("no test take starts or ends still for at least 0.1 s: no rest to join the takes with");
+  if (pieces.empty())
+    throw InvalidArgument("no test take starts or ends still for at least 0.1 s: no rest to join the takes with");
 
   SeededRandom rng(params.seed);
   std::vector<std::size_t> order(takes.size());
@@ -78,10 +83,15 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   const bool gyro = std::all_of(takes.begin(), takes.end(), [](const TestTake& t) {
     return std::all_of(t.sensors.begin(), t.sensors.end(), [](const SensorStream& s) { return s.has_gyro(); });
   });
-  struct Span { SegmentKind kind; std::size_t take; std::size_t begin, end; };
+  struct Span {
+    SegmentKind kind;
+    std::size_t take;
+    std::size_t begin, end;
+  };
   std::vector<Span> spans;
   const int fade = std::max(1, static_cast<int>(std::lround(0.1 * rate)));
-  auto copy = [&](const std::vector<Eigen::Vector3d>& src, std::vector<Eigen::Vector3d>& dst, int first, int count, bool cross_fade) {
+  auto copy = [&](const std::vector<Eigen::Vector3d>& src, std::vector<Eigen::Vector3d>& dst, int first, int count,
+                  bool cross_fade) {
     for (int k = 0; k < count; ++k) {
       const Eigen::Vector3d v = src[static_cast<std::size_t>(first + k)];
       if (cross_fade && k < fade && !dst.empty()) {
@@ -131,7 +141,8 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
         pick = close.empty() ? nearest : close[rng.below(close.size())];
       }
       const Piece& p = pieces[pick];
-      const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin)));
+      const int count = static_cast<int>(
+          std::min<std::size_t>(static_cast<std::size_t>(p.count), rest_samples - (raw[0].size() - begin)));
       append(p.take, p.first, count, true);
     }
   };
@@ -168,7 +179,8 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
     seg.kind = sp.kind;
     if (sp.kind != SegmentKind::rest) seg.take = takes[sp.take].name, seg.label = takes[sp.take].label;
     seg.first = static_cast<int>(std::ceil(static_cast<double>(sp.begin) / rate * params.rate_hz - 1e-9));
-    const int end = std::min(out.frames, static_cast<int>(std::ceil(static_cast<double>(sp.end) / rate * params.rate_hz - 1e-9)));
+    const int end =
+        std::min(out.frames, static_cast<int>(std::ceil(static_cast<double>(sp.end) / rate * params.rate_hz - 1e-9)));
     seg.frames = end - seg.first;
     out.segments.push_back(seg);
   }

@@ -53,7 +53,7 @@ struct StreamSegment {
 struct TestTake {
   std::string name;
   std::string label;
-  bool unknown = false;          ///< an action that is not in the database
+  bool unknown = false;               ///< an action that is not in the database
   std::vector<SensorStream> sensors;  ///< one per database sensor site, in the database's order
 };
 

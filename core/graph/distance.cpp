@@ -36,7 +36,8 @@ struct RowTerms {
 
 // run[b] = sum over m < k of g[m][b + m], directly.
 template <typename T>
-inline __attribute__((always_inline)) void diagonal_start(const T* __restrict g, int ldg, int k, int n, double* __restrict run) {
+inline __attribute__((always_inline)) void diagonal_start(const T* __restrict g, int ldg, int k, int n,
+                                                          double* __restrict run) {
   std::fill_n(run, n, 0.0);
   for (int m = 0; m < k; ++m) {
     const T* __restrict r = g + static_cast<std::ptrdiff_t>(m) * ldg + m;
@@ -46,9 +47,9 @@ inline __attribute__((always_inline)) void diagonal_start(const T* __restrict g,
 
 // From the sums of row a (prev) to those of row a + 1 (next); g points at row a of the Gram.
 template <typename T>
-inline __attribute__((always_inline)) void diagonal_step(const T* __restrict g, int ldg, int k, int n, const double* __restrict prev,
-                                                         double* __restrict next) {
-  const T* __restrict leave = g;                                     // g[a][b - 1]
+inline __attribute__((always_inline)) void diagonal_step(const T* __restrict g, int ldg, int k, int n,
+                                                         const double* __restrict prev, double* __restrict next) {
+  const T* __restrict leave = g;                                                   // g[a][b - 1]
   const T* __restrict enter = g + static_cast<std::ptrdiff_t>(k) * ldg + (k - 1);  // g[a + k][b + k - 1]
   for (int b = 1; b < n; ++b) next[b] = prev[b - 1] - static_cast<double>(leave[b - 1]) + static_cast<double>(enter[b]);
   double first = 0;  // column 0 has no left neighbour: summed directly
@@ -57,14 +58,17 @@ inline __attribute__((always_inline)) void diagonal_step(const T* __restrict g, 
 }
 
 template <typename T>
-inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int ldy, int k, int n,
-                                                            bool start, const double* prev, double* next, const T* kp, const T* kq,
-                                                            const RowTerms* t, double* __restrict scratch, float* __restrict out) {
+inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T* gq, const T* gy, int ldg, int ldy,
+                                                            int k, int n, bool start, const double* prev, double* next,
+                                                            const T* kp, const T* kq, const RowTerms* t,
+                                                            double* __restrict scratch, float* __restrict out) {
   for (int c = 0; c < 3; ++c) {
     const T* g = c == 0 ? gp : c == 1 ? gq : gy;
     const int ld = c == 2 ? ldy : ldg;
-    if (start) diagonal_start(g, ld, k, n, next + c * n);
-    else diagonal_step(g - ld, ld, k, n, prev + c * n, next + c * n);  // g is row a + 1; the step starts at row a
+    if (start)
+      diagonal_start(g, ld, k, n, next + c * n);
+    else
+      diagonal_step(g - ld, ld, k, n, prev + c * n, next + c * n);  // g is row a + 1; the step starts at row a
   }
   if (!t) return;  // a row without a window: only the running sums matter
   const double* __restrict wp = next;
@@ -92,22 +96,24 @@ inline __attribute__((always_inline)) void advance_row_impl(const T* gp, const T
 }
 
 // Built for several instruction sets; the loader picks the best this processor has.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const float* gp, const float* gq, const float* gy, int ldg,
-                                                                               int ldy, int k, int n, bool start, const double* prev,
-                                                                               double* next, const float* kp, const float* kq,
-                                                                               const RowTerms* t, double* scratch, float* out) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(
+    const float* gp, const float* gq, const float* gy, int ldg, int ldy, int k, int n, bool start, const double* prev,
+    double* next, const float* kp, const float* kq, const RowTerms* t, double* scratch, float* out) {
   advance_row_impl(gp, gq, gy, ldg, ldy, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
-__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const double* gp, const double* gq, const double* gy,
-                                                                               int ldg, int ldy, int k, int n, bool start, const double* prev,
-                                                                               double* next, const double* kp, const double* kq,
-                                                                               const RowTerms* t, double* scratch, float* out) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_row(const double* gp, const double* gq,
+                                                                              const double* gy, int ldg, int ldy, int k,
+                                                                              int n, bool start, const double* prev,
+                                                                              double* next, const double* kp,
+                                                                              const double* kq, const RowTerms* t,
+                                                                              double* scratch, float* out) {
   advance_row_impl(gp, gq, gy, ldg, ldy, k, n, start, prev, next, kp, kq, t, scratch, out);
 }
 
 }  // namespace
 
-DistanceEngine::DistanceEngine(const Database& db, int window) : db_(&db), frames_(db.frames), k_(window), points_(db.point_count()) {
+DistanceEngine::DistanceEngine(const Database& db, int window)
+    : db_(&db), frames_(db.frames), k_(window), points_(db.point_count()) {
   if (window < 1) throw InvalidArgument("distance window must be at least 1 frame");
   if (frames_ < 1 || points_ < 1) throw InvalidArgument("distance needs a database with frames and points");
   const int J = points_, k = k_;
@@ -243,7 +249,8 @@ void DistanceEngine::window_points(int i, std::vector<Eigen::Vector3f>& out) con
 std::vector<float> DistanceEngine::window_weights() const {
   std::vector<float> w(static_cast<std::size_t>(k_) * points_);
   for (int m = 0; m < k_; ++m)
-    for (int p = 0; p < points_; ++p) w[static_cast<std::size_t>(m) * points_ + p] = db_->weights[static_cast<std::size_t>(p)];
+    for (int p = 0; p < points_; ++p)
+      w[static_cast<std::size_t>(m) * points_ + p] = db_->weights[static_cast<std::size_t>(p)];
   return w;
 }
 
@@ -304,14 +311,15 @@ class DistanceTileWorker {
       const std::size_t w = static_cast<std::size_t>(a) * 2 * nc;
       const RowTerms t{e_.self_[i], e_.pa_[i], e_.qb_[i], e_.self_.data() + ca, e_.pa_.data() + ca, e_.qb_.data() + ca};
       const bool valid = e_.valid_[i] != 0;
-      advance_row(gpq_.data() + g, gpq_.data() + g + fc, gy_.data() + gy, 2 * fc, fc, k, nc, a == 0, run[(a + 1) % 2], run[a % 2],
-                  kpq_.data() + w, kpq_.data() + w + nc, valid ? &t : nullptr, scratch_.data(), row);
+      advance_row(gpq_.data() + g, gpq_.data() + g + fc, gy_.data() + gy, 2 * fc, fc, k, nc, a == 0, run[(a + 1) % 2],
+                  run[a % 2], kpq_.data() + w, kpq_.data() + w + nc, valid ? &t : nullptr, scratch_.data(), row);
       if (!valid) {
         std::fill(row, row + nc, kInf);
         continue;
       }
       // Columns without a full window (the last k - 1 frames of each take): listed, not scanned.
-      for (auto it = std::lower_bound(e_.invalid_.begin(), e_.invalid_.end(), ca); it != e_.invalid_.end() && *it < cb; ++it)
+      for (auto it = std::lower_bound(e_.invalid_.begin(), e_.invalid_.end(), ca); it != e_.invalid_.end() && *it < cb;
+           ++it)
         row[*it - ca] = kInf;
     }
   }
@@ -325,7 +333,8 @@ class DistanceTileWorker {
 
 // What one thread of a scan works in; kept by the engine between scans.
 struct ScanScratch {
-  explicit ScanScratch(const DistanceEngine& e, const DistanceEngine::Features<float>& f, const DistanceEngine::Features<double>& g)
+  explicit ScanScratch(const DistanceEngine& e, const DistanceEngine::Features<float>& f,
+                       const DistanceEngine::Features<double>& g)
       : fast(e, f), exact(e, g) {}
   DistanceTileWorker<float> fast;
   DistanceTileWorker<double> exact;
@@ -361,8 +370,9 @@ namespace {
 // skip(row) = [s0, s1) of a row (its trivial pairs, in the scan) do not ask for refinement.
 // Returns the pairs recomputed.
 template <typename Skip>
-std::uint64_t compute_tile(DistanceTileWorker<float>& fast, DistanceTileWorker<double>& exact, const std::vector<float>& limit,
-                           int ra, int rb, int ca, int cb, float* out, int ldo, Skip skip) {
+std::uint64_t compute_tile(DistanceTileWorker<float>& fast, DistanceTileWorker<double>& exact,
+                           const std::vector<float>& limit, int ra, int rb, int ca, int cb, float* out, int ldo,
+                           Skip skip) {
   const int nr = rb - ra;
   fast.compute(ra, rb, ca, cb, out, ldo);
   std::uint64_t refined = 0;
@@ -407,8 +417,10 @@ std::vector<float> DistanceEngine::block(int r0, int r1, int c0, int c1, bool re
   for (int r = r0; r < r1; r += kStep)
     for (int c = c0; c < c1; c += kStep) {
       const int re = std::min(r1, r + kStep), ce = std::min(c1, c + kStep);
-      compute_tile(fast, exact, limit_, r, re, c, ce, out.data() + static_cast<std::size_t>(r - r0) * (c1 - c0) + (c - c0), c1 - c0,
-                   [&](int) { return refine ? std::pair{0, 0} : std::pair{0, frames_}; });
+      compute_tile(fast, exact, limit_, r, re, c, ce,
+                   out.data() + static_cast<std::size_t>(r - r0) * (c1 - c0) + (c - c0), c1 - c0, [&](int) {
+                     return refine ? std::pair{0, 0} : std::pair{0, frames_};
+                   });
     }
   return out;
 }
@@ -454,7 +466,6 @@ double DistanceHistogram::quantile(double q) const {
   return bin_low(counts.size() - 1);
 }
 
-
 // ---- the scan ----
 
 DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& params,
@@ -463,7 +474,8 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   const int T = std::max(16, params.tile);
   const int tiles = (N + T - 1) / T;
   const std::size_t total = static_cast<std::size_t>(tiles) * (tiles + 1) / 2;
-  int threads = params.threads > 0 ? params.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads =
+      params.threads > 0 ? params.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min<int>(threads, static_cast<int>(total)));
   // Our threads split the tiles; each GEMM runs on the thread that calls it.
   openblas_set_num_threads(1);
@@ -474,7 +486,8 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   scan.image_size = std::max(1, std::min(params.image_size, N));
   const int S = scan.image_size;
   std::vector<int> pixel(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i) pixel[static_cast<std::size_t>(i)] = static_cast<int>(static_cast<std::int64_t>(i) * S / N);
+  for (int i = 0; i < N; ++i)
+    pixel[static_cast<std::size_t>(i)] = static_cast<int>(static_cast<std::int64_t>(i) * S / N);
 
   struct Local {
     std::vector<LocalMinimum> minima;
@@ -503,7 +516,8 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   for (int i = N - 1; i >= 0; --i) pixel_start[static_cast<std::size_t>(pixel[static_cast<std::size_t>(i)])] = i;
   // Pairs (i, j) with i <= j < trivial_end[i] are trivial.
   std::vector<int> trivial_end(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i) trivial_end[static_cast<std::size_t>(i)] = std::min(i + std::max(0, params.trivial_gap), engine.take_end(i));
+  for (int i = 0; i < N; ++i)
+    trivial_end[static_cast<std::size_t>(i)] = std::min(i + std::max(0, params.trivial_gap), engine.take_end(i));
 
   auto work = [&](Local& local) {
     // Scratch from the engine's pool: a rebuild in a running program (the editor) reuses the
@@ -553,11 +567,13 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         if (ca > c0 - 1) at_row(i)[c0 - 1] = kInf;
         if (cb < c1 + 1) at_row(i)[c1] = kInf;
       }
-      local.refined += compute_tile(fast, exact, engine.limit_, ra, rb, ca, cb, at_row(ra) + ca, ld,
-                                    [&](int i) { return std::pair{i, trivial_end[static_cast<std::size_t>(i)]}; });
+      local.refined += compute_tile(fast, exact, engine.limit_, ra, rb, ca, cb, at_row(ra) + ca, ld, [&](int i) {
+        return std::pair{i, trivial_end[static_cast<std::size_t>(i)]};
+      });
       local.pairs += static_cast<std::uint64_t>(rb - ra) * static_cast<std::uint64_t>(cb - ca);
       const int pr0 = pixel[static_cast<std::size_t>(r0)], pc0 = pixel[static_cast<std::size_t>(c0)];
-      const int bw = pixel[static_cast<std::size_t>(c1 - 1)] - pc0 + 1, bh = pixel[static_cast<std::size_t>(r1 - 1)] - pr0 + 1;
+      const int bw = pixel[static_cast<std::size_t>(c1 - 1)] - pc0 + 1,
+                bh = pixel[static_cast<std::size_t>(r1 - 1)] - pr0 + 1;
       block.assign(static_cast<std::size_t>(bw) * bh, kInf);
       // Image: the rows of one pixel row are first reduced column by column (vectorised), then
       // each pixel's run of columns once. Distances are >= 0 or +inf, whose bit patterns order
@@ -575,7 +591,8 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         std::fill(rowmin.begin(), rowmin.begin() + (c1 - c0), 0x7f800000u);
       };
       for (int i = r0; i < r1; ++i) {
-        if (i > r0 && pixel[static_cast<std::size_t>(i)] != pixel[static_cast<std::size_t>(i - 1)]) flush(pixel[static_cast<std::size_t>(i - 1)]);
+        if (i > r0 && pixel[static_cast<std::size_t>(i)] != pixel[static_cast<std::size_t>(i - 1)])
+          flush(pixel[static_cast<std::size_t>(i - 1)]);
         if (!engine.valid(i)) continue;
         const float* __restrict row = at_row(i);
         const float* __restrict up = row - ld;

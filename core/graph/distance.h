@@ -98,14 +98,14 @@ class DistanceEngine {
   int frames_ = 0, k_ = 0, points_ = 0;
   double weight_sum_ = 0;
   std::vector<std::uint8_t> valid_;
-  std::vector<int> invalid_;    ///< frames that start no full window, ascending
+  std::vector<int> invalid_;  ///< frames that start no full window, ascending
   std::vector<int> take_;
   Features<float> single_;
   Features<double> double_;
-  std::vector<double> self_;    ///< per window: sum w |q - centroid|^2 (y about the mean pose)
-  std::vector<double> energy_;  ///< per window: the squared size of its GEMM operands
-  std::vector<double> pa_, qb_; ///< per window: the mean-pose terms of the dot and cross sums
-  std::vector<float> limit_;    ///< per window: kRefineRatio * energy (-inf where invalid)
+  std::vector<double> self_;     ///< per window: sum w |q - centroid|^2 (y about the mean pose)
+  std::vector<double> energy_;   ///< per window: the squared size of its GEMM operands
+  std::vector<double> pa_, qb_;  ///< per window: the mean-pose terms of the dot and cross sums
+  std::vector<float> limit_;     ///< per window: kRefineRatio * energy (-inf where invalid)
   // Per-thread scan buffers kept between scans (scan_distances is const and may run on
   // several threads at once, hence the lock).
   std::unique_ptr<ScanScratch> take_scratch() const;
@@ -115,7 +115,7 @@ class DistanceEngine {
 };
 
 struct LocalMinimum {
-  int i = 0, j = 0;     ///< window starts, i < j
+  int i = 0, j = 0;  ///< window starts, i < j
   float distance = 0;
 };
 
@@ -132,9 +132,9 @@ struct ScanParams {
   /// Pairs of the same take closer than this many frames are trivial: they take part in the
   /// local-minimum test but are neither candidates nor counted in the histogram.
   int trivial_gap = 30;
-  int tile = 384;          ///< window starts per tile side (384 measured best here: 256 and 512 are 5-10 % slower)
-  int threads = 0;         ///< 0: all hardware threads
-  int image_size = 1024;   ///< side of the min-pooled display image (at most the frame count)
+  int tile = 384;         ///< window starts per tile side (384 measured best here: 256 and 512 are 5-10 % slower)
+  int threads = 0;        ///< 0: all hardware threads
+  int image_size = 1024;  ///< side of the min-pooled display image (at most the frame count)
   /// Local minima above this are dropped (infinite: keep all).
   float keep_below = std::numeric_limits<float>::infinity();
 };

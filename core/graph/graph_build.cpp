@@ -1,10 +1,10 @@
 #include "core/graph/graph_build.h"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -51,7 +51,8 @@ Alignment clamped_window(const Database& db, int k, int s, int ts, int t, int tt
 std::vector<std::string> labels_over(const Database& db, int first, int last) {
   std::vector<std::string> out;
   for (const auto& l : db.labels)
-    if (l.begin < last && l.end > first && std::find(out.begin(), out.end(), l.name) == out.end()) out.push_back(l.name);
+    if (l.begin < last && l.end > first && std::find(out.begin(), out.end(), l.name) == out.end())
+      out.push_back(l.name);
   return out;
 }
 
@@ -59,8 +60,7 @@ std::vector<std::string> labels_over(const Database& db, int first, int last) {
 std::vector<std::vector<int>> successors(const MotionGraph& g) {
   std::vector<std::vector<int>> out(g.nodes.size());
   for (const auto& e : g.edges)
-    if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() &&
-        g.node(e.to).alive())
+    if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() && g.node(e.to).alive())
       out[static_cast<std::size_t>(e.from)].push_back(e.to);
   return out;
 }
@@ -70,8 +70,10 @@ void remove_edges_of_removed_nodes(MotionGraph& g) {
     if (e.alive()) {
       const auto& a = g.node(e.from);
       const auto& b = g.node(e.to);
-      if (!a.alive()) e.removed = a.removed;
-      else if (!b.alive()) e.removed = b.removed;
+      if (!a.alive())
+        e.removed = a.removed;
+      else if (!b.alive())
+        e.removed = b.removed;
     }
 }
 
@@ -85,7 +87,8 @@ void add_self_loop(MotionGraph& g, int node) {
 
 }  // namespace
 
-std::vector<Candidate> select_candidates(const DistanceEngine& engine, const DistanceScan& scan, double threshold, int spacing) {
+std::vector<Candidate> select_candidates(const DistanceEngine& engine, const DistanceScan& scan, double threshold,
+                                         int spacing) {
   std::vector<LocalMinimum> below;
   for (const auto& m : scan.minima)
     if (m.distance <= threshold * (1 + 1e-4)) below.push_back(m);
@@ -113,11 +116,13 @@ std::vector<Candidate> select_candidates(const DistanceEngine& engine, const Dis
     grid[{ci, cj}].push_back({m.i, m.j});
     out.push_back({m.i, m.j, a});
   }
-  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  std::sort(out.begin(), out.end(),
+            [](const Candidate& a, const Candidate& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   return out;
 }
 
-MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candidates, const GraphParams& params, double threshold) {
+MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candidates, const GraphParams& params,
+                       double threshold) {
   MotionGraph g;
   g.rate_hz = db.rate_hz;
   g.points = db.points;
@@ -137,7 +142,8 @@ MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candida
     jumps.push_back({c.j, c.i + k, c.j, c.i, inverse(c.alignment)});
   }
   std::vector<std::set<int>> cuts(db.takes.size());
-  for (std::size_t t = 0; t < db.takes.size(); ++t) cuts[t] = {db.takes[t].first, db.takes[t].first + db.takes[t].frames};
+  for (std::size_t t = 0; t < db.takes.size(); ++t)
+    cuts[t] = {db.takes[t].first, db.takes[t].first + db.takes[t].frames};
   for (const auto& j : jumps) {
     cuts[static_cast<std::size_t>(db.take_of(j.source))].insert(j.s);
     cuts[static_cast<std::size_t>(db.take_of(j.target))].insert(j.t);
@@ -180,7 +186,8 @@ MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candida
 std::vector<int> strongly_connected_components(const MotionGraph& g, int* count) {
   const auto succ = successors(g);
   const int n = static_cast<int>(g.nodes.size());
-  std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0), comp(static_cast<std::size_t>(n), -1);
+  std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0),
+      comp(static_cast<std::size_t>(n), -1);
   std::vector<char> on_stack(static_cast<std::size_t>(n), 0);
   std::vector<int> stack;
   std::vector<std::pair<int, std::size_t>> call;  // (node, next successor) instead of recursion
@@ -199,8 +206,10 @@ std::vector<int> strongly_connected_components(const MotionGraph& g, int* count)
       if (it < succ[uv].size()) {
         const int w = succ[uv][it++];
         const auto uw = static_cast<std::size_t>(w);
-        if (index[uw] < 0) call.push_back({w, 0});
-        else if (on_stack[uw]) low[uv] = std::min(low[uv], index[uw]);
+        if (index[uw] < 0)
+          call.push_back({w, 0});
+        else if (on_stack[uw])
+          low[uv] = std::min(low[uv], index[uw]);
         continue;
       }
       if (low[uv] == index[uv]) {
@@ -278,7 +287,8 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
       if (c < 0 || c != comp[static_cast<std::size_t>(e.to)] || size[static_cast<std::size_t>(c)] < 2) continue;
       for (const auto& l : e.labels) {
         auto it = best.find(l);
-        if (it == best.end() || size[static_cast<std::size_t>(c)] > size[static_cast<std::size_t>(it->second)]) best[l] = c;
+        if (it == best.end() || size[static_cast<std::size_t>(c)] > size[static_cast<std::size_t>(it->second)])
+          best[l] = c;
       }
     }
     for (const auto& [label, c] : best) keep.insert(c);
@@ -351,9 +361,12 @@ void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<in
     const bool from_in = group.count(e.from) != 0, to_in = group.count(e.to) != 0;
     if (!from_in && !to_in) continue;
     if (e.kind == EdgeKind::clip) {
-      if (from_in && to_in) e.removed = Removal::merged;               // inside the run
-      else if (to_in && e.to == gfirst) e.to = rep, e.last = rf;       // into the run
-      else if (from_in && e.from == glast) e.from = rep, e.first = rf;  // out of the run
+      if (from_in && to_in)
+        e.removed = Removal::merged;  // inside the run
+      else if (to_in && e.to == gfirst)
+        e.to = rep, e.last = rf;  // into the run
+      else if (from_in && e.from == glast)
+        e.from = rep, e.first = rf;  // out of the run
     } else if (e.kind == EdgeKind::self_loop) {
       if (e.from != rep) e.removed = Removal::merged;
     } else {
@@ -396,7 +409,8 @@ void drop_duplicate_transitions(MotionGraph& g) {
 std::vector<std::vector<int>> nodes_by_take(const MotionGraph& g) {
   std::vector<std::vector<int>> by_take(g.takes.size());
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
-    if (g.nodes[v].alive() && g.nodes[v].ring < 0) by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
+    if (g.nodes[v].alive() && g.nodes[v].ring < 0)
+      by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
   for (auto& list : by_take)
     std::sort(list.begin(), list.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   return by_take;
@@ -429,7 +443,8 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
              engine.pair(frame(nodes[a]), frame(nodes[b])).distance <= tolerance)
         ++b;
       if (b - a >= 2) {
-        const std::vector<int> run(nodes.begin() + static_cast<std::ptrdiff_t>(a), nodes.begin() + static_cast<std::ptrdiff_t>(b));
+        const std::vector<int> run(nodes.begin() + static_cast<std::ptrdiff_t>(a),
+                                   nodes.begin() + static_cast<std::ptrdiff_t>(b));
         const int rep = pick_representative(g, run, departs, arrives, k);
         if (rep >= 0) {
           fold_run(g, engine, run, rep);
@@ -459,12 +474,14 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
   const auto& order = by_take[static_cast<std::size_t>(take)];
   std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   const auto at = std::find(order.begin(), order.end(), nodes[0]);
-  if (at == order.end() || static_cast<std::size_t>(order.end() - at) < nodes.size() || !std::equal(nodes.begin(), nodes.end(), at))
+  if (at == order.end() || static_cast<std::size_t>(order.end() - at) < nodes.size() ||
+      !std::equal(nodes.begin(), nodes.end(), at))
     throw InvalidArgument("nodes to merge must follow one another in their take");
   const auto& t = g.takes[static_cast<std::size_t>(take)];
   for (int v : nodes) {
     const int f = g.node(v).frame;
-    if (f == t.first || f == t.first + t.frames) throw InvalidArgument("the first and last node of a take stay where they are");
+    if (f == t.first || f == t.first + t.frames)
+      throw InvalidArgument("the first and last node of a take stay where they are");
   }
   std::vector<char> departs, arrives;
   transition_ends(g, departs, arrives);
@@ -478,7 +495,8 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
 void delete_transition(MotionGraph& g, int edge) {
   if (edge < 0 || edge >= static_cast<int>(g.edges.size())) throw InvalidArgument("no edge " + std::to_string(edge));
   auto& e = g.edge(edge);
-  if (e.kind != EdgeKind::transition || !e.alive()) throw InvalidArgument("edge " + std::to_string(edge) + " is not a transition in the graph");
+  if (e.kind != EdgeKind::transition || !e.alive())
+    throw InvalidArgument("edge " + std::to_string(edge) + " is not a transition in the graph");
   e.removed = Removal::user;
 }
 
@@ -503,7 +521,8 @@ constexpr int kMinGroupShare = 10;
 constexpr double kNoSpeed = 1e9;
 }  // namespace
 
-std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose, double default_run_s, double tolerance) {
+std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose, double default_run_s,
+                                    double tolerance) {
   const int L = std::max(2, static_cast<int>(std::lround(default_run_s * db.rate_hz)));
   double weight_sum = 0;
   for (float w : db.weights) weight_sum += w;
@@ -562,8 +581,8 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
   return poses;
 }
 
-DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose, double run_s,
-                             double tolerance) {
+DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose,
+                             double run_s, double tolerance) {
   if (default_pose < 0 || default_pose >= db.frames)
     throw InvalidArgument("default pose frame " + std::to_string(default_pose) + " is outside the database");
   const int L = std::max(2, static_cast<int>(std::lround(run_s * db.rate_hz)));
@@ -604,8 +623,7 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     e.source = source;
     e.target = target;
     e.blend = k;
-    e.alignment = clamped_window(db, k, source, g.node(from).take, target,
-                                 g.node(to).take);
+    e.alignment = clamped_window(db, k, source, g.node(from).take, target, g.node(to).take);
     e.distance = e.alignment.distance;
     e.ring = in_ring;
     g.add_edge(std::move(e));
@@ -683,12 +701,12 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   return ring;
 }
 
-void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistance& pose, const std::vector<int>& poses) {
+void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistance& pose,
+                           const std::vector<int>& poses) {
   for (auto& n : g.nodes)
     if (n.ring >= 0 && n.alive()) n.removed = Removal::replaced;
   for (auto& e : g.edges)
-    if (e.alive() && (e.ring || !g.node(e.from).alive() || !g.node(e.to).alive()))
-      e.removed = Removal::replaced;
+    if (e.alive() && (e.ring || !g.node(e.from).alive() || !g.node(e.to).alive())) e.removed = Removal::replaced;
   for (auto& n : g.nodes) n.ring = n.removed == Removal::replaced ? -2 : n.ring;  // old rings keep no index
   g.rings.clear();
   g.params.default_poses = poses;
@@ -696,7 +714,8 @@ void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistanc
   for (int p : poses) add_default_ring(g, db, pose, p, g.params.default_run_s, tol);
 }
 
-BuildResult build_motion_graph(const Database& db, const GraphParams& params, const std::function<bool(std::string_view, double)>& progress) {
+BuildResult build_motion_graph(const Database& db, const GraphParams& params,
+                               const std::function<bool(std::string_view, double)>& progress) {
   if (params.window < 1) throw InvalidArgument("window must be at least 1 frame");
   BuildResult out;
   auto& st = out.stats;
@@ -716,9 +735,10 @@ BuildResult build_motion_graph(const Database& db, const GraphParams& params, co
 
   auto t = Clock::now();
   report("candidates", 0);
-  const double threshold = params.threshold > 0 ? params.threshold : out.scan.histogram.quantile(params.threshold_quantile);
-  const auto candidates =
-      select_candidates(engine, out.scan, threshold, params.candidate_spacing > 0 ? params.candidate_spacing : params.window);
+  const double threshold =
+      params.threshold > 0 ? params.threshold : out.scan.histogram.quantile(params.threshold_quantile);
+  const auto candidates = select_candidates(engine, out.scan, threshold,
+                                            params.candidate_spacing > 0 ? params.candidate_spacing : params.window);
   st.seconds.candidates = since(t);
 
   t = Clock::now();
@@ -745,7 +765,8 @@ BuildResult build_motion_graph(const Database& db, const GraphParams& params, co
   std::vector<int> poses = params.default_poses;
   if (poses.empty()) poses = pick_default_poses(db, pose, params.default_run_s, pose_tol);
   out.graph.params.default_poses = poses;
-  for (int p : poses) st.default_nodes += add_default_ring(out.graph, db, pose, p, params.default_run_s, pose_tol).length;
+  for (int p : poses)
+    st.default_nodes += add_default_ring(out.graph, db, pose, p, params.default_run_s, pose_tol).length;
   st.seconds.default_ = since(t);
   st.seconds.total = since(t0);
 

@@ -16,24 +16,26 @@
 namespace mg {
 
 struct Candidate {
-  int i = 0, j = 0;  ///< window starts, i < j
+  int i = 0, j = 0;     ///< window starts, i < j
   Alignment alignment;  ///< exact, maps window j onto window i; alignment.distance = D(i, j)
 };
 
 /// The scan's local minima at or below the threshold, each with its exact distance and
 /// alignment (a minimum whose exact distance is above the threshold is dropped), thinned best
 /// first so that no two lie within `spacing` frames of each other in both i and j. Sorted by (i, j).
-std::vector<Candidate> select_candidates(const DistanceEngine& engine, const DistanceScan& scan, double threshold, int spacing);
+std::vector<Candidate> select_candidates(const DistanceEngine& engine, const DistanceScan& scan, double threshold,
+                                         int spacing);
 
 /// Cuts the takes at the candidates and links them: clips, two transitions per candidate (both
 /// directions: D is symmetric) and a self loop at every node with an outgoing clip.
-MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candidates, const GraphParams& params, double threshold);
+MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candidates, const GraphParams& params,
+                       double threshold);
 
 struct PruneReport {
-  int above_threshold = 0;   ///< transitions removed for their distance
-  int dead_end_nodes = 0;    ///< nodes removed as dead ends (iterated until none is left)
+  int above_threshold = 0;  ///< transitions removed for their distance
+  int dead_end_nodes = 0;   ///< nodes removed as dead ends (iterated until none is left)
   int outside_scc_nodes = 0;
-  int scc_nodes = 0;         ///< nodes kept
+  int scc_nodes = 0;  ///< nodes kept
   int sccs_kept = 0;
 };
 
@@ -86,16 +88,18 @@ double pose_tolerance(const Database& db, double rms_m);
 /// default_run_s), sampled every quarter run, grouped greedily around the sample that the
 /// most other samples are close to (within `tolerance`); one pose per group of at least a tenth
 /// of the samples, at most three. Without still frames: the middle of the slowest run.
-std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose, double default_run_s, double tolerance);
+std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose, double default_run_s,
+                                    double tolerance);
 
 /// Adds a ring for one default pose: the run of round(default_run_s x rate) frames of one take
 /// whose worst distance to the pose is least; ring clips between its frames and a closing
 /// transition; transitions into the gateway (ring node 0) from every clip end close to the
-/// pose (and, for a take with none, from its clip end closest to the pose); transitions from the gateway to the nodes close to the pose that have a clip on (the
-/// closest of each run-length stretch of a take; the closest three if none is close), and to
-/// the closest node of every take that has none of those, copied to every ring node. Throws InvalidArgument when no take is long enough.
-DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose, double run_s,
-                             double tolerance);
+/// pose (and, for a take with none, from its clip end closest to the pose); transitions from the gateway to the nodes
+/// close to the pose that have a clip on (the closest of each run-length stretch of a take; the closest three if none
+/// is close), and to the closest node of every take that has none of those, copied to every ring node. Throws
+/// InvalidArgument when no take is long enough.
+DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDistance& pose, int default_pose,
+                             double run_s, double tolerance);
 
 /// Replaces every default ring (old ring elements are marked replaced) by rings for `poses`.
 void rebuild_default_rings(MotionGraph& g, const Database& db, const PoseDistance& pose, const std::vector<int>& poses);

@@ -19,7 +19,8 @@ namespace {
 int to_int(const json& v, const char* what) {
   if (!v.is_number_integer()) throw std::invalid_argument(std::string(what) + " must be an integer");
   if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())
-                             : (v.get<std::int64_t>() < std::numeric_limits<int>::min() || v.get<std::int64_t>() > std::numeric_limits<int>::max()))
+                             : (v.get<std::int64_t>() < std::numeric_limits<int>::min() ||
+                                v.get<std::int64_t>() > std::numeric_limits<int>::max()))
     throw std::invalid_argument(std::string(what) + " is out of range");
   return static_cast<int>(v.get<std::int64_t>());
 }
@@ -104,7 +105,11 @@ std::string graph_to_json(const MotionGraph& g) {
   }
   std::vector<ordered> rings;
   for (const auto& r : g.rings)
-    rings.push_back({{"pose", r.pose}, {"first", r.first}, {"length", r.length}, {"worst_distance", r.worst_distance}, {"nodes", r.nodes}});
+    rings.push_back({{"pose", r.pose},
+                     {"first", r.first},
+                     {"length", r.length},
+                     {"worst_distance", r.worst_distance},
+                     {"nodes", r.nodes}});
   // The header as indented JSON, then the three lists one element per line.
   std::string out = j.dump(2);
   out.pop_back();  // the closing brace
@@ -121,7 +126,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)), "not valid JSON: " + std::string(e.what()));
+    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)),
+                     "not valid JSON: " + std::string(e.what()));
   } catch (const json::exception& e) {
     throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
   }
@@ -140,7 +146,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     int frames = 0;
     for (const json& t : j.at("takes")) {
       GraphTake gt{t.at("name").get<std::string>(), int_at(t, "first"), int_at(t, "frames")};
-      if (gt.first != frames || gt.frames < 1) throw std::invalid_argument("take '" + gt.name + "' does not follow the previous one");
+      if (gt.first != frames || gt.frames < 1)
+        throw std::invalid_argument("take '" + gt.name + "' does not follow the previous one");
       frames += gt.frames;
       g.takes.push_back(std::move(gt));
     }
@@ -163,7 +170,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     const json& edges = j.at("edges");
     const auto n_nodes = static_cast<int>(nodes.size());
     auto check_frame = [&](int f, const char* what) {
-      if (f < 0 || f > frames) throw std::invalid_argument(std::string(what) + " " + std::to_string(f) + " outside the takes");
+      if (f < 0 || f > frames)
+        throw std::invalid_argument(std::string(what) + " " + std::to_string(f) + " outside the takes");
     };
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       where = "node " + std::to_string(i);
@@ -171,7 +179,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       if (int_at(o, "id") != static_cast<int>(i)) throw std::invalid_argument("id is not its position in the list");
       GraphNode n;
       n.take = int_at(o, "take");
-      if (n.take < 0 || n.take >= static_cast<int>(g.takes.size())) throw std::invalid_argument("take index out of range");
+      if (n.take < 0 || n.take >= static_cast<int>(g.takes.size()))
+        throw std::invalid_argument("take index out of range");
       n.frame = int_at(o, "frame");
       const auto& t = g.takes[static_cast<std::size_t>(n.take)];
       if (n.frame < t.first || n.frame > t.first + t.frames) throw std::invalid_argument("frame outside its take");
@@ -191,7 +200,8 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       e.kind = edge_kind_from_string(o.at("kind").get<std::string>());
       e.from = int_at(o, "from");
       e.to = int_at(o, "to");
-      if (e.from < 0 || e.from >= n_nodes || e.to < 0 || e.to >= n_nodes) throw std::invalid_argument("node id out of range");
+      if (e.from < 0 || e.from >= n_nodes || e.to < 0 || e.to >= n_nodes)
+        throw std::invalid_argument("node id out of range");
       if (e.kind == EdgeKind::clip) {
         e.first = int_at(o, "first");
         e.last = int_at(o, "last");

@@ -8,22 +8,32 @@ namespace mg {
 
 const char* to_string(EdgeKind k) {
   switch (k) {
-    case EdgeKind::clip: return "clip";
-    case EdgeKind::transition: return "transition";
-    case EdgeKind::self_loop: return "self_loop";
+    case EdgeKind::clip:
+      return "clip";
+    case EdgeKind::transition:
+      return "transition";
+    case EdgeKind::self_loop:
+      return "self_loop";
   }
   return "clip";
 }
 
 const char* to_string(Removal r) {
   switch (r) {
-    case Removal::none: return "";
-    case Removal::above_threshold: return "above_threshold";
-    case Removal::dead_end: return "dead_end";
-    case Removal::outside_scc: return "outside_scc";
-    case Removal::merged: return "merged";
-    case Removal::user: return "user";
-    case Removal::replaced: return "replaced";
+    case Removal::none:
+      return "";
+    case Removal::above_threshold:
+      return "above_threshold";
+    case Removal::dead_end:
+      return "dead_end";
+    case Removal::outside_scc:
+      return "outside_scc";
+    case Removal::merged:
+      return "merged";
+    case Removal::user:
+      return "user";
+    case Removal::replaced:
+      return "replaced";
   }
   return "";
 }
@@ -35,7 +45,8 @@ EdgeKind edge_kind_from_string(const std::string& s) {
 }
 
 Removal removal_from_string(const std::string& s) {
-  for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged, Removal::user, Removal::replaced})
+  for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged,
+                    Removal::user, Removal::replaced})
     if (s == to_string(r)) return r;
   throw InvalidArgument("unknown removal reason '" + s + "'");
 }
@@ -63,11 +74,13 @@ int MotionGraph::alive_edges() const {
 }
 
 int MotionGraph::alive_edges(EdgeKind k) const {
-  return static_cast<int>(std::count_if(edges.begin(), edges.end(), [k](const GraphEdge& e) { return e.alive() && e.kind == k; }));
+  return static_cast<int>(
+      std::count_if(edges.begin(), edges.end(), [k](const GraphEdge& e) { return e.alive() && e.kind == k; }));
 }
 
 int MotionGraph::take_of(int frame) const {
-  const auto it = std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const GraphTake& t) { return f < t.first; });
+  const auto it =
+      std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const GraphTake& t) { return f < t.first; });
   return static_cast<int>(it - takes.begin()) - 1;
 }
 

@@ -47,20 +47,20 @@ struct GraphNode {
   int ring = -1;  ///< default-pose ring it belongs to, -1 for none, -2 for a replaced ring
   bool gateway = false;
   Removal removed = Removal::none;
-  int merged_into = -1;          ///< when removed == merged
+  int merged_into = -1;            ///< when removed == merged
   std::vector<int> merged_frames;  ///< cuts of the nodes folded into this one (its own first)
   bool alive() const { return removed == Removal::none; }
 };
 
 struct GraphEdge {
   EdgeKind kind = EdgeKind::clip;
-  int from = 0, to = 0;      ///< node ids
-  int first = 0, last = 0;   ///< clip: frames [first, last)
-  int source = 0, target = 0;  ///< transition: window starts of D (see above)
-  int blend = 0;             ///< transition: frames blended
-  double distance = 0;       ///< transition: D(source, target)
-  Alignment alignment;       ///< transition: maps the target window onto the source window
-  bool ring = false;         ///< part of a default-pose ring
+  int from = 0, to = 0;             ///< node ids
+  int first = 0, last = 0;          ///< clip: frames [first, last)
+  int source = 0, target = 0;       ///< transition: window starts of D (see above)
+  int blend = 0;                    ///< transition: frames blended
+  double distance = 0;              ///< transition: D(source, target)
+  Alignment alignment;              ///< transition: maps the target window onto the source window
+  bool ring = false;                ///< part of a default-pose ring
   std::vector<std::string> labels;  ///< clip: labels it overlaps
   Removal removed = Removal::none;
   bool alive() const { return removed == Removal::none; }
@@ -73,25 +73,25 @@ struct GraphTake {
 
 /// The parameters a graph was built with (stored in the graph file).
 struct GraphParams {
-  int window = 10;             ///< k, frames at the database rate
-  double threshold = 0;        ///< candidate and quality threshold on D; <= 0: use threshold_quantile
+  int window = 10;                   ///< k, frames at the database rate
+  double threshold = 0;              ///< candidate and quality threshold on D; <= 0: use threshold_quantile
   double threshold_quantile = 0.05;  ///< fraction of non-trivial pairs below the threshold
-  double trivial_gap_s = 0.5;  ///< same-take pairs closer than this are not candidates
-  int candidate_spacing = 0;   ///< candidates closer than this in both frames are thinned; <= 0: window
-  bool prune_per_label = true;   ///< also keep the largest strongly connected part holding each label
-  int merge_radius = 0;        ///< nodes of a take at most this many frames apart may merge; <= 0: window / 2
-  double merge_tolerance = 0;  ///< ... when D of their windows is at most this; <= 0: threshold / 2
-  double default_run_s = 0.5;  ///< length of the default-pose ring
+  double trivial_gap_s = 0.5;        ///< same-take pairs closer than this are not candidates
+  int candidate_spacing = 0;         ///< candidates closer than this in both frames are thinned; <= 0: window
+  bool prune_per_label = true;       ///< also keep the largest strongly connected part holding each label
+  int merge_radius = 0;              ///< nodes of a take at most this many frames apart may merge; <= 0: window / 2
+  double merge_tolerance = 0;        ///< ... when D of their windows is at most this; <= 0: threshold / 2
+  double default_run_s = 0.5;        ///< length of the default-pose ring
   /// "Close to the default pose": weighted RMS point distance after alignment, metres.
   double default_tolerance_m = 0.05;
   std::vector<int> default_poses;  ///< global frames; empty: picked automatically
 };
 
 struct DefaultRing {
-  int pose = 0;                ///< the default pose frame it was built for
-  int first = 0, length = 0;   ///< the run of frames [first, first + length)
-  double worst_distance = 0;   ///< largest single-frame distance of the run to the pose
-  std::vector<int> nodes;      ///< ring nodes in order; nodes[0] is the gateway
+  int pose = 0;               ///< the default pose frame it was built for
+  int first = 0, length = 0;  ///< the run of frames [first, first + length)
+  double worst_distance = 0;  ///< largest single-frame distance of the run to the pose
+  std::vector<int> nodes;     ///< ring nodes in order; nodes[0] is the gateway
 };
 
 struct MotionGraph {
@@ -99,7 +99,7 @@ struct MotionGraph {
   std::vector<std::string> points;
   std::vector<GraphTake> takes;
   GraphParams params;
-  double threshold = 0;        ///< the threshold in effect (resolved from the quantile)
+  double threshold = 0;  ///< the threshold in effect (resolved from the quantile)
   std::vector<GraphNode> nodes;
   std::vector<GraphEdge> edges;
   std::vector<DefaultRing> rings;

@@ -10,9 +10,7 @@ double wrap_near(double angle, double hint) {
 }
 }  // namespace
 
-Eigen::Vector3d axis_vector(Axis a) {
-  return Eigen::Vector3d::Unit(static_cast<int>(a));
-}
+Eigen::Vector3d axis_vector(Axis a) { return Eigen::Vector3d::Unit(static_cast<int>(a)); }
 
 Eigen::Quaterniond euler_to_quat(const EulerOrder& order, const Eigen::Vector3d& angles_rad) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
@@ -21,8 +19,7 @@ Eigen::Quaterniond euler_to_quat(const EulerOrder& order, const Eigen::Vector3d&
   return q.normalized();
 }
 
-Eigen::Vector3d quat_to_euler(const EulerOrder& order, const Eigen::Quaterniond& q,
-                              const Eigen::Vector3d& hint) {
+Eigen::Vector3d quat_to_euler(const EulerOrder& order, const Eigen::Quaterniond& q, const Eigen::Vector3d& hint) {
   const int i = static_cast<int>(order[0]), j = static_cast<int>(order[1]), k = static_cast<int>(order[2]);
   const Eigen::Matrix3d m = q.normalized().toRotationMatrix();
   // Sign of the permutation (i, j, k): +1 for cyclic XYZ/YZX/ZXY, -1 otherwise.
@@ -37,9 +34,9 @@ Eigen::Vector3d quat_to_euler(const EulerOrder& order, const Eigen::Quaterniond&
   } else {
     // Gimbal lock: only a +- c is determined; keep a at its hint and solve for c.
     a = hint[0];
-    const Eigen::Quaterniond rest =
-        Eigen::Quaterniond(Eigen::AngleAxisd(b, axis_vector(order[1]))).conjugate() *
-        Eigen::Quaterniond(Eigen::AngleAxisd(a, axis_vector(order[0]))).conjugate() * q.normalized();
+    const Eigen::Quaterniond rest = Eigen::Quaterniond(Eigen::AngleAxisd(b, axis_vector(order[1]))).conjugate() *
+                                    Eigen::Quaterniond(Eigen::AngleAxisd(a, axis_vector(order[0]))).conjugate() *
+                                    q.normalized();
     const Eigen::Matrix3d r = rest.toRotationMatrix();
     const int kk = k;
     const int k1 = (kk + 1) % 3, k2 = (kk + 2) % 3;
@@ -47,8 +44,7 @@ Eigen::Vector3d quat_to_euler(const EulerOrder& order, const Eigen::Quaterniond&
   }
   // The other solution of a Tait-Bryan decomposition: (a + pi, pi - b, c + pi).
   Eigen::Vector3d s1(wrap_near(a, hint[0]), wrap_near(b, hint[1]), wrap_near(c, hint[2]));
-  Eigen::Vector3d s2(wrap_near(a + M_PI, hint[0]), wrap_near(M_PI - b, hint[1]),
-                     wrap_near(c + M_PI, hint[2]));
+  Eigen::Vector3d s2(wrap_near(a + M_PI, hint[0]), wrap_near(M_PI - b, hint[1]), wrap_near(c + M_PI, hint[2]));
   return (s1 - hint).squaredNorm() <= (s2 - hint).squaredNorm() ? s1 : s2;
 }
 
@@ -59,10 +55,20 @@ std::optional<EulerOrder> parse_axis_order(std::string_view s) {
   for (std::size_t n = 0; n < 3; ++n) {
     int a = -1;
     switch (s[n]) {
-      case 'x': case 'X': a = 0; break;
-      case 'y': case 'Y': a = 1; break;
-      case 'z': case 'Z': a = 2; break;
-      default: return std::nullopt;
+      case 'x':
+      case 'X':
+        a = 0;
+        break;
+      case 'y':
+      case 'Y':
+        a = 1;
+        break;
+      case 'z':
+      case 'Z':
+        a = 2;
+        break;
+      default:
+        return std::nullopt;
     }
     if (used[a]) return std::nullopt;
     used[a] = true;

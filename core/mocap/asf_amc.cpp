@@ -1,7 +1,7 @@
 #include "core/mocap/asf_amc.h"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <unordered_map>
 
 #include "core/base/error.h"
@@ -37,20 +37,33 @@ std::optional<AcclaimDof> parse_dof(std::string_view t) {
 }
 
 /// Rotation of the dofs' angles (first listed applied first) and translation.
-void apply_dofs(const std::vector<AcclaimDof>& dofs, const double* values, double angle_scale,
-                double length_scale, Eigen::Quaterniond& rot, Eigen::Vector3d& trans) {
+void apply_dofs(const std::vector<AcclaimDof>& dofs, const double* values, double angle_scale, double length_scale,
+                Eigen::Quaterniond& rot, Eigen::Vector3d& trans) {
   rot = Eigen::Quaterniond::Identity();
   trans = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < dofs.size(); ++i) {
     const double v = values[i];
     switch (dofs[i]) {
-      case AcclaimDof::rx: rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitX())) * rot; break;
-      case AcclaimDof::ry: rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitY())) * rot; break;
-      case AcclaimDof::rz: rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitZ())) * rot; break;
-      case AcclaimDof::tx: trans.x() = v * length_scale; break;
-      case AcclaimDof::ty: trans.y() = v * length_scale; break;
-      case AcclaimDof::tz: trans.z() = v * length_scale; break;
-      case AcclaimDof::l: break;  // bone stretch: not supported by the rigid model, ignored
+      case AcclaimDof::rx:
+        rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitX())) * rot;
+        break;
+      case AcclaimDof::ry:
+        rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitY())) * rot;
+        break;
+      case AcclaimDof::rz:
+        rot = Eigen::Quaterniond(Eigen::AngleAxisd(v * angle_scale, Eigen::Vector3d::UnitZ())) * rot;
+        break;
+      case AcclaimDof::tx:
+        trans.x() = v * length_scale;
+        break;
+      case AcclaimDof::ty:
+        trans.y() = v * length_scale;
+        break;
+      case AcclaimDof::tz:
+        trans.z() = v * length_scale;
+        break;
+      case AcclaimDof::l:
+        break;  // bone stretch: not supported by the rigid model, ignored
     }
   }
   rot.normalize();
@@ -89,10 +102,14 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
     if (tok[0].front() == ':') {
       section = text::to_lower(tok[0]);
       bone = nullptr;
-      if (section == ":version" && tok.size() > 1) out.version = text::sanitize_utf8(tok[1]);
-      else if (section == ":name" && tok.size() > 1) out.skeleton.name = text::sanitize_utf8(tok[1]);
-      else if (section == ":root") saw_root = true;
-      else if (section == ":hierarchy") saw_hierarchy = true;
+      if (section == ":version" && tok.size() > 1)
+        out.version = text::sanitize_utf8(tok[1]);
+      else if (section == ":name" && tok.size() > 1)
+        out.skeleton.name = text::sanitize_utf8(tok[1]);
+      else if (section == ":root")
+        saw_root = true;
+      else if (section == ":hierarchy")
+        saw_hierarchy = true;
       continue;
     }
     const std::string key = text::to_lower(tok[0]);
@@ -103,15 +120,19 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
         if (!(length_factor > 1e-9 && length_factor < 1e9)) fail("the length unit factor must be positive");
       } else if (key == "angle") {
         const std::string a = text::to_lower(tok[1]);
-        if (a == "deg" || a == "degree" || a == "degrees") out.radians = false;
-        else if (a == "rad" || a == "radian" || a == "radians") out.radians = true;
-        else fail("expected 'deg' or 'rad' for the angle unit");
+        if (a == "deg" || a == "degree" || a == "degrees")
+          out.radians = false;
+        else if (a == "rad" || a == "radian" || a == "radians")
+          out.radians = true;
+        else
+          fail("expected 'deg' or 'rad' for the angle unit");
       }
     } else if (section == ":root") {
       if (key == "order") {
         for (std::size_t i = 1; i < tok.size(); ++i) {
           const auto d = parse_dof(tok[i]);
-          if (!d || *d == AcclaimDof::l) fail(fmt::format("unknown root order entry '{}'", text::sanitize_utf8(tok[i])));
+          if (!d || *d == AcclaimDof::l)
+            fail(fmt::format("unknown root order entry '{}'", text::sanitize_utf8(tok[i])));
           root_dofs.push_back(*d);
         }
       } else if (key == "axis") {
@@ -120,7 +141,8 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
         root_axis = *o;
       } else if (key == "orientation") {
         if (tok.size() < 4) fail("expected three orientation angles");
-        for (int a = 0; a < 3; ++a) root_orientation[a] = num(tok[static_cast<std::size_t>(a) + 1], "an orientation angle");
+        for (int a = 0; a < 3; ++a)
+          root_orientation[a] = num(tok[static_cast<std::size_t>(a) + 1], "an orientation angle");
       }
     } else if (section == ":bonedata") {
       if (key == "begin") {
@@ -138,7 +160,8 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
           bone->name = text::sanitize_utf8(tok[1]);
         } else if (key == "direction") {
           if (tok.size() < 4) fail("expected three direction components");
-          for (int a = 0; a < 3; ++a) bone->direction[a] = num(tok[static_cast<std::size_t>(a) + 1], "a direction component");
+          for (int a = 0; a < 3; ++a)
+            bone->direction[a] = num(tok[static_cast<std::size_t>(a) + 1], "a direction component");
         } else if (key == "length") {
           if (tok.size() < 2) fail("expected a bone length");
           bone->length = num(tok[1], "a bone length");
@@ -272,9 +295,7 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
   if (!(options.rate_hz > 0 && options.rate_hz < 1e6)) throw InvalidArgument("AMC rate must be positive");
   text::LineReader lines(text_in);
   std::string_view line;
-  auto fail = [&](const std::string& msg) {
-    throw ParseError(file, FileLocation::at_line(lines.line_number()), msg);
-  };
+  auto fail = [&](const std::string& msg) { throw ParseError(file, FileLocation::at_line(lines.line_number()), msg); };
   const Skeleton& sk = asf.skeleton;
   std::unordered_map<std::string, int> joint_of;
   for (int i = 0; i < sk.size(); ++i)
@@ -294,16 +315,20 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
     const std::string_view t = text::trim(line);
     if (t.empty() || t.front() == '#') continue;
     if (t.front() == ':') {
-      if (text::iequals(t, ":RADIANS")) radians = true;
-      else if (text::iequals(t, ":DEGREES")) radians = false;
+      if (text::iequals(t, ":RADIANS"))
+        radians = true;
+      else if (text::iequals(t, ":DEGREES"))
+        radians = false;
       continue;
     }
     const auto tok = text::split_ws(t);
     if (tok.size() == 1 && text::to_int(tok[0])) {
       if (!frame_has_data) fail(fmt::format("frame {} has no bone values", last_number));
       const std::int64_t number = *text::to_int(tok[0]);
-      if (frames == 0) out.first_frame = number;
-      else if (number != last_number + 1) fail(fmt::format("expected frame number {}, found {}", last_number + 1, number));
+      if (frames == 0)
+        out.first_frame = number;
+      else if (number != last_number + 1)
+        fail(fmt::format("expected frame number {}, found {}", last_number + 1, number));
       last_number = number;
       ++frames;
       rotations.resize(nj * static_cast<std::size_t>(frames), Eigen::Quaterniond::Identity());
@@ -314,14 +339,17 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
     if (frames == 0) fail("bone values before the first frame number");
     const std::string name(tok[0]);
     const auto it = joint_of.find(name);
-    if (it == joint_of.end()) fail(fmt::format("bone '{}' is not in the skeleton", text::sanitize_utf8(name.substr(0, 40))));
+    if (it == joint_of.end())
+      fail(fmt::format("bone '{}' is not in the skeleton", text::sanitize_utf8(name.substr(0, 40))));
     const AsfBone& bone = asf.bones[static_cast<std::size_t>(it->second)];
     if (tok.size() - 1 != bone.dofs.size())
       fail(fmt::format("bone '{}' has {} dofs in the ASF but {} values here", name, bone.dofs.size(), tok.size() - 1));
     values.resize(bone.dofs.size());
     for (std::size_t i = 0; i < bone.dofs.size(); ++i) {
       const auto v = text::to_double(tok[i + 1]);
-      if (!v) fail(fmt::format("expected a number for '{}', found '{}'", name, text::sanitize_utf8(tok[i + 1].substr(0, 40))));
+      if (!v)
+        fail(
+            fmt::format("expected a number for '{}', found '{}'", name, text::sanitize_utf8(tok[i + 1].substr(0, 40))));
       values[i] = *v;
     }
     Eigen::Quaterniond m;

@@ -27,7 +27,7 @@ struct AsfBone {
 
 struct AsfData {
   Skeleton skeleton;
-  std::vector<AsfBone> bones;   ///< parallel to skeleton.joints (end sites have no dofs)
+  std::vector<AsfBone> bones;  ///< parallel to skeleton.joints (end sites have no dofs)
   double metres_per_unit = 0.0254 / 0.45;
   bool radians = false;
   std::string version;

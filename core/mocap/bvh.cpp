@@ -1,8 +1,8 @@
 #include "core/mocap/bvh.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -58,8 +58,7 @@ Unit guess_unit(const Skeleton& s) {
     hi = i == 0 ? rest[i].y() : std::max(hi, rest[i].y());
   }
   const double height = hi - lo;
-  static constexpr Unit units[] = {{1.0, "m"}, {0.01, "cm"}, {0.001, "mm"}, {0.0254, "in"},
-                                   {0.0254 / 0.45, "cmu"}};
+  static constexpr Unit units[] = {{1.0, "m"}, {0.01, "cm"}, {0.001, "mm"}, {0.0254, "in"}, {0.0254 / 0.45, "cmu"}};
   if (!(height > 0)) return units[0];
   Unit best = units[0];
   double best_err = 1e300;
@@ -99,7 +98,8 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
     const bool is_joint = text::iequals(t, "JOINT");
     const bool is_end = text::iequals(t, "End");
     if (!is_root && !is_joint && !is_end)
-      p.fail(fmt::format("expected ROOT, JOINT, End Site, '}}' or MOTION, found '{}'", text::sanitize_utf8(t.substr(0, 40))));
+      p.fail(fmt::format("expected ROOT, JOINT, End Site, '}}' or MOTION, found '{}'",
+                         text::sanitize_utf8(t.substr(0, 40))));
     if (is_root && !stack.empty()) p.fail("ROOT inside another joint");
     if ((is_joint || is_end) && stack.empty()) p.fail("JOINT or End Site outside a ROOT");
     if (sk.size() >= kMaxJoints) p.fail(fmt::format("more than {} joints", kMaxJoints));
@@ -125,7 +125,9 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
       for (int c = 0; c < static_cast<int>(n); ++c) {
         const std::string_view ct = p.expect_token("a channel name");
         const auto ch = parse_channel(ct);
-        if (!ch) p.fail(fmt::format("unknown channel '{}' (expected Xposition ... Zrotation)", text::sanitize_utf8(ct.substr(0, 40))));
+        if (!ch)
+          p.fail(fmt::format("unknown channel '{}' (expected Xposition ... Zrotation)",
+                             text::sanitize_utf8(ct.substr(0, 40))));
         if (seen[static_cast<int>(*ch)]) p.fail(fmt::format("channel {} listed twice", channel_name(*ch)));
         seen[static_cast<int>(*ch)] = true;
         j.channels.push_back(*ch);
@@ -145,13 +147,15 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
   p.expect_keyword("Frame");
   p.expect_keyword("Time:");
   const double frame_time = p.number("the frame time");
-  if (!(frame_time > 1e-6 && frame_time < 10.0)) p.fail(fmt::format("frame time {} s is not plausible (expected 1e-6 to 10 s)", frame_time));
+  if (!(frame_time > 1e-6 && frame_time < 10.0))
+    p.fail(fmt::format("frame time {} s is not plausible (expected 1e-6 to 10 s)", frame_time));
   // Each value takes at least two bytes ("0 "): a claim beyond that cannot be honoured, and is
   // refused before anything is allocated.
   const double needed = frames_d * total_channels * 2.0 - 1.0;
   if (needed > static_cast<double>(p.tok.remaining()))
-    throw ParseError(file, FileLocation::at_line(frames_line),
-                     fmt::format("the header claims {} frames of {} channels, more than the file holds", frames_d, total_channels));
+    throw ParseError(
+        file, FileLocation::at_line(frames_line),
+        fmt::format("the header claims {} frames of {} channels, more than the file holds", frames_d, total_channels));
   const int frames = static_cast<int>(frames_d);
 
   Unit unit{1.0, "given"};
@@ -175,7 +179,8 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
       Eigen::Vector3d t = Eigen::Vector3d::Zero();
       for (Channel c : j.channels) {
         if (p.tok.at_end())
-          p.fail(fmt::format("the file ends in frame {} of {} (expected {} values per frame)", f + 1, frames, total_channels));
+          p.fail(fmt::format("the file ends in frame {} of {} (expected {} values per frame)", f + 1, frames,
+                             total_channels));
         const double v = p.number("a channel value");
         if (is_rotation(c)) {
           q = q * Eigen::Quaterniond(Eigen::AngleAxisd(v * kDegToRad, axis_vector(channel_axis(c))));
@@ -204,8 +209,10 @@ std::vector<Channel> writer_channels(const Joint& j) {
   if (j.end_site) return out;
   std::vector<Channel> rot;
   for (Channel c : j.channels) {
-    if (is_rotation(c)) rot.push_back(c);
-    else out.push_back(c);
+    if (is_rotation(c))
+      rot.push_back(c);
+    else
+      out.push_back(c);
   }
   if (j.parent < 0 && out.size() != 3) out = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
   if (rot.size() != 3) rot = {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
@@ -225,7 +232,8 @@ std::string format_bvh(const Skeleton& sk, const Motion& m, double metres_per_un
   // Joints are stored parents-first; BVH needs depth-first nesting, so emit recursively by order.
   std::vector<std::vector<int>> kids(static_cast<std::size_t>(sk.size()));
   for (int i = 0; i < sk.size(); ++i)
-    if (sk.joints[static_cast<std::size_t>(i)].parent >= 0) kids[static_cast<std::size_t>(sk.joints[static_cast<std::size_t>(i)].parent)].push_back(i);
+    if (sk.joints[static_cast<std::size_t>(i)].parent >= 0)
+      kids[static_cast<std::size_t>(sk.joints[static_cast<std::size_t>(i)].parent)].push_back(i);
   std::vector<int> dfs_order;
   std::vector<std::pair<int, bool>> work;  // (joint, closing)
   for (int i = sk.size() - 1; i >= 0; --i)
@@ -240,8 +248,10 @@ std::string format_bvh(const Skeleton& sk, const Motion& m, double metres_per_un
       s += indent + "}\n";
       continue;
     }
-    if (j.end_site) s += indent + "End Site\n";
-    else s += indent + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
+    if (j.end_site)
+      s += indent + "End Site\n";
+    else
+      s += indent + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
     s += indent + "{\n";
     const Eigen::Vector3d o = j.offset / metres_per_unit;
     s += fmt::format("{}\tOFFSET {:.10g} {:.10g} {:.10g}\n", indent, o.x(), o.y(), o.z());

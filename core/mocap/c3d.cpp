@@ -1,9 +1,9 @@
 #include "core/mocap/c3d.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -27,7 +27,10 @@ class Bytes {
     if (at > n_ || len > n_ - at)
       fail(n_, fmt::format("file ends inside {} (needs {} bytes at offset {}, file has {})", what, len, at, n_));
   }
-  std::uint8_t u8(std::size_t at) const { need(at, 1, "a byte"); return d_[at]; }
+  std::uint8_t u8(std::size_t at) const {
+    need(at, 1, "a byte");
+    return d_[at];
+  }
   std::int8_t i8(std::size_t at) const { return static_cast<std::int8_t>(u8(at)); }
   std::uint16_t u16(std::size_t at) const {
     need(at, 2, "a 16-bit word");
@@ -39,11 +42,21 @@ class Bytes {
     need(at, 4, "a float");
     unsigned char b[4] = {0, 0, 0, 0};
     switch (proc_) {
-      case C3dProcessor::intel: std::memcpy(b, d_ + at, 4); break;
-      case C3dProcessor::mips: b[0] = d_[at + 3]; b[1] = d_[at + 2]; b[2] = d_[at + 1]; b[3] = d_[at]; break;
+      case C3dProcessor::intel:
+        std::memcpy(b, d_ + at, 4);
+        break;
+      case C3dProcessor::mips:
+        b[0] = d_[at + 3];
+        b[1] = d_[at + 2];
+        b[2] = d_[at + 1];
+        b[3] = d_[at];
+        break;
       case C3dProcessor::dec:
         // VAX F-float: 16-bit words swapped relative to IEEE, exponent bias 2 higher.
-        b[0] = d_[at + 2]; b[1] = d_[at + 3]; b[2] = d_[at]; b[3] = d_[at + 1];
+        b[0] = d_[at + 2];
+        b[1] = d_[at + 3];
+        b[2] = d_[at];
+        b[3] = d_[at + 1];
         break;
     }
     float f;
@@ -120,8 +133,9 @@ void read_parameters(const Bytes& b, std::size_t start, std::size_t end, C3dData
       // 64 KiB file could then cost gigabytes and minutes).
       const std::size_t data_end = p + count * elem;
       if (next != 0 && off_at + next < data_end)
-        b.fail(off_at, fmt::format("parameter {}'s next-record offset {} points into its own data (which ends at byte {})",
-                                   name, next, data_end));
+        b.fail(off_at,
+               fmt::format("parameter {}'s next-record offset {} points into its own data (which ends at byte {})",
+                           name, next, data_end));
       if (prm.type == -1) {
         const std::size_t len = prm.dims.empty() ? 1 : static_cast<std::size_t>(prm.dims[0]);
         const std::size_t cols = len == 0 ? 0 : count / len;
@@ -228,7 +242,8 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   raw.need(0, kBlock, "the 512-byte header");
   if (raw.u8(1) != 0x50) raw.fail(1, fmt::format("not a C3D file (byte 1 is 0x{:02x}, expected 0x50)", raw.u8(1)));
   const std::size_t param_block = raw.u8(0);
-  if (param_block < 2) raw.fail(0, fmt::format("parameter section starts in block {} (expected 2 or later)", param_block));
+  if (param_block < 2)
+    raw.fail(0, fmt::format("parameter section starts in block {} (expected 2 or later)", param_block));
   const std::size_t pstart = (param_block - 1) * kBlock;
   raw.need(pstart, 4, "the parameter section header");
   const int proc = raw.u8(pstart + 3);
@@ -277,8 +292,8 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   const auto unit_m = length_unit_metres(out.point_units);
   if (!unit_m) b.fail(pstart, fmt::format("POINT:UNITS '{}' is not a length unit", out.point_units));
   std::string up = "+Z";
-  if (auto y = string(out, "POINT:Y_SCREEN"); y && y->size() == 2 && (y->front() == '+' || y->front() == '-') &&
-                                                    (upper(*y)[1] >= 'X' && upper(*y)[1] <= 'Z'))
+  if (auto y = string(out, "POINT:Y_SCREEN");
+      y && y->size() == 2 && (y->front() == '+' || y->front() == '-') && (upper(*y)[1] >= 'X' && upper(*y)[1] <= 'Z'))
     up = upper(*y);
   // Bound everything by what the file holds before allocating.
   const std::size_t word = out.float_storage ? 4 : 2;

@@ -19,9 +19,9 @@ enum class C3dProcessor : std::uint8_t { intel = 84, dec = 85, mips = 86 };
 
 /// One parameter of the parameter section, decoded as numbers or strings.
 struct C3dParameter {
-  int type = 0;                   ///< -1 char, 1 byte, 2 int16, 4 float
+  int type = 0;  ///< -1 char, 1 byte, 2 int16, 4 float
   std::vector<int> dims;
-  std::vector<double> numbers;    ///< for numeric types, all values in storage order
+  std::vector<double> numbers;       ///< for numeric types, all values in storage order
   std::vector<std::string> strings;  ///< for char type: one string per column (trailing blanks removed)
 };
 

@@ -13,8 +13,8 @@ namespace mg {
 struct MarkerSet {
   double rate_hz = 100.0;
   int frames = 0;
-  std::int64_t first_frame = 1;     ///< frame number of the first frame as stored in the file
-  std::vector<std::string> names;   ///< one per marker
+  std::int64_t first_frame = 1;            ///< frame number of the first frame as stored in the file
+  std::vector<std::string> names;          ///< one per marker
   std::vector<Eigen::Vector3d> positions;  ///< frames * markers, frame-major; NaN = gap
 
   int markers() const { return static_cast<int>(names.size()); }

@@ -15,8 +15,8 @@ struct Motion {
   double rate_hz = 120.0;
   int frames = 0;
   int joints = 0;
-  std::vector<Eigen::Quaterniond> rotations;   ///< frames * joints, frame-major
-  std::vector<Eigen::Vector3d> translations;   ///< frames * joints, metres
+  std::vector<Eigen::Quaterniond> rotations;  ///< frames * joints, frame-major
+  std::vector<Eigen::Vector3d> translations;  ///< frames * joints, metres
 
   Motion() = default;
   Motion(int frame_count, int joint_count, double rate);

@@ -1,7 +1,7 @@
 #include "core/mocap/nexus_csv.h"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -41,9 +41,7 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
   text_in = text::strip_utf8_bom(text_in);
   text::LineReader lines(text_in);
   std::string_view line;
-  auto fail = [&](const std::string& msg) {
-    throw ParseError(file, FileLocation::at_line(lines.line_number()), msg);
-  };
+  auto fail = [&](const std::string& msg) { throw ParseError(file, FileLocation::at_line(lines.line_number()), msg); };
   NexusData out;
   bool any_section = false;
   while (lines.next(line)) {
@@ -65,7 +63,8 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
     const bool traj = text::iequals(title, "Trajectories");
     const bool dev = text::iequals(title, "Devices");
     if (traj && out.has_trajectories) fail("a second Trajectories section");
-    if (traj && (ncols - 2) % 3 != 0) fail(fmt::format("expected X,Y,Z triples after 'Frame,Sub Frame', found {} columns", ncols - 2));
+    if (traj && (ncols - 2) % 3 != 0)
+      fail(fmt::format("expected X,Y,Z triples after 'Frame,Sub Frame', found {} columns", ncols - 2));
     if (!lines.next(line)) fail("file ends after the component line, expected the units line");
     const auto units = text::split_csv(line);
 
@@ -90,7 +89,8 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
       std::string device;
       for (std::size_t c = 2; c < ncols; ++c) {
         if (c < names.size() && !names[c].empty()) device = text::sanitize_utf8(names[c]);
-        devices.channels.push_back(device.empty() ? text::sanitize_utf8(comps[c]) : device + " - " + text::sanitize_utf8(comps[c]));
+        devices.channels.push_back(device.empty() ? text::sanitize_utf8(comps[c])
+                                                  : device + " - " + text::sanitize_utf8(comps[c]));
         devices.units.push_back(c < units.size() ? text::sanitize_utf8(units[c]) : std::string());
       }
     } else {
@@ -109,16 +109,19 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
       auto cell = [&](std::size_t c) -> double {
         if (c >= cells.size() || cells[c].empty()) return std::nan("");
         const auto v = text::to_double(cells[c]);
-        if (!v) fail(fmt::format("column {}: expected a number or an empty cell, found '{}'", c + 1,
-                                 text::sanitize_utf8(std::string_view(cells[c]).substr(0, 40))));
+        if (!v)
+          fail(fmt::format("column {}: expected a number or an empty cell, found '{}'", c + 1,
+                           text::sanitize_utf8(std::string_view(cells[c]).substr(0, 40))));
         return *v;
       };
       if (traj) {
         if (first_row) ms.first_frame = *frame_no;
         for (std::size_t c = 2; c + 2 < ncols; c += 3) {
           const double x = cell(c), y = cell(c + 1), z = cell(c + 2);
-          if (std::isnan(x) || std::isnan(y) || std::isnan(z)) ms.positions.push_back(gap_value());
-          else ms.positions.push_back(z_up_to_y_up(Eigen::Vector3d(x, y, z) * to_m));
+          if (std::isnan(x) || std::isnan(y) || std::isnan(z))
+            ms.positions.push_back(gap_value());
+          else
+            ms.positions.push_back(z_up_to_y_up(Eigen::Vector3d(x, y, z) * to_m));
         }
         ++ms.frames;
       } else if (dev) {
@@ -136,12 +139,11 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
       out.devices.push_back(std::move(devices));
     }
   }
-  if (!any_section) throw ParseError(file, FileLocation::at_line(1), "empty file, expected a 'Trajectories' or 'Devices' section");
+  if (!any_section)
+    throw ParseError(file, FileLocation::at_line(1), "empty file, expected a 'Trajectories' or 'Devices' section");
   return out;
 }
 
-NexusData read_nexus_csv(const std::filesystem::path& path) {
-  return parse_nexus_csv(read_file(path), path.string());
-}
+NexusData read_nexus_csv(const std::filesystem::path& path) { return parse_nexus_csv(read_file(path), path.string()); }
 
 }  // namespace mg

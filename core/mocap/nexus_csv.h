@@ -21,7 +21,7 @@ struct NexusDevices {
 };
 
 struct NexusData {
-  MarkerSet markers;               ///< empty (0 markers) when the file has no Trajectories
+  MarkerSet markers;  ///< empty (0 markers) when the file has no Trajectories
   bool has_trajectories = false;
   std::vector<NexusDevices> devices;
   std::vector<std::string> skipped_sections;  ///< other sections (Model Outputs, Joints, ...)

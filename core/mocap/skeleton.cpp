@@ -36,8 +36,7 @@ void Skeleton::validate() const {
   for (int i = 0; i < size(); ++i) {
     const Joint& j = joints[static_cast<std::size_t>(i)];
     if (j.parent >= i) throw InvalidArgument("joint '" + j.name + "' comes before its parent");
-    if (!j.end_site && !names.insert(j.name).second)
-      throw InvalidArgument("joint name '" + j.name + "' is used twice");
+    if (!j.end_site && !names.insert(j.name).second) throw InvalidArgument("joint name '" + j.name + "' is used twice");
   }
 }
 

@@ -22,7 +22,7 @@ inline Axis channel_axis(Channel c) { return static_cast<Axis>(static_cast<int>(
 
 struct Joint {
   std::string name;
-  int parent = -1;                                  ///< index into Skeleton::joints, -1 for a root
+  int parent = -1;                                   ///< index into Skeleton::joints, -1 for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< from the parent at rest, metres
   /// Animated channels in file order (empty for end sites). Rotation channels in this list
   /// define the Euler order used when the joint is written to BVH.

@@ -101,8 +101,10 @@ FrameTable make_frame_table(const MotionGraph& g, const Database& db, const Matc
       if (onset >= 0) t.since_onset[at(f)] = static_cast<float>((f - onset) / db.rate_hz);
     }
     for (int f = end - 1, next = -1; f >= take.first; --f) {
-      if (on(f)) next = f;  // below the level, next is the first frame of the run that follows
-      else if (next >= 0) t.since_onset[at(f)] = static_cast<float>((f - next) / db.rate_hz);
+      if (on(f))
+        next = f;  // below the level, next is the first frame of the run that follows
+      else if (next >= 0)
+        t.since_onset[at(f)] = static_cast<float>((f - next) / db.rate_hz);
     }
   }
   return t;

@@ -16,12 +16,12 @@
 namespace mg {
 
 struct FrameTable {
-  int classes = 0;                    ///< motion classes: the labels that are not fillers, else the takes
-  std::vector<int> motion;            ///< per frame: motion class, -1 rest (unlabelled, ring, filler)
-  std::vector<int> take;              ///< per frame: its take
-  std::vector<int> take_first;        ///< per frame: first frame of its take
-  std::vector<std::uint8_t> filler;   ///< per frame: a filler motion's (never in a ring)
-  std::vector<std::uint8_t> moving;   ///< per frame: its window's RMS deviation reaches still_g
+  int classes = 0;                   ///< motion classes: the labels that are not fillers, else the takes
+  std::vector<int> motion;           ///< per frame: motion class, -1 rest (unlabelled, ring, filler)
+  std::vector<int> take;             ///< per frame: its take
+  std::vector<int> take_first;       ///< per frame: first frame of its take
+  std::vector<std::uint8_t> filler;  ///< per frame: a filler motion's (never in a ring)
+  std::vector<std::uint8_t> moving;  ///< per frame: its window's RMS deviation reaches still_g
   /// per frame: variance of its window about the window's mean, in the units of d (accelerations
   /// only, and with the rates weighted by gyro_weight)
   std::vector<float> variance_acc, variance_full;

@@ -19,10 +19,11 @@ GraphWays search_ways(const MotionGraph& g, const Database& db) {
   w.clip_out.assign(g.nodes.size(), -1);
   for (std::size_t e = 0; e < g.edges.size(); ++e) {
     const auto& edge = g.edges[e];
-    if (!edge.alive() || !g.node(edge.from).alive() || !g.node(edge.to).alive())
-      continue;
-    if (edge.kind == EdgeKind::clip) w.clip_out[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
-    else w.ways[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
+    if (!edge.alive() || !g.node(edge.from).alive() || !g.node(edge.to).alive()) continue;
+    if (edge.kind == EdgeKind::clip)
+      w.clip_out[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
+    else
+      w.ways[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
   }
   return w;
 }

@@ -17,14 +17,14 @@
 namespace mg {
 
 struct SearchStep {
-  int clip = -1;    ///< clip edge playing
-  int frame = -1;   ///< global database frame shown
-  int node = -1;    ///< node the clip ends at
+  int clip = -1;         ///< clip edge playing
+  int frame = -1;        ///< global database frame shown
+  int node = -1;         ///< node the clip ends at
   bool decided = false;  ///< a decision was taken this step: `chosen` is the way on
   int chosen = -1;       ///< edge to follow at the clip's end (transition or self loop)
   double d_min = std::numeric_limits<double>::infinity();  ///< best distance of the search so far
-  double threshold = 0;  ///< the mode's acceptance threshold on d_min
-  int best = -1;         ///< edge of d_min
+  double threshold = 0;                                    ///< the mode's acceptance threshold on d_min
+  int best = -1;                                           ///< edge of d_min
   bool transition = false;  ///< the next frame shown starts a clip reached through a transition
 };
 
@@ -56,6 +56,7 @@ GraphWays search_ways(const MotionGraph& graph, const Database& db);
 
 /// The search of `settings.mode` with its parameters. Throws InvalidArgument for parameters out
 /// of range, or a graph that does not fit the database.
-std::unique_ptr<LocalSearch> make_search(const MotionGraph& graph, const Database& db, const SearchSettings& settings = {});
+std::unique_ptr<LocalSearch> make_search(const MotionGraph& graph, const Database& db,
+                                         const SearchSettings& settings = {});
 
 }  // namespace mg

@@ -33,9 +33,12 @@ const MatchParams& checked(const MatchParams& p) {
 bool StartRule::push(bool confident, int motion, double d, double rival, bool playing) {
   // Each confident frame adds ln(rival / d) > 0 to the evidence.
   const double gain = confident && evidence_level_ > 0 ? std::log(rival / std::max(d, 1e-12)) : 0;
-  if (confident && candidate_ == motion) ++streak_, evidence_ += gain;
-  else if (confident) candidate_ = motion, streak_ = 1, evidence_ = gain;
-  else clear();
+  if (confident && candidate_ == motion)
+    ++streak_, evidence_ += gain;
+  else if (confident)
+    candidate_ = motion, streak_ = 1, evidence_ = gain;
+  else
+    clear();
   if (playing) return streak_ >= hold_interrupt_;
   return streak_ >= hold_ || (evidence_level_ > 0 && streak_ >= hold_min_ && evidence_ >= evidence_level_);
 }
@@ -144,7 +147,8 @@ int MatchSearch::way_to_rest(int node) const {
 
 bool MatchSearch::shows_filler(int clip) const {
   const auto& c = g_.edge(clip);
-  return std::any_of(table_.filler.begin() + c.first, table_.filler.begin() + c.last, [](std::uint8_t f) { return f != 0; });
+  return std::any_of(table_.filler.begin() + c.first, table_.filler.begin() + c.last,
+                     [](std::uint8_t f) { return f != 0; });
 }
 
 int MatchSearch::continue_way(int node) const {
@@ -175,8 +179,8 @@ void MatchSearch::calibrate(const Eigen::Vector3f* input) {
   }
   if (still) {
     for (int s = 0; s < S_; ++s)
-      tilt_[static_cast<std::size_t>(s)] =
-          Eigen::Quaternionf::FromTwoVectors(mean[static_cast<std::size_t>(s)], table_.rest_gravity[static_cast<std::size_t>(s)]);
+      tilt_[static_cast<std::size_t>(s)] = Eigen::Quaternionf::FromTwoVectors(
+          mean[static_cast<std::size_t>(s)], table_.rest_gravity[static_cast<std::size_t>(s)]);
     history_.turn(tilt_);  // the frames taken so far count as calibrated too
     calibrated_ = exact_next_ = true;
   } else if (n >= static_cast<int>(kCalibrationTimeoutS * db_.rate_hz)) {
@@ -247,7 +251,8 @@ bool MatchSearch::timely(const Best& b, int playing, bool* early) const {
   bool on_time = true;
   const double user = (onset_run_ - 1) / db_.rate_hz;
   const double at = since_motion_onset(b.frame);
-  if (params_.phase_s > 0) on_time = at >= slow_tempo_ * user - params_.phase_s && at <= fast_tempo_ * user + params_.phase_s;
+  if (params_.phase_s > 0)
+    on_time = at >= slow_tempo_ * user - params_.phase_s && at <= fast_tempo_ * user + params_.phase_s;
   if (params_.start_within_s > 0 && user > params_.start_within_s) on_time = false;
   *early = user < params_.start_after_s;
   return on_time;
@@ -282,7 +287,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   if (from >= 0 && calibrated_ && t_ >= W_) {
     const Ranking r = rank(from);
     const int c1 = r.first;
-    if (c1 >= 0 && onset && std::isfinite(r.best[static_cast<std::size_t>(c1)].d)) ++best_since_onset_[static_cast<std::size_t>(c1)];
+    if (c1 >= 0 && onset && std::isfinite(r.best[static_cast<std::size_t>(c1)].d))
+      ++best_since_onset_[static_cast<std::size_t>(c1)];
     if (c1 >= 0) {
       const Best& b = r.best[static_cast<std::size_t>(c1)];
       out.d_min = b.d;
@@ -293,8 +299,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       const bool explained = params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame);  // the novelty gate
       bool early = false;
       const bool on_time = timely(b, playing, &early);
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival && explained &&
-                             stable(c1, playing) && on_time;
+      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival &&
+                             explained && stable(c1, playing) && on_time;
       if (start_.push(confident, c1, b.d, rival, playing >= 0) && !early) {
         const int to = g_.edge(b.way).to;
         // The user is at b.frame: show its successor next.
@@ -349,7 +355,8 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
     const auto& clip = g_.edge(k);
     if (shows_filler(k)) continue;  // a filler is never played; at rest neither is an action
     if (action_over && !clip.ring &&
-        std::any_of(table_.motion.begin() + clip.first, table_.motion.begin() + clip.last, [](int l) { return l >= 0; }))
+        std::any_of(table_.motion.begin() + clip.first, table_.motion.begin() + clip.last,
+                    [](int l) { return l >= 0; }))
       continue;
     const double d = distance_at(clip.first);
     if (d < best) best = d, chosen = e;

@@ -98,7 +98,9 @@ class MatchSearch final : public LocalSearch {
   const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
   const MatchParams& params() const { return params_; }
   /// The motion class a database frame belongs to (-1: rest), as the search counts them.
-  int motion_of(int frame) const { return frame < 0 || frame >= db_.frames ? -1 : table_.motion[static_cast<std::size_t>(frame)]; }
+  int motion_of(int frame) const {
+    return frame < 0 || frame >= db_.frames ? -1 : table_.motion[static_cast<std::size_t>(frame)];
+  }
   /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
   /// input is below the onset level): what `stability` is compared with.
   double best_share(int motion) const;
@@ -160,7 +162,7 @@ class MatchSearch final : public LocalSearch {
   mutable std::unordered_map<int, std::vector<ChainFrame>> chain_frames_;
   double slow_tempo_ = 1, fast_tempo_ = 1;  ///< the least and greatest of params_.tempi
   bool db_gyro_ = false, use_gyro_ = false;
-  int t_ = 0;  ///< input frames taken
+  int t_ = 0;                             ///< input frames taken
   std::vector<Eigen::Quaternionf> tilt_;  ///< per site
   bool calibrated_ = false, exact_next_ = false;
   std::vector<Eigen::Vector3f> raw_;  ///< uncalibrated input before calibration, window-long
@@ -168,9 +170,9 @@ class MatchSearch final : public LocalSearch {
   int clip_ = -1, frame_ = -1;
   StartRule start_;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
-  int quiet_run_ = 0;  ///< input frames in a row below the onset level
-  int onset_run_ = 0;  ///< input frames in a row at or above it (since the user's onset)
-  bool onset_at_rest_ = false;  ///< the avatar was at rest when the input's onset came
+  int quiet_run_ = 0;                  ///< input frames in a row below the onset level
+  int onset_run_ = 0;                  ///< input frames in a row at or above it (since the user's onset)
+  bool onset_at_rest_ = false;         ///< the avatar was at rest when the input's onset came
 };
 
 }  // namespace mg

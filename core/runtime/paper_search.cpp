@@ -4,10 +4,12 @@
 
 namespace mg {
 
-PaperSearch::PaperSearch(const MotionGraph& graph, const Database& db, PaperParams params) : g_(graph), db_(db), params_(params) {
+PaperSearch::PaperSearch(const MotionGraph& graph, const Database& db, PaperParams params)
+    : g_(graph), db_(db), params_(params) {
   check_params(params_);
   ways_ = search_ways(g_, db_);
-  window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()), Eigen::Vector3f::Zero());
+  window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()),
+                 Eigen::Vector3f::Zero());
   reset();
 }
 
@@ -35,14 +37,14 @@ double PaperSearch::distance_to(int node) const {
   if (clip < 0 || filled_ == 0) return std::numeric_limits<double>::infinity();
   const auto& c = g_.edge(clip);
   const int S = db_.sensor_count(), csw = params_.csw;
-  const int take_end = db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].first + db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].frames;
+  const int take_end = db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].first +
+                       db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].frames;
   // The buffered frames, oldest first, against the destination's first frames (clamped to its take).
   double d = 0;
   for (int i = 0; i < filled_; ++i) {
     const int slot = (head_ - filled_ + i + csw) % csw;
     const int f = std::min(c.first + i, take_end - 1);
-    for (int s = 0; s < S; ++s)
-      d += (window_[static_cast<std::size_t>(slot) * S + s] - db_.sensor(f, s)).squaredNorm();
+    for (int s = 0; s < S; ++s) d += (window_[static_cast<std::size_t>(slot) * S + s] - db_.sensor(f, s)).squaredNorm();
   }
   return d / csw;
 }
@@ -94,8 +96,10 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   if (++frame_ >= c.last) {
     const int next = chosen_ >= 0 ? destination_clip(chosen_) : -1;
     const bool jump = chosen_ >= 0 && g_.edge(chosen_).kind == EdgeKind::transition;
-    if (next >= 0) enter(next);
-    else reset(-1);
+    if (next >= 0)
+      enter(next);
+    else
+      reset(-1);
     out.transition = jump;
   }
   return out;

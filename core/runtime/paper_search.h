@@ -47,7 +47,7 @@ class PaperSearch final : public LocalSearch {
   const Database& db_;
   PaperParams params_;
   GraphWays ways_;
-  std::vector<Eigen::Vector3f> window_; ///< ring buffer, csw x sensor_count
+  std::vector<Eigen::Vector3f> window_;  ///< ring buffer, csw x sensor_count
   int filled_ = 0, head_ = 0;
   int clip_ = -1, frame_ = -1;
   int chosen_ = -1, best_ = -1;

@@ -21,20 +21,20 @@ struct PlayedFrame {
 struct Playback {
   std::vector<PlayedFrame> walk;  ///< one per input frame
   std::optional<Skeleton> skeleton;
-  std::optional<Motion> motion;   ///< one frame per input frame; empty when not synthesized
+  std::optional<Motion> motion;  ///< one frame per input frame; empty when not synthesized
 };
 
 /// Runs the search the settings name over every frame of `input` and, when `synthesize`, the
 /// Synthesizer over what it shows. `progress(done, total)` is called every 256 frames and may return false to cancel
 /// (throws Cancelled). Throws InvalidArgument when the input's sites are not the database's.
-Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input, const SearchSettings& settings = {},
-                     bool synthesize = true,
+Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFrames& input,
+                     const SearchSettings& settings = {}, bool synthesize = true,
                      const std::function<bool(int, int)>& progress = {});
 
 /// The streams of `sensors` for each of `sites`, in that order: the one whose site or name is
 /// the site (or whose name starts with it); a single sensor feeds a single site of another name
 /// when `site` is empty or that site. Throws InvalidArgument naming the missing site.
-std::vector<SensorStream> streams_for_sites(const std::vector<SensorStream>& sensors, const std::vector<std::string>& sites,
-                                            const std::string& site = {});
+std::vector<SensorStream> streams_for_sites(const std::vector<SensorStream>& sensors,
+                                            const std::vector<std::string>& sites, const std::string& site = {});
 
 }  // namespace mg

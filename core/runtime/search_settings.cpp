@@ -32,7 +32,8 @@ Field<P> field(const char* key, M P::*member, Kind kind, double min, double max,
 // hours, a hold longer than any take).
 const std::vector<Field<PaperParams>>& paper_fields() {
   static const std::vector<Field<PaperParams>> f{
-      field("csw", &PaperParams::csw, Kind::whole, 1, 600, false, "sliding window compared with each clip's start, frames"),
+      field("csw", &PaperParams::csw, Kind::whole, 1, 600, false,
+            "sliding window compared with each clip's start, frames"),
       field("threshold", &PaperParams::threshold, Kind::real, 0, 100, false,
             "a way is taken when d (g^2 over the window, summed over the sites) is below this (0: none ever is)"),
   };
@@ -41,7 +42,8 @@ const std::vector<Field<PaperParams>>& paper_fields() {
 
 const std::vector<Field<MatchParams>>& match_fields() {
   static const std::vector<Field<MatchParams>> f{
-      field("window_s", &MatchParams::window_s, Kind::real, 0, 5, true, "input window matched against every database window, s"),
+      field("window_s", &MatchParams::window_s, Kind::real, 0, 5, true,
+            "input window matched against every database window, s"),
       field("horizon_s", &MatchParams::horizon_s, Kind::real, 0, 60, true,
             "how far into a destination's clip chain the user's motion may be found, s"),
       field("threshold", &MatchParams::threshold, Kind::real, 0, 100, true,
@@ -58,20 +60,24 @@ const std::vector<Field<MatchParams>>& match_fields() {
             "at rest, a motion starts only within this long of the input's onset, s (0: no limit)"),
       field("start_after_s", &MatchParams::start_after_s, Kind::real, 0, 10, false,
             "at rest, a commit delay: a motion starts no sooner than this after the onset, s (0: at once)"),
-      field("hold", &MatchParams::hold, Kind::whole, 1, 600, false, "consecutive frames the same motion must win before it starts"),
+      field("hold", &MatchParams::hold, Kind::whole, 1, 600, false,
+            "consecutive frames the same motion must win before it starts"),
       field("evidence", &MatchParams::evidence, Kind::real, 0, 1000, false,
             "a motion that wins by far starts once its summed ln(rival / d) reaches this (0: off)"),
       field("hold_min", &MatchParams::hold_min, Kind::whole, 1, 600, false,
             "the least frames a motion must win when the evidence rule starts it"),
-      field("interrupt", &MatchParams::interrupt, Kind::flag, 0, 1, false, "another motion winning clearly cuts the playing one short"),
+      field("interrupt", &MatchParams::interrupt, Kind::flag, 0, 1, false,
+            "another motion winning clearly cuts the playing one short"),
       field("hold_interrupt", &MatchParams::hold_interrupt, Kind::whole, 1, 600, false,
             "consecutive frames another motion must win to interrupt the playing one"),
       field("track_window_s", &MatchParams::track_window_s, Kind::real, 0, 10, false,
             "an interrupting motion must beat the shown one within this of the shown frame, s (0: anywhere)"),
-      field("still_g", &MatchParams::still_g, Kind::real, 0, 4, false, "a window whose RMS deviation is below this is still, g"),
+      field("still_g", &MatchParams::still_g, Kind::real, 0, 4, false,
+            "a window whose RMS deviation is below this is still, g"),
       field("onset_g", &MatchParams::onset_g, Kind::real, 0, 4, false,
             "a motion may start only when the input window's RMS deviation reaches this, g"),
-      field("still_s", &MatchParams::still_s, Kind::real, 0, 10, false, "input below the onset level this long ends an action, s"),
+      field("still_s", &MatchParams::still_s, Kind::real, 0, 10, false,
+            "input below the onset level this long ends an action, s"),
       field("align_gravity", &MatchParams::align_gravity, Kind::flag, 0, 1, false,
             "turn the input's gravity onto the database's at the first still window"),
       field("gyro_weight", &MatchParams::gyro_weight, Kind::real, 0, 100, false,
@@ -92,9 +98,12 @@ std::string value_text(const P& p, const Field<P>& f) {
       [&](auto member) -> std::string {
         const auto& v = p.*member;
         using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<V, bool>) return v ? "true" : "false";
-        else if constexpr (std::is_same_v<V, int>) return std::to_string(v);
-        else if constexpr (std::is_same_v<V, double>) return number_text(v);
+        if constexpr (std::is_same_v<V, bool>)
+          return v ? "true" : "false";
+        else if constexpr (std::is_same_v<V, int>)
+          return std::to_string(v);
+        else if constexpr (std::is_same_v<V, double>)
+          return number_text(v);
         else {
           std::string out;
           for (double x : v) out += (out.empty() ? "" : ",") + number_text(x);
@@ -133,13 +142,17 @@ void set_value(P& p, const Field<P>& f, const std::string& value) {
         using V = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<V, bool>) {
           const std::string t = text::to_lower(text::trim(value));
-          if (t == "1" || t == "true" || t == "on") v = true;
-          else if (t == "0" || t == "false" || t == "off") v = false;
-          else throw InvalidArgument(fmt::format("setting {}={}: '{}' is not true or false", i.key, value, value));
+          if (t == "1" || t == "true" || t == "on")
+            v = true;
+          else if (t == "0" || t == "false" || t == "off")
+            v = false;
+          else
+            throw InvalidArgument(fmt::format("setting {}={}: '{}' is not true or false", i.key, value, value));
         } else if constexpr (std::is_same_v<V, int>) {
           const auto n = text::to_int(value);
           if (!n) {
-            if (text::to_double(value)) throw InvalidArgument(fmt::format("setting {}={}: {} takes a whole number", i.key, value, i.key));
+            if (text::to_double(value))
+              throw InvalidArgument(fmt::format("setting {}={}: {} takes a whole number", i.key, value, i.key));
             throw InvalidArgument(fmt::format("setting {}={}: '{}' is not a number", i.key, value, value));
           }
           if (!in_range(i, static_cast<double>(*n))) out_of_range(i, value);
@@ -167,9 +180,10 @@ void check_fields(const P& p, const std::vector<Field<P>>& fields) {
           if constexpr (std::is_same_v<V, int> || std::is_same_v<V, double>) {
             if (!in_range(f.info, static_cast<double>(v))) out_of_range(f.info, value_text(p, f));
           } else if constexpr (std::is_same_v<V, std::vector<double>>) {
-            if (v.empty() || v.size() > kMaxTempi || !std::all_of(v.begin(), v.end(), [&](double x) { return in_range(f.info, x); }))
-              throw InvalidArgument(fmt::format("setting {}={}: give 1 to {} values, each in {}", f.info.key, value_text(p, f), kMaxTempi,
-                                                range_text(f.info)));
+            if (v.empty() || v.size() > kMaxTempi ||
+                !std::all_of(v.begin(), v.end(), [&](double x) { return in_range(f.info, x); }))
+              throw InvalidArgument(fmt::format("setting {}={}: give 1 to {} values, each in {}", f.info.key,
+                                                value_text(p, f), kMaxTempi, range_text(f.info)));
           }
         },
         f.member);
@@ -188,17 +202,20 @@ std::vector<SettingInfo> info_of(const std::vector<Field<P>>& fields) {
 }
 
 template <class P>
-void parse_into(P& p, const std::vector<Field<P>>& fields, SearchMode mode, const std::vector<std::string>& key_values) {
+void parse_into(P& p, const std::vector<Field<P>>& fields, SearchMode mode,
+                const std::vector<std::string>& key_values) {
   std::set<std::string> seen;
   for (const auto& kv : key_values) {
     const auto eq = kv.find('=');
     const std::string key(text::trim(std::string_view(kv).substr(0, eq == std::string::npos ? kv.size() : eq)));
-    if (eq == std::string::npos || key.empty()) throw InvalidArgument(fmt::format("setting '{}': expected KEY=VALUE", kv));
+    if (eq == std::string::npos || key.empty())
+      throw InvalidArgument(fmt::format("setting '{}': expected KEY=VALUE", kv));
     const auto f = std::find_if(fields.begin(), fields.end(), [&](const Field<P>& x) { return x.info.key == key; });
     if (f == fields.end()) {
       std::string keys;
       for (const auto& k : search_setting_keys(mode)) keys += (keys.empty() ? "" : ", ") + k;
-      throw InvalidArgument(fmt::format("setting {}: the {} search has no setting '{}' (it has {})", kv, search_mode_name(mode), key, keys));
+      throw InvalidArgument(fmt::format("setting {}: the {} search has no setting '{}' (it has {})", kv,
+                                        search_mode_name(mode), key, keys));
     }
     if (!seen.insert(key).second) throw InvalidArgument(fmt::format("setting {}: {} is given twice", kv, key));
     set_value(p, *f, std::string(text::trim(std::string_view(kv).substr(eq + 1))));
@@ -252,7 +269,8 @@ std::vector<std::string> search_setting_keys(SearchMode mode) {
   return out;
 }
 
-SearchSettings parse_search_settings(SearchMode mode, const std::vector<std::string>& key_values, const SearchSettings& base) {
+SearchSettings parse_search_settings(SearchMode mode, const std::vector<std::string>& key_values,
+                                     const SearchSettings& base) {
   SearchSettings s = base;
   s.mode = mode;
   if (mode == SearchMode::paper) {
@@ -289,8 +307,10 @@ void check_params(const PaperParams& p) { check_fields(p, paper_fields()); }
 void check_params(const MatchParams& p) { check_fields(p, match_fields()); }
 
 void check_search_settings(const SearchSettings& s) {
-  if (s.mode == SearchMode::paper) check_params(s.paper);
-  else check_params(s.match);
+  if (s.mode == SearchMode::paper)
+    check_params(s.paper);
+  else
+    check_params(s.match);
 }
 
 }  // namespace mg

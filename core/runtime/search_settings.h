@@ -2,10 +2,10 @@
 // The search modes' settings, typed. Each mode has a parameter struct here (its defaults) and a
 // table of its keys in search_settings.cpp (the range each value must lie in and what it means,
 // shown to users by `mgtool` and the editor's settings form); the parsing, printing and range
-// checks all work from that table, so a new setting is a member here and a row there. Text ("margin=0.7") is parsed only at the edges (the command line, the editor's form)
-// with parse_search_settings, which does not depend on the process's locale; everything inside
-// core takes the structs. Plain data with no dependencies beyond the standard library, so the
-// project file can store it (core/database links this part alone).
+// checks all work from that table, so a new setting is a member here and a row there. Text ("margin=0.7") is parsed
+// only at the edges (the command line, the editor's form) with parse_search_settings, which does not depend on the
+// process's locale; everything inside core takes the structs. Plain data with no dependencies beyond the standard
+// library, so the project file can store it (core/database links this part alone).
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -34,26 +34,26 @@ struct PaperParams {
 
 /// Our search (`match` mode, MatchSearch; the rules are described in match_search.h).
 struct MatchParams {
-  double window_s = 0.4;      ///< input window matched
-  double horizon_s = 6.0;     ///< how far into a destination chain a match may lie
-  double threshold = 0.5;     ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
-  double margin = 0.8;        ///< best label's d must be below margin x the next label's
-  double fit = 0;             ///< novelty gate: d below fit x the matched window's variance (0: off)
-  double stability = 0.4;     ///< at rest: the motion's share of the frames since onset it was best in
-  double phase_s = 0.5;       ///< at rest: matched phase within this of the user's (0: off)
-  double start_within_s = 3;  ///< at rest: start within this long of the onset (0: no limit)
-  double start_after_s = 0;   ///< at rest: commit delay after the onset (0: at once)
-  int hold = 10;              ///< consecutive frames the same label must win
-  double evidence = 0;        ///< summed ln(rival / d) that ends the hold sooner (0: off)
-  int hold_min = 4;           ///< the least frames a label must win when `evidence` starts it
-  bool interrupt = true;      ///< another motion winning clearly cuts the playing one short
-  int hold_interrupt = 6;     ///< ... for this many consecutive frames
-  double track_window_s = 0;  ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
-  double still_g = 0.03;      ///< input window still: RMS deviation below this, g
-  double onset_g = 0.05;      ///< a motion may start only at or above this RMS deviation, g
-  double still_s = 0.25;      ///< input below the onset level this long ends an action
-  bool align_gravity = false; ///< calibrate tilt on the first still input window
-  double gyro_weight = 0.05;  ///< weight of angular-rate differences, g^2 per (rad/s)^2 (0: off)
+  double window_s = 0.4;       ///< input window matched
+  double horizon_s = 6.0;      ///< how far into a destination chain a match may lie
+  double threshold = 0.5;      ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
+  double margin = 0.8;         ///< best label's d must be below margin x the next label's
+  double fit = 0;              ///< novelty gate: d below fit x the matched window's variance (0: off)
+  double stability = 0.4;      ///< at rest: the motion's share of the frames since onset it was best in
+  double phase_s = 0.5;        ///< at rest: matched phase within this of the user's (0: off)
+  double start_within_s = 3;   ///< at rest: start within this long of the onset (0: no limit)
+  double start_after_s = 0;    ///< at rest: commit delay after the onset (0: at once)
+  int hold = 10;               ///< consecutive frames the same label must win
+  double evidence = 0;         ///< summed ln(rival / d) that ends the hold sooner (0: off)
+  int hold_min = 4;            ///< the least frames a label must win when `evidence` starts it
+  bool interrupt = true;       ///< another motion winning clearly cuts the playing one short
+  int hold_interrupt = 6;      ///< ... for this many consecutive frames
+  double track_window_s = 0;   ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
+  double still_g = 0.03;       ///< input window still: RMS deviation below this, g
+  double onset_g = 0.05;       ///< a motion may start only at or above this RMS deviation, g
+  double still_s = 0.25;       ///< input below the onset level this long ends an action
+  bool align_gravity = false;  ///< calibrate tilt on the first still input window
+  double gyro_weight = 0.05;   ///< weight of angular-rate differences, g^2 per (rad/s)^2 (0: off)
   std::vector<double> tempi{0.8, 1.0, 1.25};  ///< tempi the database is matched at
   /// Labels of filler motions: rivals like rest, never started or played. Not a text key: the
   /// command line's `--filler` and the editor's Filler actions field set it.
@@ -76,7 +76,7 @@ struct SettingInfo {
   enum class Kind { real, whole, flag, reals };
   std::string key;
   Kind kind = Kind::real;
-  double min = 0, max = 0;  ///< inclusive range of the value (of each item for reals)
+  double min = 0, max = 0;    ///< inclusive range of the value (of each item for reals)
   bool min_excluded = false;  ///< the range is (min, max]
   std::string doc;            ///< one sentence, with the unit
   std::string default_text;   ///< the default, as parse_search_settings reads it

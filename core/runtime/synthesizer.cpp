@@ -29,21 +29,24 @@ std::vector<double> joint_speeds(const Motion& m, int first, int last) {
   std::vector<double> out(static_cast<std::size_t>(m.joints), 0.0);
   for (int f = std::max(first, 0) + 1; f < std::min(last, m.frames); ++f)
     for (int j = 0; j < m.joints; ++j)
-      out[static_cast<std::size_t>(j)] = std::max(out[static_cast<std::size_t>(j)], m.rotation(f - 1, j).angularDistance(m.rotation(f, j)));
+      out[static_cast<std::size_t>(j)] =
+          std::max(out[static_cast<std::size_t>(j)], m.rotation(f - 1, j).angularDistance(m.rotation(f, j)));
   return out;
 }
 
-Eigen::Vector3d Synthesizer::Ground::apply(const Eigen::Vector3d& p) const {
-  return turn() * p + shift;
-}
+Eigen::Vector3d Synthesizer::Ground::apply(const Eigen::Vector3d& p) const { return turn() * p + shift; }
 
-Eigen::Quaterniond Synthesizer::Ground::turn() const { return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY())); }
+Eigen::Quaterniond Synthesizer::Ground::turn() const {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()));
+}
 
 Synthesizer::Synthesizer(const Database& db, SynthParams params) : db_(db), params_(params) {
   const DatabaseTake* first = nullptr;
   for (const auto& t : db_.takes) {
-    if (!t.skeleton || !t.motion) throw InvalidArgument("take " + t.name + " has no skeleton: motion synthesis needs skeletal takes");
-    if (!first) first = &t;
+    if (!t.skeleton || !t.motion)
+      throw InvalidArgument("take " + t.name + " has no skeleton: motion synthesis needs skeletal takes");
+    if (!first)
+      first = &t;
     else if (!same_shape(*first->skeleton, *t.skeleton))
       throw InvalidArgument("takes " + first->name + " and " + t.name + " have different skeletons");
   }
@@ -65,7 +68,8 @@ void Synthesizer::reset() {
 }
 
 bool Synthesizer::same_take(int a, int b) const {
-  return a >= 0 && b >= 0 && a < db_.frames && b < db_.frames && take_of_[static_cast<std::size_t>(a)] == take_of_[static_cast<std::size_t>(b)];
+  return a >= 0 && b >= 0 && a < db_.frames && b < db_.frames &&
+         take_of_[static_cast<std::size_t>(a)] == take_of_[static_cast<std::size_t>(b)];
 }
 
 Eigen::Vector3d Synthesizer::root_of(int frame) const {
@@ -99,8 +103,10 @@ void Synthesizer::blend(const Pose& old, Pose& now, double w, std::vector<Eigen:
     relative[j] = r;
     const double angle = 2 * std::acos(std::clamp(r.w(), -1.0, 1.0));
     const double sin_half = r.vec().norm();
-    now.local[j] = sin_half < 1e-12 ? old.local[j]
-                                     : (old.local[j] * Eigen::Quaterniond(Eigen::AngleAxisd(w * angle, r.vec() / sin_half))).normalized();
+    now.local[j] =
+        sin_half < 1e-12
+            ? old.local[j]
+            : (old.local[j] * Eigen::Quaterniond(Eigen::AngleAxisd(w * angle, r.vec() / sin_half))).normalized();
   }
   now.root = (1 - w) * old.root + w * now.root;
 }
@@ -112,7 +118,8 @@ int Synthesizer::start_blend(const Pose& shown, int to) {
   // frame, and at least still_speed.
   std::vector<double> limit(static_cast<std::size_t>(skeleton_.size()), params_.still_speed / db_.rate_hz);
   for (int t : in_play_)
-    for (std::size_t j = 0; j < limit.size(); ++j) limit[j] = std::max(limit[j], fastest_[static_cast<std::size_t>(t)][j]);
+    for (std::size_t j = 0; j < limit.size(); ++j)
+      limit[j] = std::max(limit[j], fastest_[static_cast<std::size_t>(t)][j]);
   // Both clips are known ahead (the old one's continuation, the new one from `to`): play the
   // blend of each candidate length and keep the shortest that no joint exceeds its limit in,
   // else the one that exceeds least.
@@ -137,7 +144,8 @@ int Synthesizer::start_blend(const Pose& shown, int to) {
         Pose now = ahead(to, i, ground_);
         blend(old, now, smoothstep(static_cast<double>(i + 1) / length), rel);
         for (std::size_t j = 0; j < limit.size(); ++j)
-          if (!skeleton_.joints[j].end_site) excess = std::max(excess, previous.local[j].angularDistance(now.local[j]) / limit[j]);
+          if (!skeleton_.joints[j].end_site)
+            excess = std::max(excess, previous.local[j].angularDistance(now.local[j]) / limit[j]);
         previous = std::move(now);
       }
       if (excess < best_excess) best_excess = excess, best = length, best_frozen = frozen;
@@ -149,12 +157,14 @@ int Synthesizer::start_blend(const Pose& shown, int to) {
 }
 
 int Synthesizer::push(int frame) {
-  if (frame < 0 || frame >= db_.frames) throw InvalidArgument("frame " + std::to_string(frame) + " is not in the database");
+  if (frame < 0 || frame >= db_.frames)
+    throw InvalidArgument("frame " + std::to_string(frame) + " is not in the database");
   if (last_ >= 0 && !(frame == last_ + 1 && same_take(last_, frame))) {
     // The pose shown last: held when a blend is cut short, and where the next blend starts.
     Pose shown;
     shown.local.resize(static_cast<std::size_t>(skeleton_.size()));
-    for (int j = 0; j < skeleton_.size(); ++j) shown.local[static_cast<std::size_t>(j)] = out_.rotation(out_.frames - 1, j);
+    for (int j = 0; j < skeleton_.size(); ++j)
+      shown.local[static_cast<std::size_t>(j)] = out_.rotation(out_.frames - 1, j);
     shown.root = skeleton_.joints.front().offset + out_.translation(out_.frames - 1, 0);
     // The clip being left: its continuation when it has one and no blend is running, else the
     // pose shown, held.
@@ -190,7 +200,8 @@ int Synthesizer::push(int frame) {
   Pose now = source_pose(frame, ground_);
   if (blend_left_ > 0) {
     const int i = blend_length_ - blend_left_;
-    const double w = smoothstep(static_cast<double>(i + 1) / blend_length_);  // the last blended frame is the new clip's
+    const double w =
+        smoothstep(static_cast<double>(i + 1) / blend_length_);  // the last blended frame is the new clip's
     const Pose old = old_next_ >= 0 ? source_pose(old_next_, old_ground_) : old_pose_;
     blend(old, now, w, relative_);
     if (old_next_ >= 0) {

@@ -24,8 +24,8 @@
 namespace mg {
 
 struct SynthParams {
-  double min_blend_s = 0.1;   ///< shortest blend
-  double max_blend_s = 3.0;   ///< longest blend
+  double min_blend_s = 0.1;  ///< shortest blend
+  double max_blend_s = 3.0;  ///< longest blend
   /// A joint both clips hold (nearly) still may blend at up to this speed, rad/s (57 deg/s, a slow
   /// settling motion), so that one held pose can turn into another within max_blend_s.
   double still_speed = 1.0;
@@ -48,11 +48,11 @@ class Synthesizer {
 
  private:
   struct Pose {
-    std::vector<Eigen::Quaterniond> local;  ///< per joint; the root's is its world rotation
+    std::vector<Eigen::Quaterniond> local;           ///< per joint; the root's is its world rotation
     Eigen::Vector3d root = Eigen::Vector3d::Zero();  ///< world position of the root
   };
   struct Ground {
-    double yaw = 0;  ///< about +Y
+    double yaw = 0;                                   ///< about +Y
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< on the floor (x, z)
     Eigen::Vector3d apply(const Eigen::Vector3d& p) const;
     Eigen::Quaterniond turn() const;
@@ -67,7 +67,7 @@ class Synthesizer {
   const Database& db_;
   SynthParams params_;
   Skeleton skeleton_;
-  std::vector<int> take_of_;  ///< per database frame
+  std::vector<int> take_of_;                  ///< per database frame
   std::vector<std::vector<double>> fastest_;  ///< per take, per joint: largest turn in one frame, rad
   Motion out_;
   Ground ground_;      ///< places the clip playing now
@@ -76,7 +76,7 @@ class Synthesizer {
   int old_next_ = -1;  ///< next frame of the clip being blended out (-1: it is frozen in old_pose_)
   Pose old_pose_;
   int blend_length_ = 0, blend_left_ = 0;
-  std::vector<int> in_play_;  ///< takes shown since the last frame without a blend
+  std::vector<int> in_play_;                  ///< takes shown since the last frame without a blend
   std::vector<Eigen::Quaterniond> relative_;  ///< per joint: old^-1 new of the last blended frame
 };
 

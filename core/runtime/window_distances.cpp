@@ -34,7 +34,8 @@ void InputHistory::store_row(int slot) {
     }
 }
 
-void InputHistory::put(int t, const Eigen::Vector3f* acc, const Eigen::Vector3f* gyro, const std::vector<Eigen::Quaternionf>& tilt) {
+void InputHistory::put(int t, const Eigen::Vector3f* acc, const Eigen::Vector3f* gyro,
+                       const std::vector<Eigen::Quaternionf>& tilt) {
   const int ring = W_ + 1;
   for (int s = 0; s < S_; ++s) {
     const auto k = static_cast<std::size_t>((t % ring) * S_ + s);
@@ -66,17 +67,15 @@ double InputHistory::rms(int t) const {
   double worst = 0;
   for (int s = 0; s < S_; ++s) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) mean += acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>();
+    for (int i = 0; i < n; ++i)
+      mean += acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>();
     mean /= n;
     double var = 0;
-    for (int i = 0; i < n; ++i) var += (acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
+    for (int i = 0; i < n; ++i)
+      var += (acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
     worst = std::max(worst, var / n);
   }
   return std::sqrt(worst);
-}
-
-const float* InputHistory::row(int u) const {
-  return rows_.data() + static_cast<std::size_t>(std::max(u, 0) % (W_ + 1)) * static_cast<std::size_t>(6 * S_);
 }
 
 WindowDistances::WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight)
@@ -106,7 +105,8 @@ WindowDistances::WindowDistances(const Database& db, int window, const std::vect
         c.first.push_back(first);
       }
       for (int f = 0; f < take.frames; ++f)
-        c.of_frame[static_cast<std::size_t>(take.first + f)] = first + std::clamp(static_cast<int>(std::lround(f / r)), 0, n - 1);
+        c.of_frame[static_cast<std::size_t>(take.first + f)] =
+            first + std::clamp(static_cast<int>(std::lround(f / r)), 0, n - 1);
       c.frames += n;
     }
     c.diag.assign(static_cast<std::size_t>(c.frames), 0.0);
@@ -145,17 +145,6 @@ void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, 
       }
     }
   }
-}
-
-double WindowDistances::sum_at(int frame) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Tempo& c : tempi_) {
-    // slot of copy frame k after the newest input t: (k - t) mod frames = k + base
-    int slot = c.of_frame[static_cast<std::size_t>(frame)] + c.base;
-    if (slot >= c.frames) slot -= c.frames;
-    best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
-  }
-  return best;
 }
 
 }  // namespace mg

@@ -5,6 +5,8 @@
 // is a running sum: one term added and one removed per step, recomputed exactly every
 // kExactEvery steps (and after a calibration changes the stored input) so that rounding cannot
 // drift.
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -28,16 +30,18 @@ class InputHistory {
   /// input time t, worst site, g (0 with fewer than two).
   double rms(int t) const;
   /// The float row of input frame u (u < 0: the first frame's slot).
-  const float* row(int u) const;
+  const float* row(int u) const {
+    return rows_.data() + static_cast<std::size_t>(std::max(u, 0) % (W_ + 1)) * static_cast<std::size_t>(6 * S_);
+  }
   int window() const { return W_; }
   int sites() const { return S_; }
 
  private:
   void store_row(int slot);
   int W_, S_;
-  float wg_;                               ///< sqrt(gyro_weight)
+  float wg_;                                 ///< sqrt(gyro_weight)
   std::vector<Eigen::Vector3f> acc_, gyro_;  ///< (W + 1) x sites
-  std::vector<float> rows_;                ///< (W + 1) x (6 x sites)
+  std::vector<float> rows_;                  ///< (W + 1) x (6 x sites)
 };
 
 class WindowDistances {
@@ -52,16 +56,26 @@ class WindowDistances {
   /// Adds input frame t (already in `history`) to every running sum; `exact` recomputes them.
   void update(const InputHistory& history, int t, bool use_gyro, bool exact);
   /// Sum over the window of squared differences against the window ending at database `frame`,
-  /// least over the tempi (after update for input time t). Not divided by W x sites.
-  double sum_at(int frame) const;
+  /// least over the tempi (after update for input time t). Not divided by W x sites. Inline: the
+  /// search calls it for every candidate frame of every step.
+  double sum_at(int frame) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Tempo& c : tempi_) {
+      // slot of copy frame k after the newest input t: (k - t) mod frames = k + base
+      int slot = c.of_frame[static_cast<std::size_t>(frame)] + c.base;
+      if (slot >= c.frames) slot -= c.frames;
+      best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
+    }
+    return best;
+  }
 
  private:
   struct Tempo {
     double rate = 1;
     int frames = 0;
-    std::vector<float> acc;     ///< frames x (3 x sites): accelerations
-    std::vector<float> full;    ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
-    std::vector<int> first;     ///< per copy frame: first copy frame of its take
+    std::vector<float> acc;   ///< frames x (3 x sites): accelerations
+    std::vector<float> full;  ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
+    std::vector<int> first;   ///< per copy frame: first copy frame of its take
     std::vector<int> of_frame;  ///< per database frame: its copy frame
     std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
     int base = 0;               ///< (-t) mod frames for the newest input t

@@ -1,8 +1,8 @@
 #include "core/sensors/accel_csv.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 
 #include "core/base/error.h"
@@ -17,8 +17,8 @@ enum class Kind { none, time, acc, gyro };
 
 struct Column {
   Kind kind = Kind::none;
-  int axis = -1;          ///< 0..2 for acc/gyro
-  double scale = 1.0;     ///< to seconds, g or deg/s; 0 = acceleration unit still unknown
+  int axis = -1;       ///< 0..2 for acc/gyro
+  double scale = 1.0;  ///< to seconds, g or deg/s; 0 = acceleration unit still unknown
   std::string prefix;
 };
 
@@ -52,10 +52,14 @@ Column classify(std::string_view raw) {
   if (std::find(time_words.begin(), time_words.end(), parts[0]) != time_words.end() && parts.size() <= 2) {
     c.kind = Kind::time;
     if (parts.size() == 2) {
-      if (parts[1] == "ms") c.scale = 1e-3;
-      else if (parts[1] == "us") c.scale = 1e-6;
-      else if (parts[1] == "s" || parts[1] == "sec") c.scale = 1.0;
-      else c.kind = Kind::none;
+      if (parts[1] == "ms")
+        c.scale = 1e-3;
+      else if (parts[1] == "us")
+        c.scale = 1e-6;
+      else if (parts[1] == "s" || parts[1] == "sec")
+        c.scale = 1.0;
+      else
+        c.kind = Kind::none;
     }
     return c;
   }
@@ -92,11 +96,16 @@ Column classify(std::string_view raw) {
   c.scale = c.kind == Kind::acc ? 0.0 : 1.0;
   for (std::size_t i = kind_at + 1; i < parts.size(); ++i) {
     const std::string& p = parts[i];
-    if (axis_of(p) >= 0 && c.axis < 0) c.axis = axis_of(p);
-    else if (p == "g") c.scale = 1.0;
-    else if (p == "ms2" || p == "m/s2" || p == "m/s^2" || p == "mps2" || p == "ms^2") c.scale = 1.0 / kStandardGravity;
-    else if (p == "dps" || p == "deg/s" || p == "degs") c.scale = 1.0;
-    else if (p == "rads" || p == "rad/s" || p == "rps") c.scale = 57.295779513082320877;
+    if (axis_of(p) >= 0 && c.axis < 0)
+      c.axis = axis_of(p);
+    else if (p == "g")
+      c.scale = 1.0;
+    else if (p == "ms2" || p == "m/s2" || p == "m/s^2" || p == "mps2" || p == "ms^2")
+      c.scale = 1.0 / kStandardGravity;
+    else if (p == "dps" || p == "deg/s" || p == "degs")
+      c.scale = 1.0;
+    else if (p == "rads" || p == "rad/s" || p == "rps")
+      c.scale = 57.295779513082320877;
   }
   if (c.axis < 0) c.kind = Kind::none;
   return c;
@@ -124,10 +133,9 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
   text_in = text::strip_utf8_bom(text_in);
   text::LineReader lines(text_in);
   std::string_view line;
-  auto fail = [&](const std::string& msg) {
-    throw ParseError(file, FileLocation::at_line(lines.line_number()), msg);
-  };
-  if (!lines.next(line)) throw ParseError(file, FileLocation::at_line(1), "empty file, expected a header line naming the columns");
+  auto fail = [&](const std::string& msg) { throw ParseError(file, FileLocation::at_line(lines.line_number()), msg); };
+  if (!lines.next(line))
+    throw ParseError(file, FileLocation::at_line(1), "empty file, expected a header line naming the columns");
   const auto header = text::split_csv(line);
   std::vector<Column> cols;
   int time_col = -1;
@@ -146,7 +154,9 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
       it = sensors.end() - 1;
     }
     int* slot = c.kind == Kind::acc ? &it->acc[c.axis] : &it->gyro[c.axis];
-    if (*slot >= 0) fail(fmt::format("column '{}' repeats axis {} of sensor '{}'", text::sanitize_utf8(header[i]), "xyz"[c.axis], c.prefix));
+    if (*slot >= 0)
+      fail(fmt::format("column '{}' repeats axis {} of sensor '{}'", text::sanitize_utf8(header[i]), "xyz"[c.axis],
+                       c.prefix));
     *slot = static_cast<int>(i);
   }
   std::erase_if(sensors, [](const Sensor& s) { return s.acc[0] < 0 && s.acc[1] < 0 && s.acc[2] < 0; });
@@ -155,8 +165,10 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
     for (int a = 0; a < 3; ++a)
       if (s.acc[a] < 0) fail(fmt::format("sensor '{}' has no acceleration column for axis {}", s.prefix, "xyz"[a]));
   }
-  if (time_col < 0 && !options.rate_hz) fail("no time column (expected 'time_s', 'time' or 'timestamp'); give the sample rate instead");
-  if (options.rate_hz && !(*options.rate_hz > 0 && *options.rate_hz < 1e6)) throw InvalidArgument("sensor rate must be positive");
+  if (time_col < 0 && !options.rate_hz)
+    fail("no time column (expected 'time_s', 'time' or 'timestamp'); give the sample rate instead");
+  if (options.rate_hz && !(*options.rate_hz > 0 && *options.rate_hz < 1e6))
+    throw InvalidArgument("sensor rate must be positive");
 
   std::vector<SensorStream> out(sensors.size());
   for (std::size_t s = 0; s < sensors.size(); ++s) {
@@ -173,12 +185,14 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (cols[i].kind == Kind::none) continue;
       const auto v = text::to_double(cells[i]);
-      if (!v) fail(fmt::format("column '{}': expected a number, found '{}'", text::sanitize_utf8(header[i]),
-                               text::sanitize_utf8(std::string_view(cells[i]).substr(0, 40))));
+      if (!v)
+        fail(fmt::format("column '{}': expected a number, found '{}'", text::sanitize_utf8(header[i]),
+                         text::sanitize_utf8(std::string_view(cells[i]).substr(0, 40))));
       values[i] = *v;
     }
-    double t = time_col >= 0 ? values[static_cast<std::size_t>(time_col)] * cols[static_cast<std::size_t>(time_col)].scale
-                             : static_cast<double>(n) / *options.rate_hz;
+    double t = time_col >= 0
+                   ? values[static_cast<std::size_t>(time_col)] * cols[static_cast<std::size_t>(time_col)].scale
+                   : static_cast<double>(n) / *options.rate_hz;
     if (!out[0].times_s.empty() && !(t > out[0].times_s.back()))
       fail(fmt::format("sample time {} s does not increase (previous {} s)", t, out[0].times_s.back()));
     for (std::size_t s = 0; s < sensors.size(); ++s) {

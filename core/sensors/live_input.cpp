@@ -16,7 +16,8 @@ LiveFrames to_live_frames(const std::vector<SensorStream>& streams, double rate_
   const SensorStream& first = streams.front();
   for (const auto& s : streams)
     if (s.samples() < 2 || s.samples() != first.samples() || !(s.rate_hz > 0))
-      throw InvalidArgument("sensor " + s.name + ": the streams of one recording must have the same samples (at least two)");
+      throw InvalidArgument("sensor " + s.name +
+                            ": the streams of one recording must have the same samples (at least two)");
   const bool gyro = std::all_of(streams.begin(), streams.end(), [](const SensorStream& s) { return s.has_gyro(); });
   const double rate = first.rate_hz;
   const double cutoff = std::min(kDefaultCutoffHz, 0.45 * std::min(rate, rate_hz));
@@ -34,8 +35,10 @@ LiveFrames to_live_frames(const std::vector<SensorStream>& streams, double rate_
   for (std::size_t s = 0; s < streams.size(); ++s) {
     SensorStream st = streams[s];
     st.acc_g = filter_causal(lp, st.acc_g);
-    if (gyro) st.gyro_dps = filter_causal(lp, st.gyro_dps);
-    else st.gyro_dps.clear();
+    if (gyro)
+      st.gyro_dps = filter_causal(lp, st.gyro_dps);
+    else
+      st.gyro_dps.clear();
     const SensorStream r = resample(st, ft);
     for (int f = 0; f < out.frames; ++f) {
       const std::size_t k = static_cast<std::size_t>(f) * streams.size() + s;

@@ -16,7 +16,9 @@ struct LiveFrames {
   int sites = 0;
   std::vector<Eigen::Vector3f> acc;   ///< frames * sites, g
   std::vector<Eigen::Vector3f> gyro;  ///< frames * sites, rad/s, when every stream has rates; else empty
-  const Eigen::Vector3f* acc_at(int t) const { return acc.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites); }
+  const Eigen::Vector3f* acc_at(int t) const {
+    return acc.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites);
+  }
   const Eigen::Vector3f* gyro_at(int t) const {
     return gyro.empty() ? nullptr : gyro.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(sites);
   }

@@ -9,13 +9,13 @@
 namespace mg {
 
 struct SensorStream {
-  std::string name;          ///< sensor name (file stem or column prefix)
-  std::string site;          ///< joint or marker the sensor is worn on ("" if unknown)
-  double rate_hz = 0.0;      ///< nominal rate; for irregular streams the mean rate
-  bool regular = true;       ///< sample times are start + i / rate_hz (within 1 % of a period)
-  std::vector<double> times_s;             ///< one per sample, strictly increasing
-  std::vector<Eigen::Vector3d> acc_g;      ///< one per sample
-  std::vector<Eigen::Vector3d> gyro_dps;   ///< empty, or one per sample
+  std::string name;                       ///< sensor name (file stem or column prefix)
+  std::string site;                       ///< joint or marker the sensor is worn on ("" if unknown)
+  double rate_hz = 0.0;                   ///< nominal rate; for irregular streams the mean rate
+  bool regular = true;                    ///< sample times are start + i / rate_hz (within 1 % of a period)
+  std::vector<double> times_s;            ///< one per sample, strictly increasing
+  std::vector<Eigen::Vector3d> acc_g;     ///< one per sample
+  std::vector<Eigen::Vector3d> gyro_dps;  ///< empty, or one per sample
 
   int samples() const { return static_cast<int>(times_s.size()); }
   bool has_gyro() const { return !gyro_dps.empty(); }

@@ -142,7 +142,8 @@ LagScore score_ratio(const Signal& m, const Signal& v, double ratio, double cuto
   s.overlap = over[best];
   const auto exclusion = static_cast<std::ptrdiff_t>(std::ceil(0.25 * h));
   for (std::size_t i = 0; i < r.size(); ++i)
-    if (std::abs(static_cast<std::ptrdiff_t>(i) - static_cast<std::ptrdiff_t>(best)) > exclusion) s.second = std::max(s.second, r[i]);
+    if (std::abs(static_cast<std::ptrdiff_t>(i) - static_cast<std::ptrdiff_t>(best)) > exclusion)
+      s.second = std::max(s.second, r[i]);
   return s;
 }
 
@@ -163,7 +164,8 @@ SensorStream apply_sync(const SensorStream& s, double offset_s, double rate_rati
 }
 
 SyncResult estimate_sync(const SensorStream& measured, const SensorStream& reference, const SyncOptions& o) {
-  if (measured.samples() < 8 || reference.samples() < 8) throw InvalidArgument("synchronisation needs at least 8 samples in each stream");
+  if (measured.samples() < 8 || reference.samples() < 8)
+    throw InvalidArgument("synchronisation needs at least 8 samples in each stream");
   if (!(o.grid_hz > 0) || !(o.max_offset_s > 0) || !(o.max_drift >= 0 && o.max_drift < 0.5))
     throw InvalidArgument("synchronisation options out of range");
   const double slower = std::min(measured.rate_hz, reference.rate_hz);
@@ -191,7 +193,8 @@ SyncResult estimate_sync(const SensorStream& measured, const SensorStream& refer
     search(1.0, o.max_drift, coarse);
     const double fine = coarse / 10.0;
     search(best_ratio, coarse, fine);
-    const LagScore lo = score_ratio(m, v, best_ratio - fine, cutoff, o), hi = score_ratio(m, v, best_ratio + fine, cutoff, o);
+    const LagScore lo = score_ratio(m, v, best_ratio - fine, cutoff, o),
+                   hi = score_ratio(m, v, best_ratio + fine, cutoff, o);
     const double den = lo.r - 2 * best.r + hi.r;
     if (lo.r > -1.5 && hi.r > -1.5 && den < 0) {
       const double delta = std::clamp(0.5 * (lo.r - hi.r) / den, -0.5, 0.5);

@@ -16,27 +16,27 @@
 namespace mg {
 
 struct SyncOptions {
-  double max_offset_s = 2.0;     ///< search offsets in [-max, +max]
+  double max_offset_s = 2.0;  ///< search offsets in [-max, +max]
   /// Also estimate the rate ratio. Only done when the streams overlap for at least
   /// min_drift_duration_s: over a few seconds a clock error of 1 % moves the far end by less
   /// than one frame, so the ratio cannot be told apart from noise and is left at 1.
   bool estimate_drift = true;
   double min_drift_duration_s = 20.0;
-  double max_drift = 0.02;       ///< search ratios in [1 - max, 1 + max]
-  double grid_hz = 100.0;        ///< common sampling grid
-  double cutoff_hz = 0;          ///< 0: min(8 Hz, 0.35 * the lower of the two rates)
-  double min_overlap = 0.5;      ///< of the shorter signal, for a lag to count
+  double max_drift = 0.02;   ///< search ratios in [1 - max, 1 + max]
+  double grid_hz = 100.0;    ///< common sampling grid
+  double cutoff_hz = 0;      ///< 0: min(8 Hz, 0.35 * the lower of the two rates)
+  double min_overlap = 0.5;  ///< of the shorter signal, for a lag to count
 };
 
 /// t_reference = rate_ratio * t_sensor + offset_s.
 struct SyncResult {
-  double offset_s = 0;      ///< seconds to add to the sensor's (ratio-scaled) times
+  double offset_s = 0;  ///< seconds to add to the sensor's (ratio-scaled) times
   double rate_ratio = 1;
   bool drift_estimated = false;  ///< false: the ratio was held at 1 (option off, or too short)
-  double correlation = 0;   ///< Pearson r of the aligned signals
-  double second_peak = 0;   ///< best r at offsets more than 0.25 s away from the chosen one
-  double confidence = 0;    ///< correlation - max(0, second_peak), in [0, 1]
-  int overlap_samples = 0;  ///< grid samples compared at the chosen offset
+  double correlation = 0;        ///< Pearson r of the aligned signals
+  double second_peak = 0;        ///< best r at offsets more than 0.25 s away from the chosen one
+  double confidence = 0;         ///< correlation - max(0, second_peak), in [0, 1]
+  int overlap_samples = 0;       ///< grid samples compared at the chosen offset
 };
 
 SyncResult estimate_sync(const SensorStream& measured, const SensorStream& reference, const SyncOptions& options = {});

@@ -39,7 +39,8 @@ SensorStream virtual_accelerometer(const Skeleton& skeleton, const Motion& motio
   for (int f = 0; f < motion.frames; ++f) {
     const WorldPose pose = forward_kinematics(skeleton, motion, f);
     rot[static_cast<std::size_t>(f)] = pose.rotations[static_cast<std::size_t>(j)];
-    pos[static_cast<std::size_t>(f)] = pose.positions[static_cast<std::size_t>(j)] + rot[static_cast<std::size_t>(f)] * spec.offset;
+    pos[static_cast<std::size_t>(f)] =
+        pose.positions[static_cast<std::size_t>(j)] + rot[static_cast<std::size_t>(f)] * spec.offset;
   }
   const auto force = specific_force_g(pos, motion.rate_hz, spec.smoothing_hz);
   SensorStream s;
@@ -66,7 +67,8 @@ SensorStream virtual_accelerometer(const MarkerSet& markers, const std::string& 
     pos[static_cast<std::size_t>(f)] = markers.at(f, m);
     for (int g = last + 1; g < f; ++g) {
       const double w = last < 0 ? 1.0 : static_cast<double>(g - last) / (f - last);
-      pos[static_cast<std::size_t>(g)] = last < 0 ? markers.at(f, m) : Eigen::Vector3d((1 - w) * markers.at(last, m) + w * markers.at(f, m));
+      pos[static_cast<std::size_t>(g)] =
+          last < 0 ? markers.at(f, m) : Eigen::Vector3d((1 - w) * markers.at(last, m) + w * markers.at(f, m));
     }
     last = f;
   }

@@ -16,9 +16,9 @@ namespace mg {
 inline Eigen::Vector3d gravity() { return {0.0, -9.80665, 0.0}; }
 
 struct VirtualSensorSpec {
-  std::string site;                           ///< joint (or marker) name
+  std::string site;                                                 ///< joint (or marker) name
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< sensor frame in the joint's frame
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< sensor position in the joint's frame, metres
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();                 ///< sensor position in the joint's frame, metres
   /// Positions are low-passed (zero phase) at this cut-off before differentiating; 0 picks
   /// min(10 Hz, 0.35 * frame rate).
   double smoothing_hz = 0;

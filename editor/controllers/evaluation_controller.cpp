@@ -14,7 +14,8 @@ EvaluationController::EvaluationController(Document* doc, QWidget* view_parent)
     : QObject(view_parent), doc_(doc), view_(new EvaluationView(view_parent)), job_(new EvaluationJob(this)) {
   connect(view_, &EvaluationView::run_requested, this, &EvaluationController::run);
   connect(view_, &EvaluationView::cancel_requested, job_, &EvaluationJob::cancel);
-  connect(job_, &EvaluationJob::progress, view_, [this](const QString& stage, double f) { view_->set_busy(true, stage, f); });
+  connect(job_, &EvaluationJob::progress, view_,
+          [this](const QString& stage, double f) { view_->set_busy(true, stage, f); });
   connect(job_, &EvaluationJob::failed, view_, [this](const QString& m) {
     view_->set_busy(false);
     view_->show_error(m);
@@ -33,7 +34,8 @@ void EvaluationController::fill_from_project() {
   if (setup.actions.empty())  // a project never evaluated: every label it has is an action
     for (const auto& t : p.takes)
       for (const auto& l : t.labels)
-        if (std::find(setup.actions.begin(), setup.actions.end(), l.name) == setup.actions.end()) setup.actions.push_back(l.name);
+        if (std::find(setup.actions.begin(), setup.actions.end(), l.name) == setup.actions.end())
+          setup.actions.push_back(l.name);
   view_->set_setup(setup, p.search);
 }
 

@@ -37,8 +37,11 @@ class SetSettingsCommand : public QUndoCommand {
  public:
   SetSettingsCommand(Document* doc, const QString& text, SearchSettings search_before, EvaluationSetup eval_before,
                      SearchSettings search_after, EvaluationSetup eval_after)
-      : doc_(doc), search_before_(std::move(search_before)), search_after_(std::move(search_after)),
-        eval_before_(std::move(eval_before)), eval_after_(std::move(eval_after)) {
+      : doc_(doc),
+        search_before_(std::move(search_before)),
+        search_after_(std::move(search_after)),
+        eval_before_(std::move(eval_before)),
+        eval_after_(std::move(eval_after)) {
     setText(text);
   }
   void redo() override { doc_->apply_settings(search_after_, eval_after_); }
@@ -55,8 +58,8 @@ class SetSettingsCommand : public QUndoCommand {
 // an undone rebuild brings back what the old graph was built from.
 class GraphCommand : public QUndoCommand {
  public:
-  GraphCommand(Document* doc, const QString& text, std::shared_ptr<BuiltGraph> before, std::shared_ptr<BuiltGraph> after,
-               GraphChange what)
+  GraphCommand(Document* doc, const QString& text, std::shared_ptr<BuiltGraph> before,
+               std::shared_ptr<BuiltGraph> after, GraphChange what)
       : doc_(doc), before_(std::move(before)), after_(std::move(after)), what_(what) {
     setText(text);
   }
@@ -149,13 +152,15 @@ std::shared_ptr<const SensorStream> Document::virtual_sensor(int take_index, int
     const auto t = take(take_index);
     const auto& entry = project_.takes[static_cast<std::size_t>(take_index)];
     if (!t || sensor < 0 || sensor >= static_cast<int>(entry.sensors.size())) return nullptr;
-    slot = std::make_shared<const SensorStream>(mg::virtual_sensor(*t, entry.sensors[static_cast<std::size_t>(sensor)].site));
+    slot = std::make_shared<const SensorStream>(
+        mg::virtual_sensor(*t, entry.sensors[static_cast<std::size_t>(sensor)].site));
   }
   return slot;
 }
 
 void Document::set_sync_offset(int take_index, int sensor, double offset_s) {
-  const SensorSync before = project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).sync;
+  const SensorSync before =
+      project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).sync;
   SensorSync after = before;
   after.source = SensorSync::Source::manual;
   after.offset_s = offset_s;
@@ -175,7 +180,8 @@ void Document::set_search_settings(const SearchSettings& settings) {
 
 void Document::set_evaluation(const EvaluationSetup& setup) {
   if (setup == project_.evaluation) return;
-  undo_.push(new SetSettingsCommand(this, tr("Change evaluation setup"), project_.search, project_.evaluation, project_.search, setup));
+  undo_.push(new SetSettingsCommand(this, tr("Change evaluation setup"), project_.search, project_.evaluation,
+                                    project_.search, setup));
 }
 
 void Document::apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation) {
@@ -201,7 +207,8 @@ void Document::apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what) 
 
 void Document::take_build(const std::shared_ptr<const BuiltGraph>& built) {
   if (!built || !built->graph) return;
-  undo_.push(new GraphCommand(this, tr("Build motion graph"), state_, std::make_shared<BuiltGraph>(*built), GraphChange::all));
+  undo_.push(
+      new GraphCommand(this, tr("Build motion graph"), state_, std::make_shared<BuiltGraph>(*built), GraphChange::all));
 }
 
 bool Document::edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error) {
@@ -227,18 +234,23 @@ bool Document::edit(const QString& text, const std::function<void(MotionGraph&)>
 }
 
 bool Document::delete_transition(int edge, QString* error) {
-  return edit(tr("Delete transition"), [&](MotionGraph& g) { mg::delete_transition(g, edge); }, error);
+  return edit(
+      tr("Delete transition"), [&](MotionGraph& g) { mg::delete_transition(g, edge); }, error);
 }
 
 bool Document::merge_nodes(const std::vector<int>& nodes, QString* error) {
-  return edit(tr("Merge nodes"), [&](MotionGraph& g) { mg::merge_nodes(g, *state_->engine, nodes); }, error);
+  return edit(
+      tr("Merge nodes"), [&](MotionGraph& g) { mg::merge_nodes(g, *state_->engine, nodes); }, error);
 }
 
 bool Document::set_default_poses(const std::vector<int>& poses, QString* error) {
-  return edit(tr("Set default poses"), [&](MotionGraph& g) {
-    const PoseDistance pose(*state_->database);
-    rebuild_default_rings(g, *state_->database, pose, poses);
-  }, error);
+  return edit(
+      tr("Set default poses"),
+      [&](MotionGraph& g) {
+        const PoseDistance pose(*state_->database);
+        rebuild_default_rings(g, *state_->database, pose, poses);
+      },
+      error);
 }
 
 std::string Document::serialised() const {

@@ -21,7 +21,9 @@ enum class GraphChange : unsigned {
   distances = 2,  ///< the database, distance engine and scan (a build, a loaded graph's preparation)
   all = 3,
 };
-inline bool has(GraphChange set, GraphChange bit) { return (static_cast<unsigned>(set) & static_cast<unsigned>(bit)) != 0; }
+inline bool has(GraphChange set, GraphChange bit) {
+  return (static_cast<unsigned>(set) & static_cast<unsigned>(bit)) != 0;
+}
 
 class Document : public QObject {
   Q_OBJECT

@@ -31,7 +31,8 @@ QFuture<void> run_in_background(QObject* owner, std::function<std::shared_ptr<co
     } catch (const std::exception& e) {
       error = QString::fromStdString(e.what());
     }
-    QMetaObject::invokeMethod(owner, [result, error, done]() { done(result, error); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        owner, [result, error, done]() { done(result, error); }, Qt::QueuedConnection);
   });
 }
 

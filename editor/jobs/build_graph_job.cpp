@@ -8,19 +8,25 @@ namespace mg::editor {
 
 void BuildGraphJob::report(const QString& stage, double fraction) {
   // Called on the worker; delivered on the GUI thread (dropped if the job is gone by then).
-  QMetaObject::invokeMethod(this, [this, stage, fraction]() { emit progress(stage, fraction); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this, [this, stage, fraction]() { emit progress(stage, fraction); }, Qt::QueuedConnection);
 }
 
 void BuildGraphJob::start(const Project& project, const GraphParams& params, bool graph_too) {
-  launch<BuiltGraph>([this, project, params, graph_too]() { return run(project, params, graph_too); }, tr("Build cancelled"),
+  launch<BuiltGraph>([this, project, params, graph_too]() { return run(project, params, graph_too); },
+                     tr("Build cancelled"),
                      [this](std::shared_ptr<const BuiltGraph> built, QString error) {
-                       if (built) emit finished(built);
-                       else if (BackgroundJob::cancelled()) emit cancelled();
-                       else emit failed(error);
+                       if (built)
+                         emit finished(built);
+                       else if (BackgroundJob::cancelled())
+                         emit cancelled();
+                       else
+                         emit failed(error);
                      });
 }
 
-std::shared_ptr<const BuiltGraph> BuildGraphJob::run(const Project& project, const GraphParams& params, bool graph_too) {
+std::shared_ptr<const BuiltGraph> BuildGraphJob::run(const Project& project, const GraphParams& params,
+                                                     bool graph_too) {
   auto built = std::make_shared<BuiltGraph>();
   report(QStringLiteral("takes"), 0);
   auto db = std::make_shared<Database>(build_database(project, [&](std::size_t done, std::size_t total) {
@@ -53,10 +59,11 @@ std::shared_ptr<const BuiltGraph> BuildGraphJob::run(const Project& project, con
   report(QStringLiteral("distance"), 0);
   ScanParams sp;
   sp.trivial_gap = std::max(0, static_cast<int>(std::lround(params.trivial_gap_s * db->rate_hz)));
-  built->scan = std::make_shared<DistanceScan>(scan_distances(*built->engine, sp, [&](std::size_t done, std::size_t total) {
-    report(QStringLiteral("distance"), static_cast<double>(done) / static_cast<double>(total));
-    return !BackgroundJob::cancelled();
-  }));
+  built->scan =
+      std::make_shared<DistanceScan>(scan_distances(*built->engine, sp, [&](std::size_t done, std::size_t total) {
+        report(QStringLiteral("distance"), static_cast<double>(done) / static_cast<double>(total));
+        return !BackgroundJob::cancelled();
+      }));
   return built;
 }
 

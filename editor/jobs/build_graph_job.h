@@ -17,7 +17,7 @@ struct BuiltGraph {
   std::shared_ptr<const Database> database;
   std::shared_ptr<const DistanceEngine> engine;  ///< at the graph's window, the one the build used
   std::shared_ptr<const DistanceScan> scan;
-  std::shared_ptr<const MotionGraph> graph;      ///< null when only the database was asked for
+  std::shared_ptr<const MotionGraph> graph;  ///< null when only the database was asked for
   BuildStats stats;
 };
 

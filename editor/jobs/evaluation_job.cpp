@@ -7,18 +7,22 @@ void EvaluationJob::start(const Project& project, const EvaluationRequest& reque
       [this, project, request]() {
         auto report = [this](std::string_view stage, double f) {
           const QString s = QString::fromUtf8(stage.data(), static_cast<qsizetype>(stage.size()));
-          QMetaObject::invokeMethod(this, [this, s, f]() { emit progress(s, f); }, Qt::QueuedConnection);
+          QMetaObject::invokeMethod(
+              this, [this, s, f]() { emit progress(s, f); }, Qt::QueuedConnection);
           return !cancelled();
         };
-        const Protocol p = prepare_protocol(project, parse_row_filter(request.train), parse_row_filter(request.test), request.options, report);
+        const Protocol p = prepare_protocol(project, parse_row_filter(request.train), parse_row_filter(request.test),
+                                            request.options, report);
         report("search", 0);
         return std::make_shared<const EvalResult>(run_evaluation(p.graph, p.db, p.stream, request.options.settings,
                                                                  request.options.actions, request.options.grace_s));
       },
       tr("Evaluation cancelled"),
       [this](std::shared_ptr<const EvalResult> result, QString error) {
-        if (result) emit finished(result);
-        else emit failed(error);
+        if (result)
+          emit finished(result);
+        else
+          emit failed(error);
       });
 }
 

@@ -15,8 +15,10 @@ void LoadTakeJob::start(const QString& path, const ImportOptions& options) {
     const Result r = watcher->result();
     watcher->deleteLater();
     if (gen != generation_) return;  // superseded by a later start()
-    if (r.take) emit loaded(r.take, path);
-    else emit failed(r.error, path);
+    if (r.take)
+      emit loaded(r.take, path);
+    else
+      emit failed(r.error, path);
   });
   const std::string file = path.toStdString();
   watcher->setFuture(QtConcurrent::run([file, options]() -> Result {

@@ -1,7 +1,7 @@
 #include "editor/viewport/gl_setup.h"
 
-#include <QSurfaceFormat>
 #include <QByteArray>
+#include <QSurfaceFormat>
 #include <QtGlobal>
 
 namespace mg::editor {

@@ -4,11 +4,11 @@
 
 #include <vtkActor.h>
 #include <vtkArrowSource.h>
-#include <vtkCubeSource.h>
-#include <vtkMatrix4x4.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCubeSource.h>
 #include <vtkGlyph3D.h>
+#include <vtkMatrix4x4.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -188,7 +188,8 @@ void TakeScene::set_frame(int frame) {
   if (frames_ == 0) return;
   frame_ = std::clamp(frame, 0, frames_ - 1);
   if (joints_ > 0) {
-    const auto f = static_cast<std::size_t>(std::min(frame_, static_cast<int>(joint_positions_.size() / static_cast<std::size_t>(joints_)) - 1));
+    const auto f = static_cast<std::size_t>(
+        std::min(frame_, static_cast<int>(joint_positions_.size() / static_cast<std::size_t>(joints_)) - 1));
     for (int j = 0; j < joints_; ++j) {
       const Eigen::Vector3d& p = joint_positions_[f * static_cast<std::size_t>(joints_) + static_cast<std::size_t>(j)];
       joint_points_->SetPoint(j, p.x(), p.y(), p.z());
@@ -198,7 +199,8 @@ void TakeScene::set_frame(int frame) {
   arrows_.clear();
   for (std::size_t i = 0; i < sensors_.size() && joints_ > 0; ++i) {
     const SceneSensor& s = sensors_[i];
-    const auto idx = static_cast<std::size_t>(frame_) * static_cast<std::size_t>(joints_) + static_cast<std::size_t>(s.joint);
+    const auto idx =
+        static_cast<std::size_t>(frame_) * static_cast<std::size_t>(joints_) + static_cast<std::size_t>(s.joint);
     if (idx >= joint_rotations_.size()) continue;
     const Eigen::Vector3d at = joint_positions_[idx];
     const Eigen::Quaterniond sensor_rot = joint_rotations_[idx] * s.orientation;
@@ -206,7 +208,8 @@ void TakeScene::set_frame(int frame) {
     const double t_sensor = (frame_ / frame_rate_ - s.offset_s) / s.rate_ratio;
     const auto& ts = s.stream.times_s;
     const auto it = std::lower_bound(ts.begin(), ts.end(), t_sensor);
-    std::size_t k = static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - ts.begin(), static_cast<std::ptrdiff_t>(ts.size()) - 1));
+    std::size_t k =
+        static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - ts.begin(), static_cast<std::ptrdiff_t>(ts.size()) - 1));
     if (k > 0 && std::abs(ts[k - 1] - t_sensor) < std::abs(ts[k] - t_sensor)) --k;
     const Eigen::Vector3d force = sensor_rot * s.stream.acc_g[k];
     const Eigen::Vector3d tip = at + 0.1 * force;
@@ -221,7 +224,8 @@ void TakeScene::set_frame(int frame) {
     sensor_actors_[2 * i]->SetUserMatrix(mb);
     // Arrow: VTK's arrow runs along +X from 0 to 1; turn X onto the force and scale to its length.
     const double len = std::max(1e-6, (tip - at).norm());
-    const Eigen::Matrix3d turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), force.normalized()).toRotationMatrix() * len;
+    const Eigen::Matrix3d turn =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), force.normalized()).toRotationMatrix() * len;
     vtkNew<vtkMatrix4x4> ma;
     for (int a = 0; a < 3; ++a) {
       for (int b = 0; b < 3; ++b) ma->SetElement(a, b, turn(a, b));

@@ -22,7 +22,7 @@ namespace mg::editor {
 struct SceneSensor {
   int joint = -1;
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< sensor frame in the joint frame
-  double offset_s = 0, rate_ratio = 1;  ///< t_motion = rate_ratio * t_sensor + offset_s
+  double offset_s = 0, rate_ratio = 1;                              ///< t_motion = rate_ratio * t_sensor + offset_s
   SensorStream stream;
 };
 
@@ -80,7 +80,7 @@ class TakeScene {
   std::vector<SceneSensor> sensors_;
   std::vector<vtkSmartPointer<vtkActor>> sensor_actors_;  ///< box and arrow per sensor
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> arrows_;
-  std::vector<Eigen::Quaterniond> joint_rotations_;       ///< frames * joints (world)
+  std::vector<Eigen::Quaterniond> joint_rotations_;  ///< frames * joints (world)
   vtkSmartPointer<vtkActor> grid_;
   std::vector<vtkSmartPointer<vtkActor>> overlay_actors_;
 };

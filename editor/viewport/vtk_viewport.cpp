@@ -23,8 +23,7 @@ namespace {
 class QuietTrackballStyle : public vtkInteractorStyleTrackballCamera {
  public:
   static QuietTrackballStyle* New();
-  vtkTypeMacro(QuietTrackballStyle, vtkInteractorStyleTrackballCamera)
-  void OnChar() override {}
+  vtkTypeMacro(QuietTrackballStyle, vtkInteractorStyleTrackballCamera) void OnChar() override {}
 };
 vtkStandardNewMacro(QuietTrackballStyle);
 
@@ -98,7 +97,9 @@ void VtkViewport::initializeGL() {
   const QSurfaceFormat f = context()->format();
   auto* gl = context()->functions();
   const char* renderer = reinterpret_cast<const char*>(gl->glGetString(GL_RENDERER));
-  gl_info_ = QStringLiteral("OpenGL %1.%2 (%3)").arg(f.majorVersion()).arg(f.minorVersion())
+  gl_info_ = QStringLiteral("OpenGL %1.%2 (%3)")
+                 .arg(f.majorVersion())
+                 .arg(f.minorVersion())
                  .arg(QString::fromLatin1(renderer ? renderer : "unknown renderer"));
   gl_ok_ = f.majorVersion() > 3 || (f.majorVersion() == 3 && f.minorVersion() >= 2);
   if (!gl_ok_) {
@@ -159,27 +160,41 @@ void VtkViewport::release_graphics() {
 
 void VtkViewport::forward_mouse(QMouseEvent* e, unsigned long vtk_event) {
   const qreal dpr = devicePixelRatioF();
-  interactor_->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr), static_cast<int>(e->position().y() * dpr),
-                                        (e->modifiers() & Qt::ControlModifier) ? 1 : 0,
-                                        (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
+  interactor_->SetEventInformationFlipY(
+      static_cast<int>(e->position().x() * dpr), static_cast<int>(e->position().y() * dpr),
+      (e->modifiers() & Qt::ControlModifier) ? 1 : 0, (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
   interactor_->InvokeEvent(vtk_event, e);
 }
 
 void VtkViewport::mousePressEvent(QMouseEvent* e) {
   switch (e->button()) {
-    case Qt::LeftButton: forward_mouse(e, vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: forward_mouse(e, vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: forward_mouse(e, vtkCommand::RightButtonPressEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      forward_mouse(e, vtkCommand::LeftButtonPressEvent);
+      break;
+    case Qt::MiddleButton:
+      forward_mouse(e, vtkCommand::MiddleButtonPressEvent);
+      break;
+    case Qt::RightButton:
+      forward_mouse(e, vtkCommand::RightButtonPressEvent);
+      break;
+    default:
+      break;
   }
 }
 
 void VtkViewport::mouseReleaseEvent(QMouseEvent* e) {
   switch (e->button()) {
-    case Qt::LeftButton: forward_mouse(e, vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: forward_mouse(e, vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: forward_mouse(e, vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      forward_mouse(e, vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      forward_mouse(e, vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      forward_mouse(e, vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
   }
 }
 
@@ -187,7 +202,8 @@ void VtkViewport::mouseMoveEvent(QMouseEvent* e) { forward_mouse(e, vtkCommand::
 
 void VtkViewport::wheelEvent(QWheelEvent* e) {
   const qreal dpr = devicePixelRatioF();
-  interactor_->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr), static_cast<int>(e->position().y() * dpr));
+  interactor_->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr),
+                                        static_cast<int>(e->position().y() * dpr));
   wheel_accumulator_ += e->angleDelta().y();
   while (wheel_accumulator_ >= 120) {
     interactor_->InvokeEvent(vtkCommand::MouseWheelForwardEvent, e);

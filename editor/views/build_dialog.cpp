@@ -63,12 +63,15 @@ BuildDialog::BuildDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
   layout->addWidget(buttons);
   connect(build_, &QPushButton::clicked, this, &BuildDialog::start);
   connect(cancel_, &QPushButton::clicked, this, [this]() {
-    if (job_->running()) job_->cancel();
-    else reject();
+    if (job_->running())
+      job_->cancel();
+    else
+      reject();
   });
   connect(job_, &BuildGraphJob::progress, this, [this](const QString& stage, double f) {
-    static const QStringList order{QStringLiteral("takes"), QStringLiteral("distance"), QStringLiteral("candidates"), QStringLiteral("graph"),
-                                   QStringLiteral("prune"), QStringLiteral("merge"), QStringLiteral("default"), QStringLiteral("done")};
+    static const QStringList order{QStringLiteral("takes"),   QStringLiteral("distance"), QStringLiteral("candidates"),
+                                   QStringLiteral("graph"),   QStringLiteral("prune"),    QStringLiteral("merge"),
+                                   QStringLiteral("default"), QStringLiteral("done")};
     // Loading the takes and the distances are most of the work; the rest shares the last tenth.
     const int k = static_cast<int>(order.indexOf(stage));
     const double overall = k <= 0 ? 0.2 * f : k == 1 ? 0.2 + 0.7 * f : 0.9 + 0.1 * (k - 2) / 6.0;

@@ -26,7 +26,9 @@ constexpr QRgb kNoWindow = 0xff2a2b30;
 
 // Quantile slider: 0..1000 maps to 0.1 % .. 20 % of pairs, logarithmically.
 double slider_to_quantile(int v) { return 0.001 * std::pow(200.0, v / 1000.0); }
-int quantile_to_slider(double q) { return static_cast<int>(std::lround(1000 * std::log(std::max(q, 0.001) / 0.001) / std::log(200.0))); }
+int quantile_to_slider(double q) {
+  return static_cast<int>(std::lround(1000 * std::log(std::max(q, 0.001) / 0.001) / std::log(200.0)));
+}
 
 }  // namespace
 
@@ -52,7 +54,8 @@ void DistanceCanvas::set_data(std::shared_ptr<const DistanceScan> scan, std::sha
   if (!scan_) return clear();
   for (const auto& m : scan_->minima) sorted_minima_.push_back(m.distance);
   std::sort(sorted_minima_.begin(), sorted_minima_.end());
-  const double lo = std::max(1e-12, scan_->histogram.quantile(0.001)), hi = std::max(lo * 10, scan_->histogram.quantile(0.9));
+  const double lo = std::max(1e-12, scan_->histogram.quantile(0.001)),
+               hi = std::max(lo * 10, scan_->histogram.quantile(0.9));
   log_lo_ = std::log10(lo);
   log_hi_ = std::log10(hi);
   view_ = QRectF(0, 0, scan_->frames, scan_->frames);
@@ -65,8 +68,9 @@ void DistanceCanvas::set_threshold(double d) {
 }
 
 int DistanceCanvas::candidate_count() const {
-  return static_cast<int>(std::upper_bound(sorted_minima_.begin(), sorted_minima_.end(), static_cast<float>(threshold_)) -
-                          sorted_minima_.begin());
+  return static_cast<int>(
+      std::upper_bound(sorted_minima_.begin(), sorted_minima_.end(), static_cast<float>(threshold_)) -
+      sorted_minima_.begin());
 }
 
 void DistanceCanvas::set_view(const QRectF& frames) {
@@ -92,8 +96,10 @@ QRgb DistanceCanvas::colour(float d) const {
 void DistanceCanvas::rebuild_image() {
   if (!scan_) return;
   const int n = scan_->frames;
-  const int j0 = std::max(0, static_cast<int>(std::floor(view_.left()))), j1 = std::min(n, static_cast<int>(std::ceil(view_.right())));
-  const int i0 = std::max(0, static_cast<int>(std::floor(view_.top()))), i1 = std::min(n, static_cast<int>(std::ceil(view_.bottom())));
+  const int j0 = std::max(0, static_cast<int>(std::floor(view_.left()))),
+            j1 = std::min(n, static_cast<int>(std::ceil(view_.right())));
+  const int i0 = std::max(0, static_cast<int>(std::floor(view_.top()))),
+            i1 = std::min(n, static_cast<int>(std::ceil(view_.bottom())));
   full_res_ = engine_ && j1 - j0 <= kFullResolution && i1 - i0 <= kFullResolution;
   if (full_res_) {
     const auto block = engine_->block(i0, i1, j0, j1);
@@ -127,7 +133,8 @@ void DistanceCanvas::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, tr("Build the motion graph to see its distance matrix"));
     return;
   }
-  const QPointF a = to_widget(image_view_.top(), image_view_.left()), b = to_widget(image_view_.bottom(), image_view_.right());
+  const QPointF a = to_widget(image_view_.top(), image_view_.left()),
+                b = to_widget(image_view_.bottom(), image_view_.right());
   p.drawImage(QRectF(a, b), image_);
   // Take boundaries.
   p.setPen(QPen(QColor(255, 255, 255, 90), 1));

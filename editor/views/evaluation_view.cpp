@@ -42,8 +42,9 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   actions_ = new QLineEdit(this);
   unknown_ = new QLineEdit(this);
   fillers_ = new QLineEdit(this);
-  fillers_->setToolTip(tr("Labels of other motions the database holds as rivals that are never played (match mode): "
-                          "their train takes join the database, their test takes are not played"));
+  fillers_->setToolTip(
+      tr("Labels of other motions the database holds as rivals that are never played (match mode): "
+         "their train takes join the database, their test takes are not played"));
   form->addRow(tr("Train takes"), train_);
   form->addRow(tr("Test takes"), test_);
   form->addRow(tr("Actions"), actions_);
@@ -51,8 +52,9 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Filler actions"), fillers_);
   filler_train_ = new QLineEdit(this);
   filler_train_->setPlaceholderText(tr("the train takes"));
-  filler_train_->setToolTip(tr("Which takes of the filler actions join the database, as a filter over the takes' columns "
-                               "(empty: the train takes). Filler takes are never played, so they may be any trial"));
+  filler_train_->setToolTip(
+      tr("Which takes of the filler actions join the database, as a filter over the takes' columns "
+         "(empty: the train takes). Filler takes are never played, so they may be any trial"));
   form->addRow(tr("Filler takes"), filler_train_);
   settings_ = new SearchSettingsEdit(form, this);
   layout->addLayout(form);
@@ -91,12 +93,14 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
 
   connect(run_, &QPushButton::clicked, this, [this]() { busy_ ? emit cancel_requested() : emit run_requested(); });
   connect(csv_, &QPushButton::clicked, this, [this]() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export the evaluation as CSV"), QString(), tr("CSV (*.csv)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export the evaluation as CSV"), QString(), tr("CSV (*.csv)"));
     QString error;
     if (!path.isEmpty() && !export_csv(path, &error)) show_error(error);
   });
   connect(png_, &QPushButton::clicked, this, [this]() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export the evaluation as PNG"), QString(), tr("PNG (*.png)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export the evaluation as PNG"), QString(), tr("PNG (*.png)"));
     QString error;
     if (!path.isEmpty() && !export_png(path, &error)) show_error(error);
   });
@@ -174,7 +178,8 @@ void EvaluationView::show_result(std::shared_ptr<const EvalResult> result) {
   }
   QStringList type2;
   for (const auto& [u, e] : r.type2_error) type2 << tr("%1 %2").arg(QString::fromStdString(u)).arg(e, 0, 'f', 2);
-  summary_->setText(tr("Mode %1: accuracy %2, Type I %3 (%4 rest segments), Type II %5, lag median %6 s, p90 %7 s, search %8 us/frame")
+  summary_->setText(tr("Mode %1: accuracy %2, Type I %3 (%4 rest segments), Type II %5, lag median %6 s, p90 %7 s, "
+                       "search %8 us/frame")
                         .arg(QString::fromStdString(r.mode))
                         .arg(r.accuracy, 0, 'f', 3)
                         .arg(r.type1_error, 0, 'f', 3)
@@ -211,7 +216,9 @@ void EvaluationView::show_result(std::shared_ptr<const EvalResult> result) {
       auto* item = cell(QString::number(n), Qt::AlignCenter);
       const double f = total ? static_cast<double>(n) / total : 0;
       const bool right = cols[j] == rows[i];
-      item->setBackground(n == 0 ? QColor(250, 250, 250) : right ? QColor::fromRgbF(1 - 0.6 * f, 1 - 0.2 * f, 1 - 0.6 * f) : QColor::fromRgbF(1, 1 - 0.6 * f, 1 - 0.6 * f));
+      item->setBackground(n == 0  ? QColor(250, 250, 250)
+                          : right ? QColor::fromRgbF(1 - 0.6 * f, 1 - 0.2 * f, 1 - 0.6 * f)
+                                  : QColor::fromRgbF(1, 1 - 0.6 * f, 1 - 0.6 * f));
       confusion_->setItem(static_cast<int>(i), static_cast<int>(j), item);
     }
   }
@@ -266,7 +273,8 @@ bool EvaluationView::export_png(const QString& path, QString* error) {
   const QSize a = table_->minimumSize(), b = confusion_->minimumSize();
   table_->setMinimumSize(full(table_));
   confusion_->setMinimumSize(full(confusion_));
-  report_->resize(report_->sizeHint().expandedTo(QSize(std::max(full(table_).width(), full(confusion_).width()) + 24, 0)));
+  report_->resize(
+      report_->sizeHint().expandedTo(QSize(std::max(full(table_).width(), full(confusion_).width()) + 24, 0)));
   report_->layout()->activate();
   const QPixmap shot = report_->grab();
   table_->setMinimumSize(a);

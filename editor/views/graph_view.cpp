@@ -127,8 +127,8 @@ bool GraphView::drawn(int edge) const {
   // Jumps into and out of a default ring would cover everything (every ring node leaves to
   // every node near the pose): drawn only when one of their nodes is selected.
   const auto& e = graph_->edge(edge);
-  const bool touches_ring = e.kind == EdgeKind::transition && !e.ring &&
-                            (graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0);
+  const bool touches_ring =
+      e.kind == EdgeKind::transition && !e.ring && (graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0);
   return !touches_ring || selected_nodes_.count(e.from) || selected_nodes_.count(e.to) || edge == selected_edge_;
 }
 
@@ -167,7 +167,8 @@ QString GraphView::describe_node(int node) const {
   const auto& n = graph_->node(node);
   const auto& t = graph_->takes[static_cast<std::size_t>(n.take)];
   QString s = tr("node %1: %2, frame %3").arg(node).arg(QString::fromStdString(t.name)).arg(n.frame - t.first);
-  if (n.ring >= 0) s += n.gateway ? tr(", gateway of default ring %1").arg(n.ring) : tr(", default ring %1").arg(n.ring);
+  if (n.ring >= 0)
+    s += n.gateway ? tr(", gateway of default ring %1").arg(n.ring) : tr(", default ring %1").arg(n.ring);
   if (n.merged_frames.size() > 1) s += tr(", %1 cuts merged").arg(n.merged_frames.size());
   if (!n.alive()) s += tr(" (removed: %1)").arg(QString::fromLatin1(to_string(n.removed)));
   return s;
@@ -180,12 +181,22 @@ QString GraphView::describe_edge(int edge) const {
     const auto& t = graph_->takes[static_cast<std::size_t>(graph_->node(e.from).take)];
     QStringList labels;
     for (const auto& l : e.labels) labels << QString::fromStdString(l);
-    s = tr("clip %1: %2 frames %3-%4").arg(edge).arg(QString::fromStdString(t.name)).arg(e.first - t.first).arg(e.last - t.first);
+    s = tr("clip %1: %2 frames %3-%4")
+            .arg(edge)
+            .arg(QString::fromStdString(t.name))
+            .arg(e.first - t.first)
+            .arg(e.last - t.first);
     if (!labels.isEmpty()) s += QStringLiteral(" [") + labels.join(QStringLiteral(", ")) + QStringLiteral("]");
   } else if (e.kind == EdgeKind::transition) {
     s = tr("transition %1: node %2 -> node %3, D = %4, blend %5 frames, turn %6 deg")
-            .arg(edge).arg(e.from).arg(e.to).arg(e.distance, 0, 'g', 4).arg(e.blend).arg(e.alignment.theta * 180 / M_PI, 0, 'f', 1);
-    if (!e.alive() && e.removed == Removal::above_threshold) s += tr(" (threshold %1)").arg(graph_->threshold, 0, 'g', 4);
+            .arg(edge)
+            .arg(e.from)
+            .arg(e.to)
+            .arg(e.distance, 0, 'g', 4)
+            .arg(e.blend)
+            .arg(e.alignment.theta * 180 / M_PI, 0, 'f', 1);
+    if (!e.alive() && e.removed == Removal::above_threshold)
+      s += tr(" (threshold %1)").arg(graph_->threshold, 0, 'g', 4);
   } else {
     s = tr("self loop %1 at node %2: play on").arg(edge).arg(e.from);
   }
@@ -210,12 +221,14 @@ void GraphView::paintEvent(QPaintEvent*) {
     p.drawLine(QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first), y),
                QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first + graph_->takes[t].frames), y));
     p.setPen(Qt::lightGray);
-    p.drawText(QRectF(4, y - kLane / 2, kLeft - 8, kLane), Qt::AlignVCenter | Qt::AlignLeft, QString::fromStdString(graph_->takes[t].name));
+    p.drawText(QRectF(4, y - kLane / 2, kLeft - 8, kLane), Qt::AlignVCenter | Qt::AlignLeft,
+               QString::fromStdString(graph_->takes[t].name));
   }
   // Edges: removed first (underneath), then transitions, clips and loops.
   auto draw_edge = [&](std::size_t i) {
     const auto& e = graph_->edges[i];
-    const bool selected = static_cast<int>(i) == selected_edge_ || selected_nodes_.count(e.from) || selected_nodes_.count(e.to);
+    const bool selected =
+        static_cast<int>(i) == selected_edge_ || selected_nodes_.count(e.from) || selected_nodes_.count(e.to);
     QColor c = !e.alive() ? kRemoved : e.ring ? kRing : e.kind == EdgeKind::clip ? kClip : kTransition;
     if (selected && e.alive()) c = kSelected;
     QPen pen(c, e.kind == EdgeKind::clip ? 3.0 : (static_cast<int>(i) == selected_edge_ ? 2.5 : 1.0));
@@ -287,8 +300,10 @@ void GraphView::mouseMoveEvent(QMouseEvent* e) {
 void GraphView::mouseReleaseEvent(QMouseEvent* e) {
   if (dragging_ || e->button() != Qt::LeftButton) return;
   const auto [node, edge] = hit(e->position());
-  if (node >= 0) select_node(node, e->modifiers() & Qt::ControlModifier);
-  else if (edge >= 0) select_edge(edge);
+  if (node >= 0)
+    select_node(node, e->modifiers() & Qt::ControlModifier);
+  else if (edge >= 0)
+    select_edge(edge);
 }
 
 void GraphView::wheelEvent(QWheelEvent* e) {
@@ -305,21 +320,27 @@ void GraphView::wheelEvent(QWheelEvent* e) {
 }
 
 void GraphView::keyPressEvent(QKeyEvent* e) {
-  if ((e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) && selected_edge_ >= 0) emit delete_requested(selected_edge_);
-  else if (e->key() == Qt::Key_M && selected_nodes_.size() >= 2) emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()});
-  else QWidget::keyPressEvent(e);
+  if ((e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) && selected_edge_ >= 0)
+    emit delete_requested(selected_edge_);
+  else if (e->key() == Qt::Key_M && selected_nodes_.size() >= 2)
+    emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()});
+  else
+    QWidget::keyPressEvent(e);
 }
 
 void GraphView::contextMenuEvent(QContextMenuEvent* e) {
   QMenu menu(this);
   QAction* del = menu.addAction(tr("Delete transition"), this, [this]() { emit delete_requested(selected_edge_); });
   del->setEnabled(graph_ && selected_edge_ >= 0 && graph_->edge(selected_edge_).kind == EdgeKind::transition);
-  QAction* merge = menu.addAction(tr("Merge selected nodes"), this,
-                                  [this]() { emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()}); });
+  QAction* merge = menu.addAction(tr("Merge selected nodes"), this, [this]() {
+    emit merge_requested({selected_nodes_.begin(), selected_nodes_.end()});
+  });
   merge->setEnabled(selected_nodes_.size() >= 2);
   menu.addSeparator();
-  menu.addAction(tr("Mark current frame as a default pose"), this, &GraphView::default_pose_requested)->setEnabled(graph_ != nullptr);
-  menu.addAction(tr("Rebuild default sub-graph"), this, &GraphView::rebuild_rings_requested)->setEnabled(graph_ != nullptr);
+  menu.addAction(tr("Mark current frame as a default pose"), this, &GraphView::default_pose_requested)
+      ->setEnabled(graph_ != nullptr);
+  menu.addAction(tr("Rebuild default sub-graph"), this, &GraphView::rebuild_rings_requested)
+      ->setEnabled(graph_ != nullptr);
   menu.addSeparator();
   QAction* removed = menu.addAction(tr("Show removed"), this, [this](bool on) { set_show_removed(on); });
   removed->setCheckable(true);
@@ -331,9 +352,12 @@ bool GraphView::event(QEvent* e) {
   if (e->type() == QEvent::ToolTip && graph_) {
     auto* h = static_cast<QHelpEvent*>(e);
     const auto [node, edge] = hit(h->pos());
-    if (node >= 0) QToolTip::showText(h->globalPos(), describe_node(node), this);
-    else if (edge >= 0) QToolTip::showText(h->globalPos(), describe_edge(edge), this);
-    else QToolTip::hideText();
+    if (node >= 0)
+      QToolTip::showText(h->globalPos(), describe_node(node), this);
+    else if (edge >= 0)
+      QToolTip::showText(h->globalPos(), describe_edge(edge), this);
+    else
+      QToolTip::hideText();
     return true;
   }
   return QWidget::event(e);

@@ -6,7 +6,8 @@
 
 namespace mg::editor {
 
-SearchSettingsEdit::SearchSettingsEdit(QFormLayout* form, QWidget* parent) : QLineEdit(parent), mode_(new QComboBox(parent)) {
+SearchSettingsEdit::SearchSettingsEdit(QFormLayout* form, QWidget* parent)
+    : QLineEdit(parent), mode_(new QComboBox(parent)) {
   mode_->addItem(tr("match (ours)"), QStringLiteral("match"));
   mode_->addItem(tr("paper (Cao and Kumar)"), QStringLiteral("paper"));
   mode_->setCurrentIndex(mode_->findData(QString::fromUtf8(search_mode_name(kDefaultSearchMode).data())));
@@ -26,11 +27,13 @@ void SearchSettingsEdit::follow_mode() {
   QString rows;
   for (const auto& i : search_setting_info(mode()))
     rows += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td><td>%3</td></tr>")
-                .arg(QString::fromStdString(i.key), QString::fromStdString(i.default_text), QString::fromStdString(i.doc).toHtmlEscaped());
-  setToolTip(tr("<p>Settings of the %1 search, KEY=VALUE separated by spaces ('.' is the decimal point); "
-                "empty: the defaults. <code>mgtool settings</code> lists the ranges.</p>"
-                "<table><tr><th align=left>key</th><th align=left>default</th><th align=left>meaning</th></tr>%2</table>")
-                 .arg(QString::fromUtf8(search_mode_name(mode()).data()), rows));
+                .arg(QString::fromStdString(i.key), QString::fromStdString(i.default_text),
+                     QString::fromStdString(i.doc).toHtmlEscaped());
+  setToolTip(
+      tr("<p>Settings of the %1 search, KEY=VALUE separated by spaces ('.' is the decimal point); "
+         "empty: the defaults. <code>mgtool settings</code> lists the ranges.</p>"
+         "<table><tr><th align=left>key</th><th align=left>default</th><th align=left>meaning</th></tr>%2</table>")
+          .arg(QString::fromUtf8(search_mode_name(mode()).data()), rows));
 }
 
 bool SearchSettingsEdit::settings(SearchSettings* out, QString* error, const SearchSettings& base) const {

@@ -17,7 +17,8 @@ SignalPlot::SignalPlot(QWidget* parent) : QWidget(parent) {
   setToolTip(tr("Drag sideways to move the measured signal (changes the sync offset; Ctrl+Z undoes)"));
 }
 
-void SignalPlot::set_signals(const SensorStream& measured, const SensorStream& reference, double offset_s, double rate_ratio) {
+void SignalPlot::set_signals(const SensorStream& measured, const SensorStream& reference, double offset_s,
+                             double rate_ratio) {
   mt_ = measured.times_s;
   rt_ = reference.times_s;
   mv_.clear();
@@ -54,9 +55,7 @@ void SignalPlot::set_cursor(double time_s) {
   update();
 }
 
-double SignalPlot::seconds_per_pixel() const {
-  return (t1_ - t0_) / std::max(1, width() - kLeft - kRight);
-}
+double SignalPlot::seconds_per_pixel() const { return (t1_ - t0_) / std::max(1, width() - kLeft - kRight); }
 
 QPointF SignalPlot::to_pixel(double t, double v) const {
   const double w = width() - kLeft - kRight, h = height() - kTop - kBottom;
@@ -75,13 +74,16 @@ void SignalPlot::paintEvent(QPaintEvent*) {
     p.drawLine(a, b);
     p.drawText(QPointF(4, a.y() + 4), QStringLiteral("%1 g").arg(g));
   }
-  auto curve = [&](const std::vector<double>& t, const std::vector<double>& v, double scale, double shift, const QColor& c) {
+  auto curve = [&](const std::vector<double>& t, const std::vector<double>& v, double scale, double shift,
+                   const QColor& c) {
     if (t.empty()) return;
     QPainterPath path;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const QPointF q = to_pixel(scale * t[i] + shift, v[i]);
-      if (i == 0) path.moveTo(q);
-      else path.lineTo(q);
+      if (i == 0)
+        path.moveTo(q);
+      else
+        path.lineTo(q);
     }
     p.setPen(QPen(c, 1.4));
     p.drawPath(path);
@@ -95,7 +97,8 @@ void SignalPlot::paintEvent(QPaintEvent*) {
   }
   p.setClipping(false);
   p.setPen(QColor(200, 200, 200));
-  p.drawText(QPointF(kLeft + 4, 13), tr("measured |a| (blue, offset %1 s)   virtual |a| (orange)").arg(offset_, 0, 'f', 3));
+  p.drawText(QPointF(kLeft + 4, 13),
+             tr("measured |a| (blue, offset %1 s)   virtual |a| (orange)").arg(offset_, 0, 'f', 3));
   p.drawText(QPointF(kLeft, height() - 6), QStringLiteral("%1 s").arg(t0_, 0, 'f', 1));
   p.drawText(QPointF(width() - kRight - 40, height() - 6), QStringLiteral("%1 s").arg(t1_, 0, 'f', 1));
 }

@@ -59,12 +59,15 @@ void register_all() {
     const auto asf_path = mg::test::data_file(a.asf);
     if (!std::filesystem::exists(asf_path)) continue;
     auto asf = std::make_shared<mg::AsfData>(mg::read_asf(asf_path));
-    register_file("amc", a.amc, [asf](const std::string& b) { return mg::parse_amc(b, "bench.amc", *asf).motion.frames; });
+    register_file("amc", a.amc,
+                  [asf](const std::string& b) { return mg::parse_amc(b, "bench.amc", *asf).motion.frames; });
   }
   for (const char* f : {"hdm05/HDM_dg_06-03_03_120.c3d", "gears-golf-c3d/C3D_TA_Driver.c3d"})
     register_file("c3d", f, [](const std::string& b) { return mg::parse_c3d(b, "bench.c3d").markers.frames; });
-  register_file("nexus_csv", "utd-mhad/a27_s6_t4.trajectories.csv", [](const std::string& b) { return mg::parse_nexus_csv(b, "bench.csv").markers.frames; });
-  register_file("accel_csv", "utd-mhad/a27_s6_t4.accel.csv", [](const std::string& b) { return mg::parse_accel_csv(b, "bench.csv")[0].samples(); });
+  register_file("nexus_csv", "utd-mhad/a27_s6_t4.trajectories.csv",
+                [](const std::string& b) { return mg::parse_nexus_csv(b, "bench.csv").markers.frames; });
+  register_file("accel_csv", "utd-mhad/a27_s6_t4.accel.csv",
+                [](const std::string& b) { return mg::parse_accel_csv(b, "bench.csv")[0].samples(); });
 }
 
 }  // namespace
@@ -76,7 +79,8 @@ int main(int argc, char** argv) {
   const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   if (ran == 0) {  // a filter that matches nothing, or no recordings: nothing was measured
-    std::fprintf(stderr, "bench_readers: no benchmark ran (filter, or recordings missing at %s)\n", mg::test::shared_data().c_str());
+    std::fprintf(stderr, "bench_readers: no benchmark ran (filter, or recordings missing at %s)\n",
+                 mg::test::shared_data().c_str());
     return 1;
   }
   return 0;

@@ -8,38 +8,38 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
-#include <QMessageBox>
-#include <QFormLayout>
-#include <QFile>
-#include <QLineEdit>
-#include <QTableWidget>
-#include <set>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
+#include <QFormLayout>
 #include <QImage>
+#include <QLineEdit>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTableWidget>
 #include <QTest>
 #include <QTimer>
 #include <QUndoStack>
+#include <set>
 
 #include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_file.h"
 #include "editor/document/document.h"
-#include "editor/main_window.h"
-#include "editor/views/build_dialog.h"
-#include "editor/views/distance_view.h"
-#include "editor/views/graph_view.h"
-#include "editor/viewport/take_scene.h"
-#include "editor/viewport/vtk_viewport.h"
 #include "editor/jobs/evaluation_job.h"
 #include "editor/jobs/playback_job.h"
+#include "editor/main_window.h"
+#include "editor/viewport/take_scene.h"
+#include "editor/viewport/vtk_viewport.h"
+#include "editor/views/build_dialog.h"
+#include "editor/views/distance_view.h"
 #include "editor/views/evaluation_view.h"
-#include "editor/views/search_settings_edit.h"
+#include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
+#include "editor/views/search_settings_edit.h"
 #include "tests/unit/support.h"
 
 namespace mg::editor {
@@ -160,7 +160,8 @@ TEST(GraphEditor, DistanceMatrixZoomsToFullResolutionAndACandidateShowsBothPoses
   EXPECT_GT(previous, 0);
   view->set_quantile(0.05);
   // Zoom on one candidate: the visible block is computed at full resolution.
-  const auto it = std::find_if(scan.minima.begin(), scan.minima.end(), [&](const LocalMinimum& m) { return m.distance <= canvas->threshold(); });
+  const auto it = std::find_if(scan.minima.begin(), scan.minima.end(),
+                               [&](const LocalMinimum& m) { return m.distance <= canvas->threshold(); });
   ASSERT_NE(it, scan.minima.end());
   canvas->set_view(QRectF(it->j - 150, it->i - 150, 300, 300));
   EXPECT_TRUE(canvas->full_resolution());
@@ -183,7 +184,8 @@ TEST(GraphEditor, DistanceMatrixZoomsToFullResolutionAndACandidateShowsBothPoses
   for (int p = 0; p < db.point_count(); ++p) {
     const Eigen::Vector3d q = apply_alignment(t, db.point(it->j, p).cast<double>());
     const QPointF px = win.w.viewport()->project(q.x(), q.y(), q.z());
-    const QColor c = img.pixelColor(std::clamp(static_cast<int>(px.x()), 0, img.width() - 1), std::clamp(static_cast<int>(px.y()), 0, img.height() - 1));
+    const QColor c = img.pixelColor(std::clamp(static_cast<int>(px.x()), 0, img.width() - 1),
+                                    std::clamp(static_cast<int>(px.y()), 0, img.height() - 1));
     coloured += c.red() > 120 && c.blue() > 120 && c.green() < c.red();  // magenta or cyan-over-magenta mix
   }
   EXPECT_GT(coloured, db.point_count() / 3);
@@ -273,7 +275,8 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   ASSERT_NE(again.built().scan, nullptr);
   EXPECT_EQ(again.built().scan->minima.size(), doc->built().scan->minima.size());
   EXPECT_EQ(again.built().scan->histogram.total, doc->built().scan->histogram.total);
-  ASSERT_TRUE(again.delete_transition(first_alive(*again.graph(), EdgeKind::transition), &error)) << error.toStdString();
+  ASSERT_TRUE(again.delete_transition(first_alive(*again.graph(), EdgeKind::transition), &error))
+      << error.toStdString();
   // An edit that does not apply says why and changes nothing.
   const std::string before_bad = again.serialised_graph();
   EXPECT_FALSE(again.merge_nodes({0}, &error));
@@ -299,7 +302,8 @@ TEST(GraphEditor, UndoingARebuildBringsBackItsDatabaseAndEngine) {
     BuildGraphJob job;
     QSignalSpy done(&job, &BuildGraphJob::finished);
     std::shared_ptr<const BuiltGraph> result;
-    QObject::connect(&job, &BuildGraphJob::finished, [&](std::shared_ptr<const BuiltGraph> b) { result = std::move(b); });
+    QObject::connect(&job, &BuildGraphJob::finished,
+                     [&](std::shared_ptr<const BuiltGraph> b) { result = std::move(b); });
     GraphParams params;
     params.window = window;
     job.start(doc.project(), params);
@@ -313,7 +317,8 @@ TEST(GraphEditor, UndoingARebuildBringsBackItsDatabaseAndEngine) {
   ASSERT_EQ(first_engine->window(), 10);
   std::vector<int> lane;
   for (std::size_t v = 0; v < first->nodes.size(); ++v)
-    if (first->nodes[v].alive() && first->nodes[v].ring < 0 && first->nodes[v].take == 2) lane.push_back(static_cast<int>(v));
+    if (first->nodes[v].alive() && first->nodes[v].ring < 0 && first->nodes[v].take == 2)
+      lane.push_back(static_cast<int>(v));
   std::sort(lane.begin(), lane.end(), [&](int a, int b) { return first->node(a).frame < first->node(b).frame; });
   ASSERT_GE(lane.size(), 4u);
   ASSERT_TRUE(doc.merge_nodes({lane[1], lane[2]}, &error)) << error.toStdString();
@@ -447,7 +452,8 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   win.w.set_playing(false);
   for (int k = 0; k < static_cast<int>(gated->walk.size()); k += 20) {
     win.w.set_frame(k);
-    EXPECT_FALSE(panel->step_text().contains(QStringLiteral("curl_right"))) << k << ": " << panel->step_text().toStdString();
+    EXPECT_FALSE(panel->step_text().contains(QStringLiteral("curl_right")))
+        << k << ": " << panel->step_text().toStdString();
   }
   // Another take of the project clears the walk.
   QSignalSpy loaded(&win.w, &MainWindow::take_loaded);
@@ -505,7 +511,8 @@ TEST(GraphEditor, EvaluationSettingsAreTheProjectsUndoableAndSaved) {
   EXPECT_EQ(view->test_edit()->text(), QStringLiteral("repetition=3"));
   EXPECT_EQ(view->actions_edit()->text(), QStringLiteral("curl_right,curl_left"));
   EXPECT_EQ(view->settings_edit()->text(), QStringLiteral("margin=0.7"));
-  EXPECT_EQ(again.w.playback_panel()->settings_edit()->text(), QStringLiteral("margin=0.7"));  // one setting for both docks
+  EXPECT_EQ(again.w.playback_panel()->settings_edit()->text(),
+            QStringLiteral("margin=0.7"));  // one setting for both docks
 }
 
 TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
@@ -547,13 +554,15 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   const auto confusion_total = [view]() {
     int total = 0;
     for (int i = 0; i < view->confusion_table()->rowCount(); ++i)
-      for (int j = 0; j < view->confusion_table()->columnCount(); ++j) total += view->confusion_table()->item(i, j)->text().toInt();
+      for (int j = 0; j < view->confusion_table()->columnCount(); ++j)
+        total += view->confusion_table()->item(i, j)->text().toInt();
     return total;
   };
   EXPECT_EQ(confusion_total(), 5);
   // Exports.
   const QString csv = QString::fromStdString((test::scratch_dir("ge_eval_export") / "report.csv").string());
-  const QString png = QString::fromStdString((std::filesystem::path(csv.toStdString()).parent_path() / "report.png").string());
+  const QString png =
+      QString::fromStdString((std::filesystem::path(csv.toStdString()).parent_path() / "report.png").string());
   QString error;
   ASSERT_TRUE(view->export_csv(csv, &error)) << error.toStdString();
   ASSERT_TRUE(view->export_png(png, &error)) << error.toStdString();
@@ -588,7 +597,8 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   // Fillers: two other actions of the demo join the database; their test takes are not played.
   view->settings_edit()->setText(QString());
   view->fillers_edit()->setText(QStringLiteral("lift_right, lift_left"));
-  view->settings_edit()->mode_box()->setCurrentIndex(view->settings_edit()->mode_box()->findData(QStringLiteral("match")));
+  view->settings_edit()->mode_box()->setCurrentIndex(
+      view->settings_edit()->mode_box()->findData(QStringLiteral("match")));
   QSignalSpy again(win.w.evaluation_job(), &EvaluationJob::finished);
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
   ASSERT_TRUE(again.wait(120000)) << view->summary().toStdString();
@@ -612,7 +622,8 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
   EXPECT_TRUE(view->summary().contains(QStringLiteral("filler train filter"))) << view->summary().toStdString();
   EXPECT_EQ(view->result(), kept);
   view->filler_train_edit()->clear();
-  view->settings_edit()->mode_box()->setCurrentIndex(view->settings_edit()->mode_box()->findData(QStringLiteral("paper")));
+  view->settings_edit()->mode_box()->setCurrentIndex(
+      view->settings_edit()->mode_box()->findData(QStringLiteral("paper")));
   QTest::mouseClick(view->run_button(), Qt::LeftButton);
   EXPECT_FALSE(win.w.evaluation_job()->running());
   EXPECT_TRUE(view->summary().contains(QStringLiteral("fillers"))) << view->summary().toStdString();

@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
-#include <fstream>
 #include <QDir>
 #include <QImage>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
+#include <fstream>
 
 #include <QTreeWidget>
 #include <QUndoStack>
@@ -17,10 +17,10 @@
 #include "core/demo/demo.h"
 #include "editor/document/document.h"
 #include "editor/main_window.h"
-#include "editor/views/signal_plot.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
+#include "editor/views/signal_plot.h"
 #include "tests/unit/support.h"
 
 namespace mg::editor {
@@ -49,15 +49,17 @@ Loaded load_and_render(const QString& path, int frame) {
 }
 
 bool differs_from_background(const QImage& img, QPointF p) {
-  const QColor bg = QColor::fromRgbF(static_cast<float>(TakeScene::kBackground[0]), static_cast<float>(TakeScene::kBackground[1]),
-                                     static_cast<float>(TakeScene::kBackground[2]));
+  const QColor bg =
+      QColor::fromRgbF(static_cast<float>(TakeScene::kBackground[0]), static_cast<float>(TakeScene::kBackground[1]),
+                       static_cast<float>(TakeScene::kBackground[2]));
   // Any pixel within 2 px of the projected point: the joint sphere covers it.
   for (int dy = -2; dy <= 2; ++dy)
     for (int dx = -2; dx <= 2; ++dx) {
       const int x = static_cast<int>(std::lround(p.x())) + dx, y = static_cast<int>(std::lround(p.y())) + dy;
       if (x < 0 || y < 0 || x >= img.width() || y >= img.height()) continue;
       const QColor c = img.pixelColor(x, y);
-      if (std::abs(c.red() - bg.red()) + std::abs(c.green() - bg.green()) + std::abs(c.blue() - bg.blue()) > 60) return true;
+      if (std::abs(c.red() - bg.red()) + std::abs(c.green() - bg.green()) + std::abs(c.blue() - bg.blue()) > 60)
+        return true;
     }
   return false;
 }
@@ -86,7 +88,8 @@ void expect_matches_baseline(const QImage& actual, const QString& name) {
   const double pixels = static_cast<double>(base.width()) * base.height();
   const double mean = sum / (3.0 * pixels), far_fraction = far / pixels;
   if (mean > 1.5 || far_fraction > 0.005) actual.save(actual_path);
-  EXPECT_LE(mean, 1.5) << "mean channel difference to " << baseline_path.toStdString() << "; actual in " << actual_path.toStdString();
+  EXPECT_LE(mean, 1.5) << "mean channel difference to " << baseline_path.toStdString() << "; actual in "
+                       << actual_path.toStdString();
   EXPECT_LE(far_fraction, 0.005) << "fraction of pixels far from the baseline; actual in " << actual_path.toStdString();
 }
 
@@ -138,7 +141,8 @@ TEST(Viewport, RealCmuTake) {
 
 TEST(Viewport, MarkersOfARealC3d) {
   MG_REQUIRE_SHARED_DATA();
-  const Loaded l = load_and_render(QString::fromStdString(test::data_file("hdm05/HDM_dg_06-03_03_120.c3d").string()), 100);
+  const Loaded l =
+      load_and_render(QString::fromStdString(test::data_file("hdm05/HDM_dg_06-03_03_120.c3d").string()), 100);
   EXPECT_EQ(l.window->scene()->frames(), 202);
   expect_joints_drawn(l);
 }
@@ -163,7 +167,8 @@ TEST(MainWindow, UnreadableFileReportsTheReadersError) {
   QSignalSpy failed(&w, &MainWindow::load_failed);
   w.open_file(QStringLiteral("/nonexistent/take.bvh"));
   ASSERT_TRUE(failed.wait(10000));
-  EXPECT_EQ(failed.takeFirst().at(0).toString().toStdString(), "/nonexistent/take.bvh: file not found or not a regular file");
+  EXPECT_EQ(failed.takeFirst().at(0).toString().toStdString(),
+            "/nonexistent/take.bvh: file not found or not a regular file");
   EXPECT_EQ(w.take(), nullptr);
 }
 

@@ -5,5 +5,5 @@
 
 namespace mg::fuzz {
 inline constexpr std::array<const char*, 8> kDetectNames{"take.bvh", "skel.asf", "take.amc", "take.c3d",
-                                                         "take.csv", "take.txt", "take", "manifest.csv"};
+                                                         "take.csv", "take.txt", "take",     "manifest.csv"};
 }  // namespace mg::fuzz

@@ -36,7 +36,8 @@ int failures = 0;
 fs::path out_dir;
 std::vector<std::pair<std::string, std::string>> written;  // target, bytes (for fuzz_detect)
 
-void seed(const std::string& target, const std::string& name, const std::string& bytes, const std::function<void(const std::string&)>& read) {
+void seed(const std::string& target, const std::string& name, const std::string& bytes,
+          const std::function<void(const std::string&)>& read) {
   try {
     read(bytes);
   } catch (const std::exception& e) {
@@ -69,7 +70,8 @@ std::string cut_bvh(const std::string& text, int frames) {
   std::string out;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (mg::text::istarts_with(mg::text::trim(lines[i]), "Frames:")) {
-      out += "Frames: " + std::to_string(frames) + "\n" + lines[i + 1] + "\n" + join(lines, i + 2, i + 2 + static_cast<std::size_t>(frames));
+      out += "Frames: " + std::to_string(frames) + "\n" + lines[i + 1] + "\n" +
+             join(lines, i + 2, i + 2 + static_cast<std::size_t>(frames));
       return out;
     }
     out += lines[i] + "\n";
@@ -119,8 +121,10 @@ std::string cut_c3d(const std::string& bytes, int frames) {
     const int gid = static_cast<signed char>(b[at + 1]);
     if (len == 0) break;
     const std::string name = mg::text::to_lower(b.substr(at + 2, static_cast<std::size_t>(len)));
-    if (gid < 0) groups[name] = -gid;
-    else records.push_back({at, gid, name});
+    if (gid < 0)
+      groups[name] = -gid;
+    else
+      records.push_back({at, gid, name});
     const int next = static_cast<std::int16_t>(u16(b, at + 2 + static_cast<std::size_t>(len)));
     if (next <= 0) break;
     at += 2 + static_cast<std::size_t>(len) + static_cast<std::size_t>(next);
@@ -174,31 +178,39 @@ int main(int argc, char** argv) {
   const mg::AsfData fuzz_asf = mg::parse_asf(mg::fuzz::kAsf, "fuzz.asf");
 
   try {
-    seed("fuzz_bvh", "t_pose.bvh", file(fixtures / "t_pose.bvh"), [](const std::string& b) { mg::parse_bvh(b, "seed.bvh"); });
-    seed("fuzz_amc", "fuzz_skeleton.amc", mg::fuzz::kAmc, [&](const std::string& b) { mg::parse_amc(b, "seed.amc", fuzz_asf); });
+    seed("fuzz_bvh", "t_pose.bvh", file(fixtures / "t_pose.bvh"),
+         [](const std::string& b) { mg::parse_bvh(b, "seed.bvh"); });
+    seed("fuzz_amc", "fuzz_skeleton.amc", mg::fuzz::kAmc,
+         [&](const std::string& b) { mg::parse_amc(b, "seed.amc", fuzz_asf); });
     seed("fuzz_project", "t_pose.mgproj", file(fixtures / "t_pose.mgproj"),
          [&](const std::string& b) { mg::project_from_json(b, "seed.mgproj", fixtures); });
-    seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"), [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
+    seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"),
+         [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
     if (have_data) {
       for (const char* f : {"cmu-bvh/131_01.bvh", "cmu-bvh/131_02.bvh"})
         seed("fuzz_bvh", fs::path(f).stem().string() + "_4frames.bvh", cut_bvh(file(data / f), 4),
              [](const std::string& b) { mg::parse_bvh(b, "seed.bvh"); });
       for (const char* f : {"hdm05/HDM_dg.asf", "cmu-asf-amc/07-walk.asf"})
-        seed("fuzz_asf", fs::path(f).filename().string(), file(data / f), [](const std::string& b) { mg::parse_asf(b, "seed.asf"); });
+        seed("fuzz_asf", fs::path(f).filename().string(), file(data / f),
+             [](const std::string& b) { mg::parse_asf(b, "seed.asf"); });
       const mg::AsfData hdm = mg::read_asf(data / "hdm05/HDM_dg.asf");
       seed("fuzz_amc", "HDM_dg_06-03_03_120_3frames.amc", cut_amc(file(data / "hdm05/HDM_dg_06-03_03_120.amc"), 3),
            [&](const std::string& b) { mg::parse_amc(b, "seed.amc", hdm); });
       for (const char* f : {"hdm05/HDM_dg_06-03_03_120.c3d", "gears-golf-c3d/C3D_TA_Iron.c3d"})
-        seed("fuzz_c3d", fs::path(f).stem().string() + "_3frames.c3d", cut_c3d(file(data / f), 3), [](const std::string& b) {
-          if (mg::parse_c3d(b, "seed.c3d").markers.frames != 3) throw mg::InvalidArgument("the cut file does not hold 3 frames");
-        });
+        seed("fuzz_c3d", fs::path(f).stem().string() + "_3frames.c3d", cut_c3d(file(data / f), 3),
+             [](const std::string& b) {
+               if (mg::parse_c3d(b, "seed.c3d").markers.frames != 3)
+                 throw mg::InvalidArgument("the cut file does not hold 3 frames");
+             });
       const auto nexus = lines_of(file(data / "utd-mhad/a01_s1_t1.trajectories.csv"));
       seed("fuzz_nexus_csv", "a01_s1_t1_30rows.trajectories.csv", join(nexus, 0, 5 + 30),
            [](const std::string& b) { mg::parse_nexus_csv(b, "seed.csv"); });
       const auto accel = lines_of(file(data / "utd-mhad/a01_s1_t1.accel.csv"));
-      seed("fuzz_accel_csv", "a01_s1_t1_60rows.accel.csv", join(accel, 0, 61), [](const std::string& b) { mg::parse_accel_csv(b, "seed.csv"); });
+      seed("fuzz_accel_csv", "a01_s1_t1_60rows.accel.csv", join(accel, 0, 61),
+           [](const std::string& b) { mg::parse_accel_csv(b, "seed.csv"); });
       const auto manifest = lines_of(file(data / "utd-mhad/manifest.csv"));
-      seed("fuzz_manifest", "utd_6rows.csv", join(manifest, 0, 7), [](const std::string& b) { mg::parse_manifest(b, "seed.csv", "/nonexistent"); });
+      seed("fuzz_manifest", "utd_6rows.csv", join(manifest, 0, 7),
+           [](const std::string& b) { mg::parse_manifest(b, "seed.csv", "/nonexistent"); });
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "make_seeds: %s\n", e.what());
@@ -216,7 +228,8 @@ int main(int argc, char** argv) {
     input += bytes.substr(0, 4096);
     seed("fuzz_detect", name, input, [&](const std::string& b) {
       const mg::FileFormat f = mg::detect_format(names[pick], std::string_view(b).substr(1));
-      if (ext != ".mgproj" && ext != ".mggraph" && f == mg::FileFormat::unknown) throw mg::InvalidArgument("not recognised");
+      if (ext != ".mgproj" && ext != ".mggraph" && f == mg::FileFormat::unknown)
+        throw mg::InvalidArgument("not recognised");
     });
   }
   if (!have_data) std::printf("make_seeds: %s not found: only the fixtures' seeds were written\n", data.c_str());

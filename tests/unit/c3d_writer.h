@@ -27,18 +27,38 @@ class C3dBytes {
   void u8(int v) { b.push_back(static_cast<char>(v & 0xFF)); }
   void i16(int v) {
     const auto u = static_cast<std::uint16_t>(v);
-    if (proc_ == 86) { u8(u >> 8); u8(u & 0xFF); }
-    else { u8(u & 0xFF); u8(u >> 8); }
+    if (proc_ == 86) {
+      u8(u >> 8);
+      u8(u & 0xFF);
+    } else {
+      u8(u & 0xFF);
+      u8(u >> 8);
+    }
   }
   void f32(float f) {
     if (proc_ == 85) f *= 4.0f;
     unsigned char c[4];
     std::memcpy(c, &f, 4);
-    if (proc_ == 84) { u8(c[0]); u8(c[1]); u8(c[2]); u8(c[3]); }
-    else if (proc_ == 86) { u8(c[3]); u8(c[2]); u8(c[1]); u8(c[0]); }
-    else { u8(c[2]); u8(c[3]); u8(c[0]); u8(c[1]); }  // VAX word order
+    if (proc_ == 84) {
+      u8(c[0]);
+      u8(c[1]);
+      u8(c[2]);
+      u8(c[3]);
+    } else if (proc_ == 86) {
+      u8(c[3]);
+      u8(c[2]);
+      u8(c[1]);
+      u8(c[0]);
+    } else {
+      u8(c[2]);
+      u8(c[3]);
+      u8(c[0]);
+      u8(c[1]);
+    }  // VAX word order
   }
-  void pad_to_block() { while (b.size() % 512) u8(0); }
+  void pad_to_block() {
+    while (b.size() % 512) u8(0);
+  }
   std::string b;
 
  private:
@@ -51,23 +71,38 @@ inline std::string make_c3d(const C3dSpec& s) {
   const float scale = s.float_storage ? -s.scale : s.scale;
   // Parameters first, to know where the data starts.
   C3dBytes p(s.processor);
-  p.u8(1); p.u8(0x50); p.u8(0); p.u8(s.processor);
+  p.u8(1);
+  p.u8(0x50);
+  p.u8(0);
+  p.u8(s.processor);
   auto group = [&](int id, const std::string& name) {
-    p.u8(static_cast<int>(name.size())); p.u8(-id);
+    p.u8(static_cast<int>(name.size()));
+    p.u8(-id);
     p.b += name;
-    p.i16(3); p.u8(0);
+    p.i16(3);
+    p.u8(0);
   };
   auto param = [&](int gid, const std::string& name, int type, std::vector<int> dims, const std::string& data) {
-    p.u8(static_cast<int>(name.size())); p.u8(gid);
+    p.u8(static_cast<int>(name.size()));
+    p.u8(gid);
     p.b += name;
     p.i16(static_cast<int>(2 + 2 + dims.size() + data.size() + 1));
-    p.u8(type); p.u8(static_cast<int>(dims.size()));
+    p.u8(type);
+    p.u8(static_cast<int>(dims.size()));
     for (int d : dims) p.u8(d);
     p.b += data;
     p.u8(0);
   };
-  auto i16s = [&](int v) { C3dBytes t(s.processor); t.i16(v); return t.b; };
-  auto f32s = [&](float v) { C3dBytes t(s.processor); t.f32(v); return t.b; };
+  auto i16s = [&](int v) {
+    C3dBytes t(s.processor);
+    t.i16(v);
+    return t.b;
+  };
+  auto f32s = [&](float v) {
+    C3dBytes t(s.processor);
+    t.f32(v);
+    return t.b;
+  };
   group(1, "POINT");
   param(1, "USED", 2, {}, i16s(points));
   param(1, "SCALE", 4, {}, f32s(scale));
@@ -80,7 +115,8 @@ inline std::string make_c3d(const C3dSpec& s) {
   param(1, "LABELS", -1, {4, points}, labels);
   const std::size_t data_start_at = p.b.size();
   param(1, "DATA_START", 2, {}, i16s(0));  // patched below
-  p.u8(0); p.u8(0);
+  p.u8(0);
+  p.u8(0);
   p.pad_to_block();
   const int param_blocks = static_cast<int>(p.b.size() / 512);
   p.b[2] = static_cast<char>(param_blocks);
@@ -88,16 +124,27 @@ inline std::string make_c3d(const C3dSpec& s) {
   const std::string ds = i16s(data_block);
   p.b.replace(data_start_at + 2 + 10 + 2 + 2, 2, ds);
   C3dBytes h(s.processor);
-  h.u8(2); h.u8(0x50);
-  h.i16(points); h.i16(0); h.i16(s.first_frame); h.i16(s.first_frame + nframes - 1); h.i16(0);
-  h.f32(scale); h.i16(data_block); h.i16(0); h.f32(s.rate);
+  h.u8(2);
+  h.u8(0x50);
+  h.i16(points);
+  h.i16(0);
+  h.i16(s.first_frame);
+  h.i16(s.first_frame + nframes - 1);
+  h.i16(0);
+  h.f32(scale);
+  h.i16(data_block);
+  h.i16(0);
+  h.f32(s.rate);
   h.pad_to_block();
   C3dBytes d(s.processor);
   for (const auto& fr : s.frames)
     for (const auto& m : fr)
       for (int k = 0; k < 4; ++k) {
-        if (s.float_storage) d.f32(m[static_cast<std::size_t>(k)]);
-        else d.i16(k == 3 ? static_cast<int>(m[3]) : static_cast<int>(std::lround(m[static_cast<std::size_t>(k)] / s.scale)));
+        if (s.float_storage)
+          d.f32(m[static_cast<std::size_t>(k)]);
+        else
+          d.i16(k == 3 ? static_cast<int>(m[3])
+                       : static_cast<int>(std::lround(m[static_cast<std::size_t>(k)] / s.scale)));
       }
   d.pad_to_block();
   return h.b + p.b + d.b;

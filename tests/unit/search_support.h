@@ -29,7 +29,8 @@ inline const Demo& demo() {
 }
 
 /// Plays a take's own sensor frames through the search; returns the labels played per frame.
-inline std::vector<std::set<std::string>> play(LocalSearch& search, const Database& db, const MotionGraph& g, int take) {
+inline std::vector<std::set<std::string>> play(LocalSearch& search, const Database& db, const MotionGraph& g,
+                                               int take) {
   const auto& t = db.takes[static_cast<std::size_t>(take)];
   std::vector<std::set<std::string>> played;
   for (int f = t.first; f < t.first + t.frames; ++f) {

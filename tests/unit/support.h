@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the tests: where the real recordings are, and skipping without them.
+#include <unistd.h>
 #include <clocale>
 #include <cstdlib>
 #include <filesystem>
@@ -7,7 +8,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -101,9 +101,9 @@ class GermanNumericLocale {
 }  // namespace mg::test
 
 /// Skips the test when ../shared/data is absent (it is always present in CI).
-#define MG_REQUIRE_SHARED_DATA()                                                                \
-  do {                                                                                          \
-    if (!std::filesystem::exists(::mg::test::shared_data() / "README.md"))                      \
-      GTEST_SKIP() << "../shared/data not found at " << ::mg::test::shared_data()             \
-                   << ": tests on real recordings skipped";                                     \
+#define MG_REQUIRE_SHARED_DATA()                                                  \
+  do {                                                                            \
+    if (!std::filesystem::exists(::mg::test::shared_data() / "README.md"))        \
+      GTEST_SKIP() << "../shared/data not found at " << ::mg::test::shared_data() \
+                   << ": tests on real recordings skipped";                       \
   } while (0)

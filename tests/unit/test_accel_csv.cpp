@@ -66,17 +66,22 @@ TEST(AccelCsv, NoTimeColumnNeedsARate) {
     parse_accel_csv("x,y,z\n0,1,0\n", "e.csv");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "e.csv:line 1: no time column (expected 'time_s', 'time' or 'timestamp'); give the sample rate instead");
+    EXPECT_STREQ(
+        e.what(),
+        "e.csv:line 1: no time column (expected 'time_s', 'time' or 'timestamp'); give the sample rate instead");
   }
 }
 
 TEST(AccelCsv, ErrorsNameTheLine) {
   auto err = [](const std::string& t) { return test::parse_error_of([&] { parse_accel_csv(t, "f.csv"); }); };
-  EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0.01,1,2\n"), "f.csv:line 3: row has 3 cells, the header names 4 columns");
-  EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0,1,2,3\n"), "f.csv:line 3: sample time 0 s does not increase (previous 0 s)");
+  EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0.01,1,2\n"),
+            "f.csv:line 3: row has 3 cells, the header names 4 columns");
+  EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,2,3\n0,1,2,3\n"),
+            "f.csv:line 3: sample time 0 s does not increase (previous 0 s)");
   EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n0,1,?,3\n"), "f.csv:line 2: column 'acc_y': expected a number, found '?'");
   EXPECT_EQ(err("time,acc_x,acc_y\n0,1,2\n"), "f.csv:line 1: sensor '' has no acceleration column for axis z");
-  EXPECT_EQ(err("time,speed\n0,1\n"), "f.csv:line 1: no acceleration columns found (expected names such as acc_x, acc_y, acc_z)");
+  EXPECT_EQ(err("time,speed\n0,1\n"),
+            "f.csv:line 1: no acceleration columns found (expected names such as acc_x, acc_y, acc_z)");
   EXPECT_EQ(err("time,acc_x,acc_y,acc_z\n"), "f.csv:line 1: no samples after the header");
 }
 

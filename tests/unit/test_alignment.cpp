@@ -12,8 +12,8 @@ namespace {
 
 // Independent reference: a dense scan over theta; for each theta the best translation is the
 // difference of the weighted centroids (a least-squares fact), then a golden-section polish.
-double brute_force(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b, const std::vector<float>& w,
-                   double& best_theta) {
+double brute_force(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b,
+                   const std::vector<float>& w, double& best_theta) {
   auto cost = [&](double th) {
     const double c = std::cos(th), s = std::sin(th);
     Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
@@ -40,8 +40,10 @@ double brute_force(const std::vector<Eigen::Vector3f>& a, const std::vector<Eige
   double lo = best_theta - 2 * M_PI / 7200, hi = best_theta + 2 * M_PI / 7200;
   for (int it = 0; it < 80; ++it) {
     const double m1 = lo + (hi - lo) * 0.382, m2 = lo + (hi - lo) * 0.618;
-    if (cost(m1) < cost(m2)) hi = m2;
-    else lo = m1;
+    if (cost(m1) < cost(m2))
+      hi = m2;
+    else
+      lo = m1;
   }
   best_theta = 0.5 * (lo + hi);
   return cost(best_theta);
@@ -58,7 +60,8 @@ TEST(Alignment, RecoversAKnownTurnAndShift) {
   truth.dz = -1.3;
   for (int i = 0; i < 40; ++i) {
     b[static_cast<std::size_t>(i)] = Eigen::Vector3f(u(rng), 1 + u(rng), u(rng));
-    a[static_cast<std::size_t>(i)] = apply_alignment(truth, b[static_cast<std::size_t>(i)].cast<double>()).cast<float>();
+    a[static_cast<std::size_t>(i)] =
+        apply_alignment(truth, b[static_cast<std::size_t>(i)].cast<double>()).cast<float>();
     w[static_cast<std::size_t>(i)] = 0.5f + 0.5f * std::abs(u(rng));
   }
   const Alignment t = align_point_clouds(a.data(), b.data(), w.data(), 40);
@@ -78,8 +81,10 @@ TEST(Alignment, MatchesABruteForceSearchOnRealWindows) {
   const Database db = build_database(p);
   const int k = 10, n = db.point_count() * k;
   for (const auto& [i, j] : {std::pair{20, 300}, std::pair{100, 410}, std::pair{250, 251}, std::pair{5, 480}}) {
-    std::vector<Eigen::Vector3f> a(db.clouds.begin() + i * db.point_count(), db.clouds.begin() + (i + k) * db.point_count());
-    std::vector<Eigen::Vector3f> b(db.clouds.begin() + j * db.point_count(), db.clouds.begin() + (j + k) * db.point_count());
+    std::vector<Eigen::Vector3f> a(db.clouds.begin() + i * db.point_count(),
+                                   db.clouds.begin() + (i + k) * db.point_count());
+    std::vector<Eigen::Vector3f> b(db.clouds.begin() + j * db.point_count(),
+                                   db.clouds.begin() + (j + k) * db.point_count());
     std::vector<float> w(static_cast<std::size_t>(n), 1.0f);
     const Alignment t = align_point_clouds(a.data(), b.data(), w.data(), n);
     double theta = 0;

@@ -6,8 +6,8 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/text.h"
-#include "core/mocap/asf_amc.h"
 #include "core/database/import.h"
+#include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
 #include "tests/unit/support.h"
 
@@ -47,9 +47,12 @@ struct RefBone {
 Eigen::Matrix3d rot(char axis, double deg) {
   const double t = deg * M_PI / 180, c = std::cos(t), s = std::sin(t);
   Eigen::Matrix3d m;
-  if (axis == 'x') m << 1, 0, 0, 0, c, -s, 0, s, c;
-  else if (axis == 'y') m << c, 0, s, 0, 1, 0, -s, 0, c;
-  else m << c, -s, 0, s, c, 0, 0, 0, 1;
+  if (axis == 'x')
+    m << 1, 0, 0, 0, c, -s, 0, s, c;
+  else if (axis == 'y')
+    m << c, 0, s, 0, 1, 0, -s, 0, c;
+  else
+    m << c, -s, 0, s, c, 0, 0, 0, 1;
   return m;
 }
 
@@ -64,12 +67,19 @@ std::map<std::string, RefBone> ref_parse_asf(const std::string& text) {
     std::string key;
     ls >> key;
     if (key.empty()) continue;
-    if (key[0] == ':') { section = key; continue; }
+    if (key[0] == ':') {
+      section = key;
+      continue;
+    }
     if (section == ":bonedata") {
-      if (key == "begin") cur = RefBone{};
-      else if (key == "name") ls >> cur.name;
-      else if (key == "direction") ls >> cur.dir.x() >> cur.dir.y() >> cur.dir.z();
-      else if (key == "length") ls >> cur.len;
+      if (key == "begin")
+        cur = RefBone{};
+      else if (key == "name")
+        ls >> cur.name;
+      else if (key == "direction")
+        ls >> cur.dir.x() >> cur.dir.y() >> cur.dir.z();
+      else if (key == "length")
+        ls >> cur.len;
       else if (key == "axis") {
         double a, b, c;
         ls >> a >> b >> c;
@@ -77,7 +87,8 @@ std::map<std::string, RefBone> ref_parse_asf(const std::string& text) {
       } else if (key == "dof") {
         std::string d;
         while (ls >> d) cur.dofs.push_back(d);
-      } else if (key == "end") bones[cur.name] = cur;
+      } else if (key == "end")
+        bones[cur.name] = cur;
     } else if (section == ":hierarchy" && key != "begin" && key != "end") {
       std::string child;
       while (ls >> child) bones[child].parent = key;
@@ -88,7 +99,7 @@ std::map<std::string, RefBone> ref_parse_asf(const std::string& text) {
 
 // World positions of every bone's tip for AMC frame `frame` (1-based), in file units.
 std::map<std::string, Eigen::Vector3d> ref_fk(const std::map<std::string, RefBone>& bones, const std::string& amc,
-                                             int frame) {
+                                              int frame) {
   std::map<std::string, std::vector<double>> values;
   std::istringstream in(amc);
   std::string line;
@@ -145,7 +156,8 @@ TEST_P(AcclaimTest, WorldPositionsMatchTheAcclaimDefinition) {
     for (int j = 0; j < sk.size(); ++j) {
       const Joint& jt = sk.joints[static_cast<std::size_t>(j)];
       // Our joint for bone b sits at b's start = the tip of b's parent; end sites at b's tip.
-      std::string bone = jt.end_site ? jt.name.substr(0, jt.name.size() - 4) : (jt.parent < 0 ? "root" : bones.at(jt.name).parent);
+      std::string bone =
+          jt.end_site ? jt.name.substr(0, jt.name.size() - 4) : (jt.parent < 0 ? "root" : bones.at(jt.name).parent);
       const Eigen::Vector3d expect = ref.at(bone) * d.asf.metres_per_unit;
       EXPECT_LT((pose.positions[static_cast<std::size_t>(j)] - expect).norm(), 1e-9) << jt.name << " frame " << frame;
       ++compared;

@@ -66,7 +66,8 @@ TEST_P(CmuBvhTest, BoneLengthsStayConstantThroughTheTake) {
     for (int j = 1; j < d.skeleton.size(); ++j) {
       const Joint& jt = d.skeleton.joints[static_cast<std::size_t>(j)];
       if (jt.parent < 0) continue;
-      const double len = (p.positions[static_cast<std::size_t>(j)] - p.positions[static_cast<std::size_t>(jt.parent)]).norm();
+      const double len =
+          (p.positions[static_cast<std::size_t>(j)] - p.positions[static_cast<std::size_t>(jt.parent)]).norm();
       EXPECT_NEAR(len, jt.offset.norm(), 1e-9);
     }
   }
@@ -85,9 +86,14 @@ TEST_P(CmuBvhTest, RoundTripIsExactToFloatPrecision) {
   EXPECT_NEAR(b.motion.rate_hz, a.motion.rate_hz, 1e-6);
   for (int j = 0; j < a.skeleton.size(); ++j) {
     EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].name, a.skeleton.joints[static_cast<std::size_t>(j)].name);
-    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].parent, a.skeleton.joints[static_cast<std::size_t>(j)].parent);
-    EXPECT_LT((b.skeleton.joints[static_cast<std::size_t>(j)].offset - a.skeleton.joints[static_cast<std::size_t>(j)].offset).norm(), 1e-9);
-    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].channels, a.skeleton.joints[static_cast<std::size_t>(j)].channels);
+    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].parent,
+              a.skeleton.joints[static_cast<std::size_t>(j)].parent);
+    EXPECT_LT(
+        (b.skeleton.joints[static_cast<std::size_t>(j)].offset - a.skeleton.joints[static_cast<std::size_t>(j)].offset)
+            .norm(),
+        1e-9);
+    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].channels,
+              a.skeleton.joints[static_cast<std::size_t>(j)].channels);
   }
   const auto pa = world_positions(a.skeleton, a.motion), pb = world_positions(b.skeleton, b.motion);
   double worst = 0;
@@ -100,12 +106,14 @@ TEST_P(CmuBvhTest, RoundTripIsExactToFloatPrecision) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cmu, CmuBvhTest,
-                         ::testing::Values(CmuBvh{"131_01.bvh", 994}, CmuBvh{"131_02.bvh", 1247}, CmuBvh{"131_03.bvh", 1102}),
+                         ::testing::Values(CmuBvh{"131_01.bvh", 994}, CmuBvh{"131_02.bvh", 1247},
+                                           CmuBvh{"131_03.bvh", 1102}),
                          [](const auto& p) { return std::string(p.param.file).substr(0, 6); });
 
 TEST(Bvh, AnyChannelOrderAndPartialChannels) {
   const std::string text =
-      "HIERARCHY\nROOT hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Zposition Xposition Yposition Xrotation Zrotation Yrotation\n"
+      "HIERARCHY\nROOT hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Zposition Xposition Yposition Xrotation Zrotation "
+      "Yrotation\n"
       " JOINT knee\n {\n  OFFSET 0 -50 0\n  CHANNELS 1 Zrotation\n  End Site\n  {\n   OFFSET 0 -40 0\n  }\n }\n}\n"
       "MOTION\nFrames: 2\nFrame Time: 0.01\n"
       "3 1 2 0 0 0 90\n"
@@ -128,16 +136,23 @@ TEST(Bvh, AnyChannelOrderAndPartialChannels) {
 }
 
 TEST(Bvh, ErrorsNameTheLine) {
-  const std::string head = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n";
+  const std::string head =
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n";
   auto error_of = [](const std::string& t) { return test::parse_error_of([&] { parse_bvh(t, "t.bvh"); }); };
-  EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n4 5\n"), "t.bvh:line 11: the file ends in frame 2 of 2 (expected 3 values per frame)");
-  EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n"), "t.bvh:line 8: the header claims 2 frames of 3 channels, more than the file holds");
-  EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0.01\n1 x 3\n"), "t.bvh:line 10: expected a channel value (a finite number), found 'x'");
+  EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n4 5\n"),
+            "t.bvh:line 11: the file ends in frame 2 of 2 (expected 3 values per frame)");
+  EXPECT_EQ(error_of(head + "Frames: 2\nFrame Time: 0.01\n1 2 3\n"),
+            "t.bvh:line 8: the header claims 2 frames of 3 channels, more than the file holds");
+  EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0.01\n1 x 3\n"),
+            "t.bvh:line 10: expected a channel value (a finite number), found 'x'");
   EXPECT_EQ(error_of(head + "Frames: 2147483648\nFrame Time: 0.01\n1 2 3\n"),
             "t.bvh:line 8: the header claims 2147483648 frames of 3 channels, more than the file holds");
-  EXPECT_EQ(error_of(head + "Frames: -4\nFrame Time: 0.01\n"), "t.bvh:line 8: the frame count must be a whole number >= 0");
-  EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0\n1 2 3\n"), "t.bvh:line 9: frame time 0 s is not plausible (expected 1e-6 to 10 s)");
-  EXPECT_EQ(error_of("HIERARCHY\nROOT a\n{\n OFFSET 0 0\n"), "t.bvh:line 4: unexpected end of file, expected an OFFSET value");
+  EXPECT_EQ(error_of(head + "Frames: -4\nFrame Time: 0.01\n"),
+            "t.bvh:line 8: the frame count must be a whole number >= 0");
+  EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0\n1 2 3\n"),
+            "t.bvh:line 9: frame time 0 s is not plausible (expected 1e-6 to 10 s)");
+  EXPECT_EQ(error_of("HIERARCHY\nROOT a\n{\n OFFSET 0 0\n"),
+            "t.bvh:line 4: unexpected end of file, expected an OFFSET value");
   EXPECT_EQ(error_of("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n"),
             "t.bvh:line 5: unknown channel 'Wrotation' (expected Xposition ... Zrotation)");
   EXPECT_EQ(error_of("\x89PNG\r\n"), "t.bvh:line 1: expected 'HIERARCHY', found '\x3f\x50NG'");

@@ -118,7 +118,8 @@ std::string error_of(const std::string& bytes) {
 
 TEST(C3d, BadInputNamesTheByte) {
   const std::string good = test::make_c3d(two_marker_spec());
-  EXPECT_EQ(error_of(good.substr(0, 100)), "bad.c3d:byte 100: file ends inside the 512-byte header (needs 512 bytes at offset 0, file has 100)");
+  EXPECT_EQ(error_of(good.substr(0, 100)),
+            "bad.c3d:byte 100: file ends inside the 512-byte header (needs 512 bytes at offset 0, file has 100)");
   std::string wrong = good;
   wrong[1] = 0x51;
   EXPECT_EQ(error_of(wrong), "bad.c3d:byte 1: not a C3D file (byte 1 is 0x51, expected 0x50)");
@@ -127,7 +128,8 @@ TEST(C3d, BadInputNamesTheByte) {
   EXPECT_EQ(error_of(proc), "bad.c3d:byte 515: unknown processor type 99 (expected 84 Intel, 85 DEC or 86 MIPS)");
   // Cut inside the data: the reader refuses rather than inventing frames.
   const std::string cut = good.substr(0, good.size() - 512);
-  EXPECT_NE(error_of(cut).find("the file holds 0 of the 5 frames its header announces"), std::string::npos) << error_of(cut);
+  EXPECT_NE(error_of(cut).find("the file holds 0 of the 5 frames its header announces"), std::string::npos)
+      << error_of(cut);
 }
 
 TEST(C3d, AbsurdFrameCountIsRefusedWithoutAllocating) {
@@ -165,7 +167,8 @@ TEST(C3d, OverlappingParameterRecordsAreRefused) {
   const std::size_t off_at = bytes.find("FRAMES") + 6;
   bytes[off_at] = 3;  // the record's data (type, ndims, one int16) ends 6 bytes after off_at
   EXPECT_EQ(error_of(bytes), fmt::format("bad.c3d:byte {}: parameter FRAMES's next-record offset 3 points into its own "
-                                         "data (which ends at byte {})", off_at, off_at + 6));
+                                         "data (which ends at byte {})",
+                                         off_at, off_at + 6));
 }
 
 TEST(C3d, DimensionsBeyondTheFileAreRefusedBeforeTheirProductOverflows) {
@@ -174,7 +177,8 @@ TEST(C3d, DimensionsBeyondTheFileAreRefusedBeforeTheirProductOverflows) {
   bytes[dims_at] = static_cast<char>(255);
   bytes[dims_at + 1] = static_cast<char>(255);
   EXPECT_EQ(error_of(bytes), fmt::format("bad.c3d:byte {}: parameter LABELS has dimensions whose product exceeds the "
-                                         "file's {} bytes", dims_at + 1, bytes.size()));
+                                         "file's {} bytes",
+                                         dims_at + 1, bytes.size()));
 }
 
 }  // namespace

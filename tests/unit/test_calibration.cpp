@@ -26,7 +26,8 @@ TEST(Calibration, FromMotionRecoversAKnownMountingOnARealTake) {
   std::normal_distribution<double> noise(0.0, 0.02);
   std::vector<Eigen::Vector3d> measured;
   for (const auto& v : segment.acc_g)
-    measured.push_back(mount.conjugate() * v + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));  // what the sensor reads
+    measured.push_back(mount.conjugate() * v +
+                       Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));  // what the sensor reads
   const Calibration c = calibrate_motion(measured, segment.acc_g);
   EXPECT_LT(angular_distance(c.orientation, mount) * kRadToDeg, 1.0);
   EXPECT_NEAR(c.residual_g, 0.02 * std::sqrt(3.0), 0.01);
@@ -51,10 +52,10 @@ TEST(Calibration, StillPoseFixesTheTiltButNotTheHeading) {
   const Calibration t = calibrate_still(turned, expected);
   EXPECT_LT((t.orientation * turned[0] - expected[0]).norm(), 1e-12);  // the tilt is fixed
   const Eigen::AngleAxisd left(t.orientation.conjugate() * both);
-  EXPECT_GT(std::abs(left.angle()), 0.3);                                // the heading is not recovered ...
-  EXPECT_LT(left.axis().cross(turned[0].normalized()).norm(), 1e-9);     // ... and is a turn about gravity
+  EXPECT_GT(std::abs(left.angle()), 0.3);                             // the heading is not recovered ...
+  EXPECT_LT(left.axis().cross(turned[0].normalized()).norm(), 1e-9);  // ... and is a turn about gravity
   const double tilt = std::acos(std::clamp(turned[0].normalized().dot(expected[0]), -1.0, 1.0));
-  EXPECT_NEAR(Eigen::AngleAxisd(t.orientation).angle(), tilt, 1e-9);    // the smallest rotation
+  EXPECT_NEAR(Eigen::AngleAxisd(t.orientation).angle(), tilt, 1e-9);  // the smallest rotation
 }
 
 }  // namespace

@@ -1,15 +1,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <numeric>
 
 #include "core/base/error.h"
 #include "core/database/database.h"
 #include "core/database/take_sync.h"
+#include "core/sensors/accel_csv.h"
 #include "core/sensors/resample.h"
 #include "tests/unit/support.h"
+#include "tests/unit/utd_support.h"
 
 namespace mg {
 namespace {
+
+using test::subject1;
 
 TEST(Database, UtdTakesAtOneRateWithMeasuredSensors) {
   MG_REQUIRE_SHARED_DATA();
@@ -75,13 +82,37 @@ TEST(Database, MissingSensorsAreFilledWithTheVirtualSignalAndFlagged) {
   for (const auto& e : p.takes) takes.push_back(load_take(e));
   const Database db = build_database(takes, p.takes, p.database);
   const DatabaseTake& t1 = db.takes[1];
-  std::vector<double> times;
-  for (int f = 0; f < t1.frames; ++f) times.push_back(f / 60.0);
-  const SensorStream v = resample(virtual_sensor(takes[1], "right_wrist"), times);
-  for (int f = 0; f < t1.frames; ++f) {
+  for (int f = 0; f < t1.frames; ++f)
     EXPECT_EQ(db.sensor_source[static_cast<std::size_t>(t1.first + f)], SensorSource::virtual_signal);
-    EXPECT_LT((db.sensor(t1.first + f, 0).cast<double>() - v.acc_g[static_cast<std::size_t>(f)]).norm(), 1e-5);
+  // The independent reference is the accelerometer that was worn: the same database built with
+  // take 1's real sensor. The filled-in signal's magnitude follows it over the take (the
+  // orientation of the virtual sensor is the site's, not the worn unit's, so the magnitude is
+  // what both share) and has about its level (1 g of gravity plus the motion).
+  Project measured = project_from_manifest(test::small_utd_manifest(dir, 3));
+  std::vector<Take> measured_takes;
+  for (const auto& e : measured.takes) measured_takes.push_back(load_take(e));
+  const Database real = build_database(measured_takes, measured.takes, measured.database);
+  ASSERT_EQ(real.takes[1].frames, t1.frames);
+  std::vector<double> a, b;
+  for (int f = 0; f < t1.frames; ++f) {
+    EXPECT_EQ(real.sensor_source[static_cast<std::size_t>(real.takes[1].first + f)], SensorSource::measured);
+    a.push_back(db.sensor(t1.first + f, 0).norm());
+    b.push_back(real.sensor(real.takes[1].first + f, 0).norm());
   }
+  auto mean = [](const std::vector<double>& x) {
+    return std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+  };
+  const double ma = mean(a), mb = mean(b);
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  const double correlation = sab / std::sqrt(saa * sbb);
+  RecordProperty("magnitude_correlation", std::to_string(correlation));
+  std::printf("filled vs worn: mean |a| %.3f / %.3f g, correlation %.3f\n", ma, mb, correlation);
+  // Measured on this take: correlation 0.73, mean 1.38 g filled against 1.19 g worn (the virtual
+  // signal differentiates UTD-MHAD's 20 Hz skeleton twice and reads some of its noise as motion).
+  EXPECT_GT(correlation, 0.5);
+  EXPECT_NEAR(ma / mb, 1.0, 0.25);
   DatabaseParams no_fill = p.database;
   no_fill.fill_missing_sensors = false;
   const Database db2 = build_database(takes, p.takes, no_fill);
@@ -130,6 +161,21 @@ TEST(Database, TakesWithoutSharedPointsAreRefused) {
   b.motion = test::data_file("hdm05/HDM_dg_06-03_03_120.c3d");
   p.takes = {a, b};
   EXPECT_THROW(build_database(p), InvalidArgument);
+}
+
+// The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
+TEST(Database, GyroscopeRatesInRadiansPerSecond) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  const auto& take = p.db.takes.front();
+  const auto csv = read_accel_csv(test::data_file("utd-mhad/" + take.name + ".accel.csv")).front();
+  ASSERT_TRUE(csv.has_gyro());
+  double db_mean = 0, csv_mean = 0;
+  for (int f = take.first; f < take.first + take.frames; ++f) db_mean += p.db.gyro(f, 0).norm() / take.frames;
+  for (const auto& g : csv.gyro_dps)
+    csv_mean += g.norm() * std::numbers::pi / 180.0 / static_cast<double>(csv.gyro_dps.size());
+  EXPECT_GT(csv_mean, 0.5);  // a moving take, rad/s
+  EXPECT_NEAR(db_mean, csv_mean, 0.1 * csv_mean);
 }
 
 }  // namespace

@@ -174,8 +174,8 @@ Database three_utd_takes() {
 
 TEST(DistanceScan, OneTileFindsExactlyTheMinimaOfTheFullMatrix) {
   MG_REQUIRE_SHARED_DATA();
-  const Database db = database_of({{"a01_s1_t1", "utd-mhad/a01_s1_t1.trajectories.csv"},
-                                   {"a05_s1_t1", "utd-mhad/a05_s1_t1.trajectories.csv"}});
+  const Database db = database_of(
+      {{"a01_s1_t1", "utd-mhad/a01_s1_t1.trajectories.csv"}, {"a05_s1_t1", "utd-mhad/a05_s1_t1.trajectories.csv"}});
   ASSERT_LE(db.frames, 512);
   const DistanceEngine engine(db, 10);
   ScanParams params;
@@ -191,7 +191,8 @@ TEST(DistanceScan, OneTileFindsExactlyTheMinimaOfTheFullMatrix) {
     EXPECT_EQ(scan.minima[m].distance, expected[m].distance);
   }
   // Every minimum agrees with the exact per-pair value.
-  for (const auto& m : scan.minima) EXPECT_NEAR(m.distance, engine.pair(m.i, m.j).distance, 1e-4 * engine.pair(m.i, m.j).distance + 1e-9);
+  for (const auto& m : scan.minima)
+    EXPECT_NEAR(m.distance, engine.pair(m.i, m.j).distance, 1e-4 * engine.pair(m.i, m.j).distance + 1e-9);
 }
 
 TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
@@ -229,12 +230,14 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
   ASSERT_EQ(scan.image.size(), 2500u);
   EXPECT_EQ(*std::min_element(scan.image.begin(), scan.image.end()), 0.f);
   for (int a = 0; a < 50; ++a)
-    for (int b = 0; b < 50; ++b) EXPECT_EQ(scan.image[static_cast<std::size_t>(a) * 50 + b], scan.image[static_cast<std::size_t>(b) * 50 + a]);
+    for (int b = 0; b < 50; ++b)
+      EXPECT_EQ(scan.image[static_cast<std::size_t>(a) * 50 + b], scan.image[static_cast<std::size_t>(b) * 50 + a]);
   // Each pixel is the minimum over its block of the full matrix (valid pairs, both halves).
   std::vector<float> expected_image(2500, std::numeric_limits<float>::infinity());
   for (int i = 0; i < db.frames; ++i)
     for (int j = 0; j < db.frames; ++j) {
-      auto& px = expected_image[static_cast<std::size_t>(i * 50 / db.frames) * 50 + static_cast<std::size_t>(j * 50 / db.frames)];
+      auto& px = expected_image[static_cast<std::size_t>(i * 50 / db.frames) * 50 +
+                                static_cast<std::size_t>(j * 50 / db.frames)];
       px = std::min(px, full[static_cast<std::size_t>(i) * db.frames + j]);
     }
   for (std::size_t p = 0; p < expected_image.size(); ++p) {

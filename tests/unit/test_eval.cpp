@@ -9,46 +9,35 @@
 
 #include "core/base/error.h"
 #include "core/base/text.h"
-#include "core/eval/evaluation.h"
-#include "core/runtime/match_search.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
+#include "core/eval/evaluation.h"
+#include "core/runtime/match_search.h"
 #include "core/sensors/accel_csv.h"
 #include "tests/unit/support.h"
+#include "tests/unit/utd_support.h"
 
 namespace mg {
 namespace {
+
+using test::kActions;
+using test::kUnknown;
+using test::match_with;
+using test::subject1;
 
 SearchSettings paper_mode() {
   SearchSettings s;
   s.mode = SearchMode::paper;
   return s;
 }
-// The match search with KEY=VALUE settings.
-SearchSettings match_with(const std::vector<std::string>& key_values) { return parse_search_settings(SearchMode::match, key_values); }
-
-const std::vector<std::string> kActions{"arm_curl", "tennis_swing", "tennis_serve", "basketball_shoot",
-                                        "baseball_swing", "bowling", "boxing", "throw"};
-const std::vector<std::string> kUnknown{"draw_circle_cw", "jog"};
-
-const Protocol& subject1() {
-  static const Protocol p = [] {
-    EvalOptions o;
-    o.actions = kActions;
-    o.unknown = kUnknown;
-    return prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=1;trial=1,2"),
-                            parse_row_filter("subject=1;trial=3,4"), o);
-  }();
-  return p;
-}
-
 Walk resting_walk(const Protocol& p) {
   Walk w;
   const auto T = static_cast<std::size_t>(p.stream.frames);
   const auto& ring = p.graph.rings.front();
   int ring_clip = -1;
   for (std::size_t e = 0; e < p.graph.edges.size(); ++e)
-    if (p.graph.edges[e].ring && p.graph.edges[e].kind == EdgeKind::clip && p.graph.edges[e].alive()) ring_clip = static_cast<int>(e);
+    if (p.graph.edges[e].ring && p.graph.edges[e].kind == EdgeKind::clip && p.graph.edges[e].alive())
+      ring_clip = static_cast<int>(e);
   w.clip.assign(T, ring_clip);
   w.frame.assign(T, ring.first);
   w.d_min.assign(T, 0);
@@ -63,7 +52,8 @@ std::pair<int, int> labelled_frame(const Protocol& p, const std::string& label) 
     if (l.name == label)
       for (std::size_t e = 0; e < p.graph.edges.size(); ++e) {
         const auto& c = p.graph.edges[e];
-        if (c.kind == EdgeKind::clip && !c.ring && c.first <= l.begin + 5 && l.begin + 5 < c.last) return {static_cast<int>(e), l.begin + 5};
+        if (c.kind == EdgeKind::clip && !c.ring && c.first <= l.begin + 5 && l.begin + 5 < c.last)
+          return {static_cast<int>(e), l.begin + 5};
       }
   return {-1, -1};
 }
@@ -80,9 +70,12 @@ TEST(RowFilter, SelectsRowsByColumnValuesAndNumbers) {
       EXPECT_TRUE(r.metadata.at("trial") == "1" || r.metadata.at("trial") == "2");
     }
   EXPECT_EQ(n, 54);  // 27 actions x 2 trials
-  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const ManifestRow& r) { return parse_row_filter("action=jog").matches(r); }), 24);
-  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const ManifestRow& r) { return parse_row_filter("").matches(r); }),
-            static_cast<long>(rows.size()));
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(),
+                          [&](const ManifestRow& r) { return parse_row_filter("action=jog").matches(r); }),
+            24);
+  EXPECT_EQ(
+      std::count_if(rows.begin(), rows.end(), [&](const ManifestRow& r) { return parse_row_filter("").matches(r); }),
+      static_cast<long>(rows.size()));
   EXPECT_THROW(parse_row_filter("subject"), InvalidArgument);
   EXPECT_THROW(parse_row_filter("=1"), InvalidArgument);
   EXPECT_THROW(parse_row_filter("subject=1,"), InvalidArgument);
@@ -181,14 +174,16 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   auto show = [&](int from, int n, const std::string& label) {
     const auto [clip, frame] = labelled_frame(p, label);
     ASSERT_GE(clip, 0) << label;
-    for (int t = from; t < from + n; ++t) w.clip[static_cast<std::size_t>(t)] = clip, w.frame[static_cast<std::size_t>(t)] = frame;
+    for (int t = from; t < from + n; ++t)
+      w.clip[static_cast<std::size_t>(t)] = clip, w.frame[static_cast<std::size_t>(t)] = frame;
   };
   int rest_with_error = -1;
   for (std::size_t i = 0; i < p.stream.segments.size(); ++i) {
     const auto& seg = p.stream.segments[i];
     if (seg.kind == SegmentKind::action) show(seg.first + 30, 60, seg.label);
     if (seg.kind == SegmentKind::unknown) show(seg.first + 30, 10, "boxing");
-    if (seg.kind == SegmentKind::rest && i == 6) show(seg.first + 120, 10, "throw"), rest_with_error = static_cast<int>(i);
+    if (seg.kind == SegmentKind::rest && i == 6)
+      show(seg.first + 120, 10, "throw"), rest_with_error = static_cast<int>(i);
   }
   r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
   EXPECT_DOUBLE_EQ(r.accuracy, 1.0);
@@ -199,8 +194,9 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   ASSERT_GT(rest_with_error, 0);
 
   // A take showing another label longer than its own is IR; lag counts its own label's first frame.
-  const auto& seg = *std::find_if(p.stream.segments.begin(), p.stream.segments.end(),
-                                  [](const StreamSegment& s) { return s.kind == SegmentKind::action && s.label != "bowling"; });
+  const auto& seg = *std::find_if(p.stream.segments.begin(), p.stream.segments.end(), [](const StreamSegment& s) {
+    return s.kind == SegmentKind::action && s.label != "bowling";
+  });
   show(seg.first + 10, 100, "bowling");
   show(seg.first + 110, 20, seg.label);
   r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
@@ -246,9 +242,11 @@ TEST(Evaluation, TrainAndTestMustNotShareTakes) {
   MG_REQUIRE_SHARED_DATA();
   EvalOptions o;
   o.actions = {"boxing"};
-  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=1"), parse_row_filter("subject=1;trial=4"), o),
+  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=1"),
+                                parse_row_filter("subject=1;trial=4"), o),
                InvalidArgument);
-  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=9"), parse_row_filter("subject=1"), o),
+  EXPECT_THROW(prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=9"),
+                                parse_row_filter("subject=1"), o),
                InvalidArgument);
 }
 
@@ -268,7 +266,8 @@ const RowFilter kTrain5 = parse_row_filter("subject=5;trial=1,2"), kTest5 = pars
 
 TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
   MG_REQUIRE_SHARED_DATA();
-  const std::string fillers = "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave";
+  const std::string fillers =
+      "arm_cross,catch,clap,draw_triangle,draw_x,knock,pickup_throw,push,swipe_left,swipe_right,wave";
   const auto manifest = test::data_file("utd-mhad/manifest.csv");
   const auto &train = kTrain5, &test = kTest5;
   EvalOptions o = subject5_match();
@@ -285,7 +284,8 @@ TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
   const int pose = p.graph.params.default_poses.at(0);
   bool pose_in_action = false;
   for (const auto& l : p.db.labels)
-    if (p.db.take_of(l.begin) == p.db.take_of(pose)) pose_in_action = std::find(kActions.begin(), kActions.end(), l.name) != kActions.end();
+    if (p.db.take_of(l.begin) == p.db.take_of(pose))
+      pose_in_action = std::find(kActions.begin(), kActions.end(), l.name) != kActions.end();
   EXPECT_TRUE(pose_in_action);
 
   const EvalResult without = run_evaluation(plain.graph, plain.db, plain.stream, SearchSettings{}, kActions, 1.0);
@@ -362,281 +362,6 @@ TEST(Evaluation, FillerTakesMayComeFromTheirOwnFilter) {
   EXPECT_NE(message(bad).find("no filler"), std::string::npos) << message(bad);
 }
 
-// The running window sums equal a direct computation, long after the last exact recomputation,
-// with accelerations only and with the gyroscope term.
-TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  ASSERT_TRUE(p.db.gyro_everywhere());
-  ASSERT_FALSE(p.stream.gyro.empty());
-  for (const bool gyro : {false, true}) {
-    MatchParams mp;
-    mp.tempi = {1.0};
-    MatchSearch ms(p.graph, p.db, mp);
-    MatchParams warped = mp;  // matching at more tempi can only find closer windows
-    warped.tempi = {0.8, 1.0, 1.25};
-    MatchSearch mw(p.graph, p.db, warped);
-    const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
-    for (int t = 0; t < p.stream.frames; ++t) {
-      ms.step(p.stream.acc_at(t), gyro ? p.stream.gyro_at(t) : nullptr);
-      mw.step(p.stream.acc_at(t), gyro ? p.stream.gyro_at(t) : nullptr);
-      if (t % 997 != 500 && t != p.stream.frames - 1) continue;
-      EXPECT_EQ(ms.uses_gyro(), gyro);
-      for (int f = 0; f < p.db.frames; f += 37) {
-        const int first = p.db.takes[static_cast<std::size_t>(p.db.take_of(f))].first;
-        long double d = 0;
-        for (int i = 0; i < W; ++i) {
-          const int u = std::max(0, t - i), j = std::max(first, f - i);
-          d += (p.stream.acc_at(u)[0].cast<double>() - p.db.sensor(j, 0).cast<double>()).squaredNorm();
-          if (gyro) d += mp.gyro_weight * (p.stream.gyro_at(u)[0].cast<double>() - p.db.gyro(j, 0).cast<double>()).squaredNorm();
-        }
-        // Terms are single precision (each within 1e-6 of the exact one); their running sums are
-        // double and drift-free (a term leaves the sum exactly as it entered).
-        EXPECT_NEAR(ms.distance_at(f), static_cast<double>(d / W), 1e-6 * (1e-3 + static_cast<double>(d / W))) << "t " << t << " frame " << f;
-        EXPECT_LE(mw.distance_at(f), ms.distance_at(f) + 1e-12);
-      }
-    }
-  }
-  EXPECT_GT(p.stream.frames, 4096 + 500);  // past an exact recomputation
-}
-
-// A user who stops but does not hold quite still (the wrist trembles above the still level and
-// below the onset level) has ended the action: after each test take of a subject whose rest
-// pieces move (subject 5), the avatar starts no other action and comes back to rest.
-TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
-  MG_REQUIRE_SHARED_DATA();
-  EvalOptions o;
-  o.actions = kActions;
-  const Protocol p = prepare_protocol(test::data_file("utd-mhad/manifest.csv"), parse_row_filter("subject=5;trial=1,2"),
-                                      parse_row_filter("subject=5;trial=3,4"), o);
-  std::vector<int> label(static_cast<std::size_t>(p.db.frames), -1);  // index into kActions
-  for (const auto& l : p.db.labels)
-    for (int f = l.begin; f < l.end; ++f)
-      label[static_cast<std::size_t>(f)] = static_cast<int>(std::find(kActions.begin(), kActions.end(), l.name) - kActions.begin());
-  const StreamSegment* still = nullptr;
-  for (const auto& seg : p.stream.segments)
-    if (seg.kind == SegmentKind::rest && (!still || seg.frames > still->frames)) still = &seg;
-  ASSERT_NE(still, nullptr);
-  Eigen::Vector3f posture = Eigen::Vector3f::Zero();
-  for (int t = still->first; t < still->first + still->frames; ++t) posture += p.stream.acc_at(t)[0] / static_cast<float>(still->frames);
-  MatchSearch ms(p.graph, p.db);
-  const double hz = p.stream.rate_hz;
-  const int W = static_cast<int>(std::lround(ms.params().window_s * hz)), rest = static_cast<int>(4 * hz);
-  int takes = 0;
-  for (const auto& seg : p.stream.segments) {
-    if (seg.kind != SegmentKind::action) continue;
-    ++takes;
-    ms.reset();
-    for (int t = seg.first; t < seg.first + seg.frames; ++t) ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-    // Then four seconds of the posture of a real still piece with a 5 Hz tremble of 0.04 g RMS
-    // on one axis, the angular rate zero.
-    std::vector<Eigen::Vector3f> input;
-    int shown = -1, starts = 0;
-    SearchStep s;
-    const Eigen::Vector3f zero = Eigen::Vector3f::Zero();
-    for (int k = 0; k < rest; ++k) {
-      Eigen::Vector3f a = posture;
-      a.x() += static_cast<float>(0.04 * std::sqrt(2.0) * std::sin(2 * std::numbers::pi * 5 * k / hz));
-      input.push_back(a);
-      s = ms.step(&a, &zero);
-      const int l = p.graph.edge(s.clip).ring ? -1 : label[static_cast<std::size_t>(s.frame)];
-      // An action stretch that begins a second after the take ended is a false start.
-      if (l >= 0 && l != shown && k >= hz) ++starts;
-      shown = l;
-    }
-    // The tremble lies between the still and the onset levels in every window.
-    double lo = 1e9, hi = 0;
-    for (int e = W; e <= rest; ++e) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      double var = 0;
-      for (int i = e - W; i < e; ++i) mean += input[static_cast<std::size_t>(i)].cast<double>() / W;
-      for (int i = e - W; i < e; ++i) var += (input[static_cast<std::size_t>(i)].cast<double>() - mean).squaredNorm() / W;
-      lo = std::min(lo, std::sqrt(var)), hi = std::max(hi, std::sqrt(var));
-    }
-    EXPECT_GT(lo, ms.params().still_g) << seg.take;
-    EXPECT_LT(hi, ms.params().onset_g) << seg.take;
-    EXPECT_EQ(starts, 0) << seg.take;
-    EXPECT_EQ(shown, -1) << seg.take << " still shows an action four seconds after it ended";
-  }
-  EXPECT_EQ(takes, 16);
-}
-
-// The novelty gate: with `fit` set, every motion started from rest explains all but that
-// fraction of the matched database window's variance; with nothing able to fit, none starts.
-TEST(MatchSearch, NoveltyGateStartsOnlyWhatTheDatabaseWindowExplains) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  for (const double fit : {0.5, 1e-9}) {
-    MatchParams mp;
-    mp.fit = fit;
-    MatchSearch ms(p.graph, p.db, mp);
-    int starts = 0;
-    SearchStep prev;
-    for (int t = 0; t < p.stream.frames; ++t) {
-      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-      // A confident start: decided on the best way while the avatar was at rest; it entered the
-      // successor of the matched frame (or the matched frame at a clip's end).
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring) {
-        ++starts;
-        const double v = std::max(ms.variance_at(s.frame - 1), ms.variance_at(s.frame));
-        EXPECT_LT(prev.d_min, fit * v) << "t " << t;
-      }
-      prev = s;
-    }
-    if (fit < 1e-6) EXPECT_EQ(starts, 0);
-    else EXPECT_GT(starts, 5);
-  }
-  const EvalResult none = run_evaluation(p.graph, p.db, p.stream, match_with({"fit=1e-9"}), kActions, 1.0, nullptr);
-  EXPECT_EQ(none.accuracy, 0);
-  EXPECT_EQ(none.type1_error, 0);
-  EXPECT_THROW(make_search(p.graph, p.db, match_with({"fit=-1"})), InvalidArgument);
-}
-
-// Consistency at rest: every motion started from rest had been the best in at least the
-// `stability` share of the frames since the input's onset, and the rule binds (asking for every
-// frame starts fewer motions).
-TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  std::map<double, int> starts;
-  for (const double stability : {0.0, 0.4, 1.0}) {
-    MatchParams mp;
-    mp.stability = stability;
-    MatchSearch ms(p.graph, p.db, mp);
-    SearchStep prev;
-    std::vector<double> share;
-    for (int t = 0; t < p.stream.frames; ++t) {
-      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring) {
-        const int motion = ms.motion_of(s.frame);
-        ASSERT_GE(motion, 0) << "t " << t;
-        ++starts[stability];
-        EXPECT_GE(share[static_cast<std::size_t>(motion)], stability - 1e-12) << "t " << t;
-      }
-      share.clear();
-      for (int m = 0; m < static_cast<int>(kActions.size()); ++m) share.push_back(ms.best_share(m));
-      prev = s;
-    }
-  }
-  EXPECT_GT(starts[0.4], 10);
-  EXPECT_LT(starts[1.0], starts[0.0]);
-  EXPECT_THROW(make_search(p.graph, p.db, match_with({"stability=1.5"})), InvalidArgument);
-}
-
-// Timing at rest: every motion started from rest after an onset that came at rest matched a
-// frame as far into its recorded motion (since that motion's onset) as the user was into theirs,
-// stretched by the tempi, within phase_s, and came within start_within_s of the onset (with a
-// commit delay, not before it). Both onsets are found here from the signals. The rules bind: a
-// take fed from two seconds past its onset starts its motion with them off and not with them on.
-TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  const MatchParams mp;
-  ASSERT_GT(mp.phase_s, 0);
-  ASSERT_GT(mp.start_within_s, 0);
-  const double hz = p.db.rate_hz;
-  const int W = static_cast<int>(std::lround(mp.window_s * hz));
-  // RMS deviation of the W frames ending at `end` (the first frame repeated before `first`).
-  auto rms = [&](auto signal, int first, int end) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int i = 0; i < W; ++i) mean += signal(std::max(first, end - i)).template cast<double>() / W;
-    double var = 0;
-    for (int i = 0; i < W; ++i) var += (signal(std::max(first, end - i)).template cast<double>() - mean).squaredNorm() / W;
-    return std::sqrt(var);
-  };
-  // Seconds from the onset of the recorded motion holding `frame` (where the window last reached
-  // the onset level), or, below the level, minus the time to the next onset in its take.
-  auto motion_onset_s = [&](int frame) {
-    const auto& take = p.db.takes[static_cast<std::size_t>(p.db.take_of(frame))];
-    auto on = [&](int f) { return rms([&](int g) { return p.db.sensor(g, 0); }, take.first, f) >= mp.onset_g; };
-    if (on(frame)) {
-      int f = frame;
-      while (f > take.first && on(f - 1)) --f;
-      return (frame - f) / hz;
-    }
-    for (int f = frame + 1; f < take.first + take.frames; ++f)
-      if (on(f)) return (frame - f) / hz;
-    return -std::numeric_limits<double>::infinity();
-  };
-  // Replays the test stream; checks every start from rest after an onset at rest; returns how many.
-  auto timed_starts = [&](const MatchParams& q) {
-    const auto [slow, fast] = std::minmax_element(q.tempi.begin(), q.tempi.end());
-    MatchSearch ms(p.graph, p.db, q);
-    SearchStep prev;
-    int onset_run = 0, timed = 0;
-    bool onset_at_rest = false, prev_onset_at_rest = false;
-    double prev_user = 0;
-    for (int t = 0; t < p.stream.frames; ++t) {
-      const SearchStep s = ms.step(p.stream.acc_at(t), p.stream.gyro_at(t));
-      const bool at_rest = p.graph.edge(s.clip).ring || ms.motion_of(s.frame) < 0;
-      const int n = std::min(t + 1, W);
-      const bool onset = n >= 2 && rms([&](int u) { return p.stream.acc_at(u)[0]; }, t - n + 1, t) >= q.onset_g;
-      onset_run = onset ? onset_run + 1 : 0;
-      if (onset_run == 1) onset_at_rest = at_rest;
-      if (t > 0 && prev.decided && prev.chosen == prev.best && p.graph.edge(prev.clip).ring &&
-          prev_onset_at_rest) {
-        ++timed;
-        EXPECT_LE(prev_user, q.start_within_s + 1e-9) << "t " << t;
-        EXPECT_GE(prev_user, q.start_after_s - 1e-9) << "t " << t;
-        // The search entered the matched frame's successor (or the frame itself at a clip's end).
-        const double lo = *slow * prev_user - q.phase_s - 1 / hz, hi = *fast * prev_user + q.phase_s + 1 / hz;
-        const double a = motion_onset_s(s.frame - 1), b = motion_onset_s(s.frame);
-        EXPECT_TRUE((a >= lo && a <= hi) || (b >= lo && b <= hi)) << "t " << t << ": matched " << a << " s into its motion, user " << prev_user << " s";
-      }
-      prev = s;
-      prev_user = (onset_run - 1) / hz;
-      prev_onset_at_rest = onset_at_rest;
-    }
-    return timed;
-  };
-  EXPECT_GT(timed_starts(mp), 10);
-  MatchParams late = mp;
-  late.start_after_s = 0.6;  // a commit delay: no start before it
-  EXPECT_GT(timed_starts(late), 0);
-
-  // The longest take, still at its first frame for two seconds, then from two seconds past its onset.
-  const auto& take = *std::max_element(p.db.takes.begin(), p.db.takes.end(), [](const auto& a, const auto& b) { return a.frames < b.frames; });
-  int from = take.first;
-  while (from < take.first + take.frames && motion_onset_s(from) < 2.0) ++from;
-  ASSERT_LT(from + static_cast<int>(hz), take.first + take.frames) << take.name << " is too short";
-  std::map<bool, int> own;
-  for (const bool rules : {false, true}) {
-    MatchParams q;
-    if (!rules) q.phase_s = q.start_within_s = 0;
-    MatchSearch search(p.graph, p.db, q);
-    const int motion = search.motion_of(from);
-    ASSERT_GE(motion, 0);
-    SearchStep before;
-    for (int k = 0; k < take.first + take.frames - from + static_cast<int>(2 * hz); ++k) {
-      const int f = k < 2 * hz ? take.first : from + k - static_cast<int>(2 * hz);
-      const Eigen::Vector3f a = p.db.sensor(f, 0), g = p.db.gyro(f, 0);
-      const SearchStep s = search.step(&a, &g);
-      if (k > 0 && before.decided && before.chosen == before.best && p.graph.edge(before.clip).ring &&
-          search.motion_of(s.frame) == motion)
-        ++own[rules];
-      before = s;
-    }
-  }
-  EXPECT_GE(own[false], 1) << take.name;
-  EXPECT_EQ(own[true], 0) << take.name;
-  EXPECT_THROW(make_search(p.graph, p.db, match_with({"phase_s=-1"})), InvalidArgument);
-  EXPECT_THROW(make_search(p.graph, p.db, match_with({"start_within_s=-0.5"})), InvalidArgument);
-}
-
-// The database carries the measured angular rate, in rad/s, synchronised like the accelerations.
-TEST(Database, GyroscopeRatesInRadiansPerSecond) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  const auto& take = p.db.takes.front();
-  const auto csv = read_accel_csv(test::data_file("utd-mhad/" + take.name + ".accel.csv")).front();
-  ASSERT_TRUE(csv.has_gyro());
-  double db_mean = 0, csv_mean = 0;
-  for (int f = take.first; f < take.first + take.frames; ++f) db_mean += p.db.gyro(f, 0).norm() / take.frames;
-  for (const auto& g : csv.gyro_dps) csv_mean += g.norm() * std::numbers::pi / 180.0 / static_cast<double>(csv.gyro_dps.size());
-  EXPECT_GT(csv_mean, 0.5);  // a moving take, rad/s
-  EXPECT_NEAR(db_mean, csv_mean, 0.1 * csv_mean);
-}
-
 // Settings reach the search: with the gyroscope term off, ours plays differently; in the
 // paper mode a setting of its own does too.
 TEST(SearchSettings, ReachTheSearch) {
@@ -675,7 +400,8 @@ TEST(Evaluation, DemoPerformerUnderTheSameProtocol) {
   for (const auto& a : demo::action_names())
     if (a != "golf_swing") e.actions.push_back(a);
   e.unknown = {"golf_swing"};
-  const Protocol p = prepare_protocol(manifest, parse_row_filter("repetition=1,2,3"), parse_row_filter("repetition=4,5"), e);
+  const Protocol p =
+      prepare_protocol(manifest, parse_row_filter("repetition=1,2,3"), parse_row_filter("repetition=4,5"), e);
   EXPECT_EQ(p.train_takes.size(), 24u);
   EXPECT_EQ(p.test_takes.size(), 18u);
   ASSERT_EQ(p.db.sensor_count(), 2);
@@ -689,7 +415,8 @@ TEST(Evaluation, DemoPerformerUnderTheSameProtocol) {
   EXPECT_GT(ours.accuracy, paper.accuracy);
   EXPECT_GT(ours.lag_median_s, 0);
   // The same protocol on the project made from the manifest (what the editor runs) gives the same.
-  const Protocol q = prepare_protocol(project_from_manifest(manifest), parse_row_filter("repetition=1,2,3"), parse_row_filter("repetition=4,5"), e);
+  const Protocol q = prepare_protocol(project_from_manifest(manifest), parse_row_filter("repetition=1,2,3"),
+                                      parse_row_filter("repetition=4,5"), e);
   EXPECT_EQ(q.train_takes, p.train_takes);
   EXPECT_EQ(q.db.frames, p.db.frames);
   const EvalResult again = run_evaluation(q.graph, q.db, q.stream, SearchSettings{}, e.actions, 1.0);

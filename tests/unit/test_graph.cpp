@@ -58,7 +58,8 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
     if (a % 50 == 0)  // thinned: no other candidate inside the spacing in both frames
       for (const auto& c : candidates)
         if (&c != &candidates[a]) {
-          EXPECT_FALSE(std::abs(c.i - candidates[a].i) < params.window && std::abs(c.j - candidates[a].j) < params.window);
+          EXPECT_FALSE(std::abs(c.i - candidates[a].i) < params.window &&
+                       std::abs(c.j - candidates[a].j) < params.window);
         }
   }
   const MotionGraph g = make_graph(db, candidates, params, threshold);
@@ -120,8 +121,7 @@ TEST(Graph, PruningLeavesOneStronglyConnectedGraphWithoutDeadEnds) {
     for (auto& n : g.nodes)
       if (n.ring >= 0) n.removed = Removal::user;
     for (auto& e : g.edges)
-      if (e.ring || (e.alive() && (g.node(e.from).ring >= 0 || g.node(e.to).ring >= 0)))
-        e.removed = Removal::user;
+      if (e.ring || (e.alive() && (g.node(e.from).ring >= 0 || g.node(e.to).ring >= 0))) e.removed = Removal::user;
     int start = -1;
     for (std::size_t v = 0; v < g.nodes.size() && start < 0; ++v)
       if (g.nodes[v].alive()) start = static_cast<int>(v);
@@ -208,8 +208,7 @@ TEST(Graph, MergingKeepsEveryTransitionChoice) {
   };
   std::vector<Choice> before;
   for (const auto& e : g.edges)
-    if (e.alive() && e.kind == EdgeKind::transition)
-      before.push_back({e.from, e.to, g.node(e.to).take, e.target});
+    if (e.alive() && e.kind == EdgeKind::transition) before.push_back({e.from, e.to, g.node(e.to).take, e.target});
   const MergeReport m = merge_similar_nodes(g, engine, params.window / 2, threshold / 2);
   EXPECT_GT(m.merged_nodes, 0);
   EXPECT_EQ(m.nodes_after, m.nodes_before - m.merged_nodes);
@@ -238,8 +237,8 @@ TEST(Graph, MergingKeepsEveryTransitionChoice) {
         // A gap is only allowed where pruning removed the clip in between.
         bool pruned = false;
         for (const auto& e : g.edges)
-          pruned |= e.kind == EdgeKind::clip && !e.alive() && e.removed != Removal::merged && e.first >= list[i - 1].second &&
-                    e.last <= list[i].first;
+          pruned |= e.kind == EdgeKind::clip && !e.alive() && e.removed != Removal::merged &&
+                    e.first >= list[i - 1].second && e.last <= list[i].first;
         EXPECT_TRUE(pruned) << "take " << take << " gap " << list[i - 1].second << "-" << list[i].first;
       }
   }
@@ -273,7 +272,8 @@ void check_ring(const MotionGraph& g, const DefaultRing& ring, double tolerance)
   }
   for (int r : ring.nodes) {
     int exits = 0;
-    for (const auto& e : g.edges) exits += e.alive() && e.kind == EdgeKind::transition && e.from == r && !members.count(e.to);
+    for (const auto& e : g.edges)
+      exits += e.alive() && e.kind == EdgeKind::transition && e.from == r && !members.count(e.to);
     EXPECT_GT(exits, 0) << "ring node " << r << " cannot leave";
   }
   EXPECT_LE(ring.worst_distance, tolerance);
@@ -293,7 +293,8 @@ TEST(Graph, DefaultRingIsACycleWithOneGatewayAndEveryNodeCanLeave) {
   const PoseDistance pose(db);
   ASSERT_EQ(r.graph.params.default_poses.size(), 3u);
   for (const auto& name : demo::default_pose_names()) {
-    const auto t = std::find_if(db.takes.begin(), db.takes.end(), [&](const DatabaseTake& d) { return d.name == "demo_" + name; });
+    const auto t =
+        std::find_if(db.takes.begin(), db.takes.end(), [&](const DatabaseTake& d) { return d.name == "demo_" + name; });
     ASSERT_NE(t, db.takes.end());
     int close = 0;
     for (int p : r.graph.params.default_poses) close += pose(p, t->first + t->frames / 2) <= tol;
@@ -347,13 +348,17 @@ TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
   EXPECT_NE(error_of(wrong_node).find("edge 0: node id out of range"), std::string::npos) << error_of(wrong_node);
   EXPECT_NE(error_of("{\"format\": \"something else\"}").find("not a Motion Graph Studio graph"), std::string::npos);
   // Numbers that are not integers in range (found by fuzz_graph: converting them was undefined).
-  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 44444444444444444441}").find("format_version must be an integer"),
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 44444444444444444441}")
+                .find("format_version must be an integer"),
             std::string::npos);  // beyond 64 bits JSON holds it as a float
-  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 4444444444}").find("format_version is out of range"),
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 4444444444}")
+                .find("format_version is out of range"),
             std::string::npos);
-  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 1.5}").find("format_version must be an integer"),
+  EXPECT_NE(error_of("{\"format\": \"motion-graph-studio.graph\", \"format_version\": 1.5}")
+                .find("format_version must be an integer"),
             std::string::npos);
-  EXPECT_NE(test::parse_error_of([&] { load_graph(dir / "missing.mggraph"); }).find("missing.mggraph"), std::string::npos);
+  EXPECT_NE(test::parse_error_of([&] { load_graph(dir / "missing.mggraph"); }).find("missing.mggraph"),
+            std::string::npos);
   // A failed load leaves an existing file alone, and a save replaces it whole.
   save_graph(r.graph, dir / "kept.mggraph");
   EXPECT_EQ(read_file(dir / "kept.mggraph"), good);
@@ -372,7 +377,8 @@ TEST(GraphFile, TheFuzzSeedIsAValidGraph) {
 
 TEST(GraphBuild, CancelThrowsAndStatsAddUp) {
   const Database& db = demo_database();
-  EXPECT_THROW(build_motion_graph(db, GraphParams{}, [](std::string_view stage, double) { return stage != "merge"; }), Cancelled);
+  EXPECT_THROW(build_motion_graph(db, GraphParams{}, [](std::string_view stage, double) { return stage != "merge"; }),
+               Cancelled);
   const BuildResult& r = demo_build();
   const auto& s = r.stats;
   EXPECT_EQ(s.nodes, r.graph.alive_nodes());

@@ -19,8 +19,8 @@ namespace mg {
 namespace {
 
 struct Agreement {
-  double median = 0, max = 0;   ///< marker midpoint to joint, metres
-  double local_sd = 0;          ///< spread of the marker midpoint in the forearm's frame
+  double median = 0, max = 0;  ///< marker midpoint to joint, metres
+  double local_sd = 0;         ///< spread of the marker midpoint in the forearm's frame
   int frames = 0;
 };
 
@@ -83,8 +83,10 @@ TEST_F(Hdm05, WristMarkersRideOnTheWristOnceTheWorldsAreTurned) {
                                                    std::tuple{"RWRA", "RWRB", "rwrist", "rhand", "rradius"}}) {
     const Agreement r = wrist_agreement(c3d.markers, amc.asf.skeleton, amc.motion, a, b, joint, hand, forearm, true);
     EXPECT_EQ(r.frames, 202);
-    std::printf("HDM05 %s: marker midpoint to the wrist bone median %.1f mm, max %.1f mm; spread in the forearm frame %.1f mm\n",
-                joint, r.median * 1000, r.max * 1000, r.local_sd * 1000);
+    std::printf(
+        "HDM05 %s: marker midpoint to the wrist bone median %.1f mm, max %.1f mm; spread in the forearm frame %.1f "
+        "mm\n",
+        joint, r.median * 1000, r.max * 1000, r.local_sd * 1000);
     // Skin markers sit a few centimetres from the solved joint centre, always at the same place.
     EXPECT_LT(r.median, 0.07) << joint;  // measured: 56 and 58 mm
     EXPECT_LT(r.max, 0.09) << joint;     // measured: 63 and 81 mm
@@ -93,7 +95,8 @@ TEST_F(Hdm05, WristMarkersRideOnTheWristOnceTheWorldsAreTurned) {
 }
 
 TEST_F(Hdm05, WithoutTheTurnTheyDisagreeByMetres) {
-  const Agreement r = wrist_agreement(c3d.markers, amc.asf.skeleton, amc.motion, "LWRA", "LWRB", "lwrist", "lhand", "lradius", false);
+  const Agreement r =
+      wrist_agreement(c3d.markers, amc.asf.skeleton, amc.motion, "LWRA", "LWRB", "lwrist", "lhand", "lradius", false);
   EXPECT_GT(r.median, 0.5);
 }
 

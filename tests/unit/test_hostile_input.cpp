@@ -60,9 +60,11 @@ std::string shared_or(const char* rel, const std::string& fallback) {
 TEST(HostileInput, Bvh) {
   const std::string fallback =
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-      " JOINT b\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\n"
+      " JOINT b\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 5 0\n  "
+      "}\n }\n}\n"
       "MOTION\nFrames: 2\nFrame Time: 0.01\n0 0 0 0 0 0 1 2 3\n1 1 1 1 1 1 1 1 1\n";
-  const Outcome o = damage(shared_or("cmu-bvh/131_01.bvh", fallback), [](const std::string& b) { parse_bvh(b, "x.bvh"); });
+  const Outcome o =
+      damage(shared_or("cmu-bvh/131_01.bvh", fallback), [](const std::string& b) { parse_bvh(b, "x.bvh"); });
   EXPECT_GT(o.errors, 30);
 }
 
@@ -115,7 +117,8 @@ TEST(HostileInput, HugeFrameClaimsFailFastWithoutAllocating) {
     test::AllocationProbe probe;
     EXPECT_THROW(parse_bvh(bvh, "x.bvh"), ParseError);
     EXPECT_THROW(parse_bvh(bvh2, "x.bvh"), ParseError);
-    EXPECT_LT(probe.largest(), std::size_t{1} << 16) << "a 100-byte file made the reader ask for " << probe.largest() << " bytes";
+    EXPECT_LT(probe.largest(), std::size_t{1} << 16)
+        << "a 100-byte file made the reader ask for " << probe.largest() << " bytes";
   }
   const std::string neg = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS -3 Xrotation\n}\n";
   EXPECT_THROW(parse_bvh(neg, "x.bvh"), ParseError);

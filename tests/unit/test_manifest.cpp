@@ -87,8 +87,9 @@ TEST(Manifest, LabelsColumnGivesFrameRanges) {
   EXPECT_EQ(takes[0].labels[0].end, 2);
   EXPECT_EQ(takes[0].labels[1].begin, 2);
   write_file_atomic(dir / "bad.csv", "take,motion,labels\nt," + bvh + ",raise:5-2\n");
-  EXPECT_EQ(test::parse_error_of([&] { read_manifest(dir / "bad.csv"); }),
-            (dir / "bad.csv").string() + ":line 2: label 'raise:5-2': expected name:begin-end with frames begin <= end");
+  EXPECT_EQ(
+      test::parse_error_of([&] { read_manifest(dir / "bad.csv"); }),
+      (dir / "bad.csv").string() + ":line 2: label 'raise:5-2': expected name:begin-end with frames begin <= end");
   write_file_atomic(dir / "long.csv", "take,motion,labels\nt," + bvh + ",raise:0-9\n");
   const std::string msg = test::parse_error_of([&] { import_manifest(dir / "long.csv"); });
   EXPECT_NE(msg.find("label 'raise' ends at frame 9, the take has 3"), std::string::npos) << msg;
@@ -97,11 +98,12 @@ TEST(Manifest, LabelsColumnGivesFrameRanges) {
 TEST(Manifest, ProgressCanCancel) {
   MG_REQUIRE_SHARED_DATA();
   std::size_t calls = 0;
-  const auto takes = import_manifest(test::data_file("utd-mhad/manifest.csv"), {}, [&](std::size_t done, std::size_t total) {
-    ++calls;
-    EXPECT_EQ(total, 646u);
-    return done < 5;
-  });
+  const auto takes =
+      import_manifest(test::data_file("utd-mhad/manifest.csv"), {}, [&](std::size_t done, std::size_t total) {
+        ++calls;
+        EXPECT_EQ(total, 646u);
+        return done < 5;
+      });
   EXPECT_EQ(takes.size(), 5u);
   EXPECT_EQ(calls, 5u);
 }

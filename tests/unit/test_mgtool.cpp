@@ -3,16 +3,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <cstdio>
-#include <nlohmann/json.hpp>
 
-#include <csignal>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <csignal>
 #include <thread>
 
 #include "tests/unit/support.h"
@@ -59,7 +59,8 @@ TEST(Mgtool, InfoOnEveryStudioFormat) {
   EXPECT_EQ(j["frames"], 3261);
   EXPECT_EQ(j["joints"], 31);
 
-  j = info("hdm05/HDM_dg_06-03_03_120.amc", " --rate 60 --skeleton " + mg::test::data_file("hdm05/HDM_dg.asf").string());
+  j = info("hdm05/HDM_dg_06-03_03_120.amc",
+           " --rate 60 --skeleton " + mg::test::data_file("hdm05/HDM_dg.asf").string());
   EXPECT_EQ(j["frames"], 202);
   EXPECT_DOUBLE_EQ(j["rate_hz"].get<double>(), 60.0);
 
@@ -97,13 +98,16 @@ TEST(Mgtool, BadInputIsOneLineAndExitStatusOne) {
   const auto dir = mg::test::scratch_dir("mgtool_bad");
   {
     FILE* f = std::fopen((dir / "cut.bvh").c_str(), "w");
-    std::fputs("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 3\n"
-               "Frame Time: 0.01\n1 2 3\n4 5 6\n7 8\n", f);
+    std::fputs(
+        "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 3\n"
+        "Frame Time: 0.01\n1 2 3\n4 5 6\n7 8\n",
+        f);
     std::fclose(f);
   }
   ToolRun r = run("info " + (dir / "cut.bvh").string());
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.out, (dir / "cut.bvh").string() + ":line 12: the file ends in frame 3 of 3 (expected 3 values per frame)\n");
+  EXPECT_EQ(r.out,
+            (dir / "cut.bvh").string() + ":line 12: the file ends in frame 3 of 3 (expected 3 values per frame)\n");
   r = run("info " + (dir / "nothing.c3d").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.out, (dir / "nothing.c3d").string() + ": file not found or not a regular file\n");
@@ -135,7 +139,8 @@ TEST(Mgtool, ProjectCreateInfoAndSync) {
     std::ifstream in(manifest);
     std::string line;
     std::getline(in, line);
-    while (std::getline(in, line)) actions.insert(line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1));
+    while (std::getline(in, line))
+      actions.insert(line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1));
   }
   EXPECT_EQ(j["labels"], actions.size());
   EXPECT_GT(j["frames"].get<int>(), 12 * 60);  // about 3 s per trial at 30 Hz
@@ -222,15 +227,17 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   ToolRun r = run("build " + proj + " -o " + graph.string() + " --json --threshold 4%");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"frames", "joints", "window", "pairs", "candidates", "transitions", "nodes", "edges", "dead_ends_removed",
-                          "scc_nodes", "merged_nodes", "default_nodes", "seconds", "peak_rss_mb"})
+  for (const char* key : {"frames", "joints", "window", "pairs", "candidates", "transitions", "nodes", "edges",
+                          "dead_ends_removed", "scc_nodes", "merged_nodes", "default_nodes", "seconds", "peak_rss_mb"})
     EXPECT_TRUE(j.contains(key)) << key;
-  for (const char* key : {"distance", "candidates", "graph", "prune", "merge", "default", "total"}) EXPECT_TRUE(j["seconds"].contains(key)) << key;
+  for (const char* key : {"distance", "candidates", "graph", "prune", "merge", "default", "total"})
+    EXPECT_TRUE(j["seconds"].contains(key)) << key;
   EXPECT_EQ(j["joints"], 21);
   EXPECT_EQ(j["window"], 10);
   EXPECT_EQ(j["default_nodes"], 90);  // three held poses, 30-frame rings
   EXPECT_GT(j["candidates"].get<int>(), 100);
-  EXPECT_EQ(j["nodes"].get<int>(), j["scc_nodes"].get<int>() - j["merged_nodes"].get<int>() + j["default_nodes"].get<int>());
+  EXPECT_EQ(j["nodes"].get<int>(),
+            j["scc_nodes"].get<int>() - j["merged_nodes"].get<int>() + j["default_nodes"].get<int>());
   const auto file = nlohmann::json::parse(slurp(graph));
   EXPECT_EQ(file["format_version"], 1);
   int alive = 0;
@@ -244,7 +251,8 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(slurp(graph), first);
   // A default pose by name and time; a bad one is a one-line error.
-  r = run("build " + proj + " -o " + (dir / "b.mggraph").string() + " --json --default-pose demo_default_arms_forward:2.5s");
+  r = run("build " + proj + " -o " + (dir / "b.mggraph").string() +
+          " --json --default-pose demo_default_arms_forward:2.5s");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(nlohmann::json::parse(r.out)["default_nodes"], 30);
   r = run("build " + proj + " -o " + (dir / "c.mggraph").string() + " --default-pose nosuchtake:3");
@@ -271,7 +279,8 @@ TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
   for (std::size_t p = 0; p < a.size(); ++p) {
     const double x = c * b[p][0].get<double>() + s * b[p][2].get<double>() + dx;
     const double z = -s * b[p][0].get<double>() + c * b[p][2].get<double>() + dz;
-    const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(), ez = a[p][2].get<double>() - z;
+    const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(),
+                 ez = a[p][2].get<double>() - z;
     d += w[p].get<double>() * (ex * ex + ey * ey + ez * ez);
   }
   EXPECT_NEAR(d, j["distance"].get<double>(), 1e-6 * d);
@@ -280,7 +289,8 @@ TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
     const double c2 = std::cos(th + dt), s2 = std::sin(th + dt);
     double mx = 0, mz = 0, bx = 0, bz = 0, ws = 0;
     for (std::size_t p = 0; p < a.size(); ++p) {
-      const double x = c2 * b[p][0].get<double>() + s2 * b[p][2].get<double>(), z = -s2 * b[p][0].get<double>() + c2 * b[p][2].get<double>();
+      const double x = c2 * b[p][0].get<double>() + s2 * b[p][2].get<double>(),
+                   z = -s2 * b[p][0].get<double>() + c2 * b[p][2].get<double>();
       mx += w[p].get<double>() * a[p][0].get<double>(), mz += w[p].get<double>() * a[p][2].get<double>();
       bx += w[p].get<double>() * x, bz += w[p].get<double>() * z, ws += w[p].get<double>();
     }
@@ -288,7 +298,8 @@ TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
     for (std::size_t p = 0; p < a.size(); ++p) {
       const double x = c2 * b[p][0].get<double>() + s2 * b[p][2].get<double>() + (mx - bx) / ws;
       const double z = -s2 * b[p][0].get<double>() + c2 * b[p][2].get<double>() + (mz - bz) / ws;
-      const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(), ez = a[p][2].get<double>() - z;
+      const double ex = a[p][0].get<double>() - x, ey = a[p][1].get<double>() - b[p][1].get<double>(),
+                   ez = a[p][2].get<double>() - z;
       d2 += w[p].get<double>() * (ex * ex + ey * ey + ez * ez);
     }
     EXPECT_GT(d2, d);
@@ -303,7 +314,8 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
   const auto dir = mg::test::scratch_dir("mgtool_sigint");
   // Every UTD-MHAD trial: long enough a build to interrupt.
   const std::string proj = (dir / "utd.mgproj").string();
-  ASSERT_EQ(run("project create " + proj + " --manifest " + mg::test::data_file("utd-mhad/manifest.csv").string()).status, 0);
+  ASSERT_EQ(
+      run("project create " + proj + " --manifest " + mg::test::data_file("utd-mhad/manifest.csv").string()).status, 0);
   const auto graph = dir / "utd.mggraph";
   { std::ofstream(graph) << "the previous graph"; }
   const std::string tool = MGTOOL_PATH, out = graph.string();
@@ -353,7 +365,8 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   ToolRun r = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"actions", "accuracy", "type1_error", "type2_error", "lag_s", "search_us_per_frame", "frames", "mode"})
+  for (const char* k :
+       {"actions", "accuracy", "type1_error", "type2_error", "lag_s", "search_us_per_frame", "frames", "mode"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["mode"], "match");
   EXPECT_EQ(j["actions"].size(), 3u);
@@ -366,7 +379,8 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   EXPECT_EQ(j["takes"].size(), 8u);
   EXPECT_GT(j["frames"].get<int>(), 8 * 180);
   // The same seed gives the same stream and result.
-  const ToolRun again = run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --json");
+  const ToolRun again =
+      run(base + " --train 'subject=2;trial=1,2' --test 'subject=2;trial=3,4' --mode match --seed 3 --json");
   auto a = nlohmann::json::parse(again.out), b = j;
   a.erase("search_us_per_frame"), b.erase("search_us_per_frame");
   EXPECT_EQ(a, b);
@@ -410,7 +424,8 @@ TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
   ASSERT_EQ(run("build " + proj + " -o " + graph.string()).status, 0);
   const auto sensor = dir / "demo" / "demo_curl_right.accel.csv";
   const auto bvh = dir / "out.bvh", walk = dir / "walk.json";
-  ToolRun r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + bvh.string() + " --walk " + walk.string() + " --json");
+  ToolRun r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + bvh.string() + " --walk " +
+                  walk.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto summary = nlohmann::json::parse(r.out);
   // One output frame per input frame at the database rate.
@@ -424,7 +439,8 @@ TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
   double last = -1;
   bool curl = false;
   for (const auto& step : w["walk"]) {
-    for (const char* k : {"time_s", "clip", "from_node", "to_node", "frame", "take", "d_min", "threshold", "labels"}) EXPECT_TRUE(step.contains(k)) << k;
+    for (const char* k : {"time_s", "clip", "from_node", "to_node", "frame", "take", "d_min", "threshold", "labels"})
+      EXPECT_TRUE(step.contains(k)) << k;
     EXPECT_GT(step["time_s"].get<double>(), last);
     last = step["time_s"].get<double>();
     for (const auto& l : step["labels"]) curl = curl || l.get<std::string>().find("curl_right") != std::string::npos;
@@ -432,17 +448,20 @@ TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
   EXPECT_TRUE(curl) << "the performer's own right curls never played";
   EXPECT_EQ(w["walk"].size(), summary["clips_entered"]);
   // Found without --project (the project beside the graph records it); the paper mode too.
-  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "p.bvh").string() + " --mode paper");
+  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "p.bvh").string() +
+          " --mode paper");
   EXPECT_EQ(r.status, 0) << r.out;
   // Errors are one line and write nothing.
-  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "x.bvh").string() + " --set hold=x");
+  r = run("play " + graph.string() + " --sensor " + sensor.string() + " -o " + (dir / "x.bvh").string() +
+          " --set hold=x");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("hold"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.bvh"));
   std::filesystem::copy_file(graph, dir / "alone.mggraph");
   std::filesystem::create_directories(dir / "elsewhere");
   std::filesystem::rename(dir / "alone.mggraph", dir / "elsewhere" / "alone.mggraph");
-  r = run("play " + (dir / "elsewhere" / "alone.mggraph").string() + " --sensor " + sensor.string() + " -o " + (dir / "y.bvh").string());
+  r = run("play " + (dir / "elsewhere" / "alone.mggraph").string() + " --sensor " + sensor.string() + " -o " +
+          (dir / "y.bvh").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("--project"), std::string::npos) << r.out;
 }

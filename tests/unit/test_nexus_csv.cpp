@@ -49,7 +49,8 @@ TEST(NexusCsv, DevicesAndTrajectoriesWithGaps) {
   const NexusData d = parse_nexus_csv(kTwoSections, "t.csv");
   ASSERT_EQ(d.devices.size(), 1u);
   EXPECT_DOUBLE_EQ(d.devices[0].rate_hz, 1000.0);
-  EXPECT_EQ(d.devices[0].channels, (std::vector<std::string>{"Force Plate 1 - Fx", "Force Plate 1 - Fy", "Force Plate 1 - Fz"}));
+  EXPECT_EQ(d.devices[0].channels,
+            (std::vector<std::string>{"Force Plate 1 - Fx", "Force Plate 1 - Fy", "Force Plate 1 - Fz"}));
   ASSERT_EQ(d.devices[0].samples.size(), 2u);
   EXPECT_TRUE(std::isnan(d.devices[0].samples[1][0]));
   ASSERT_TRUE(d.has_trajectories);

@@ -47,7 +47,8 @@ TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
   const auto dir = test::scratch_dir("project_settings");
   Project p;
   p.search = parse_search_settings(SearchMode::paper, {"csw=24"});
-  p.search = parse_search_settings(SearchMode::match, {"margin=0.7", "tempi=0.9,1.1", "interrupt=false", "hold=7"}, p.search);
+  p.search =
+      parse_search_settings(SearchMode::match, {"margin=0.7", "tempi=0.9,1.1", "interrupt=false", "hold=7"}, p.search);
   p.search.match.fillers = {"wave", "clap"};
   p.evaluation.train = "subject=1;trial=1,2";
   p.evaluation.test = "subject=1;trial=3,4";
@@ -74,12 +75,14 @@ TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
   EXPECT_TRUE(q.evaluation == p.evaluation);
   EXPECT_EQ(project_to_json(q, dir), project_to_json(p, dir));
   // A project without the sections (written before them) has the defaults.
-  const Project old = project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": []})", "old.mgproj", dir);
+  const Project old =
+      project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": []})", "old.mgproj", dir);
   EXPECT_TRUE(old.search == SearchSettings{});
   EXPECT_TRUE(old.evaluation == EvaluationSetup{});
   auto refusal = [&](const std::string& search) {
     try {
-      project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": [], "search": )" + search + "}", "bad.mgproj", dir);
+      project_from_json(R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": [], "search": )" + search + "}",
+                        "bad.mgproj", dir);
     } catch (const ParseError& e) {
       return std::string(e.what());
     }
@@ -88,7 +91,8 @@ TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
   EXPECT_NE(refusal(R"({"match": {"window_s": 100000}})").find("window_s must lie in (0, 5]"), std::string::npos)
       << refusal(R"({"match": {"window_s": 100000}})");
   EXPECT_NE(refusal(R"({"match": {"margni": 0.7}})").find("no setting 'margni'"), std::string::npos);
-  EXPECT_NE(refusal(R"({"match": {"margin": "wide"}})").find("search.match.margin must be a number"), std::string::npos);
+  EXPECT_NE(refusal(R"({"match": {"margin": "wide"}})").find("search.match.margin must be a number"),
+            std::string::npos);
   EXPECT_NE(refusal(R"({"mode": "fast"})").find("unknown search mode 'fast'"), std::string::npos);
   EXPECT_EQ(refusal(R"({"match": {"window_s": 100000}})").rfind("bad.mgproj", 0), 0u);
 }
@@ -128,17 +132,23 @@ TEST(Project, CorruptFilesGetAClearErrorAndAreLeftAlone) {
   // Found by fuzz_project: a number beyond every JSON number type.
   write_file_atomic(dir / "huge.mgproj", "{\"format_version\": 4440444E4444}");
   EXPECT_NE(test::parse_error_of([&] { load_project(dir / "huge.mgproj"); }).find("not valid JSON"), std::string::npos);
-  write_file_atomic(dir / "float.mgproj", "{\"format_version\": 4.4e19, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
-  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "float.mgproj"); }).find("format_version must be a small whole number"),
+  write_file_atomic(dir / "float.mgproj",
+                    "{\"format_version\": 4.4e19, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
+  EXPECT_NE(test::parse_error_of([&] {
+              load_project(dir / "float.mgproj");
+            }).find("format_version must be a small whole number"),
             std::string::npos);
   write_file_atomic(dir / "newer.mgproj", "{\"format_version\": 99, \"database\": {\"rate_hz\": 60}, \"takes\": []}");
   EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "newer.mgproj"); }),
-            (dir / "newer.mgproj").string() + ": written by a newer Motion Graph Studio (format_version 99, this one reads up to 1)");
+            (dir / "newer.mgproj").string() +
+                ": written by a newer Motion Graph Studio (format_version 99, this one reads up to 1)");
   write_file_atomic(dir / "other.mgproj", "[1, 2, 3]");
   EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "other.mgproj"); }),
             (dir / "other.mgproj").string() + ": not a Motion Graph Studio project (no format_version)");
-  write_file_atomic(dir / "types.mgproj", "{\"format_version\": 1, \"database\": {\"rate_hz\": \"fast\"}, \"takes\": []}");
-  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "types.mgproj"); }).find("project content"), std::string::npos);
+  write_file_atomic(dir / "types.mgproj",
+                    "{\"format_version\": 1, \"database\": {\"rate_hz\": \"fast\"}, \"takes\": []}");
+  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "types.mgproj"); }).find("project content"),
+            std::string::npos);
   write_file_atomic(dir / "rate.mgproj", "{\"format_version\": 1, \"database\": {\"rate_hz\": -5}, \"takes\": []}");
   EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "rate.mgproj"); }),
             (dir / "rate.mgproj").string() + ": database rate_hz must lie in (0, 1000]");

@@ -12,9 +12,15 @@ Eigen::Matrix3d elementary(Axis a, double t) {
   const double c = std::cos(t), s = std::sin(t);
   Eigen::Matrix3d m;
   switch (a) {
-    case Axis::X: m << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case Axis::Y: m << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    case Axis::Z: m << c, -s, 0, s, c, 0, 0, 0, 1; break;
+    case Axis::X:
+      m << 1, 0, 0, 0, c, -s, 0, s, c;
+      break;
+    case Axis::Y:
+      m << c, 0, s, 0, 1, 0, -s, 0, c;
+      break;
+    case Axis::Z:
+      m << c, -s, 0, s, c, 0, 0, 0, 1;
+      break;
   }
   return m;
 }

@@ -88,7 +88,8 @@ TEST_P(UtdSync, RecoversKnownShiftsOfOneTrial) {
   MG_REQUIRE_SHARED_DATA();
   const Trial tr = utd_trial(GetParam());
   const SyncResult base = estimate_sync(tr.measured, tr.reference);
-  std::printf("%s: offset %+.3f s, r %.2f, confidence %.2f\n", GetParam(), base.offset_s, base.correlation, base.confidence);
+  std::printf("%s: offset %+.3f s, r %.2f, confidence %.2f\n", GetParam(), base.offset_s, base.correlation,
+              base.confidence);
   EXPECT_FALSE(base.drift_estimated);
   EXPECT_GT(base.correlation, 0.5);
   for (double shift : {-0.8, 0.37}) {
@@ -98,7 +99,8 @@ TEST_P(UtdSync, RecoversKnownShiftsOfOneTrial) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, UtdSync,
-                         ::testing::Values("a05_s1_t1", "a13_s2_t1", "a17_s3_t2", "a14_s4_t1", "a15_s5_t3", "a07_s6_t2"));
+                         ::testing::Values("a05_s1_t1", "a13_s2_t1", "a17_s3_t2", "a14_s4_t1", "a15_s5_t3",
+                                           "a07_s6_t2"));
 
 // A studio session lasts minutes: all wrist-sensor trials of one subject played back to back
 // (each trial's skeleton spans its sensor recording, so the joined timelines match). Over ~4
@@ -119,8 +121,10 @@ TEST(UtdSessionSync, RecoversKnownShiftsAndRateErrors) {
     std::vector<double> grid;
     for (double u = 0; u < dur; u += 0.01) grid.push_back(u);
     const SensorStream vg = resample(v, grid);
-    for (std::size_t i = 0; i < grid.size(); ++i) reference.times_s.push_back(t0 + grid[i]), reference.acc_g.push_back(vg.acc_g[i]);
-    for (int i = 0; i < s.samples(); ++i) measured.times_s.push_back(t0 + i / s.rate_hz), measured.acc_g.push_back(s.acc_g[static_cast<std::size_t>(i)]);
+    for (std::size_t i = 0; i < grid.size(); ++i)
+      reference.times_s.push_back(t0 + grid[i]), reference.acc_g.push_back(vg.acc_g[i]);
+    for (int i = 0; i < s.samples(); ++i)
+      measured.times_s.push_back(t0 + i / s.rate_hz), measured.acc_g.push_back(s.acc_g[static_cast<std::size_t>(i)]);
     t0 += dur;
     frame_s = std::max(frame_s, 1.0 / t.markers->rate_hz);
     ++trials;
@@ -140,7 +144,8 @@ TEST(UtdSessionSync, RecoversKnownShiftsAndRateErrors) {
   }
   for (double e : {-0.01, 0.01}) {
     const SyncResult s = estimate_sync(retimed(measured, 0.0, 1.0 + e), reference);
-    std::printf("  rate error %+.2f: ratio %.5f (expected %.5f), offset %+.3f\n", e, s.rate_ratio, base.rate_ratio / (1 + e), s.offset_s);
+    std::printf("  rate error %+.2f: ratio %.5f (expected %.5f), offset %+.3f\n", e, s.rate_ratio,
+                base.rate_ratio / (1 + e), s.offset_s);
     EXPECT_NEAR(s.rate_ratio, base.rate_ratio / (1.0 + e), 0.002) << "rate error " << e;
     EXPECT_NEAR(s.offset_s, base.offset_s, frame_s) << "rate error " << e;
   }

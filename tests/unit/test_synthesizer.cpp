@@ -94,10 +94,12 @@ TEST(Synthesizer, NoJointTurnsFasterAtATransitionThanInItsTakes) {
         double limit = SynthParams{}.still_speed / db.rate_hz;
         for (int t : takes) limit = std::max(limit, fastest[static_cast<std::size_t>(t)][static_cast<std::size_t>(j)]);
         EXPECT_LE(m.rotation(i - 1, j).angularDistance(m.rotation(i, j)), limit + 1e-9)
-            << search_mode_name(mode) << " frame " << i << " joint " << synth.skeleton().joints[static_cast<std::size_t>(j)].name;
+            << search_mode_name(mode) << " frame " << i << " joint "
+            << synth.skeleton().joints[static_cast<std::size_t>(j)].name;
       }
       const Eigen::Vector3d p = m.translation(i - 1, 0), q = m.translation(i, 0);
-      EXPECT_LE(Eigen::Vector2d(q.x() - p.x(), q.z() - p.z()).norm(), fastest_step + 1e-9) << search_mode_name(mode) << " frame " << i;
+      EXPECT_LE(Eigen::Vector2d(q.x() - p.x(), q.z() - p.z()).norm(), fastest_step + 1e-9)
+          << search_mode_name(mode) << " frame " << i;
     }
   }
   EXPECT_GT(discontinuities, 40);
@@ -122,14 +124,18 @@ TEST(Synthesizer, TheNewClipStartsWhereAndFacingHowTheAvatarWas) {
   // The first new frame is blended from the old continuation: within the larger of the two steps.
   const Eigen::Vector3d after = m.translation(60, 0);
   const double old_step = (a.motion->translation(60, 0) - a.motion->translation(59, 0)).norm();
-  EXPECT_LE(Eigen::Vector2d(after.x() - before.x(), after.z() - before.z()).norm(), std::max(own_step.norm(), old_step) + 1e-9);
+  EXPECT_LE(Eigen::Vector2d(after.x() - before.x(), after.z() - before.z()).norm(),
+            std::max(own_step.norm(), old_step) + 1e-9);
   EXPECT_LT(std::abs(std::remainder(yaw(m.rotation(60, 0)) - yaw_before, 2 * M_PI)), 0.1);
   // Once the blend is over, the motion is the new clip's, turned and moved rigidly on the floor.
   const int k = 180;
-  const double turn = std::remainder(yaw(m.rotation(k, 0)) - yaw(b.motion->rotation(g - b.first + k - 60, 0)), 2 * M_PI);
-  const double turn2 = std::remainder(yaw(m.rotation(k - 10, 0)) - yaw(b.motion->rotation(g - b.first + k - 70, 0)), 2 * M_PI);
+  const double turn =
+      std::remainder(yaw(m.rotation(k, 0)) - yaw(b.motion->rotation(g - b.first + k - 60, 0)), 2 * M_PI);
+  const double turn2 =
+      std::remainder(yaw(m.rotation(k - 10, 0)) - yaw(b.motion->rotation(g - b.first + k - 70, 0)), 2 * M_PI);
   EXPECT_NEAR(turn, turn2, 1e-9);
-  for (int j = 1; j < m.joints; ++j) EXPECT_LT(m.rotation(k, j).angularDistance(b.motion->rotation(g - b.first + k - 60, j)), 1e-9);
+  for (int j = 1; j < m.joints; ++j)
+    EXPECT_LT(m.rotation(k, j).angularDistance(b.motion->rotation(g - b.first + k - 60, j)), 1e-9);
 }
 
 TEST(Synthesizer, RefusesDatabasesWithoutSkeletons) {

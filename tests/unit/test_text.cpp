@@ -58,7 +58,8 @@ TEST(Text, SanitizeReplacesInvalidUtf8) {
 }
 
 TEST(Errors, ParseErrorNamesFileAndPlace) {
-  EXPECT_STREQ(ParseError("x.bvh", FileLocation::at_line(12), "expected OFFSET").what(), "x.bvh:line 12: expected OFFSET");
+  EXPECT_STREQ(ParseError("x.bvh", FileLocation::at_line(12), "expected OFFSET").what(),
+               "x.bvh:line 12: expected OFFSET");
   EXPECT_STREQ(ParseError("y.c3d", FileLocation::at_byte(512), "bad").what(), "y.c3d:byte 512: bad");
   EXPECT_STREQ(ParseError("z", {}, "file not found").what(), "z: file not found");
 }

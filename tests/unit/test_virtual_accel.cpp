@@ -56,7 +56,8 @@ TEST(VirtualAccelerometer, CircularMotionMatchesTheAnalyticSpecificForce) {
   ASSERT_EQ(s.samples(), 600);
   for (int f = 60; f < 540; f += 7) {
     const double t = f / ms.rate_hz;
-    const Eigen::Vector3d expect = Eigen::Vector3d(-w * w * r * std::cos(w * t), 9.80665, -w * w * r * std::sin(w * t)) / 9.80665;
+    const Eigen::Vector3d expect =
+        Eigen::Vector3d(-w * w * r * std::cos(w * t), 9.80665, -w * w * r * std::sin(w * t)) / 9.80665;
     const double tol = std::abs(f - 300) < 4 ? 0.05 : 0.01;
     EXPECT_LT((s.acc_g[static_cast<std::size_t>(f)] - expect).norm(), tol) << "frame " << f;
   }
@@ -77,7 +78,8 @@ TEST(VirtualAccelerometer, RealTakeStaysPhysical) {
   // gravity's reaction, 1 g up: the mean acceleration is the change of velocity over the take.
   const int j = d.skeleton.find("RightWrist");
   std::vector<Eigen::Vector3d> pos;
-  for (int f = 0; f < d.motion.frames; ++f) pos.push_back(forward_kinematics(d.skeleton, d.motion, f).positions[static_cast<std::size_t>(j)]);
+  for (int f = 0; f < d.motion.frames; ++f)
+    pos.push_back(forward_kinematics(d.skeleton, d.motion, f).positions[static_cast<std::size_t>(j)]);
   const auto world = specific_force_g(pos, d.motion.rate_hz, 0);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& a : world) mean += a;
