@@ -170,7 +170,9 @@ TEST(FrameTable, ClassesVariancesAndMotionClocksOfTheDemo) {
   for (int f = take.first + 1; f < take.first + take.frames; ++f) {
     const float a = t.since_onset[static_cast<std::size_t>(f - 1)], b = t.since_onset[static_cast<std::size_t>(f)];
     if (b == 0) ++onsets;
-    if (a >= 0 && b > 0) EXPECT_NEAR(b - a, 1 / d.db.rate_hz, 1e-5) << f;
+    if (a >= 0 && b > 0) {
+      EXPECT_NEAR(b - a, 1 / d.db.rate_hz, 1e-5) << f;
+    }
   }
   EXPECT_GE(onsets, 5);  // each of the take's five repetitions has its own
   p.fillers = {"no_such_label"};
