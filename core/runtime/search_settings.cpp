@@ -285,17 +285,11 @@ SearchSettings parse_search_settings(SearchMode mode, const std::vector<std::str
 }
 
 SearchSettings parse_search_settings_line(SearchMode mode, std::string_view line, const SearchSettings& base) {
+  std::string text(line);
+  std::replace(text.begin(), text.end(), ';', ' ');
+  std::replace(text.begin(), text.end(), '\n', ' ');
   std::vector<std::string> items;
-  std::string cur;
-  for (char c : line) {
-    if (c == ' ' || c == '\t' || c == ';' || c == '\n' || c == '\r') {
-      if (!cur.empty()) items.push_back(std::move(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) items.push_back(std::move(cur));
+  for (const auto item : text::split_ws(text)) items.emplace_back(item);
   return parse_search_settings(mode, items, base);
 }
 

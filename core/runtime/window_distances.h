@@ -33,8 +33,6 @@ class InputHistory {
   const float* row(int u) const {
     return rows_.data() + static_cast<std::size_t>(std::max(u, 0) % (W_ + 1)) * static_cast<std::size_t>(6 * S_);
   }
-  int window() const { return W_; }
-  int sites() const { return S_; }
 
  private:
   void store_row(int slot);
