@@ -12,6 +12,9 @@ add_library(mg_editor STATIC
   views/signal_plot.cpp views/signal_plot.h views/distance_view.cpp views/distance_view.h
   views/graph_view.cpp views/graph_view.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h views/evaluation_view.cpp views/evaluation_view.h views/search_settings_edit.cpp views/search_settings_edit.h
   controllers/evaluation_controller.cpp controllers/evaluation_controller.h
+  controllers/graph_controller.cpp controllers/graph_controller.h
+  controllers/playback_controller.cpp controllers/playback_controller.h
+  controllers/takes_controller.cpp controllers/takes_controller.h
   main_window.cpp main_window.h)
 target_include_directories(mg_editor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mg_editor

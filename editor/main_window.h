@@ -22,19 +22,23 @@ class QTreeWidgetItem;
 namespace mg::editor {
 
 class BuildDialog;
-class EvaluationController;
 class DistanceView;
-class Document;
-class GraphView;
-class LoadTakeJob;
-class PlaybackJob;
-class PlaybackPanel;
+class EvaluationController;
 class EvaluationJob;
 class EvaluationView;
+class GraphController;
+class GraphView;
+class LoadTakeJob;
+class PlaybackController;
+class PlaybackPanel;
 class SignalPlot;
 class TakeScene;
+class TakesController;
 class VtkViewport;
 
+/// The window: the 3-D viewport with its timeline in the middle, the docks around it. Each dock
+/// has its controller (takes and signal, graph and distances, playback, evaluation) that talks
+/// to the document; the window ties what they select to what the viewport shows.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -44,8 +48,12 @@ class MainWindow : public QMainWindow {
   /// Loads a take in the background (emits take_loaded or load_failed), or opens a project
   /// (.mgproj: emits project_opened or load_failed).
   void open_file(const QString& path);
-  /// Shows take `take` of the open project, and its sensor `sensor` in the signal plot.
+  /// Shows take `take` of the open project, and its sensor `sensor` in the signal plot. A take
+  /// not yet imported is imported on a worker first (loading() meanwhile; take_loaded or
+  /// load_failed follows).
   void select(int take, int sensor = 0);
+  /// A project take is being imported to be shown.
+  bool loading() const { return pending_.take >= 0; }
   void set_frame(int frame);
   void set_playing(bool playing);
   bool playing() const { return timer_.isActive(); }
@@ -61,58 +69,68 @@ class MainWindow : public QMainWindow {
 
   VtkViewport* viewport() const { return viewport_; }
   TakeScene* scene() const { return scene_.get(); }
+  /// The take shown, or null (none yet, or the playback's motion is shown).
   const Take* take() const { return take_.get(); }
+  /// The motion synthesized by the last playback is what the viewport shows.
+  bool showing_playback() const { return showing_playback_; }
   QSlider* frame_slider() const { return slider_; }
   Document* document() const { return doc_; }
-  QTreeWidget* take_browser() const { return browser_; }
-  SignalPlot* signal_plot() const { return plot_; }
-  GraphView* graph_view() const { return graph_view_; }
-  DistanceView* distance_view() const { return distance_view_; }
-  PlaybackPanel* playback_panel() const { return playback_panel_; }
+  QTreeWidget* take_browser() const;
+  SignalPlot* signal_plot() const;
+  GraphView* graph_view() const;
+  DistanceView* distance_view() const;
+  PlaybackPanel* playback_panel() const;
   EvaluationView* evaluation_view() const;
   EvaluationJob* evaluation_job() const;
   /// Plays project take `take`'s sensors through the graph with the search the settings name (in
-  /// the background; the synthesized motion then plays in the viewport). False with a status message when there is
-  /// no graph with its database yet or a playback is running.
+  /// the background; the synthesized motion then plays in the viewport). False with a status
+  /// message when there is no graph with its database yet or a playback is running.
   bool start_playback(int take, const SearchSettings& settings = {});
   /// The playback shown, or null.
-  const Playback* playback() const { return playback_.get(); }
+  const Playback* playback() const;
   /// Opens the build dialog (not modal); returns it.
   BuildDialog* open_build_dialog();
   /// Shows the pair of windows starting at global frames i and j: the take of i at i, and both
-  /// first poses overlaid with j aligned onto i. False (with a status message) before the
-  /// database of the graph is loaded.
+  /// first poses overlaid with j aligned onto i (once that take is loaded). False (with a
+  /// status message) before the database of the graph is loaded.
   bool show_pair(int i, int j);
   /// The global database frame shown in the viewport, or -1.
   int global_frame() const;
 
  signals:
+  /// Another take is on screen (a file opened, or a project take shown once imported).
   void take_loaded();
   void project_opened();
   void load_failed(const QString& message);
 
  private:
+  /// What is to be shown once a project take is imported: the take, its sensor, and a global
+  /// frame and candidate pair of the graph (-1: none).
+  struct Pending {
+    int take = -1, sensor = 0, frame = -1, pair_i = -1, pair_j = -1;
+  };
+  void show_pending(Pending what);  // by value: it may be pending_ itself, reset on the way
+  void on_take_ready(int take);
   void on_loaded(std::shared_ptr<const Take> take, const QString& path);
   void show_take(std::shared_ptr<const Take> take, const QString& title);
+  void show_playback(std::shared_ptr<const Playback> playback);
+  void after_scene_changed(const QString& title, const QString& what);
   void open_project(const QString& path);
   void closeEvent(QCloseEvent* event) override;
   void show_sensors(const Take& take, const TakeEntry* entry);
   void report_load_error(const QString& title, const QString& message);
-  void fill_browser();
-  void update_sensor_item(int take, int sensor);
-  void on_browser_selection();
   void on_tick();
   void update_frame_label();
   void choose_file();
-  void on_graph_changed(GraphChange what);
-  void select_global_frame(int frame);
-  void graph_edit_failed(const QString& message);
-  void fill_playback_takes();
-  void update_playback_step();
+  void select_global_frame(int frame, int pair_j = -1);
+  void draw_pair(int i, int j);
+  void status(const QString& message);
+  void build_menus();
 
   VtkViewport* viewport_ = nullptr;
   std::unique_ptr<TakeScene> scene_;
   std::shared_ptr<const Take> take_;
+  bool showing_playback_ = false;
   LoadTakeJob* loader_ = nullptr;
   QToolButton* play_ = nullptr;
   QSlider* slider_ = nullptr;
@@ -123,19 +141,14 @@ class MainWindow : public QMainWindow {
   bool error_dialogs_ = true;
   UnsavedPrompt unsaved_prompt_;
   Document* doc_ = nullptr;
-  QTreeWidget* browser_ = nullptr;
-  SignalPlot* plot_ = nullptr;
-  GraphView* graph_view_ = nullptr;
-  QDockWidget* graph_dock_ = nullptr;
-  DistanceView* distance_view_ = nullptr;
-  BuildDialog* build_dialog_ = nullptr;
-  int current_take_ = -1, current_sensor_ = -1;
-  PlaybackPanel* playback_panel_ = nullptr;
+  TakesController* takes_ = nullptr;
+  GraphController* graph_ = nullptr;
+  PlaybackController* playback_ = nullptr;
   EvaluationController* evaluation_ = nullptr;
-  PlaybackJob* playback_job_ = nullptr;
-  std::shared_ptr<const Playback> playback_;
-  std::shared_ptr<const Take> playback_take_;  ///< the synthesized motion, as shown
-  std::vector<int> playback_edges_;            ///< clips of the walk in order
+  QDockWidget* graph_dock_ = nullptr;
+  BuildDialog* build_dialog_ = nullptr;
+  int current_take_ = -1;
+  Pending pending_;
 };
 
 }  // namespace mg::editor

@@ -77,6 +77,29 @@ int Database::take_of(int frame) const {
   return static_cast<int>(it - takes.begin()) - 1;
 }
 
+std::vector<std::pair<int, int>> Database::point_bones(int take) const {
+  std::vector<std::pair<int, int>> bones;
+  if (take < 0 || take >= static_cast<int>(takes.size())) return bones;
+  const auto& skeleton = takes[static_cast<std::size_t>(take)].skeleton;
+  if (!skeleton) return bones;
+  std::vector<int> point_of_joint(static_cast<std::size_t>(skeleton->size()), -1);
+  for (int p = 0; p < point_count(); ++p) {
+    const int joint = skeleton->find(points[static_cast<std::size_t>(p)]);
+    if (joint >= 0) point_of_joint[static_cast<std::size_t>(joint)] = p;
+  }
+  for (int joint = 0; joint < skeleton->size(); ++joint) {
+    const int p = point_of_joint[static_cast<std::size_t>(joint)];
+    if (p < 0) continue;
+    for (int up = skeleton->joints[static_cast<std::size_t>(joint)].parent; up >= 0;
+         up = skeleton->joints[static_cast<std::size_t>(up)].parent)
+      if (point_of_joint[static_cast<std::size_t>(up)] >= 0) {
+        bones.emplace_back(point_of_joint[static_cast<std::size_t>(up)], p);
+        break;
+      }
+  }
+  return bones;
+}
+
 std::vector<int> Database::take_per_frame() const {
   std::vector<int> out(static_cast<std::size_t>(frames), 0);
   for (std::size_t t = 0; t < takes.size(); ++t)

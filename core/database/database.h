@@ -60,6 +60,10 @@ struct Database {
   bool gyro_everywhere() const;
   /// Index of the take holding a global frame.
   int take_of(int frame) const;
+  /// The bones between the points of take `take`'s poses: pairs (parent, child) of point
+  /// indices, each point joined to its nearest ancestor in the take's skeleton that is a point
+  /// too. Empty for a take without a skeleton (markers).
+  std::vector<std::pair<int, int>> point_bones(int take) const;
   /// take_of for every frame, as a table (for loops over all frames).
   std::vector<int> take_per_frame() const;
   /// Per frame, the index in `names` of the label that covers it (the last in `labels` when

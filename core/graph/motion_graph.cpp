@@ -1,6 +1,7 @@
 #include "core/graph/motion_graph.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/base/error.h"
 
@@ -82,6 +83,23 @@ int MotionGraph::take_of(int frame) const {
   const auto it =
       std::upper_bound(takes.begin(), takes.end(), frame, [](int f, const GraphTake& t) { return f < t.first; });
   return static_cast<int>(it - takes.begin()) - 1;
+}
+
+int MotionGraph::global_frame(std::string_view take, int frame, double take_rate_hz) const {
+  const double rate = take_rate_hz > 0 ? take_rate_hz : rate_hz;
+  for (const auto& t : takes)
+    if (t.name == take && t.frames > 0)
+      return t.first + std::clamp(static_cast<int>(std::lround(frame * rate_hz / rate)), 0, t.frames - 1);
+  return -1;
+}
+
+TakeFrame MotionGraph::take_frame(int frame, double take_rate_hz) const {
+  if (takes.empty()) return {};
+  const GraphTake& last = takes.back();
+  const int f = std::clamp(frame, takes.front().first, std::max(takes.front().first, last.first + last.frames - 1));
+  const int t = std::max(take_of(f), 0);
+  const double rate = take_rate_hz > 0 ? take_rate_hz : rate_hz;
+  return {t, static_cast<int>(std::lround((f - takes[static_cast<std::size_t>(t)].first) * rate / rate_hz))};
 }
 
 int MotionGraph::representative(int node) const {

@@ -17,6 +17,7 @@
 // the reason instead of erasing them, so the editor can show what happened and undo it.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/graph/alignment.h"
@@ -71,6 +72,12 @@ struct GraphTake {
   int first = 0, frames = 0;
 };
 
+/// A frame of one of a graph's takes, at the rate the take was recorded.
+struct TakeFrame {
+  int take = -1;  ///< index into MotionGraph::takes; -1: not a frame of the graph
+  int frame = 0;
+};
+
 /// The parameters a graph was built with (stored in the graph file).
 struct GraphParams {
   int window = 10;                   ///< k, frames at the database rate
@@ -117,6 +124,14 @@ struct MotionGraph {
   int alive_edges(EdgeKind k) const;
   /// Take index of a global frame.
   int take_of(int frame) const;
+  /// The global frame nearest to frame `frame` of the take named `take` recorded at
+  /// `take_rate_hz` (the graph's rate when not positive), clamped into the take; -1 when the
+  /// graph has no take of that name.
+  int global_frame(std::string_view take, int frame, double take_rate_hz) const;
+  /// The take of global frame `frame` (clamped into the graph) and the frame of it, at
+  /// `take_rate_hz` (the graph's rate when not positive), that shows it; take -1 for a graph
+  /// without takes.
+  TakeFrame take_frame(int frame, double take_rate_hz) const;
   /// The alive node a node was merged into (following chains), or the node itself.
   int representative(int node) const;
 };

@@ -6,6 +6,7 @@
 #include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
+#include "editor/jobs/background.h"
 
 namespace mg::editor {
 namespace {
@@ -76,6 +77,11 @@ class GraphCommand : public QUndoCommand {
 
 Document::Document(QObject* parent) : QObject(parent) {}
 
+Document::~Document() {
+  for (auto& [index, future] : loading_) future.waitForFinished();
+  for (auto& future : abandoned_) future.waitForFinished();
+}
+
 void Document::prepare_database(const GraphParams& params) {
   delete prepare_;  // a preparation for an earlier project is cancelled and waited for
   prepare_ = new BuildGraphJob(this);
@@ -103,6 +109,10 @@ bool Document::open(const QString& path, QString* error) {
     return false;
   }
   open_ = true;
+  ++generation_;  // imports still running for the project before are dropped when they end
+  std::erase_if(abandoned_, [](const QFuture<void>& f) { return f.isFinished(); });
+  for (auto& [index, future] : loading_) abandoned_.push_back(future);
+  loading_.clear();
   takes_.clear();
   virtual_.clear();
   undo_.clear();
@@ -139,17 +149,34 @@ bool Document::save(QString* error) {
   return true;
 }
 
-std::shared_ptr<const Take> Document::take(int index) {
-  if (index < 0 || index >= static_cast<int>(project_.takes.size())) return nullptr;
-  auto& slot = takes_[index];
-  if (!slot) slot = std::make_shared<const Take>(load_take(project_.takes[static_cast<std::size_t>(index)]));
-  return slot;
+std::shared_ptr<const Take> Document::loaded_take(int index) const {
+  const auto it = takes_.find(index);
+  return it == takes_.end() ? nullptr : it->second;
+}
+
+void Document::request_take(int index) {
+  if (index < 0 || index >= static_cast<int>(project_.takes.size()) || takes_.count(index) || loading_.count(index))
+    return;
+  const TakeEntry entry = project_.takes[static_cast<std::size_t>(index)];
+  const quint64 generation = generation_;
+  loading_[index] = run_in_background<Take>(
+      this, [entry]() { return std::make_shared<const Take>(load_take(entry)); }, tr("cancelled"),
+      [this, index, generation](std::shared_ptr<const Take> take, const QString& error) {
+        if (generation != generation_) return;  // another project was opened meanwhile
+        loading_.erase(index);
+        if (!take) {
+          emit take_failed(index, error);
+          return;
+        }
+        takes_[index] = std::move(take);
+        emit take_ready(index);
+      });
 }
 
 std::shared_ptr<const SensorStream> Document::virtual_sensor(int take_index, int sensor) {
   auto& slot = virtual_[{take_index, sensor}];
   if (!slot) {
-    const auto t = take(take_index);
+    const auto t = loaded_take(take_index);
     const auto& entry = project_.takes[static_cast<std::size_t>(take_index)];
     if (!t || sensor < 0 || sensor >= static_cast<int>(entry.sensors.size())) return nullptr;
     slot = std::make_shared<const SensorStream>(

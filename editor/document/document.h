@@ -1,6 +1,7 @@
 #pragma once
 // The open project and its undo history. Views read the project through the document and change
 // it only through commands pushed on the undo stack; every command emits a typed change signal.
+#include <QFuture>
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
@@ -29,6 +30,7 @@ class Document : public QObject {
   Q_OBJECT
  public:
   explicit Document(QObject* parent = nullptr);
+  ~Document() override;  ///< waits for takes still being imported
 
   /// Reads a project file; on failure returns false with the reader's message and keeps the
   /// project that was open.
@@ -39,9 +41,14 @@ class Document : public QObject {
 
   const Project& project() const { return project_; }
   QUndoStack* undo_stack() { return &undo_; }
-  /// The take with its sensors, imported on first use and kept.
-  std::shared_ptr<const Take> take(int index);
-  /// The virtual accelerometer at a sensor's site (computed on first use and kept).
+  /// The take with its sensors once imported (and kept), else null: request_take imports it.
+  std::shared_ptr<const Take> loaded_take(int index) const;
+  /// Imports take `index` on a worker unless it is loaded or being imported; take_ready or
+  /// take_failed follows on the GUI thread (never for a project opened over this one since).
+  void request_take(int index);
+  bool take_loading(int index) const { return loading_.count(index) != 0; }
+  /// The virtual accelerometer at a sensor's site (computed on first use and kept), or null
+  /// while its take is not loaded.
   std::shared_ptr<const SensorStream> virtual_sensor(int take, int sensor);
 
   /// Pushes an undoable change of a sensor's offset (source becomes manual). Consecutive
@@ -84,6 +91,8 @@ class Document : public QObject {
 
  signals:
   void project_opened();
+  void take_ready(int take);
+  void take_failed(int take, const QString& message);
   void sync_changed(int take, int sensor);
   /// The project's search settings or evaluation setup changed (an edit, undo or redo).
   void settings_changed();
@@ -97,6 +106,9 @@ class Document : public QObject {
   bool open_ = false;
   QUndoStack undo_;
   std::map<int, std::shared_ptr<const Take>> takes_;
+  std::map<int, QFuture<void>> loading_;  ///< takes being imported, by index
+  std::vector<QFuture<void>> abandoned_;  ///< imports for projects open before, waited for at the end
+  quint64 generation_ = 0;                ///< counts opened projects: late imports are dropped
   std::map<std::pair<int, int>, std::shared_ptr<const SensorStream>> virtual_;
   /// The current graph state. Undo commands hold the states before and after them; a loaded
   /// graph's state is filled in place when its database is ready, so every command holding it

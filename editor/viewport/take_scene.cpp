@@ -125,60 +125,101 @@ void TakeScene::clear() {
   marker_positions_.clear();
   bones_.clear();
   frames_ = frame_ = joints_ = markers_ = 0;
+  frame_rate_ = 1.0;
+  posed_ = false;
 }
 
 void TakeScene::set_take(const Take& take) {
   clear();
   frames_ = std::max(take.frames(), 1);
   frame_rate_ = take.rate_hz() > 0 ? take.rate_hz() : 1.0;
+  if (take.skeleton && take.motion && take.motion->frames > 0) add_motion(*take.skeleton, *take.motion);
+  if (take.markers && take.markers->frames > 0) {
+    markers_ = take.markers->markers();
+    marker_positions_ = take.markers->positions;
+    marker_points_ = vtkSmartPointer<vtkPoints>::New();
+    marker_poly_ = vtkSmartPointer<vtkPolyData>::New();
+    marker_poly_->SetPoints(marker_points_);
+    actors_.push_back(spheres_at(marker_poly_, 0.014, 0.30, 0.80, 0.95));
+  }
+  show_actors();
+}
+
+void TakeScene::set_motion(const Skeleton& skeleton, const Motion& motion) {
+  clear();
+  frames_ = std::max(motion.frames, 1);
+  frame_rate_ = motion.rate_hz > 0 ? motion.rate_hz : 1.0;
+  if (motion.frames > 0) add_motion(skeleton, motion);
+  show_actors();
+}
+
+void TakeScene::set_pose(const Skeleton& skeleton, const WorldPose& pose) {
+  if (pose.positions.size() != static_cast<std::size_t>(skeleton.size()) ||
+      pose.rotations.size() != pose.positions.size())
+    return;
+  if (!posed_ || joints_ != skeleton.size() || markers_ != 0) {
+    clear();
+    frames_ = 1;
+    add_skeleton(skeleton);
+    joint_positions_ = pose.positions;
+    joint_rotations_ = pose.rotations;
+    show_actors();
+    posed_ = true;
+    return;
+  }
+  joint_positions_ = pose.positions;  // the same figure in a new pose: only its points move
+  joint_rotations_ = pose.rotations;
+  set_frame(0);
+}
+
+void TakeScene::add_motion(const Skeleton& skeleton, const Motion& motion) {
+  add_skeleton(skeleton);
+  joint_positions_.reserve(static_cast<std::size_t>(motion.frames) * static_cast<std::size_t>(joints_));
+  joint_rotations_.reserve(joint_positions_.capacity());
+  for (int f = 0; f < motion.frames; ++f) {
+    const WorldPose pose = forward_kinematics(skeleton, motion, f);
+    joint_positions_.insert(joint_positions_.end(), pose.positions.begin(), pose.positions.end());
+    joint_rotations_.insert(joint_rotations_.end(), pose.rotations.begin(), pose.rotations.end());
+  }
+}
+
+void TakeScene::add_skeleton(const Skeleton& skeleton) {
+  joints_ = skeleton.size();
+  for (int j = 0; j < joints_; ++j) {
+    const int parent = skeleton.joints[static_cast<std::size_t>(j)].parent;
+    if (parent >= 0) bones_.emplace_back(parent, j);
+  }
+  joint_points_ = vtkSmartPointer<vtkPoints>::New();
+  joint_points_->SetNumberOfPoints(joints_);
+  vtkNew<vtkCellArray> lines;
+  for (const auto& [a, b] : bones_) {
+    const vtkIdType ids[2] = {a, b};
+    lines->InsertNextCell(2, ids);
+  }
+  skeleton_poly_ = vtkSmartPointer<vtkPolyData>::New();
+  skeleton_poly_->SetPoints(joint_points_);
+  skeleton_poly_->SetLines(lines);
+  vtkNew<vtkTubeFilter> tubes;
+  tubes->SetInputData(skeleton_poly_);
+  tubes->SetRadius(0.015);
+  tubes->SetNumberOfSides(10);
+  tubes->CappingOn();
+  actors_.push_back(make_actor(tubes->GetOutputPort(), 0.86, 0.86, 0.80));
+  actors_.push_back(spheres_at(skeleton_poly_, 0.025, 1.0, 0.58, 0.18));
+}
+
+void TakeScene::show_actors() {
+  // The camera frames everything the figure and the markers ever reach.
   bool any = false;
+  lo_ = hi_ = Eigen::Vector3d::Zero();
   auto grow = [&](const Eigen::Vector3d& p) {
     if (std::isnan(p.x())) return;
     lo_ = any ? lo_.cwiseMin(p) : p;
     hi_ = any ? hi_.cwiseMax(p) : p;
     any = true;
   };
-  if (take.skeleton && take.motion && take.motion->frames > 0) {
-    joints_ = take.skeleton->size();
-    joint_positions_.reserve(static_cast<std::size_t>(take.motion->frames) * static_cast<std::size_t>(joints_));
-    joint_rotations_.reserve(joint_positions_.capacity());
-    for (int f = 0; f < take.motion->frames; ++f) {
-      const WorldPose pose = forward_kinematics(*take.skeleton, *take.motion, f);
-      joint_positions_.insert(joint_positions_.end(), pose.positions.begin(), pose.positions.end());
-      joint_rotations_.insert(joint_rotations_.end(), pose.rotations.begin(), pose.rotations.end());
-    }
-    for (const auto& p : joint_positions_) grow(p);
-    for (int j = 0; j < joints_; ++j) {
-      const int parent = take.skeleton->joints[static_cast<std::size_t>(j)].parent;
-      if (parent >= 0) bones_.emplace_back(parent, j);
-    }
-    joint_points_ = vtkSmartPointer<vtkPoints>::New();
-    joint_points_->SetNumberOfPoints(joints_);
-    vtkNew<vtkCellArray> lines;
-    for (const auto& [a, b] : bones_) {
-      const vtkIdType ids[2] = {a, b};
-      lines->InsertNextCell(2, ids);
-    }
-    skeleton_poly_ = vtkSmartPointer<vtkPolyData>::New();
-    skeleton_poly_->SetPoints(joint_points_);
-    skeleton_poly_->SetLines(lines);
-    vtkNew<vtkTubeFilter> tubes;
-    tubes->SetInputData(skeleton_poly_);
-    tubes->SetRadius(0.015);
-    tubes->SetNumberOfSides(10);
-    tubes->CappingOn();
-    actors_.push_back(make_actor(tubes->GetOutputPort(), 0.86, 0.86, 0.80));
-    actors_.push_back(spheres_at(skeleton_poly_, 0.025, 1.0, 0.58, 0.18));
-  }
-  if (take.markers && take.markers->frames > 0) {
-    markers_ = take.markers->markers();
-    marker_positions_ = take.markers->positions;
-    for (const auto& p : marker_positions_) grow(p);
-    marker_points_ = vtkSmartPointer<vtkPoints>::New();
-    marker_poly_ = vtkSmartPointer<vtkPolyData>::New();
-    marker_poly_->SetPoints(marker_points_);
-    actors_.push_back(spheres_at(marker_poly_, 0.014, 0.30, 0.80, 0.95));
-  }
+  for (const auto& p : joint_positions_) grow(p);
+  for (const auto& p : marker_positions_) grow(p);
   for (auto& a : actors_) renderer_->AddActor(a);
   set_frame(0);
   reset_camera();

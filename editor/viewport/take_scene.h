@@ -35,6 +35,13 @@ class TakeScene {
 
   /// Shows a take (replacing the previous one) and frames the camera on its whole motion.
   void set_take(const Take& take);
+  /// Shows a skeletal motion that is no take (the one synthesized through the graph), the same
+  /// way.
+  void set_motion(const Skeleton& skeleton, const Motion& motion);
+  /// Shows one pose (world positions and rotations per joint, as forward_kinematics gives).
+  /// Called again with a figure of the same skeleton, only the joints move: nothing is rebuilt
+  /// and the camera stays (the live mode's path, once per frame).
+  void set_pose(const Skeleton& skeleton, const WorldPose& pose);
   void clear();
   /// Sensors of the take shown (replacing earlier ones); call after set_take.
   void set_sensors(std::vector<SceneSensor> sensors);
@@ -43,6 +50,8 @@ class TakeScene {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> sensor_arrows() const { return arrows_; }
   int frames() const { return frames_; }
   int frame() const { return frame_; }
+  /// Frames per second of what is shown (1 when it has no rate).
+  double rate_hz() const { return frame_rate_; }
 
   /// Two poses drawn instead of the take (a candidate or transition: both windows' first
   /// frames, b already aligned onto a): a in cyan, b in magenta, with bones between the listed
@@ -61,12 +70,16 @@ class TakeScene {
 
  private:
   void build_grid();
+  void add_skeleton(const Skeleton& skeleton);
+  void add_motion(const Skeleton& skeleton, const Motion& motion);
+  void show_actors();  ///< adds the actors built, shows frame 0 and frames the camera
   vtkRenderer* renderer_;
   int frames_ = 0;
   int frame_ = 0;
   double frame_rate_ = 1.0;
   int joints_ = 0;
   int markers_ = 0;
+  bool posed_ = false;                             ///< showing a single pose from set_pose
   std::vector<Eigen::Vector3d> joint_positions_;   ///< frames * joints
   std::vector<Eigen::Vector3d> marker_positions_;  ///< frames * markers (NaN gaps)
   std::vector<std::pair<int, int>> bones_;

@@ -40,10 +40,14 @@
 #include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/search_settings_edit.h"
+#include "tests/editor/editor_support.h"
 #include "tests/unit/support.h"
 
 namespace mg::editor {
 namespace {
+
+using test::expect_matches_baseline;
+using test::settled;
 
 // The demo performer with two repetitions per action, as a project in its own folder.
 QString graph_demo_project(const std::string& name) {
@@ -174,6 +178,7 @@ TEST(GraphEditor, DistanceMatrixZoomsToFullResolutionAndACandidateShowsBothPoses
   QSignalSpy activated(canvas, &DistanceCanvas::candidate_activated);
   QTest::mouseClick(canvas, Qt::LeftButton, Qt::NoModifier, canvas->to_widget(it->i, it->j).toPoint());
   ASSERT_EQ(activated.count(), 1);
+  ASSERT_TRUE(settled(win.w));  // the take of frame i is imported first if need be
   EXPECT_TRUE(win.w.scene()->has_overlay());
   EXPECT_EQ(win.w.global_frame(), it->i);
   // Overlay pixels: the aligned pose is drawn in its colour where the first one's hips project.
@@ -220,6 +225,7 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   ASSERT_GT(room, 3.0);
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, view->node_position(node).toPoint());
   ASSERT_EQ(view->selected_nodes(), std::set<int>{node});
+  ASSERT_TRUE(settled(win.w));
   EXPECT_EQ(win.w.take()->name, g->takes[3].name);
   EXPECT_NEAR(win.w.global_frame(), g->node(node).frame, 1);
   QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
@@ -228,6 +234,7 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   // Delete a transition with the keyboard.
   const int t = first_alive(*g, EdgeKind::transition);
   view->select_edge(t);
+  ASSERT_TRUE(settled(win.w));
   EXPECT_TRUE(win.w.scene()->has_overlay());
   const int transitions = g->alive_edges(EdgeKind::transition);
   view->setFocus();
@@ -251,6 +258,7 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   // A default pose at the frame shown: the rings are rebuilt with one more.
   const std::size_t rings = doc->graph()->rings.size();
   win.w.select(static_cast<int>(doc->project().takes.size()) - 1, 0);  // a still default-pose take
+  ASSERT_TRUE(settled(win.w));
   win.w.set_frame(100);
   emit view->default_pose_requested();
   ASSERT_EQ(doc->graph()->rings.size(), rings + 1);
@@ -415,9 +423,9 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   ASSERT_TRUE(done.wait(60000));
   const Playback* p = win.w.playback();
   ASSERT_NE(p, nullptr);
-  ASSERT_NE(win.w.take(), nullptr);
-  EXPECT_EQ(win.w.take()->name, "playback");
-  EXPECT_EQ(win.w.take()->frames(), static_cast<int>(p->walk.size()));
+  EXPECT_TRUE(win.w.showing_playback());
+  EXPECT_EQ(win.w.take(), nullptr);
+  EXPECT_EQ(win.w.scene()->frames(), static_cast<int>(p->walk.size()));
   EXPECT_GT(p->walk.size(), 300u);  // the take's seconds at 60 Hz
   EXPECT_TRUE(win.w.playing());
   win.w.set_playing(false);
@@ -456,11 +464,9 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
         << k << ": " << panel->step_text().toStdString();
   }
   // Another take of the project clears the walk.
-  QSignalSpy loaded(&win.w, &MainWindow::take_loaded);
   win.w.select(1, 0);
-  if (loaded.count() == 0) {
-    ASSERT_TRUE(loaded.wait(20000));
-  }
+  ASSERT_TRUE(settled(win.w));
+  EXPECT_FALSE(win.w.showing_playback());
   EXPECT_TRUE(win.w.graph_view()->walk().empty());
 }
 

@@ -8,7 +8,12 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
+#include <QTimer>
 #include <fstream>
+
+#include <vtkActorCollection.h>
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 
 #include <QTreeWidget>
 #include <QUndoStack>
@@ -21,6 +26,7 @@
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
 #include "editor/views/signal_plot.h"
+#include "tests/editor/editor_support.h"
 #include "tests/unit/support.h"
 
 namespace mg::editor {
@@ -64,34 +70,8 @@ bool differs_from_background(const QImage& img, QPointF p) {
   return false;
 }
 
-/// Compares with tests/editor/baselines/NAME.png. On a mismatch or a missing baseline the actual
-/// image is written to build/.../actual/NAME.png for review (and copying, once reviewed).
-void expect_matches_baseline(const QImage& actual, const QString& name) {
-  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
-  const QString actual_path = QStringLiteral(MG_ACTUAL_DIR "/") + name + QStringLiteral(".png");
-  const QString baseline_path = QStringLiteral(MG_BASELINE_DIR "/") + name + QStringLiteral(".png");
-  const QImage base = QImage(baseline_path).convertToFormat(QImage::Format_RGB32);
-  if (base.isNull()) {
-    actual.save(actual_path);
-    FAIL() << "no baseline " << baseline_path.toStdString() << "; wrote " << actual_path.toStdString() << " for review";
-  }
-  ASSERT_EQ(base.size(), actual.size());
-  double sum = 0;
-  int far = 0;
-  for (int y = 0; y < base.height(); ++y)
-    for (int x = 0; x < base.width(); ++x) {
-      const QRgb a = actual.pixel(x, y), b = base.pixel(x, y);
-      const int d = std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b));
-      sum += d;
-      far += d > 60 ? 1 : 0;
-    }
-  const double pixels = static_cast<double>(base.width()) * base.height();
-  const double mean = sum / (3.0 * pixels), far_fraction = far / pixels;
-  if (mean > 1.5 || far_fraction > 0.005) actual.save(actual_path);
-  EXPECT_LE(mean, 1.5) << "mean channel difference to " << baseline_path.toStdString() << "; actual in "
-                       << actual_path.toStdString();
-  EXPECT_LE(far_fraction, 0.005) << "fraction of pixels far from the baseline; actual in " << actual_path.toStdString();
-}
+using test::expect_matches_baseline;
+using test::settled;
 
 void expect_joints_drawn(const Loaded& l) {
   ASSERT_TRUE(l.window->viewport()->gl_ok()) << l.window->viewport()->gl_info().toStdString();
@@ -137,6 +117,48 @@ TEST(Viewport, RealCmuTake) {
   EXPECT_EQ(l.window->scene()->frames(), 994);
   expect_joints_drawn(l);
   expect_matches_baseline(l.image, QStringLiteral("cmu_131_01_frame200"));
+}
+
+// The live mode's path: one pose at a time. The figure drawn is the pose given; a new pose of
+// the same skeleton moves the joints without rebuilding the actors or moving the camera, and
+// the frame rendered matches the same frame of the take shown whole.
+TEST(Viewport, APoseAtATimeMovesTheFigureWithoutRebuildingIt) {
+  MG_REQUIRE_SHARED_DATA();
+  Loaded l = load_and_render(QString::fromStdString(test::data_file("cmu-bvh/131_01.bvh").string()), 200);
+  const Take& take = *l.window->take();
+  TakeScene& scene = *l.window->scene();
+  vtkRenderer* renderer = l.window->viewport()->renderer();
+  vtkNew<vtkCamera> whole_camera;  // framing the whole take
+  whole_camera->DeepCopy(renderer->GetActiveCamera());
+  scene.set_pose(*take.skeleton, forward_kinematics(*take.skeleton, *take.motion, 100));
+  EXPECT_EQ(scene.frames(), 1);
+  const int actors = renderer->GetActors()->GetNumberOfItems();
+  double camera[3];
+  renderer->GetActiveCamera()->GetPosition(camera);
+  for (int f : {200, 600}) {
+    const WorldPose pose = forward_kinematics(*take.skeleton, *take.motion, f);
+    scene.set_pose(*take.skeleton, pose);
+    const auto drawn = scene.visible_points();
+    ASSERT_EQ(drawn.size(), pose.positions.size());
+    for (std::size_t j = 0; j < drawn.size(); ++j)  // VTK keeps points in float
+      EXPECT_LT((drawn[j] - pose.positions[j]).norm(), 1e-6) << f << " " << j;
+    EXPECT_EQ(renderer->GetActors()->GetNumberOfItems(), actors) << "nothing rebuilt";
+    double now[3];
+    renderer->GetActiveCamera()->GetPosition(now);
+    EXPECT_EQ(Eigen::Vector3d(now[0], now[1], now[2]), Eigen::Vector3d(camera[0], camera[1], camera[2]));
+  }
+  // A pose that does not fit the skeleton is ignored.
+  WorldPose short_pose = forward_kinematics(*take.skeleton, *take.motion, 10);
+  short_pose.positions.pop_back();
+  scene.set_pose(*take.skeleton, short_pose);
+  EXPECT_LT((scene.visible_points()[5] - forward_kinematics(*take.skeleton, *take.motion, 600).positions[5]).norm(),
+            1e-6);
+  // Frame 200 as a pose, with the camera of the whole take: the same picture as before.
+  scene.set_pose(*take.skeleton, forward_kinematics(*take.skeleton, *take.motion, 200));
+  renderer->GetActiveCamera()->DeepCopy(whole_camera);
+  l.window->viewport()->update();
+  const QImage posed = l.window->viewport()->grabFramebuffer();
+  expect_matches_baseline(posed, QStringLiteral("cmu_131_01_frame200"));
 }
 
 TEST(Viewport, MarkersOfARealC3d) {
@@ -247,6 +269,7 @@ TEST(MainWindow, ProjectBrowserAndDraggingTheSignalChangesTheOffsetUndoably) {
   EXPECT_EQ(w.take_browser()->topLevelItemCount(), 12);
   EXPECT_EQ(w.take_browser()->topLevelItem(5)->childCount(), 2);
   w.select(5, 1);  // tennis serve, right forearm
+  ASSERT_TRUE(settled(w));
   ASSERT_NE(w.take(), nullptr);
   EXPECT_EQ(w.take()->name, "demo_tennis_serve");
   SignalPlot* plot = w.signal_plot();
@@ -268,6 +291,51 @@ TEST(MainWindow, ProjectBrowserAndDraggingTheSignalChangesTheOffsetUndoably) {
   EXPECT_EQ(w.document()->project().takes[5].sensors[1].sync.source, SensorSync::Source::automatic);
 }
 
+// A project take is imported on a worker: select() returns at once with the take not yet
+// shown (it arrives through the event loop), and a take whose file has gone since the project
+// was saved is reported by name while the take on screen stays.
+TEST(MainWindow, ProjectTakesAreImportedOnAWorkerAndAFailedOneKeepsWhatIsShown) {
+  const auto dir = test::scratch_dir("editor_async_takes");
+  demo::DemoOptions o;
+  o.repetitions = 1;
+  Project p = project_from_manifest(demo::write_demo(dir, o));
+  save_project(p, dir / "demo.mgproj");
+  MainWindow w;
+  w.set_error_dialogs(false);
+  w.resize(1100, 700);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QSignalSpy loaded(&w, &MainWindow::take_loaded);
+  w.open_file(QString::fromStdString((dir / "demo.mgproj").string()));
+  EXPECT_TRUE(w.loading()) << "take 0 is imported in the background, not by open_file";
+  EXPECT_EQ(w.take(), nullptr);
+  ASSERT_TRUE(settled(w));
+  ASSERT_NE(w.take(), nullptr);
+  EXPECT_EQ(w.take()->name, p.takes[0].name);
+  EXPECT_EQ(loaded.count(), 1);
+  // Shown once imported: selecting it again is immediate.
+  w.select(0, 0);
+  EXPECT_FALSE(w.loading());
+  // The file of take 3 disappears: its import fails with the file's name, take 0 stays.
+  std::filesystem::remove(p.takes[3].motion);
+  QSignalSpy failed(&w, &MainWindow::load_failed);
+  w.select(3, 0);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_FALSE(w.loading());
+  EXPECT_TRUE(failed.front().front().toString().contains(QString::fromStdString(p.takes[3].motion.filename().string())))
+      << failed.front().front().toString().toStdString();
+  ASSERT_NE(w.take(), nullptr);
+  EXPECT_EQ(w.take()->name, p.takes[0].name);
+  // A later selection overtakes an earlier one still importing: only the last is shown.
+  w.select(1, 0);
+  w.select(2, 0);
+  ASSERT_TRUE(settled(w));
+  EXPECT_EQ(w.take()->name, p.takes[2].name);
+  for (int k = 0; k < 20 && w.document()->take_loading(1); ++k) QTest::qWait(50);
+  QCoreApplication::processEvents();
+  EXPECT_EQ(w.take()->name, p.takes[2].name) << "take 1 arriving late does not replace take 2";
+}
+
 TEST(MainWindow, SensorsAreDrawnOnTheirSegmentsWithTheForceArrow) {
   MainWindow w;
   w.resize(1100, 700);
@@ -276,6 +344,7 @@ TEST(MainWindow, SensorsAreDrawnOnTheirSegmentsWithTheForceArrow) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   w.open_file(demo_project());
   w.select(9, 0);  // default pose, arms down: still, so each sensor reads about 1 g up
+  ASSERT_TRUE(settled(w));
   ASSERT_EQ(w.take()->name, "demo_default_arms_down");
   w.set_frame(120);
   const auto arrows = w.scene()->sensor_arrows();
@@ -297,6 +366,7 @@ TEST(MainWindow, SensorsAreDrawnOnTheirSegmentsWithTheForceArrow) {
   }
   // A moving take: the tennis serve's right-forearm arrow changes with the frame.
   w.select(5, 1);
+  ASSERT_TRUE(settled(w));
   w.set_frame(60);
   const auto a = w.scene()->sensor_arrows().at(1);
   w.set_frame(130);

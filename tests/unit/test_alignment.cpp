@@ -5,6 +5,7 @@
 
 #include "core/database/database.h"
 #include "core/graph/alignment.h"
+#include "tests/unit/database_support.h"
 #include "tests/unit/support.h"
 
 namespace mg {
@@ -73,12 +74,7 @@ TEST(Alignment, RecoversAKnownTurnAndShift) {
 
 TEST(Alignment, MatchesABruteForceSearchOnRealWindows) {
   MG_REQUIRE_SHARED_DATA();
-  Project p;
-  TakeEntry e;
-  e.name = "131_01";
-  e.motion = test::data_file("cmu-bvh/131_01.bvh");
-  p.takes.push_back(e);
-  const Database db = build_database(p);
+  const Database db = test::database_of({{"131_01", "cmu-bvh/131_01.bvh"}});
   const int k = 10, n = db.point_count() * k;
   for (const auto& [i, j] : {std::pair{20, 300}, std::pair{100, 410}, std::pair{250, 251}, std::pair{5, 480}}) {
     std::vector<Eigen::Vector3f> a(db.clouds.begin() + i * db.point_count(),

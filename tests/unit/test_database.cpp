@@ -10,6 +10,7 @@
 #include "core/database/take_sync.h"
 #include "core/sensors/accel_csv.h"
 #include "core/sensors/resample.h"
+#include "tests/unit/database_support.h"
 #include "tests/unit/support.h"
 #include "tests/unit/utd_support.h"
 
@@ -148,6 +149,48 @@ TEST(Database, SkeletalTakesGiveJointCloudsFromTheResampledMotion) {
       const Eigen::Vector3d expect = (1 - w) * pa.positions[ji] + w * pb.positions[ji];
       EXPECT_LT((db.point(db.takes[1].first + f, j).cast<double>() - expect).norm(), 2e-5) << f << " " << j;
     }
+  }
+}
+
+// The bones drawn between a pose's points: with every joint a point they are the skeleton's own
+// links; a joint that is no point is skipped (its child joins the next ancestor that is one).
+TEST(Database, PointBonesFollowTheSkeletonAndSkipJointsThatAreNoPoints) {
+  Database db;
+  db.takes.resize(2);
+  Skeleton& s = db.takes[0].skeleton.emplace();
+  // hips -> spine -> neck -> head, hips -> knee -> foot
+  for (const auto& [name, parent] : std::vector<std::pair<std::string, int>>{
+           {"hips", -1}, {"spine", 0}, {"neck", 1}, {"head", 2}, {"knee", 0}, {"foot", 4}}) {
+    Joint j;
+    j.name = name;
+    j.parent = parent;
+    s.joints.push_back(j);
+  }
+  db.points = {"head", "hips", "foot", "neck", "knee"};  // no spine
+  using Bones = std::vector<std::pair<int, int>>;
+  Bones bones = db.point_bones(0);
+  std::sort(bones.begin(), bones.end());
+  // hips(1)-neck(3) across the missing spine, neck(3)-head(0), hips(1)-knee(4), knee(4)-foot(2)
+  EXPECT_EQ(bones, (Bones{{1, 3}, {1, 4}, {3, 0}, {4, 2}}));
+  EXPECT_TRUE(db.point_bones(1).empty()) << "a take without a skeleton has no bones";
+  EXPECT_TRUE(db.point_bones(2).empty());
+  EXPECT_TRUE(db.point_bones(-1).empty());
+}
+
+TEST(Database, PointBonesOfARealTakeAreItsSkeletonsLinks) {
+  MG_REQUIRE_SHARED_DATA();
+  const Database db = test::database_of({{"131_01", "cmu-bvh/131_01.bvh"}});
+  const Skeleton& s = *db.takes[0].skeleton;
+  const auto bones = db.point_bones(0);
+  int links = 0;  // joints that are points and whose parent is one too
+  for (const auto& j : s.joints)
+    links += j.parent >= 0 && std::count(db.points.begin(), db.points.end(), j.name) &&
+             std::count(db.points.begin(), db.points.end(), s.joints[static_cast<std::size_t>(j.parent)].name);
+  EXPECT_EQ(static_cast<int>(bones.size()), links);
+  EXPECT_EQ(static_cast<int>(bones.size()), db.point_count() - 1) << "one root, every other point has a bone";
+  for (const auto& [a, b] : bones) {
+    const int child = s.find(db.points[static_cast<std::size_t>(b)]);
+    EXPECT_EQ(s.joints[static_cast<std::size_t>(child)].parent, s.find(db.points[static_cast<std::size_t>(a)]));
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/database/database.h"
 #include "core/graph/distance.h"
+#include "tests/unit/database_support.h"
 #include "tests/unit/support.h"
 
 namespace mg {
@@ -50,17 +51,7 @@ long double reference_distance(const Database& db, int i, int j, int k) {
   return d;
 }
 
-Database database_of(const std::vector<std::pair<std::string, std::string>>& takes, DatabaseParams params = {}) {
-  Project p;
-  p.database = params;
-  for (const auto& [name, file] : takes) {
-    TakeEntry e;
-    e.name = name;
-    e.motion = test::data_file(file);
-    p.takes.push_back(e);
-  }
-  return build_database(p);
-}
+using test::database_of;
 
 struct Agreement {
   double worst = 0;  // largest |fast - ref| / ref

@@ -316,6 +316,37 @@ TEST(Graph, DefaultRingLengthScalesWithTheRate) {
   check_ring(r.graph, r.graph.rings[0], pose_tolerance(db, params.default_tolerance_m));
 }
 
+// The editor shows a graph's global frame in the take it came from, recorded at its own rate:
+// a 120 Hz take in a 60 Hz graph has two of its frames per graph frame.
+TEST(Graph, GlobalFramesMapToTheirTakesFramesAtTheTakesRate) {
+  MotionGraph g;
+  g.rate_hz = 60;
+  g.takes = {{"walk", 0, 100}, {"run", 100, 50}};
+  EXPECT_EQ(g.global_frame("run", 0, 120), 100);
+  EXPECT_EQ(g.global_frame("run", 40, 120), 120);
+  EXPECT_EQ(g.global_frame("run", 41, 120), 121) << "20.5 rounds away from zero";
+  EXPECT_EQ(g.global_frame("run", 10000, 120), 149) << "clamped into the take";
+  EXPECT_EQ(g.global_frame("walk", 30, 0), 30) << "no rate: the graph's";
+  EXPECT_EQ(g.global_frame("swim", 3, 60), -1);
+  const TakeFrame f = g.take_frame(120, 120);
+  EXPECT_EQ(f.take, 1);
+  EXPECT_EQ(f.frame, 40);
+  EXPECT_EQ(g.take_frame(99, 30).take, 0);
+  EXPECT_EQ(g.take_frame(99, 30).frame, 50) << "49.5 rounds up";
+  EXPECT_EQ(g.take_frame(-5, 60).frame, 0);
+  EXPECT_EQ(g.take_frame(1000, 60).take, 1);
+  EXPECT_EQ(g.take_frame(1000, 60).frame, 49);
+  // There and back on the demo graph: every frame of every take.
+  const MotionGraph& demo = demo_build().graph;
+  for (const auto& t : demo.takes)
+    for (int k = 0; k < t.frames; k += 7) {
+      const TakeFrame back = demo.take_frame(demo.global_frame(t.name, 2 * k, 2 * demo.rate_hz), 2 * demo.rate_hz);
+      EXPECT_EQ(demo.takes[static_cast<std::size_t>(back.take)].name, t.name);
+      EXPECT_EQ(back.frame, 2 * k);
+    }
+  EXPECT_EQ(MotionGraph{}.take_frame(3, 60).take, -1);
+}
+
 TEST(GraphFile, SavedGraphReloadsIdentically) {
   const BuildResult& r = demo_build();
   const auto dir = test::scratch_dir("graph_file");
