@@ -80,8 +80,16 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   rl->addWidget(summary_);
+  auto* legend = new QLabel(tr("Per action, over its n test takes: CR the action was recognised, IR another "
+                                "action was shown most, NR none was shown."),
+                             report_);
+  legend->setWordWrap(true);
+  rl->addWidget(legend);
   table_ = new QTableWidget(0, 5, report_);
   table_->setHorizontalHeaderLabels({tr("action"), tr("n"), tr("CR"), tr("IR"), tr("NR")});
+  table_->horizontalHeaderItem(2)->setToolTip(tr("correct recognition: the take's action is shown most"));
+  table_->horizontalHeaderItem(3)->setToolTip(tr("incorrect recognition: another action is shown most"));
+  table_->horizontalHeaderItem(4)->setToolTip(tr("not recognised: no action is shown"));
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   rl->addWidget(table_, 1);

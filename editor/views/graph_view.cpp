@@ -37,8 +37,12 @@ GraphView::GraphView(QWidget* parent) : QWidget(parent) {
 void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
   graph_ = std::move(graph);
   max_frames_ = 1;
+  names_width_ = 0;
   if (graph_)
-    for (const auto& t : graph_->takes) max_frames_ = std::max(max_frames_, t.frames);
+    for (const auto& t : graph_->takes) {
+      max_frames_ = std::max(max_frames_, t.frames);
+      names_width_ = std::max<double>(names_width_, fontMetrics().horizontalAdvance(QString::fromStdString(t.name)));
+    }
   // Selections of elements that are gone are dropped.
   std::set<int> keep;
   for (int v : selected_nodes_)
@@ -75,12 +79,14 @@ void GraphView::select_edge(int edge) {
   emit edge_selected(edge);
 }
 
+double GraphView::left() const { return std::clamp(names_width_ + 14, kMinLeft, std::max(kMinLeft, width() / 3.0)); }
+
 double GraphView::lane_y(int take) const { return kTop + pan_y_ + (take + 0.5) * kLane; }
 
 double GraphView::frame_x(int take, int frame) const {
   const auto& t = graph_->takes[static_cast<std::size_t>(take)];
-  const double span = std::max(50.0, width() - kLeft - kRingSpace - 10);
-  return kLeft + pan_x_ + (frame - t.first) / static_cast<double>(max_frames_) * span * zoom_;
+  const double span = std::max(50.0, width() - left() - kRingSpace - 10);
+  return left() + pan_x_ + (frame - t.first) / static_cast<double>(max_frames_) * span * zoom_;
 }
 
 QPointF GraphView::ring_position(int node) const {
@@ -213,16 +219,13 @@ void GraphView::paintEvent(QPaintEvent*) {
     return;
   }
   p.setRenderHint(QPainter::Antialiasing);
-  // Lanes and their names.
+  // Lanes (their names are drawn last, over whatever was panned under them).
   for (std::size_t t = 0; t < graph_->takes.size(); ++t) {
     const double y = lane_y(static_cast<int>(t));
     if (y < -kLane || y > height() + kLane) continue;
     p.setPen(QColor(70, 72, 80));
     p.drawLine(QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first), y),
                QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first + graph_->takes[t].frames), y));
-    p.setPen(Qt::lightGray);
-    p.drawText(QRectF(4, y - kLane / 2, kLeft - 8, kLane), Qt::AlignVCenter | Qt::AlignLeft,
-               QString::fromStdString(graph_->takes[t].name));
   }
   // Edges: removed first (underneath), then transitions, clips and loops.
   auto draw_edge = [&](std::size_t i) {
@@ -272,6 +275,61 @@ void GraphView::paintEvent(QPaintEvent*) {
       p.drawLine(QPointF(x, y - kLane / 2 + 2), QPointF(x, y + kLane / 2 - 2));
     }
   }
+  draw_lane_names(p);
+  draw_legend(p);
+}
+
+void GraphView::draw_lane_names(QPainter& p) const {
+  const double w = left() - 6;
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(32, 34, 40, 225));
+  p.drawRect(QRectF(0, 0, w, height() - kLegend));
+  p.setPen(Qt::lightGray);
+  for (std::size_t t = 0; t < graph_->takes.size(); ++t) {
+    const double y = lane_y(static_cast<int>(t));
+    if (y < -kLane || y > height() + kLane) continue;
+    const QString name = fontMetrics().elidedText(QString::fromStdString(graph_->takes[t].name), Qt::ElideMiddle,
+                                                  static_cast<int>(w - 6));
+    p.drawText(QRectF(4, y - kLane / 2, w - 4, kLane), Qt::AlignVCenter | Qt::AlignLeft, name);
+  }
+}
+
+// What the colours mean, along the bottom edge.
+void GraphView::draw_legend(QPainter& p) const {
+  const QRectF strip(0, height() - kLegend, width(), kLegend);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(24, 25, 30));
+  p.drawRect(strip);
+  struct Item {
+    QColor colour;
+    bool line, dashed;
+    QString text;
+  };
+  const Item items[] = {{kClip, true, false, tr("clip")},
+                        {QColor(255, 170, 60), true, false, tr("transition")},
+                        {kRing, true, false, tr("default-pose ring")},
+                        {QColor(255, 230, 90), false, false, tr("gateway node")},
+                        {kRemoved, true, true, tr("removed (pruned, merged or deleted)")},
+                        {QColor(255, 80, 80), true, false, tr("frame shown")}};
+  double x = 8;
+  const double y = strip.center().y();
+  for (const auto& item : items) {
+    if (item.line) {
+      QPen pen(item.colour, 3);
+      if (item.dashed) pen.setStyle(Qt::DashLine);
+      p.setPen(pen);
+      p.drawLine(QPointF(x, y), QPointF(x + 18, y));
+    } else {
+      p.setPen(QPen(QColor(20, 20, 20), 1));
+      p.setBrush(item.colour);
+      p.drawEllipse(QPointF(x + 9, y), 5, 5);
+    }
+    x += 24;
+    p.setPen(Qt::lightGray);
+    const double tw = fontMetrics().horizontalAdvance(item.text);
+    p.drawText(QRectF(x, strip.top(), tw + 2, kLegend), Qt::AlignVCenter | Qt::AlignLeft, item.text);
+    x += tw + 16;
+  }
 }
 
 void GraphView::set_walk(std::vector<int> edges, int current) {
@@ -311,7 +369,7 @@ void GraphView::wheelEvent(QWheelEvent* e) {
     pan_y_ += e->angleDelta().y() / 4.0;
   } else {
     const double factor = std::pow(1.25, e->angleDelta().y() / 120.0);
-    const double x = e->position().x() - kLeft;
+    const double x = e->position().x() - left();
     pan_x_ = x - (x - pan_x_) * factor;
     zoom_ = std::clamp(zoom_ * factor, 0.2, 500.0);
   }

@@ -13,6 +13,8 @@
 
 #include "core/graph/motion_graph.h"
 
+class QPainter;
+
 namespace mg::editor {
 
 class GraphView : public QWidget {
@@ -84,7 +86,12 @@ class GraphView : public QWidget {
   QPointF press_;
   double press_pan_x_ = 0, press_pan_y_ = 0;
   bool dragging_ = false;
-  static constexpr double kLeft = 110, kLane = 30, kTop = 16, kRingSpace = 150;
+  /// Width of the lane names' column: the longest name, between kMinLeft and a third of the view.
+  double left() const;
+  void draw_lane_names(QPainter& p) const;
+  void draw_legend(QPainter& p) const;
+  double names_width_ = 0;  ///< of the longest take name, in the view's font
+  static constexpr double kMinLeft = 60, kLane = 30, kTop = 16, kRingSpace = 150, kLegend = 22;
 };
 
 }  // namespace mg::editor

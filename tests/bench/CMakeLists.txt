@@ -5,3 +5,17 @@ target_link_libraries(bench_readers PRIVATE mg_database mg_test_support benchmar
 # its real file (the program fails when no benchmark ran, e.g. a filter that matches none).
 add_test(NAME bench_readers_smoke COMMAND bench_readers --benchmark_min_time=0.01 --benchmark_filter=^read/)
 set_tests_properties(bench_readers_smoke PROPERTIES LABELS bench)
+
+# The GUI thread's responsiveness while the editor's jobs run (percentiles of the gaps between
+# the ticks of a 1 ms timer; the idle window is the baseline of the same run). Needs an X server.
+if(MG_BUILD_GUI)
+  find_package(fmt REQUIRED)
+  add_executable(bench_gui_latency bench_gui_latency.cpp ${PROJECT_SOURCE_DIR}/app/mgtool/bench_common.cpp)
+  target_link_libraries(bench_gui_latency PRIVATE mg_editor mg_demo Qt6::Test fmt::fmt nlohmann_json::nlohmann_json
+                                                  mg_options)
+  vtk_module_autoinit(TARGETS bench_gui_latency MODULES ${VTK_LIBRARIES})
+  # Not a timing test: the quick run proves that the probe ticks while the takes import.
+  add_test(NAME bench_gui_latency_smoke COMMAND bench_gui_latency --quick)
+  set_tests_properties(bench_gui_latency_smoke PROPERTIES LABELS "bench;gui" RUN_SERIAL TRUE
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+endif()

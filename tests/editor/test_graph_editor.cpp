@@ -565,6 +565,13 @@ TEST(GraphEditor, EvaluationReportRunsInTheBackgroundAndExportsCsvAndPng) {
     return total;
   };
   EXPECT_EQ(confusion_total(), 5);
+  {  // The report as a reviewer sees it, at a fixed size, against its baseline.
+    EvaluationView report;
+    report.resize(560, 820);
+    report.set_setup(win.w.document()->project().evaluation, win.w.document()->project().search);
+    report.show_result(std::make_shared<const EvalResult>(r));
+    expect_matches_baseline(report.grab().toImage(), QStringLiteral("evaluation_view_demo"));
+  }
   // Exports.
   const QString csv = QString::fromStdString((test::scratch_dir("ge_eval_export") / "report.csv").string());
   const QString png =
