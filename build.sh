@@ -2,10 +2,12 @@
 # One entry point for developers and CI. Each command installs what is missing first.
 #   ./build.sh studio [FILE]   build and start mgstudio on FILE, or on the built-in demo
 #                              project (written to build/demo by `mgtool demo`, synchronised)
-#   ./build.sh test            check the formatting, build and run the whole test suite (unit,
-#                              CLI, GUI under Xvfb, then core tests and bounded fuzzing under
-#                              ASan + UBSan)
-#   ./build.sh lint            clang-format and clang-tidy over the sources (tools/check-style.sh)
+#   ./build.sh test            check the formatting, build, clang-tidy over the sources changed
+#                              since they were checked clean, then run the whole test suite
+#                              (unit, CLI, GUI under Xvfb, then core tests and bounded fuzzing
+#                              under ASan + UBSan)
+#   ./build.sh lint            clang-format and clang-tidy over every source; rewrites the clean
+#                              stamps (tools/check-style.sh --all)
 #   ./build.sh bench           build and run the reader benchmark, then mgtool bench distance
 #   ./build.sh build           just build the dev preset
 set -euo pipefail
@@ -51,13 +53,14 @@ case "$cmd" in
   test)
     tools/check-style.sh --format-only
     configure_and_build dev
+    tools/check-style.sh
     # GUI tests need an X server: one Xvfb for the whole run.
     xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset dev
     configure_and_build asan
     ctest --preset asan ;;
   lint)
     configure_and_build dev
-    tools/check-style.sh ;;
+    tools/check-style.sh --all ;;
   bench)
     configure_and_build dev --target bench_readers mgtool
     build/dev/tests/bench/bench_readers "$@"

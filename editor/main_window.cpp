@@ -22,6 +22,7 @@
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "core/base/index.h"
 #include "core/graph/graph_build.h"
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/controllers/graph_controller.h"
@@ -124,7 +125,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(takes_, &TakesController::selected, this, &MainWindow::select);
   connect(takes_, &TakesController::message, this, &MainWindow::status);
   connect(takes_, &TakesController::sync_changed, this, [this](int t, int) {
-    if (t == current_take_ && take_) show_sensors(*take_, &doc_->project().takes[static_cast<std::size_t>(t)]);
+    if (t == current_take_ && take_) show_sensors(*take_, &doc_->project().takes[ix(t)]);
   });
   connect(graph_, &GraphController::frame_requested, this, [this](int f) {
     scene_->clear_overlay();
@@ -225,7 +226,7 @@ void MainWindow::open_file(const QString& path) {
   loader_->start(path);
 }
 
-void MainWindow::on_loaded(std::shared_ptr<const Take> take, const QString& path) {
+void MainWindow::on_loaded(const std::shared_ptr<const Take>& take, const QString& path) {
   show_take(take, QFileInfo(path).fileName());
   show_sensors(*take, nullptr);
   emit take_loaded();
@@ -242,7 +243,7 @@ void MainWindow::show_take(std::shared_ptr<const Take> take, const QString& titl
   after_scene_changed(title, what);
 }
 
-void MainWindow::show_playback(std::shared_ptr<const Playback> playback) {
+void MainWindow::show_playback(const std::shared_ptr<const Playback>& playback) {
   if (!playback->skeleton || !playback->motion) {
     status(tr("The playback has no synthesized motion to show"));
     return;
@@ -361,7 +362,7 @@ void MainWindow::on_take_ready(int t) {
 void MainWindow::show_pending(Pending what) {
   const int t = what.take;
   if (!doc_->is_open() || t < 0 || t >= static_cast<int>(doc_->project().takes.size())) return;
-  const TakeEntry& entry = doc_->project().takes[static_cast<std::size_t>(t)];
+  const TakeEntry& entry = doc_->project().takes[ix(t)];
   const auto take = doc_->loaded_take(t);
   if (!take) {  // imported on a worker first; on_take_ready comes back here
     pending_ = what;
@@ -414,8 +415,7 @@ bool MainWindow::start_playback(int take, const SearchSettings& settings) {
 int MainWindow::global_frame() const {
   const auto g = doc_->graph();
   if (!g || !take_ || current_take_ < 0) return -1;
-  return g->global_frame(doc_->project().takes[static_cast<std::size_t>(current_take_)].name, scene_->frame(),
-                         take_->rate_hz());
+  return g->global_frame(doc_->project().takes[ix(current_take_)].name, scene_->frame(), take_->rate_hz());
 }
 
 // Shows global frame `frame` in the project take it comes from (imported first if need be);
@@ -425,7 +425,7 @@ void MainWindow::select_global_frame(int frame, int pair_j) {
   if (!g) return;
   const TakeFrame at = g->take_frame(frame, 0);
   if (at.take < 0) return;
-  const TakeEntry* entry = doc_->project().find(g->takes[static_cast<std::size_t>(at.take)].name);
+  const TakeEntry* entry = doc_->project().find(g->takes[ix(at.take)].name);
   if (!entry) return;
   Pending what;
   what.take = static_cast<int>(entry - doc_->project().takes.data());

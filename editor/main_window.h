@@ -111,9 +111,9 @@ class MainWindow : public QMainWindow {
   };
   void show_pending(Pending what);  // by value: it may be pending_ itself, reset on the way
   void on_take_ready(int take);
-  void on_loaded(std::shared_ptr<const Take> take, const QString& path);
+  void on_loaded(const std::shared_ptr<const Take>& take, const QString& path);
   void show_take(std::shared_ptr<const Take> take, const QString& title);
-  void show_playback(std::shared_ptr<const Playback> playback);
+  void show_playback(const std::shared_ptr<const Playback>& playback);
   void after_scene_changed(const QString& title, const QString& what);
   void open_project(const QString& path);
   void closeEvent(QCloseEvent* event) override;

@@ -27,6 +27,7 @@ int bench_sync(const BenchArgs& a) {
   auto secs = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
   const auto rows = mg::read_manifest(a.manifest);
   std::vector<mg::Take> takes;
+  takes.reserve(rows.size());
   const auto t0 = clock::now();
   for (const auto& r : rows) takes.push_back(mg::import_manifest_row(r));
   const auto t1 = clock::now();

@@ -1,6 +1,7 @@
 #include "app/mgtool/bench_common.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <unistd.h>
 
@@ -9,7 +10,11 @@
 #include <fstream>
 #include <thread>
 
+#include "core/base/index.h"
+
 namespace mgtool {
+
+using mg::ix;
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -47,7 +52,7 @@ std::string env_or_unset(const char* name) {
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+  return v[ix(std::lround(q * static_cast<double>(v.size() - 1)))];  // nearest rank
 }
 
 }  // namespace mgtool

@@ -18,10 +18,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/bench_common.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/graph/distance.h"
 
 namespace mgtool {
+
+using mg::ix;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -62,8 +65,8 @@ mg::Database bench_database(const std::vector<std::string>& files, double rate, 
         const int f0 = static_cast<int>(src), f1 = std::min(f0 + 1, t.frames - 1);
         const float u = static_cast<float>(src - f0);
         for (std::size_t q = 0; q < J; ++q) {
-          const Eigen::Vector3f a = real.point(t.first + f0, static_cast<int>(q)),
-                                b = real.point(t.first + f1, static_cast<int>(q));
+          const Eigen::Vector3f& a = real.point(t.first + f0, static_cast<int>(q));
+          const Eigen::Vector3f& b = real.point(t.first + f1, static_cast<int>(q));
           const Eigen::Vector3f v = a + u * (b - a);
           db.clouds.emplace_back(static_cast<float>(c * v.x() + s * v.z()) + shift.x(), v.y(),
                                  static_cast<float>(-s * v.x() + c * v.z()) + shift.z());
@@ -109,7 +112,7 @@ double naive_seconds_per_pair(const mg::Database& db, const mg::DistanceEngine& 
   const int k = e.window(), J = db.point_count();
   std::vector<float> w(static_cast<std::size_t>(k) * J);
   for (int m = 0; m < k; ++m)
-    for (int p = 0; p < J; ++p) w[static_cast<std::size_t>(m) * J + p] = db.weights[static_cast<std::size_t>(p)];
+    for (int p = 0; p < J; ++p) w[ix(m) * J + p] = db.weights[ix(p)];
   std::vector<int> starts;
   for (int i = 0; i < db.frames; ++i)
     if (e.valid(i)) starts.push_back(i);
@@ -124,8 +127,7 @@ double naive_seconds_per_pair(const mg::Database& db, const mg::DistanceEngine& 
   auto work = [&](int id) {
     for (std::size_t r; (r = next.fetch_add(1)) < picked.size();)
       for (int j : starts)
-        sink[static_cast<std::size_t>(id)] +=
-            mg::align_point_clouds(&db.point(picked[r], 0), &db.point(j, 0), w.data(), k * J).distance;
+        sink[ix(id)] += mg::align_point_clouds(&db.point(picked[r], 0), &db.point(j, 0), w.data(), k * J).distance;
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/bench_common.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/database/manifest.h"
 #include "core/demo/demo.h"
@@ -20,6 +21,8 @@
 #include "core/runtime/synthesizer.h"
 
 namespace mgtool {
+
+using mg::ix;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -97,15 +100,15 @@ int bench_search(const SearchBenchArgs& a) {
     const Cost base = time_steps(
         [&](int t) {
           for (int j = 0; j < db.frames; ++j) {
-            const int first = db.takes[static_cast<std::size_t>(db.take_of(j))].first;
+            const int first = db.takes[ix(db.take_of(j))].first;
             double s = 0;
             for (int i = 0; i < W; ++i)
               for (int k = 0; k < S; ++k)
                 s += (input(std::max(0, t - i))[k].cast<double>() - db.sensor(std::max(first, j - i), k).cast<double>())
                          .squaredNorm();
-            d[static_cast<std::size_t>(j)] = s;
+            d[ix(j)] = s;
           }
-          sink = sink + d[static_cast<std::size_t>(t % db.frames)];
+          sink = sink + d[ix(t % db.frames)];
         },
         baseline_steps);
     row["gyro"] = db.gyro_everywhere();
@@ -137,12 +140,12 @@ int bench_search(const SearchBenchArgs& a) {
     const auto built = mg::build_motion_graph(db, mg::GraphParams{});
     auto search = mg::make_search(built.graph, db);
     std::vector<int> shown;
+    shown.reserve(static_cast<std::size_t>(db.frames));
     for (int f = 0; f < db.frames; ++f) shown.push_back(search->step(&db.sensor(f, 0)).frame);
     mg::Synthesizer synth(db);
     int jumps = 0;
     for (std::size_t i = 1; i < shown.size(); ++i) jumps += shown[i] != shown[i - 1] + 1;
-    const Cost c =
-        time_steps([&](int t) { synth.push(shown[static_cast<std::size_t>(t)]); }, static_cast<int>(shown.size()));
+    const Cost c = time_steps([&](int t) { synth.push(shown[ix(t)]); }, static_cast<int>(shown.size()));
     synth_row = {{"frames", db.frames},    {"joints", synth.skeleton().size()},
                  {"pushed", shown.size()}, {"discontinuities", jumps},
                  {"median_us", c.median},  {"p99_us", c.p99},

@@ -6,7 +6,9 @@
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"mgtool: Motion Graph Studio on the command line"};
   app.require_subcommand(1);
   std::vector<std::pair<std::string, mgtool::Action>> commands;
@@ -40,4 +42,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // setting up the commands failed (out of memory)
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
 }

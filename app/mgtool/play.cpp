@@ -11,6 +11,7 @@
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/graph/graph_file.h"
@@ -21,6 +22,8 @@
 #include "core/sensors/live_input.h"
 
 namespace mgtool {
+
+using mg::ix;
 namespace {
 
 namespace fs = std::filesystem;
@@ -78,7 +81,7 @@ int play(const PlayArgs& a) {
                                  {"from_node", e.from},
                                  {"to_node", e.to},
                                  {"frame", s.frame},
-                                 {"take", db.takes[static_cast<std::size_t>(db.take_of(s.frame))].name},
+                                 {"take", db.takes[ix(db.take_of(s.frame))].name},
                                  {"labels", e.labels},
                                  {"ring", e.ring}};
       row["d_min"] = std::isfinite(s.d_min) ? nlohmann::ordered_json(s.d_min) : nlohmann::ordered_json(nullptr);

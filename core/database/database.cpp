@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/database/take_sync.h"
 #include "core/sensors/filter.h"
 #include "core/sensors/resample.h"
@@ -37,17 +38,18 @@ std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, con
   out.reserve(static_cast<std::size_t>(dt.frames) * points.size());
   if (dt.motion) {
     std::vector<int> idx;
+    idx.reserve(points.size());
     for (const auto& p : points) idx.push_back(dt.skeleton->find(p));
     for (int f = 0; f < dt.frames; ++f) {
       const WorldPose pose = forward_kinematics(*dt.skeleton, *dt.motion, f);
-      for (int j : idx) out.push_back(pose.positions[static_cast<std::size_t>(j)].cast<float>());
+      for (int j : idx) out.push_back(pose.positions[ix(j)].cast<float>());
     }
     return out;
   }
   const MarkerSet& ms = *t.markers;
   std::vector<std::vector<Eigen::Vector3d>> tracks;
   std::vector<double> times(static_cast<std::size_t>(dt.frames));
-  for (int f = 0; f < dt.frames; ++f) times[static_cast<std::size_t>(f)] = f / rate;
+  for (int f = 0; f < dt.frames; ++f) times[ix(f)] = f / rate;
   for (const auto& p : points) {
     const int m = ms.find(p);
     std::vector<double> tt, x, y, z;
@@ -65,7 +67,7 @@ std::vector<Eigen::Vector3f> cloud_at(const Take& t, const DatabaseTake& dt, con
     tracks.push_back(std::move(track));
   }
   for (int f = 0; f < dt.frames; ++f)
-    for (const auto& tr : tracks) out.push_back(tr[static_cast<std::size_t>(f)].cast<float>());
+    for (const auto& tr : tracks) out.push_back(tr[ix(f)].cast<float>());
   return out;
 }
 
@@ -80,20 +82,19 @@ int Database::take_of(int frame) const {
 std::vector<std::pair<int, int>> Database::point_bones(int take) const {
   std::vector<std::pair<int, int>> bones;
   if (take < 0 || take >= static_cast<int>(takes.size())) return bones;
-  const auto& skeleton = takes[static_cast<std::size_t>(take)].skeleton;
+  const auto& skeleton = takes[ix(take)].skeleton;
   if (!skeleton) return bones;
   std::vector<int> point_of_joint(static_cast<std::size_t>(skeleton->size()), -1);
   for (int p = 0; p < point_count(); ++p) {
-    const int joint = skeleton->find(points[static_cast<std::size_t>(p)]);
-    if (joint >= 0) point_of_joint[static_cast<std::size_t>(joint)] = p;
+    const int joint = skeleton->find(points[ix(p)]);
+    if (joint >= 0) point_of_joint[ix(joint)] = p;
   }
   for (int joint = 0; joint < skeleton->size(); ++joint) {
-    const int p = point_of_joint[static_cast<std::size_t>(joint)];
+    const int p = point_of_joint[ix(joint)];
     if (p < 0) continue;
-    for (int up = skeleton->joints[static_cast<std::size_t>(joint)].parent; up >= 0;
-         up = skeleton->joints[static_cast<std::size_t>(up)].parent)
-      if (point_of_joint[static_cast<std::size_t>(up)] >= 0) {
-        bones.emplace_back(point_of_joint[static_cast<std::size_t>(up)], p);
+    for (int up = skeleton->joints[ix(joint)].parent; up >= 0; up = skeleton->joints[ix(up)].parent)
+      if (point_of_joint[ix(up)] >= 0) {
+        bones.emplace_back(point_of_joint[ix(up)], p);
         break;
       }
   }
@@ -113,7 +114,7 @@ std::vector<int> Database::label_per_frame(const std::vector<std::string>& names
     const auto it = std::find(names.begin(), names.end(), l.name);
     if (it == names.end()) continue;
     const int id = static_cast<int>(it - names.begin());
-    for (int f = std::max(0, l.begin); f < std::min(frames, l.end); ++f) out[static_cast<std::size_t>(f)] = id;
+    for (int f = std::max(0, l.begin); f < std::min(frames, l.end); ++f) out[ix(f)] = id;
   }
   return out;
 }
@@ -165,7 +166,7 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
     db.clouds.insert(db.clouds.end(), cloud.begin(), cloud.end());
 
     std::vector<double> times(static_cast<std::size_t>(dt.frames));
-    for (int f = 0; f < dt.frames; ++f) times[static_cast<std::size_t>(f)] = f / params.rate_hz;
+    for (int f = 0; f < dt.frames; ++f) times[ix(f)] = f / params.rate_hz;
     const std::size_t ns = db.sensor_sites.size();
     std::vector<Eigen::Vector3f> frames(static_cast<std::size_t>(dt.frames) * ns, Eigen::Vector3f::Zero());
     std::vector<SensorSource> source(frames.size(), SensorSource::missing);
@@ -198,12 +199,11 @@ Database build_database(const std::vector<Take>& takes, const std::vector<TakeEn
       }
       if (src == SensorSource::missing) continue;
       for (int f = 0; f < dt.frames; ++f) {
-        frames[static_cast<std::size_t>(f) * ns + si] = values.acc_g[static_cast<std::size_t>(f)].cast<float>();
-        source[static_cast<std::size_t>(f) * ns + si] = src;
+        frames[ix(f) * ns + si] = values.acc_g[ix(f)].cast<float>();
+        source[ix(f) * ns + si] = src;
         if (values.has_gyro()) {
-          gyro[static_cast<std::size_t>(f) * ns + si] =
-              (values.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
-          gyro_ok[static_cast<std::size_t>(f) * ns + si] = 1;
+          gyro[ix(f) * ns + si] = (values.gyro_dps[ix(f)] * (std::numbers::pi / 180.0)).cast<float>();
+          gyro_ok[ix(f) * ns + si] = 1;
         }
       }
     }

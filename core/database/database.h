@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "core/base/index.h"
 #include "core/database/project.h"
 
 namespace mg {
@@ -48,13 +49,13 @@ struct Database {
   int point_count() const { return static_cast<int>(points.size()); }
   int sensor_count() const { return static_cast<int>(sensor_sites.size()); }
   const Eigen::Vector3f& point(int frame, int p) const {
-    return clouds[static_cast<std::size_t>(frame) * points.size() + static_cast<std::size_t>(p)];
+    return clouds[ix(frame) * points.size() + static_cast<std::size_t>(p)];
   }
   const Eigen::Vector3f& sensor(int frame, int s) const {
-    return sensor_frames[static_cast<std::size_t>(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
+    return sensor_frames[ix(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
   }
   const Eigen::Vector3f& gyro(int frame, int s) const {
-    return sensor_gyro[static_cast<std::size_t>(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
+    return sensor_gyro[ix(frame) * sensor_sites.size() + static_cast<std::size_t>(s)];
   }
   /// Every frame of every site has a measured gyroscope.
   bool gyro_everywhere() const;

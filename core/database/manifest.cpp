@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 
 namespace mg {
@@ -35,7 +36,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
       fail(fmt::format("row has {} cells, the header names {} columns", cells.size(), header.size()));
     ManifestRow r;
     r.line = lines.line_number();
-    auto get = [&](int c) { return c < 0 ? std::string() : text::sanitize_utf8(cells[static_cast<std::size_t>(c)]); };
+    auto get = [&](int c) { return c < 0 ? std::string() : text::sanitize_utf8(cells[ix(c)]); };
     r.take = get(c_take);
     if (r.take.empty()) fail("empty 'take' cell");
     if (!names.insert(r.take).second) fail(fmt::format("take '{}' is listed twice", r.take));

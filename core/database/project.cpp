@@ -173,7 +173,12 @@ SearchSettings search_from_json(const json& j) {
     std::vector<std::string> kv;
     const json values = j.value(name, json::object());
     if (!values.is_object()) throw std::invalid_argument("search." + name + " must be an object");
-    for (const auto& [key, v] : values.items()) kv.push_back(key + "=" + value_text("search." + name + "." + key, v));
+    for (const auto& [key, v] : values.items()) {
+      std::string where = "search." + name;
+      where += '.';
+      where += key;
+      kv.push_back(key + "=" + value_text(where, v));
+    }
     try {
       s = parse_search_settings(mode, kv, s);
     } catch (const InvalidArgument& e) {

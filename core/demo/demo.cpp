@@ -6,6 +6,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/random.h"
 #include "core/mocap/bvh.h"
 #include "core/sensors/resample.h"
@@ -264,7 +265,7 @@ const std::vector<std::string>& default_pose_names() {
 Skeleton performer() {
   Skeleton s;
   s.name = "demo_performer";
-  auto add = [&](const char* name, const char* parent, Eigen::Vector3d offset, bool end = false) {
+  auto add = [&](const char* name, const char* parent, const Eigen::Vector3d& offset, bool end = false) {
     Joint j;
     j.name = name;
     j.parent = parent ? s.find(parent) : -1;
@@ -343,10 +344,10 @@ std::vector<DemoTake> split_repetitions(const DemoTake& d, double margin_s) {
       cs.name = s.name;
       cs.site = s.site;
       for (int i = 0; i < s.samples(); ++i) {
-        const double tm = s.times_s[static_cast<std::size_t>(i)] + d.sensor_offset_s;
+        const double tm = s.times_s[ix(i)] + d.sensor_offset_s;
         if (tm < t0 || tm >= t1) continue;
-        cs.times_s.push_back(s.times_s[static_cast<std::size_t>(i)] - t0);
-        cs.acc_g.push_back(s.acc_g[static_cast<std::size_t>(i)]);
+        cs.times_s.push_back(s.times_s[ix(i)] - t0);
+        cs.acc_g.push_back(s.acc_g[ix(i)]);
       }
       classify_sample_times(cs);
       c.sensors.push_back(std::move(cs));

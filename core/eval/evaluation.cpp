@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 #include "core/database/take_sync.h"
 #include "core/runtime/local_search.h"
@@ -76,13 +77,13 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
   const int T = stream.frames;
   std::vector<int> shown(static_cast<std::size_t>(T), -1), onset(static_cast<std::size_t>(T), -1);
   for (int t = 0; t < T; ++t) {
-    const int clip = walk.clip[static_cast<std::size_t>(t)];
+    const int clip = walk.clip[ix(t)];
     const bool ring = clip >= 0 && graph.edge(clip).ring;
-    const int f = walk.frame[static_cast<std::size_t>(t)];
-    shown[static_cast<std::size_t>(t)] = ring || f < 0 ? -1 : frame_label[static_cast<std::size_t>(f)];
+    const int f = walk.frame[ix(t)];
+    shown[ix(t)] = ring || f < 0 ? -1 : frame_label[ix(f)];
     // A stretch begins where the label changes.
-    const bool starts = t == 0 || shown[static_cast<std::size_t>(t - 1)] != shown[static_cast<std::size_t>(t)];
-    onset[static_cast<std::size_t>(t)] = starts ? t : onset[static_cast<std::size_t>(t - 1)];
+    const bool starts = t == 0 || shown[ix(t - 1)] != shown[ix(t)];
+    onset[ix(t)] = starts ? t : onset[ix(t - 1)];
   }
   const int grace = static_cast<int>(std::lround(grace_s * stream.rate_hz));
 
@@ -100,8 +101,7 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
     if (seg.kind == SegmentKind::rest) {
       const int from = previous_end < 0 ? s : std::max(s, previous_end + grace);
       bool error = false;
-      for (int t = from; t < e && !error; ++t)
-        error = shown[static_cast<std::size_t>(t)] >= 0 && onset[static_cast<std::size_t>(t)] == t;
+      for (int t = from; t < e && !error; ++t) error = shown[ix(t)] >= 0 && onset[ix(t)] == t;
       ++r.rest_segments;
       rest_errors += error;
       continue;
@@ -111,9 +111,9 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
     int first_own = -1;
     const int own = static_cast<int>(std::find(actions.begin(), actions.end(), seg.label) - actions.begin());
     for (int t = s; t < std::min(T, e + grace); ++t) {
-      const int l = shown[static_cast<std::size_t>(t)];
-      if (l < 0 || onset[static_cast<std::size_t>(t)] < s || onset[static_cast<std::size_t>(t)] >= e + grace) continue;
-      ++count[static_cast<std::size_t>(l)];
+      const int l = shown[ix(t)];
+      if (l < 0 || onset[ix(t)] < s || onset[ix(t)] >= e + grace) continue;
+      ++count[ix(l)];
       if (l == own && first_own < 0) first_own = t;
     }
     TakeResult tr;
@@ -123,7 +123,7 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
     tr.first = s;
     tr.frames = seg.frames;
     const auto most = std::max_element(count.begin(), count.end());
-    if (most != count.end() && *most > 0) tr.shown = actions[static_cast<std::size_t>(most - count.begin())];
+    if (most != count.end() && *most > 0) tr.shown = actions[ix(most - count.begin())];
     if (seg.kind == SegmentKind::unknown) {
       auto& u = type2[seg.label];
       ++u.second;
@@ -295,10 +295,9 @@ Protocol prepare_rows(const std::vector<SourceRow>& rows, const std::string& whe
       return static_cast<int>(std::lround((sync.rate_ratio * ts + sync.offset_s) * t.rate_hz()));
     };
     const int n = t.frames();
-    const int begin = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head)]), 0, n);
-    const int end =
-        std::clamp(to_frame(s.times_s[static_cast<std::size_t>(s.samples() - 1 - still.tail)]) + 1, begin, n);
-    head_frames[i] = std::clamp(to_frame(s.times_s[static_cast<std::size_t>(still.head / 2)]), 0, std::max(0, n - 1));
+    const int begin = std::clamp(to_frame(s.times_s[ix(still.head)]), 0, n);
+    const int end = std::clamp(to_frame(s.times_s[ix(s.samples() - 1 - still.tail)]) + 1, begin, n);
+    head_frames[i] = std::clamp(to_frame(s.times_s[ix(still.head / 2)]), 0, std::max(0, n - 1));
     for (auto& l : e.labels) l.begin = std::max(l.begin, begin), l.end = std::min(l.end, end);
     e.labels.erase(std::remove_if(e.labels.begin(), e.labels.end(), [](const Label& l) { return l.end <= l.begin; }),
                    e.labels.end());

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/base/random.h"
 #include "core/sensors/live_input.h"
 
@@ -18,11 +19,11 @@ bool still_at(const SensorStream& s, int i, int half, const StillParams& p) {
   const int n = s.samples();
   const int a = std::max(0, i - half), b = std::min(n, i + half + 1);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int k = a; k < b; ++k) mean += s.acc_g[static_cast<std::size_t>(k)];
+  for (int k = a; k < b; ++k) mean += s.acc_g[ix(k)];
   mean /= b - a;
   for (int k = a; k < b; ++k) {
-    if (((s.acc_g[static_cast<std::size_t>(k)] - mean).cwiseAbs().array() > p.acc_range_g).any()) return false;
-    if (s.has_gyro() && s.gyro_dps[static_cast<std::size_t>(k)].norm() > p.gyro_dps) return false;
+    if (((s.acc_g[ix(k)] - mean).cwiseAbs().array() > p.acc_range_g).any()) return false;
+    if (s.has_gyro() && s.gyro_dps[ix(k)].norm() > p.gyro_dps) return false;
   }
   return true;
 }
@@ -93,11 +94,13 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   auto copy = [&](const std::vector<Eigen::Vector3d>& src, std::vector<Eigen::Vector3d>& dst, int first, int count,
                   bool cross_fade) {
     for (int k = 0; k < count; ++k) {
-      const Eigen::Vector3d v = src[static_cast<std::size_t>(first + k)];
+      const Eigen::Vector3d& v = src[ix(first + k)];  // src is never dst
       if (cross_fade && k < fade && !dst.empty()) {
-        // Blend from the last sample written towards the piece over `fade` samples.
+        // Blend from the last sample written towards the piece over `fade` samples (evaluated
+        // before dst grows: emplace_back would read dst.back() after a reallocation).
         const double w = static_cast<double>(k + 1) / (fade + 1);
-        dst.push_back((1 - w) * dst.back() + w * v);
+        const Eigen::Vector3d blended = (1 - w) * dst.back() + w * v;
+        dst.push_back(blended);
       } else {
         dst.push_back(v);
       }
@@ -116,7 +119,7 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
   auto piece_start = [&](const Piece& p, std::size_t s) {
     const int n = std::min(p.count, 5);
     Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    for (int k = 0; k < n; ++k) m += takes[p.take].sensors[s].acc_g[static_cast<std::size_t>(p.first + k)];
+    for (int k = 0; k < n; ++k) m += takes[p.take].sensors[s].acc_g[ix(p.first + k)];
     return Eigen::Vector3d(m / n);
   };
   auto fill_rest = [&](std::size_t begin) {
@@ -146,11 +149,10 @@ TestStream make_test_stream(const std::vector<TestTake>& takes, const StreamPara
       append(p.take, p.first, count, true);
     }
   };
-  for (std::size_t i = 0; i < order.size(); ++i) {
+  for (const std::size_t t : order) {
     const std::size_t begin = raw[0].size();
     fill_rest(begin);
     spans.push_back({SegmentKind::rest, 0, begin, raw[0].size()});
-    const std::size_t t = order[i];
     const std::size_t tb = raw[0].size();
     append(t, 0, takes[t].sensors.front().samples(), true);
     spans.push_back({takes[t].unknown ? SegmentKind::unknown : SegmentKind::action, t, tb, raw[0].size()});

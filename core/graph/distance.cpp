@@ -12,6 +12,7 @@
 #include <cblas.h>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 namespace {
@@ -134,8 +135,8 @@ DistanceEngine::DistanceEngine(const Database& db, int window)
   for (std::size_t t = 0; t < db.takes.size(); ++t) {
     const auto& take = db.takes[t];
     for (int f = 0; f < take.frames; ++f) {
-      take_[static_cast<std::size_t>(take.first + f)] = static_cast<int>(t);
-      if (f + k <= take.frames) valid_[static_cast<std::size_t>(take.first + f)] = 1;
+      take_[ix(take.first + f)] = static_cast<int>(t);
+      if (f + k <= take.frames) valid_[ix(take.first + f)] = 1;
     }
   }
 
@@ -235,7 +236,7 @@ DistanceEngine::DistanceEngine(const Database& db, int window)
 }
 
 int DistanceEngine::take_end(int i) const {
-  const auto& t = db_->takes[static_cast<std::size_t>(take_of(i))];
+  const auto& t = db_->takes[ix(take_of(i))];
   return t.first + t.frames;
 }
 
@@ -243,14 +244,13 @@ void DistanceEngine::window_points(int i, std::vector<Eigen::Vector3f>& out) con
   if (!valid(i)) throw InvalidArgument("frame " + std::to_string(i) + " does not start a full window inside one take");
   out.resize(static_cast<std::size_t>(k_) * points_);
   for (int m = 0; m < k_; ++m)
-    for (int p = 0; p < points_; ++p) out[static_cast<std::size_t>(m) * points_ + p] = db_->point(i + m, p);
+    for (int p = 0; p < points_; ++p) out[ix(m) * points_ + p] = db_->point(i + m, p);
 }
 
 std::vector<float> DistanceEngine::window_weights() const {
   std::vector<float> w(static_cast<std::size_t>(k_) * points_);
   for (int m = 0; m < k_; ++m)
-    for (int p = 0; p < points_; ++p)
-      w[static_cast<std::size_t>(m) * points_ + p] = db_->weights[static_cast<std::size_t>(p)];
+    for (int p = 0; p < points_; ++p) w[ix(m) * points_ + p] = db_->weights[ix(p)];
   return w;
 }
 
@@ -386,7 +386,7 @@ std::uint64_t compute_tile(DistanceTileWorker<float>& fast, DistanceTileWorker<d
       bool need = false;
       if (a < nr) {
         const float* __restrict row = out + static_cast<std::size_t>(a) * ldo + (c0 - ca);
-        const float li = limit[static_cast<std::size_t>(ra + a)];
+        const float li = limit[ix(ra + a)];
         const auto [s0, s1] = skip(ra + a);
         const int e0 = std::clamp(s0 - c0, 0, nc), e1 = std::clamp(s1 - c0, e0, nc);
         int hits = 0;
@@ -486,8 +486,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   scan.image_size = std::max(1, std::min(params.image_size, N));
   const int S = scan.image_size;
   std::vector<int> pixel(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i)
-    pixel[static_cast<std::size_t>(i)] = static_cast<int>(static_cast<std::int64_t>(i) * S / N);
+  for (int i = 0; i < N; ++i) pixel[ix(i)] = static_cast<int>(static_cast<std::int64_t>(i) * S / N);
 
   struct Local {
     std::vector<LocalMinimum> minima;
@@ -513,11 +512,10 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
 
   // The first frame of each image pixel.
   std::vector<int> pixel_start(static_cast<std::size_t>(S) + 1, N);
-  for (int i = N - 1; i >= 0; --i) pixel_start[static_cast<std::size_t>(pixel[static_cast<std::size_t>(i)])] = i;
+  for (int i = N - 1; i >= 0; --i) pixel_start[ix(pixel[ix(i)])] = i;
   // Pairs (i, j) with i <= j < trivial_end[i] are trivial.
   std::vector<int> trivial_end(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i)
-    trivial_end[static_cast<std::size_t>(i)] = std::min(i + std::max(0, params.trivial_gap), engine.take_end(i));
+  for (int i = 0; i < N; ++i) trivial_end[ix(i)] = std::min(i + std::max(0, params.trivial_gap), engine.take_end(i));
 
   auto work = [&](Local& local) {
     // Scratch from the engine's pool: a rebuild in a running program (the editor) reuses the
@@ -568,12 +566,11 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         if (cb < c1 + 1) at_row(i)[c1] = kInf;
       }
       local.refined += compute_tile(fast, exact, engine.limit_, ra, rb, ca, cb, at_row(ra) + ca, ld, [&](int i) {
-        return std::pair{i, trivial_end[static_cast<std::size_t>(i)]};
+        return std::pair{i, trivial_end[ix(i)]};
       });
       local.pairs += static_cast<std::uint64_t>(rb - ra) * static_cast<std::uint64_t>(cb - ca);
-      const int pr0 = pixel[static_cast<std::size_t>(r0)], pc0 = pixel[static_cast<std::size_t>(c0)];
-      const int bw = pixel[static_cast<std::size_t>(c1 - 1)] - pc0 + 1,
-                bh = pixel[static_cast<std::size_t>(r1 - 1)] - pr0 + 1;
+      const int pr0 = pixel[ix(r0)], pc0 = pixel[ix(c0)];
+      const int bw = pixel[ix(c1 - 1)] - pc0 + 1, bh = pixel[ix(r1 - 1)] - pr0 + 1;
       block.assign(static_cast<std::size_t>(bw) * bh, kInf);
       // Image: the rows of one pixel row are first reduced column by column (vectorised), then
       // each pixel's run of columns once. Distances are >= 0 or +inf, whose bit patterns order
@@ -583,7 +580,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
       auto flush = [&](int pixel_row) {
         float* img = block.data() + static_cast<std::size_t>(pixel_row - pr0) * bw - pc0;
         for (int p = pc0, j = c0; j < c1; ++p) {
-          const int je = std::min(c1, pixel_start[static_cast<std::size_t>(p) + 1]);
+          const int je = std::min(c1, pixel_start[ix(p) + 1]);
           std::uint32_t m = 0x7f800000u;
           for (; j < je; ++j) m = std::min(m, acc[j]);
           img[p] = std::min(img[p], std::bit_cast<float>(m));
@@ -591,8 +588,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         std::fill(rowmin.begin(), rowmin.begin() + (c1 - c0), 0x7f800000u);
       };
       for (int i = r0; i < r1; ++i) {
-        if (i > r0 && pixel[static_cast<std::size_t>(i)] != pixel[static_cast<std::size_t>(i - 1)])
-          flush(pixel[static_cast<std::size_t>(i - 1)]);
+        if (i > r0 && pixel[ix(i)] != pixel[ix(i - 1)]) flush(pixel[ix(i - 1)]);
         if (!engine.valid(i)) continue;
         const float* __restrict row = at_row(i);
         const float* __restrict up = row - ld;
@@ -600,7 +596,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         const int jb = std::max(c0, i);
         if (jb >= c1) continue;
         for (int j = jb; j < c1; ++j) acc[j] = std::min(acc[j], std::bit_cast<std::uint32_t>(row[j]));
-        const int jn = std::max(jb, trivial_end[static_cast<std::size_t>(i)]);
+        const int jn = std::max(jb, trivial_end[ix(i)]);
         if (jn >= c1) continue;
         // Histogram of the non-trivial pairs (invalid ones land in the +inf bin, dropped later).
         // Four interleaved copies: neighbouring distances often share a bin, and one copy would
@@ -633,7 +629,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
             if (fl[q]) local.minima.push_back({i, q, row[q]});
         }
       }
-      flush(pixel[static_cast<std::size_t>(r1 - 1)]);
+      flush(pixel[ix(r1 - 1)]);
       {
         std::lock_guard lock(image_mutex);
         // The tile's pixels and their mirror (the image is symmetric; tiles cover i <= j).
@@ -644,7 +640,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
         }
         for (int b = 0; b < bw; ++b) {
           float* dst = scan.image.data() + static_cast<std::size_t>(pc0 + b) * S + pr0;
-          for (int a = 0; a < bh; ++a) dst[a] = std::min(dst[a], block[static_cast<std::size_t>(a) * bw + b]);
+          for (int a = 0; a < bh; ++a) dst[a] = std::min(dst[a], block[ix(a) * bw + b]);
         }
       }
       const std::size_t finished = done.fetch_add(1) + 1;
@@ -656,7 +652,7 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   };
 
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(locals[static_cast<std::size_t>(t)]));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(locals[ix(t)]));
   work(locals[0]);
   for (auto& th : pool) th.join();
   if (cancelled) throw Cancelled();

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/graph/alignment.h"
 
@@ -54,9 +55,9 @@ class DistanceEngine {
   int window() const { return k_; }
   int points() const { return points_; }
   /// The window starting at global frame i lies inside one take.
-  bool valid(int i) const { return i >= 0 && i < frames_ && valid_[static_cast<std::size_t>(i)] != 0; }
+  bool valid(int i) const { return i >= 0 && i < frames_ && valid_[ix(i)] != 0; }
   /// Take index of each global frame.
-  int take_of(int i) const { return take_[static_cast<std::size_t>(i)]; }
+  int take_of(int i) const { return take_[ix(i)]; }
   /// One past the last frame of the take holding frame i.
   int take_end(int i) const;
   /// Flops of the matrix-product formulation per (unordered) pair: 2 (5 J + 4 k).
@@ -75,7 +76,7 @@ class DistanceEngine {
   /// `refine` false: single precision only (for measuring what the refinement buys).
   std::vector<float> block(int r0, int r1, int c0, int c1, bool refine = true) const;
   /// The squared size of window i's GEMM operands (what single-precision errors scale with).
-  double energy(int i) const { return energy_[static_cast<std::size_t>(i)]; }
+  double energy(int i) const { return energy_[ix(i)]; }
 
   /// A pair is recomputed in double precision when its single-precision distance is below this
   /// fraction of the two windows' operand energy. Single precision errs by at most 1.5e-7 of

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 namespace {
@@ -32,8 +33,8 @@ Alignment inverse(const Alignment& a) {
 // to their takes (where a transition starts or ends at a take boundary: ring and gateway jumps).
 Alignment clamped_window(const Database& db, int k, int s, int ts, int t, int tt) {
   const int J = db.point_count();
-  const auto& A = db.takes[static_cast<std::size_t>(ts)];
-  const auto& B = db.takes[static_cast<std::size_t>(tt)];
+  const auto& A = db.takes[ix(ts)];
+  const auto& B = db.takes[ix(tt)];
   std::vector<Eigen::Vector3f> a, b;
   std::vector<float> w;
   for (int m = 0; m < k; ++m) {
@@ -42,7 +43,7 @@ Alignment clamped_window(const Database& db, int k, int s, int ts, int t, int tt
     for (int p = 0; p < J; ++p) {
       a.push_back(db.point(fa, p));
       b.push_back(db.point(fb, p));
-      w.push_back(db.weights[static_cast<std::size_t>(p)]);
+      w.push_back(db.weights[ix(p)]);
     }
   }
   return align_point_clouds(a.data(), b.data(), w.data(), static_cast<int>(w.size()));
@@ -61,7 +62,7 @@ std::vector<std::vector<int>> successors(const MotionGraph& g) {
   std::vector<std::vector<int>> out(g.nodes.size());
   for (const auto& e : g.edges)
     if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() && g.node(e.to).alive())
-      out[static_cast<std::size_t>(e.from)].push_back(e.to);
+      out[ix(e.from)].push_back(e.to);
   return out;
 }
 
@@ -145,8 +146,8 @@ MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candida
   for (std::size_t t = 0; t < db.takes.size(); ++t)
     cuts[t] = {db.takes[t].first, db.takes[t].first + db.takes[t].frames};
   for (const auto& j : jumps) {
-    cuts[static_cast<std::size_t>(db.take_of(j.source))].insert(j.s);
-    cuts[static_cast<std::size_t>(db.take_of(j.target))].insert(j.t);
+    cuts[ix(db.take_of(j.source))].insert(j.s);
+    cuts[ix(db.take_of(j.target))].insert(j.t);
   }
   std::vector<std::map<int, int>> node_at(db.takes.size());
   for (std::size_t t = 0; t < db.takes.size(); ++t) {
@@ -171,8 +172,8 @@ MotionGraph make_graph(const Database& db, const std::vector<Candidate>& candida
   for (const auto& j : jumps) {
     GraphEdge e;
     e.kind = EdgeKind::transition;
-    e.from = node_at[static_cast<std::size_t>(db.take_of(j.source))].at(j.s);
-    e.to = node_at[static_cast<std::size_t>(db.take_of(j.target))].at(j.t);
+    e.from = node_at[ix(db.take_of(j.source))].at(j.s);
+    e.to = node_at[ix(db.take_of(j.target))].at(j.t);
     e.source = j.source;
     e.target = j.target;
     e.blend = k;
@@ -193,7 +194,7 @@ std::vector<int> strongly_connected_components(const MotionGraph& g, int* count)
   std::vector<std::pair<int, std::size_t>> call;  // (node, next successor) instead of recursion
   int next_index = 0, components = 0;
   for (int root = 0; root < n; ++root) {
-    if (!g.node(root).alive() || index[static_cast<std::size_t>(root)] >= 0) continue;
+    if (!g.node(root).alive() || index[ix(root)] >= 0) continue;
     call.push_back({root, 0});
     while (!call.empty()) {
       auto& [v, it] = call.back();
@@ -216,8 +217,8 @@ std::vector<int> strongly_connected_components(const MotionGraph& g, int* count)
         for (;;) {
           const int w = stack.back();
           stack.pop_back();
-          on_stack[static_cast<std::size_t>(w)] = 0;
-          comp[static_cast<std::size_t>(w)] = components;
+          on_stack[ix(w)] = 0;
+          comp[ix(w)] = components;
           if (w == v) break;
         }
         ++components;
@@ -226,7 +227,7 @@ std::vector<int> strongly_connected_components(const MotionGraph& g, int* count)
       call.pop_back();
       if (!call.empty()) {
         const auto up = static_cast<std::size_t>(call.back().first);
-        low[up] = std::min(low[up], low[static_cast<std::size_t>(done)]);
+        low[up] = std::min(low[up], low[ix(done)]);
       }
     }
   }
@@ -248,8 +249,8 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
     for (const auto& e : g.edges)
       if (e.alive() && e.kind != EdgeKind::self_loop && e.from != e.to && g.node(e.from).alive() &&
           g.node(e.to).alive()) {
-        ++out_degree[static_cast<std::size_t>(e.from)];
-        pred[static_cast<std::size_t>(e.to)].push_back(e.from);
+        ++out_degree[ix(e.from)];
+        pred[ix(e.to)].push_back(e.from);
       }
     return std::pair{out_degree, pred};
   };
@@ -264,7 +265,7 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
     if (!node.alive()) continue;
     node.removed = Removal::dead_end;
     ++r.dead_end_nodes;
-    for (int u : pred[static_cast<std::size_t>(v)]) {
+    for (int u : pred[ix(v)]) {
       const auto uu = static_cast<std::size_t>(u);
       if (g.nodes[uu].alive() && --out_degree[uu] == 0 && g.nodes[uu].ring < 0) queue.push_back(u);
     }
@@ -276,19 +277,18 @@ PruneReport prune_graph(MotionGraph& g, double threshold, bool per_label) {
   const auto comp = strongly_connected_components(g, &count);
   std::vector<int> size(static_cast<std::size_t>(count), 0);
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
-    if (comp[v] >= 0) ++size[static_cast<std::size_t>(comp[v])];
+    if (comp[v] >= 0) ++size[ix(comp[v])];
   std::set<int> keep;
   if (count > 0) keep.insert(static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin()));
   if (per_label) {
     std::map<std::string, int> best;
     for (const auto& e : g.edges) {
       if (!e.alive() || e.kind != EdgeKind::clip) continue;
-      const int c = comp[static_cast<std::size_t>(e.from)];
-      if (c < 0 || c != comp[static_cast<std::size_t>(e.to)] || size[static_cast<std::size_t>(c)] < 2) continue;
+      const int c = comp[ix(e.from)];
+      if (c < 0 || c != comp[ix(e.to)] || size[ix(c)] < 2) continue;
       for (const auto& l : e.labels) {
         auto it = best.find(l);
-        if (it == best.end() || size[static_cast<std::size_t>(c)] > size[static_cast<std::size_t>(it->second)])
-          best[l] = c;
+        if (it == best.end() || size[ix(c)] > size[ix(it->second)]) best[l] = c;
       }
     }
     for (const auto& [label, c] : best) keep.insert(c);
@@ -316,27 +316,27 @@ void transition_ends(const MotionGraph& g, std::vector<char>& departs, std::vect
   arrives.assign(g.nodes.size(), 0);
   for (const auto& e : g.edges)
     if (e.alive() && e.kind == EdgeKind::transition) {
-      departs[static_cast<std::size_t>(e.from)] = 1;
-      arrives[static_cast<std::size_t>(e.to)] = 1;
+      departs[ix(e.from)] = 1;
+      arrives[ix(e.to)] = 1;
     }
 }
 
 // The node of a run to keep: nearest the middle among those whose cut keeps every window valid.
 int pick_representative(const MotionGraph& g, const std::vector<int>& run, const std::vector<char>& departs,
                         const std::vector<char>& arrives, int k) {
-  const auto& take = g.takes[static_cast<std::size_t>(g.node(run[0]).take)];
+  const auto& take = g.takes[ix(g.node(run[0]).take)];
   bool any_departs = false, any_arrives = false;
   for (int v : run) {
-    any_departs |= departs[static_cast<std::size_t>(v)] != 0;
-    any_arrives |= arrives[static_cast<std::size_t>(v)] != 0;
+    any_departs |= departs[ix(v)] != 0;
+    any_arrives |= arrives[ix(v)] != 0;
   }
   const int mid = static_cast<int>(run.size()) / 2;
   for (int off = 0; off <= mid + 1; ++off)
     for (int q : {mid - off, mid + off}) {
       if (q < 0 || q >= static_cast<int>(run.size())) continue;
-      const int f = g.node(run[static_cast<std::size_t>(q)]).frame;
+      const int f = g.node(run[ix(q)]).frame;
       if ((!any_departs || f + k <= take.first + take.frames) && (!any_arrives || f - k >= take.first))
-        return run[static_cast<std::size_t>(q)];
+        return run[ix(q)];
     }
   return -1;
 }
@@ -409,8 +409,7 @@ void drop_duplicate_transitions(MotionGraph& g) {
 std::vector<std::vector<int>> nodes_by_take(const MotionGraph& g) {
   std::vector<std::vector<int>> by_take(g.takes.size());
   for (std::size_t v = 0; v < g.nodes.size(); ++v)
-    if (g.nodes[v].alive() && g.nodes[v].ring < 0)
-      by_take[static_cast<std::size_t>(g.nodes[v].take)].push_back(static_cast<int>(v));
+    if (g.nodes[v].alive() && g.nodes[v].ring < 0) by_take[ix(g.nodes[v].take)].push_back(static_cast<int>(v));
   for (auto& list : by_take)
     std::sort(list.begin(), list.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   return by_take;
@@ -471,13 +470,13 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
   for (int v : nodes)
     if (g.node(v).take != take) throw InvalidArgument("nodes to merge must lie in one take");
   const auto by_take = nodes_by_take(g);
-  const auto& order = by_take[static_cast<std::size_t>(take)];
+  const auto& order = by_take[ix(take)];
   std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
   const auto at = std::find(order.begin(), order.end(), nodes[0]);
   if (at == order.end() || static_cast<std::size_t>(order.end() - at) < nodes.size() ||
       !std::equal(nodes.begin(), nodes.end(), at))
     throw InvalidArgument("nodes to merge must follow one another in their take");
-  const auto& t = g.takes[static_cast<std::size_t>(take)];
+  const auto& t = g.takes[ix(take)];
   for (int v : nodes) {
     const int f = g.node(v).frame;
     if (f == t.first || f == t.first + t.frames)
@@ -533,7 +532,7 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
     for (int f = t.first; f < t.first + t.frames; ++f) {
       const int a = std::max(t.first, f - 1), b = std::min(t.first + t.frames - 1, f + 1);
       if (a == b) continue;
-      speed[static_cast<std::size_t>(f)] = std::sqrt(pose(a, b) / weight_sum) * db.rate_hz / (b - a);
+      speed[ix(f)] = std::sqrt(pose(a, b) / weight_sum) * db.rate_hz / (b - a);
     }
   std::vector<int> samples;
   int slowest = -1;
@@ -543,7 +542,7 @@ std::vector<int> pick_default_poses(const Database& db, const PoseDistance& pose
     double sum = 0;
     std::deque<double> window;
     for (int f = t.first; f < t.first + t.frames; ++f) {
-      const double v = speed[static_cast<std::size_t>(f)];
+      const double v = speed[ix(f)];
       run = v < kStillSpeedMps ? run + 1 : 0;
       if (run >= L && (run - L) % std::max(1, L / kSamplesPerRun) == 0) samples.push_back(f - L / 2);
       window.push_back(v);
@@ -597,11 +596,11 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     if (t.frames < L) continue;
     std::deque<int> dq;  // sliding maximum of row over [f - L + 1, f]
     for (int f = t.first; f < t.first + t.frames; ++f) {
-      while (!dq.empty() && row[static_cast<std::size_t>(dq.back())] <= row[static_cast<std::size_t>(f)]) dq.pop_back();
+      while (!dq.empty() && row[ix(dq.back())] <= row[ix(f)]) dq.pop_back();
       dq.push_back(f);
       if (dq.front() <= f - L) dq.pop_front();
       if (f - t.first + 1 >= L) {
-        const double worst = row[static_cast<std::size_t>(dq.front())];
+        const double worst = row[ix(dq.front())];
         if (worst < ring.worst_distance) ring.worst_distance = worst, ring.first = f - L + 1;
       }
     }
@@ -631,14 +630,15 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   for (int m = 0; m + 1 < L; ++m) {
     GraphEdge e;
     e.kind = EdgeKind::clip;
-    e.from = ring.nodes[static_cast<std::size_t>(m)];
-    e.to = ring.nodes[static_cast<std::size_t>(m) + 1];
+    e.from = ring.nodes[ix(m)];
+    e.to = ring.nodes[ix(m) + 1];
     e.first = ring.first + m;
     e.last = ring.first + m + 1;
     e.ring = true;
     e.labels = labels_over(db, e.first, e.last);
+    const int from = e.from;
     g.add_edge(std::move(e));
-    add_self_loop(g, e.from);
+    add_self_loop(g, from);
   }
   const int gateway = ring.nodes[0];
   transition(ring.nodes.back(), gateway, ring.first + L - 1, ring.first - k, true);  // closes the ring
@@ -653,7 +653,7 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
     const auto e = g.edges[i];
     if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.node(e.to).alive()) continue;
     const int of = g.node(e.to).take;
-    const float d = row[static_cast<std::size_t>(e.last - 1)];
+    const float d = row[ix(e.last - 1)];
     auto [it, added] = closest_end.emplace(of, std::make_pair(d, i));
     if (!added && d < it->second.first) it->second = {d, i};
     if (d > tolerance || !entered.insert(e.to).second) continue;
@@ -670,7 +670,7 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   for (std::size_t i = 0; i < edges_now; ++i) {
     const auto& e = g.edges[i];
     if (!e.alive() || e.kind != EdgeKind::clip || e.ring || !g.node(e.from).alive()) continue;
-    exits.push_back({row[static_cast<std::size_t>(e.first)], e.from});
+    exits.push_back({row[ix(e.first)], e.from});
   }
   std::sort(exits.begin(), exits.end());
   // Best first, at most one exit per run length of a take (a still stretch of a take has many
@@ -695,7 +695,7 @@ DefaultRing add_default_ring(MotionGraph& g, const Database& db, const PoseDista
   for (int m = 0; m < L; ++m)
     for (int v : targets) {
       const int f = g.node(v).frame;
-      transition(ring.nodes[static_cast<std::size_t>(m)], v, ring.first + m, f - k, false);
+      transition(ring.nodes[ix(m)], v, ring.first + m, f - k, false);
     }
   g.rings.push_back(ring);
   return ring;

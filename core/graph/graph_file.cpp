@@ -6,6 +6,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -182,7 +183,7 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       if (n.take < 0 || n.take >= static_cast<int>(g.takes.size()))
         throw std::invalid_argument("take index out of range");
       n.frame = int_at(o, "frame");
-      const auto& t = g.takes[static_cast<std::size_t>(n.take)];
+      const auto& t = g.takes[ix(n.take)];
       if (n.frame < t.first || n.frame > t.first + t.frames) throw std::invalid_argument("frame outside its take");
       n.ring = int_or(o, "ring", -1);
       n.gateway = o.value("gateway", false);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -99,13 +100,13 @@ TakeFrame MotionGraph::take_frame(int frame, double take_rate_hz) const {
   const int f = std::clamp(frame, takes.front().first, std::max(takes.front().first, last.first + last.frames - 1));
   const int t = std::max(take_of(f), 0);
   const double rate = take_rate_hz > 0 ? take_rate_hz : rate_hz;
-  return {t, static_cast<int>(std::lround((f - takes[static_cast<std::size_t>(t)].first) * rate / rate_hz))};
+  return {t, static_cast<int>(std::lround((f - takes[ix(t)].first) * rate / rate_hz))};
 }
 
 int MotionGraph::representative(int node) const {
   int n = node;
   for (std::size_t guard = 0; guard <= nodes.size(); ++guard) {
-    const auto& g = nodes[static_cast<std::size_t>(n)];
+    const auto& g = nodes[ix(n)];
     if (g.removed != Removal::merged || g.merged_into < 0) return n;
     n = g.merged_into;
   }

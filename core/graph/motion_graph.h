@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/base/index.h"
 #include "core/graph/alignment.h"
 
 namespace mg {
@@ -112,10 +113,10 @@ struct MotionGraph {
   std::vector<DefaultRing> rings;
 
   /// Node and edge by id (ids are ints throughout; these spare every caller the cast).
-  GraphNode& node(int v) { return nodes[static_cast<std::size_t>(v)]; }
-  const GraphNode& node(int v) const { return nodes[static_cast<std::size_t>(v)]; }
-  GraphEdge& edge(int e) { return edges[static_cast<std::size_t>(e)]; }
-  const GraphEdge& edge(int e) const { return edges[static_cast<std::size_t>(e)]; }
+  GraphNode& node(int v) { return nodes[ix(v)]; }
+  const GraphNode& node(int v) const { return nodes[ix(v)]; }
+  GraphEdge& edge(int e) { return edges[ix(e)]; }
+  const GraphEdge& edge(int e) const { return edges[ix(e)]; }
 
   int add_node(int take, int frame);
   int add_edge(GraphEdge e);

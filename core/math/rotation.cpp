@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/base/index.h"
+
 namespace mg {
 namespace {
 double wrap_near(double angle, double hint) {
@@ -14,8 +16,7 @@ Eigen::Vector3d axis_vector(Axis a) { return Eigen::Vector3d::Unit(static_cast<i
 
 Eigen::Quaterniond euler_to_quat(const EulerOrder& order, const Eigen::Vector3d& angles_rad) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  for (int i = 0; i < 3; ++i)
-    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angles_rad[i], axis_vector(order[static_cast<std::size_t>(i)])));
+  for (int i = 0; i < 3; ++i) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angles_rad[i], axis_vector(order[ix(i)])));
   return q.normalized();
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 #include "core/math/rotation.h"
 
@@ -141,8 +142,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
         root_axis = *o;
       } else if (key == "orientation") {
         if (tok.size() < 4) fail("expected three orientation angles");
-        for (int a = 0; a < 3; ++a)
-          root_orientation[a] = num(tok[static_cast<std::size_t>(a) + 1], "an orientation angle");
+        for (int a = 0; a < 3; ++a) root_orientation[a] = num(tok[ix(a) + 1], "an orientation angle");
       }
     } else if (section == ":bonedata") {
       if (key == "begin") {
@@ -160,15 +160,14 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
           bone->name = text::sanitize_utf8(tok[1]);
         } else if (key == "direction") {
           if (tok.size() < 4) fail("expected three direction components");
-          for (int a = 0; a < 3; ++a)
-            bone->direction[a] = num(tok[static_cast<std::size_t>(a) + 1], "a direction component");
+          for (int a = 0; a < 3; ++a) bone->direction[a] = num(tok[ix(a) + 1], "a direction component");
         } else if (key == "length") {
           if (tok.size() < 2) fail("expected a bone length");
           bone->length = num(tok[1], "a bone length");
           if (bone->length < 0 || bone->length > 1e6) fail("bone length out of range");
         } else if (key == "axis") {
           if (tok.size() < 5) fail("expected three axis angles and an order such as XYZ");
-          for (int a = 0; a < 3; ++a) bone->axis_angles[a] = num(tok[static_cast<std::size_t>(a) + 1], "an axis angle");
+          for (int a = 0; a < 3; ++a) bone->axis_angles[a] = num(tok[ix(a) + 1], "an axis angle");
           const auto o = parse_axis_order(tok[4]);
           if (!o) fail("expected an axis order such as XYZ");
           bone->axis_order = *o;
@@ -241,7 +240,8 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
   auto push_children = [&](const std::string& parent_bone, int joint) {
     const auto it = kids.find(parent_bone);
     if (it == kids.end()) return false;
-    for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) stack.push_back({*c, joint});
+    const auto& children = it->second;  // pushed last to first, so the first is read first
+    for (std::size_t c = children.size(); c-- > 0;) stack.push_back({children[c], joint});
     return !it->second.empty();
   };
   push_children("root", 0);
@@ -256,7 +256,7 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
       throw ParseError(file, FileLocation::at_line(b.line), "bone '" + b.name + "' has a zero direction");
     const int parent_bone_joint = cur.parent_joint;
     // The joint sits at the tip of the parent bone (the root's children start at the root).
-    const std::string& parent_name = sk.joints[static_cast<std::size_t>(parent_bone_joint)].name;
+    const std::string& parent_name = sk.joints[ix(parent_bone_joint)].name;
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     if (parent_bone_joint != 0) {
       const RawBone& pb = bones[by_name[parent_name]];
@@ -299,7 +299,7 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
   const Skeleton& sk = asf.skeleton;
   std::unordered_map<std::string, int> joint_of;
   for (int i = 0; i < sk.size(); ++i)
-    if (!sk.joints[static_cast<std::size_t>(i)].end_site) joint_of[sk.joints[static_cast<std::size_t>(i)].name] = i;
+    if (!sk.joints[ix(i)].end_site) joint_of[sk.joints[ix(i)].name] = i;
 
   bool radians = asf.radians;
   AcclaimData out;
@@ -341,7 +341,7 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
     const auto it = joint_of.find(name);
     if (it == joint_of.end())
       fail(fmt::format("bone '{}' is not in the skeleton", text::sanitize_utf8(name.substr(0, 40))));
-    const AsfBone& bone = asf.bones[static_cast<std::size_t>(it->second)];
+    const AsfBone& bone = asf.bones[ix(it->second)];
     if (tok.size() - 1 != bone.dofs.size())
       fail(fmt::format("bone '{}' has {} dofs in the ASF but {} values here", name, bone.dofs.size(), tok.size() - 1));
     values.resize(bone.dofs.size());

@@ -6,6 +6,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 
 namespace mg {
@@ -109,7 +110,7 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
     if (is_end) {
       p.expect_keyword("Site");
       j.end_site = true;
-      j.name = sk.joints[static_cast<std::size_t>(j.parent)].name + "_End";
+      j.name = sk.joints[ix(j.parent)].name + "_End";
     } else {
       j.name = text::sanitize_utf8(p.expect_token("a joint name"));
       if (j.name == "{") p.fail("expected a joint name before '{'");
@@ -173,7 +174,7 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
   m = Motion(frames, sk.size(), 1.0 / frame_time);
   for (int f = 0; f < frames; ++f) {
     for (int ji = 0; ji < sk.size(); ++ji) {
-      const Joint& j = sk.joints[static_cast<std::size_t>(ji)];
+      const Joint& j = sk.joints[ix(ji)];
       if (j.channels.empty()) continue;
       Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
       Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -232,16 +233,15 @@ std::string format_bvh(const Skeleton& sk, const Motion& m, double metres_per_un
   // Joints are stored parents-first; BVH needs depth-first nesting, so emit recursively by order.
   std::vector<std::vector<int>> kids(static_cast<std::size_t>(sk.size()));
   for (int i = 0; i < sk.size(); ++i)
-    if (sk.joints[static_cast<std::size_t>(i)].parent >= 0)
-      kids[static_cast<std::size_t>(sk.joints[static_cast<std::size_t>(i)].parent)].push_back(i);
+    if (sk.joints[ix(i)].parent >= 0) kids[ix(sk.joints[ix(i)].parent)].push_back(i);
   std::vector<int> dfs_order;
   std::vector<std::pair<int, bool>> work;  // (joint, closing)
   for (int i = sk.size() - 1; i >= 0; --i)
-    if (sk.joints[static_cast<std::size_t>(i)].parent < 0) work.emplace_back(i, false);
+    if (sk.joints[ix(i)].parent < 0) work.emplace_back(i, false);
   while (!work.empty()) {
     auto [ji, closing] = work.back();
     work.pop_back();
-    const Joint& j = sk.joints[static_cast<std::size_t>(ji)];
+    const Joint& j = sk.joints[ix(ji)];
     const std::size_t jj = static_cast<std::size_t>(ji);
     const std::string indent(static_cast<std::size_t>(depth[jj]), '\t');
     if (closing) {
@@ -264,7 +264,7 @@ std::string format_bvh(const Skeleton& sk, const Motion& m, double metres_per_un
     }
     work.emplace_back(ji, true);
     for (auto it = kids[jj].rbegin(); it != kids[jj].rend(); ++it) {
-      depth[static_cast<std::size_t>(*it)] = depth[jj] + 1;
+      depth[ix(*it)] = depth[jj] + 1;
       work.emplace_back(*it, false);
     }
   }
@@ -277,7 +277,7 @@ std::string format_bvh(const Skeleton& sk, const Motion& m, double metres_per_un
       EulerOrder order{};
       int r = 0;
       for (Channel c : layout[jj])
-        if (is_rotation(c)) order[static_cast<std::size_t>(r++)] = channel_axis(c);
+        if (is_rotation(c)) order[ix(r++)] = channel_axis(c);
       const Eigen::Vector3d angles = quat_to_euler(order, m.rotation(f, ji), hint[jj]);
       hint[jj] = angles;
       const Eigen::Vector3d t = m.translation(f, ji) / metres_per_unit;

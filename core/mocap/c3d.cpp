@@ -31,7 +31,11 @@ class Bytes {
     need(at, 1, "a byte");
     return d_[at];
   }
-  std::int8_t i8(std::size_t at) const { return static_cast<std::int8_t>(u8(at)); }
+  /// A signed byte (two's complement), as an int.
+  int i8(std::size_t at) const {
+    const int v = u8(at);
+    return v < 128 ? v : v - 256;
+  }
   std::uint16_t u16(std::size_t at) const {
     need(at, 2, "a 16-bit word");
     return proc_ == C3dProcessor::mips ? static_cast<std::uint16_t>(d_[at] << 8 | d_[at + 1])
@@ -99,7 +103,7 @@ void read_parameters(const Bytes& b, std::size_t start, std::size_t end, C3dData
   std::vector<Pending> params;
   std::size_t pos = start + 4;
   for (int guard = 0; guard < 100000 && pos + 2 <= end; ++guard) {
-    const int nlen = std::abs(static_cast<int>(b.i8(pos)));
+    const int nlen = std::abs(b.i8(pos));
     const int id = b.i8(pos + 1);
     if (nlen == 0) break;
     const std::string name = upper(rtrim(b.str(pos + 2, static_cast<std::size_t>(nlen))));

@@ -1,11 +1,12 @@
 #include "core/mocap/marker_set.h"
+#include "core/base/index.h"
 
 namespace mg {
 
 int MarkerSet::find(std::string_view name) const {
   int found = -1;
   for (int i = 0; i < markers(); ++i) {
-    const std::string& n = names[static_cast<std::size_t>(i)];
+    const std::string& n = names[ix(i)];
     if (n == name) return i;
     const auto colon = n.rfind(':');
     if (colon != std::string::npos && std::string_view(n).substr(colon + 1) == name) {

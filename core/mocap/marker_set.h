@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "core/base/index.h"
+
 namespace mg {
 
 struct MarkerSet {
@@ -20,10 +22,10 @@ struct MarkerSet {
   int markers() const { return static_cast<int>(names.size()); }
   double duration_s() const { return frames > 0 ? frames / rate_hz : 0.0; }
   const Eigen::Vector3d& at(int frame, int marker) const {
-    return positions[static_cast<std::size_t>(frame) * names.size() + static_cast<std::size_t>(marker)];
+    return positions[ix(frame) * names.size() + static_cast<std::size_t>(marker)];
   }
   Eigen::Vector3d& at(int frame, int marker) {
-    return positions[static_cast<std::size_t>(frame) * names.size() + static_cast<std::size_t>(marker)];
+    return positions[ix(frame) * names.size() + static_cast<std::size_t>(marker)];
   }
   bool valid(int frame, int marker) const { return !std::isnan(at(frame, marker).x()); }
   /// Index of a marker by exact name, or by the part after "Subject:" when unambiguous; -1 if none.

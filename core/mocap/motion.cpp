@@ -1,6 +1,7 @@
 #include "core/mocap/motion.h"
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -50,7 +51,7 @@ std::vector<Eigen::Vector3d> rest_positions(const Skeleton& skeleton) {
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(skeleton.size()));
   for (std::size_t j = 0; j < out.size(); ++j) {
     const Joint& joint = skeleton.joints[j];
-    out[j] = joint.parent < 0 ? joint.offset : out[static_cast<std::size_t>(joint.parent)] + joint.offset;
+    out[j] = joint.parent < 0 ? joint.offset : out[ix(joint.parent)] + joint.offset;
   }
   return out;
 }

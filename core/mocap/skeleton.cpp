@@ -3,6 +3,7 @@
 #include <unordered_set>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -20,21 +21,21 @@ int Skeleton::joint_count() const {
 
 int Skeleton::find(std::string_view n) const {
   for (int i = 0; i < size(); ++i)
-    if (joints[static_cast<std::size_t>(i)].name == n) return i;
+    if (joints[ix(i)].name == n) return i;
   return -1;
 }
 
 std::vector<int> Skeleton::children(int joint) const {
   std::vector<int> out;
   for (int i = 0; i < size(); ++i)
-    if (joints[static_cast<std::size_t>(i)].parent == joint) out.push_back(i);
+    if (joints[ix(i)].parent == joint) out.push_back(i);
   return out;
 }
 
 void Skeleton::validate() const {
   std::unordered_set<std::string> names;
   for (int i = 0; i < size(); ++i) {
-    const Joint& j = joints[static_cast<std::size_t>(i)];
+    const Joint& j = joints[ix(i)];
     if (j.parent >= i) throw InvalidArgument("joint '" + j.name + "' comes before its parent");
     if (!j.end_site && !names.insert(j.name).second) throw InvalidArgument("joint name '" + j.name + "' is used twice");
   }

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -34,7 +35,7 @@ FrameTable make_frame_table(const MotionGraph& g, const Database& db, const Matc
   // Motion classes: the labels over frames, else the takes.
   t.take = db.take_per_frame();
   t.take_first.resize(N);
-  for (std::size_t f = 0; f < N; ++f) t.take_first[f] = db.takes[static_cast<std::size_t>(t.take[f])].first;
+  for (std::size_t f = 0; f < N; ++f) t.take_first[f] = db.takes[ix(t.take[f])].first;
   // The motions, numbered in the order their labels first appear; the fillers apart.
   std::vector<std::string> motions;
   for (const auto& l : db.labels)
@@ -63,8 +64,8 @@ FrameTable make_frame_table(const MotionGraph& g, const Database& db, const Matc
   if (!g.rings.empty()) a = g.rings.front().first, b = a + g.rings.front().length;
   t.rest_gravity.assign(static_cast<std::size_t>(S), Eigen::Vector3f::Zero());
   for (int s = 0; s < S; ++s) {
-    for (int f = a; f < b; ++f) t.rest_gravity[static_cast<std::size_t>(s)] += db.sensor(f, s);
-    t.rest_gravity[static_cast<std::size_t>(s)] /= static_cast<float>(b - a);
+    for (int f = a; f < b; ++f) t.rest_gravity[ix(s)] += db.sensor(f, s);
+    t.rest_gravity[ix(s)] /= static_cast<float>(b - a);
   }
 
   // Database windows that are still (acceleration RMS deviation under still_g) are rest; each

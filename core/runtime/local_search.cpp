@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/runtime/match_search.h"
 #include "core/runtime/paper_search.h"
 
@@ -21,9 +22,9 @@ GraphWays search_ways(const MotionGraph& g, const Database& db) {
     const auto& edge = g.edges[e];
     if (!edge.alive() || !g.node(edge.from).alive() || !g.node(edge.to).alive()) continue;
     if (edge.kind == EdgeKind::clip)
-      w.clip_out[static_cast<std::size_t>(edge.from)] = static_cast<int>(e);
+      w.clip_out[ix(edge.from)] = static_cast<int>(e);
     else
-      w.ways[static_cast<std::size_t>(edge.from)].push_back(static_cast<int>(e));
+      w.ways[ix(edge.from)].push_back(static_cast<int>(e));
   }
   return w;
 }

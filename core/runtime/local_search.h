@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/graph/motion_graph.h"
 #include "core/runtime/search_settings.h"
@@ -45,7 +46,7 @@ struct GraphWays {
   std::vector<int> clip_out;
   std::vector<std::vector<int>> ways;
   /// The alive clip out of `node` (-1 for none, or for node -1).
-  int clip_leaving(int node) const { return node < 0 ? -1 : clip_out[static_cast<std::size_t>(node)]; }
+  int clip_leaving(int node) const { return node < 0 ? -1 : clip_out[ix(node)]; }
   /// Where a walk starts when it is given no node: the clip out of the first default ring's
   /// gateway, else the first alive clip. Throws InvalidArgument when the graph has no clip.
   int start_clip(const MotionGraph& graph) const;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -43,7 +44,7 @@ bool StartRule::push(bool confident, int motion, double d, double rival, bool pl
   return streak_ >= hold_ || (evidence_level_ > 0 && streak_ >= hold_min_ && evidence_ >= evidence_level_);
 }
 
-MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params)
+MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, const MatchParams& params)
     : g_(graph),
       db_(db),
       params_(checked(params)),
@@ -70,7 +71,7 @@ const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) 
   // (with the first way that reaches it).
   std::vector<ChainFrame> out;
   std::vector<char> seen_frame(static_cast<std::size_t>(db_.frames), 0);
-  for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+  for (int e : ways_.ways[ix(node)]) {
     const auto& way = g_.edge(e);
     if (way.kind != EdgeKind::transition || way.ring || g_.node(way.to).gateway) continue;
     int seen = 0;
@@ -78,8 +79,8 @@ const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) 
       const auto& ck = g_.edge(k);
       if (ck.ring) break;
       for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen)
-        if (!seen_frame[static_cast<std::size_t>(f)]) {
-          seen_frame[static_cast<std::size_t>(f)] = 1;
+        if (!seen_frame[ix(f)]) {
+          seen_frame[ix(f)] = 1;
           out.push_back({f, e});
         }
     }
@@ -87,9 +88,7 @@ const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) 
   return chain_frames_.emplace(node, std::move(out)).first->second;
 }
 
-bool MatchSearch::same_take(int a, int b) const {
-  return table_.take[static_cast<std::size_t>(a)] == table_.take[static_cast<std::size_t>(b)];
-}
+bool MatchSearch::same_take(int a, int b) const { return table_.take[ix(a)] == table_.take[ix(b)]; }
 
 int MatchSearch::clip_at(int node, int frame) const {
   for (int c = clip_leaving(node), n = 0; c >= 0 && n < kMaxChainClips; ++n) {
@@ -129,16 +128,16 @@ double MatchSearch::distance_at(int frame) const {
 double MatchSearch::best_share(int motion) const {
   const int frames = std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
   if (motion < 0 || motion >= table_.classes || frames == 0) return 0;
-  return static_cast<double>(best_since_onset_[static_cast<std::size_t>(motion)]) / frames;
+  return static_cast<double>(best_since_onset_[ix(motion)]) / frames;
 }
 
 double MatchSearch::variance_at(int frame) const {
   if (frame < 0 || frame >= db_.frames) return 0;
-  return static_cast<double>((use_gyro_ ? table_.variance_full : table_.variance_acc)[static_cast<std::size_t>(frame)]);
+  return static_cast<double>((use_gyro_ ? table_.variance_full : table_.variance_acc)[ix(frame)]);
 }
 
 int MatchSearch::way_to_rest(int node) const {
-  for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+  for (int e : ways_.ways[ix(node)]) {
     const auto& edge = g_.edge(e);
     if (edge.kind == EdgeKind::transition && g_.node(edge.to).gateway && clip_leaving(edge.to) >= 0) return e;
   }
@@ -154,7 +153,7 @@ bool MatchSearch::shows_filler(int clip) const {
 int MatchSearch::continue_way(int node) const {
   if (clip_leaving(node) >= 0) return clip_leaving(node);
   // The end of a ring: its closing transition.
-  for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+  for (int e : ways_.ways[ix(node)]) {
     const auto& edge = g_.edge(e);
     if (edge.ring && edge.kind == EdgeKind::transition && clip_leaving(edge.to) >= 0) return clip_leaving(edge.to);
   }
@@ -169,18 +168,17 @@ void MatchSearch::calibrate(const Eigen::Vector3f* input) {
   bool still = n >= W_;
   std::vector<Eigen::Vector3f> mean(static_cast<std::size_t>(S_), Eigen::Vector3f::Zero());
   for (int s = 0; s < S_ && still; ++s) {
-    auto& m = mean[static_cast<std::size_t>(s)];
-    for (int i = n - W_; i < n; ++i) m += raw_[static_cast<std::size_t>(i * S_ + s)];
+    auto& m = mean[ix(s)];
+    for (int i = n - W_; i < n; ++i) m += raw_[ix(i * S_ + s)];
     m /= static_cast<float>(W_);
     double var = 0;
-    for (int i = n - W_; i < n; ++i) var += (raw_[static_cast<std::size_t>(i * S_ + s)] - m).squaredNorm();
+    for (int i = n - W_; i < n; ++i) var += (raw_[ix(i * S_ + s)] - m).squaredNorm();
     still = var / W_ < params_.still_g * params_.still_g && m.norm() > kGravityGateG &&
-            table_.rest_gravity[static_cast<std::size_t>(s)].norm() > kGravityGateG;
+            table_.rest_gravity[ix(s)].norm() > kGravityGateG;
   }
   if (still) {
     for (int s = 0; s < S_; ++s)
-      tilt_[static_cast<std::size_t>(s)] = Eigen::Quaternionf::FromTwoVectors(
-          mean[static_cast<std::size_t>(s)], table_.rest_gravity[static_cast<std::size_t>(s)]);
+      tilt_[ix(s)] = Eigen::Quaternionf::FromTwoVectors(mean[ix(s)], table_.rest_gravity[ix(s)]);
     history_.turn(tilt_);  // the frames taken so far count as calibrated too
     calibrated_ = exact_next_ = true;
   } else if (n >= static_cast<int>(kCalibrationTimeoutS * db_.rate_hz)) {
@@ -193,24 +191,24 @@ MatchSearch::Ranking MatchSearch::rank(int from) {
   r.best.resize(static_cast<std::size_t>(table_.classes));
   for (const ChainFrame& k : chain_frames(from)) {
     const int f = k.frame;
-    const int cls = table_.motion[static_cast<std::size_t>(f)];
-    if (table_.filler[static_cast<std::size_t>(f)]) {  // a filler motion is a rival like rest
+    const int cls = table_.motion[ix(f)];
+    if (table_.filler[ix(f)]) {  // a filler motion is a rival like rest
       r.rest = std::min(r.rest, distance_at(f));
       continue;
     }
     if (cls < 0) continue;
     const double d = distance_at(f);
-    if (!table_.moving[static_cast<std::size_t>(f)]) {  // a still stretch inside an action is rest
+    if (!table_.moving[ix(f)]) {  // a still stretch inside an action is rest
       r.rest = std::min(r.rest, d);
       continue;
     }
-    auto& b = r.best[static_cast<std::size_t>(cls)];
+    auto& b = r.best[ix(cls)];
     if (d < b.d) b = {d, k.way, f};
   }
   for (int k = 0; k < table_.classes; ++k) {
-    const double d = r.best[static_cast<std::size_t>(k)].d;
-    if (r.first < 0 || d < r.best[static_cast<std::size_t>(r.first)].d) {
-      if (r.first >= 0) r.second = std::min(r.second, r.best[static_cast<std::size_t>(r.first)].d);
+    const double d = r.best[ix(k)].d;
+    if (r.first < 0 || d < r.best[ix(r.first)].d) {
+      if (r.first >= 0) r.second = std::min(r.second, r.best[ix(r.first)].d);
       r.first = k;
     } else {
       r.second = std::min(r.second, d);
@@ -220,12 +218,12 @@ MatchSearch::Ranking MatchSearch::rank(int from) {
 }
 
 double MatchSearch::rival_of(const Ranking& r, int playing) const {
-  double rival = playing < 0 ? std::min(r.second, r.rest) : r.best[static_cast<std::size_t>(playing)].d;
+  double rival = playing < 0 ? std::min(r.second, r.rest) : r.best[ix(playing)].d;
   if (playing >= 0 && params_.track_window_s > 0) {
     // Against the motion shown where it is shown: does the user still do what the avatar does?
     const int k = static_cast<int>(std::lround(params_.track_window_s * db_.rate_hz));
     double here = std::numeric_limits<double>::infinity();
-    for (int f = std::max(table_.take_first[static_cast<std::size_t>(frame_)], frame_ - k);
+    for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k);
          f <= frame_ + k && f < db_.frames && same_take(f, frame_); ++f)
       here = std::min(here, distance_at(f));
     rival = here;
@@ -239,7 +237,7 @@ double MatchSearch::rival_of(const Ranking& r, int playing) const {
 
 bool MatchSearch::stable(int motion, int playing) const {
   return playing >= 0 || params_.stability <= 0 ||
-         best_since_onset_[static_cast<std::size_t>(motion)] >=
+         best_since_onset_[ix(motion)] >=
              params_.stability * std::accumulate(best_since_onset_.begin(), best_since_onset_.end(), 0);
 }
 
@@ -277,7 +275,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   out.clip = clip_;
   out.frame = frame_;
   out.node = c.to;
-  const int playing = c.ring ? -1 : table_.motion[static_cast<std::size_t>(frame_)];
+  const int playing = c.ring ? -1 : table_.motion[ix(frame_)];
   onset_run_ = onset ? onset_run_ + 1 : 0;
   if (onset_run_ == 1) onset_at_rest_ = playing < 0;
 
@@ -287,10 +285,9 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   if (from >= 0 && calibrated_ && t_ >= W_) {
     const Ranking r = rank(from);
     const int c1 = r.first;
-    if (c1 >= 0 && onset && std::isfinite(r.best[static_cast<std::size_t>(c1)].d))
-      ++best_since_onset_[static_cast<std::size_t>(c1)];
+    if (c1 >= 0 && onset && std::isfinite(r.best[ix(c1)].d)) ++best_since_onset_[ix(c1)];
     if (c1 >= 0) {
-      const Best& b = r.best[static_cast<std::size_t>(c1)];
+      const Best& b = r.best[ix(c1)];
       out.d_min = b.d;
       out.best = b.way;
       // At rest: onset, threshold, margin over every other motion. During an action only another
@@ -325,7 +322,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
 
 void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   const int node = c.to;
-  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[static_cast<std::size_t>(c.last - 1)] < 0;
+  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0;
   auto take = [&](int e) {
     out.decided = true, out.chosen = e, out.transition = true;
     const int k = clip_leaving(g_.edge(e).to);
@@ -347,7 +344,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   // destination that starts closest to it. Never into a filler.
   int chosen = action_over ? way_to_rest(node) : -1;
   double best = std::numeric_limits<double>::infinity();
-  for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+  for (int e : ways_.ways[ix(node)]) {
     if (chosen >= 0 && action_over) break;
     const auto& way = g_.edge(e);
     const int k = clip_leaving(way.to);

@@ -47,6 +47,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/base/index.h"
 #include "core/runtime/frame_table.h"
 #include "core/runtime/local_search.h"
 #include "core/runtime/search_settings.h"
@@ -81,7 +82,7 @@ class MatchSearch final : public LocalSearch {
  public:
   /// Throws InvalidArgument for parameters out of range, fillers that are not labels of the
   /// database, or a graph that does not fit it.
-  MatchSearch(const MotionGraph& graph, const Database& db, MatchParams params = {});
+  MatchSearch(const MotionGraph& graph, const Database& db, const MatchParams& params = {});
   void reset(int node = -1) override;
   SearchStep step(const Eigen::Vector3f* input, const Eigen::Vector3f* gyro = nullptr) override;
   /// The gyroscope term is in use: the database has measured rates at every frame and the
@@ -95,12 +96,10 @@ class MatchSearch final : public LocalSearch {
   /// the weighted rates when the gyroscope term is in use): the scale of the novelty gate.
   double variance_at(int frame) const;
   /// The tilt correction applied to a site's input (identity until calibrated).
-  const Eigen::Quaternionf& calibration(int site) const { return tilt_[static_cast<std::size_t>(site)]; }
+  const Eigen::Quaternionf& calibration(int site) const { return tilt_[ix(site)]; }
   const MatchParams& params() const { return params_; }
   /// The motion class a database frame belongs to (-1: rest), as the search counts them.
-  int motion_of(int frame) const {
-    return frame < 0 || frame >= db_.frames ? -1 : table_.motion[static_cast<std::size_t>(frame)];
-  }
+  int motion_of(int frame) const { return frame < 0 || frame >= db_.frames ? -1 : table_.motion[ix(frame)]; }
   /// Fraction of the frames since the input's onset in which `motion` was the best (0 while the
   /// input is below the onset level): what `stability` is compared with.
   double best_share(int motion) const;
@@ -108,7 +107,7 @@ class MatchSearch final : public LocalSearch {
   /// the onset level: the time to the next onset in its take): what `phase_s` compares with the
   /// user's time since onset. An onset is where the window reaches the onset level, the same rule
   /// as the input's, so each repetition of a take has its own.
-  double since_motion_onset(int frame) const { return table_.since_onset[static_cast<std::size_t>(frame)]; }
+  double since_motion_onset(int frame) const { return table_.since_onset[ix(frame)]; }
 
  private:
   /// The best match of one motion class among the candidates.

@@ -1,6 +1,7 @@
 #include "core/runtime/paper_search.h"
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -37,21 +38,20 @@ double PaperSearch::distance_to(int node) const {
   if (clip < 0 || filled_ == 0) return std::numeric_limits<double>::infinity();
   const auto& c = g_.edge(clip);
   const int S = db_.sensor_count(), csw = params_.csw;
-  const int take_end = db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].first +
-                       db_.takes[static_cast<std::size_t>(db_.take_of(c.first))].frames;
+  const int take_end = db_.takes[ix(db_.take_of(c.first))].first + db_.takes[ix(db_.take_of(c.first))].frames;
   // The buffered frames, oldest first, against the destination's first frames (clamped to its take).
   double d = 0;
   for (int i = 0; i < filled_; ++i) {
     const int slot = (head_ - filled_ + i + csw) % csw;
     const int f = std::min(c.first + i, take_end - 1);
-    for (int s = 0; s < S; ++s) d += (window_[static_cast<std::size_t>(slot) * S + s] - db_.sensor(f, s)).squaredNorm();
+    for (int s = 0; s < S; ++s) d += (window_[ix(slot) * S + s] - db_.sensor(f, s)).squaredNorm();
   }
   return d / csw;
 }
 
 SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f* /*gyro*/) {
   const int S = db_.sensor_count(), csw = params_.csw;
-  for (int s = 0; s < S; ++s) window_[static_cast<std::size_t>(head_) * S + s] = input[s];
+  for (int s = 0; s < S; ++s) window_[ix(head_) * S + s] = input[s];
   head_ = (head_ + 1) % csw;
   filled_ = std::min(filled_ + 1, csw);
 
@@ -62,7 +62,7 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   const int middle = c.first + (c.last - c.first - 1) / 2;
   // Search while the first half plays.
   if (!decided_ && frame_ <= middle) {
-    for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+    for (int e : ways_.ways[ix(node)]) {
       const int dest = destination_clip(e);
       if (dest < 0) continue;
       const double d = distance_to(g_.edge(dest).from);
@@ -75,12 +75,12 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         chosen_ = best_;
       } else {
         // Not recognised: into a default ring if this node has a way there, else play on.
-        for (int e : ways_.ways[static_cast<std::size_t>(node)]) {
+        for (int e : ways_.ways[ix(node)]) {
           const auto& to = g_.node(g_.edge(e).to);
           if (g_.edge(e).kind == EdgeKind::transition && to.gateway && destination_clip(e) >= 0) chosen_ = e;
         }
         if (chosen_ < 0)
-          for (int e : ways_.ways[static_cast<std::size_t>(node)])
+          for (int e : ways_.ways[ix(node)])
             if (g_.edge(e).kind == EdgeKind::self_loop && destination_clip(e) >= 0) chosen_ = e;
         if (chosen_ < 0 && best_ >= 0) chosen_ = best_;
       }

@@ -300,11 +300,4 @@ std::vector<std::string> search_settings_text(const SearchSettings& s) {
 void check_params(const PaperParams& p) { check_fields(p, paper_fields()); }
 void check_params(const MatchParams& p) { check_fields(p, match_fields()); }
 
-void check_search_settings(const SearchSettings& s) {
-  if (s.mode == SearchMode::paper)
-    check_params(s.paper);
-  else
-    check_params(s.match);
-}
-
 }  // namespace mg

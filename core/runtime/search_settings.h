@@ -99,9 +99,8 @@ SearchSettings parse_search_settings_line(SearchMode mode, std::string_view line
 /// them gives the same parameters (numbers are written in the shortest form that reads back
 /// exactly, with '.' under every locale). Fillers are not among them.
 std::vector<std::string> search_settings_text(const SearchSettings& settings);
-/// Throws InvalidArgument naming the first value of the mode's parameters that lies outside its
-/// range (for parameters set in code or read from a file; the searches check this too).
-void check_search_settings(const SearchSettings& settings);
+/// Throws InvalidArgument naming the first value of the parameters that lies outside its range
+/// (for parameters set in code; each search checks its own when it is made).
 void check_params(const PaperParams& p);
 void check_params(const MatchParams& p);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 
 namespace mg {
 
@@ -17,9 +18,7 @@ double smoothstep(double x) {
 bool same_shape(const Skeleton& a, const Skeleton& b) {
   if (a.size() != b.size()) return false;
   for (int j = 0; j < a.size(); ++j)
-    if (a.joints[static_cast<std::size_t>(j)].name != b.joints[static_cast<std::size_t>(j)].name ||
-        a.joints[static_cast<std::size_t>(j)].parent != b.joints[static_cast<std::size_t>(j)].parent)
-      return false;
+    if (a.joints[ix(j)].name != b.joints[ix(j)].name || a.joints[ix(j)].parent != b.joints[ix(j)].parent) return false;
   return true;
 }
 
@@ -29,8 +28,7 @@ std::vector<double> joint_speeds(const Motion& m, int first, int last) {
   std::vector<double> out(static_cast<std::size_t>(m.joints), 0.0);
   for (int f = std::max(first, 0) + 1; f < std::min(last, m.frames); ++f)
     for (int j = 0; j < m.joints; ++j)
-      out[static_cast<std::size_t>(j)] =
-          std::max(out[static_cast<std::size_t>(j)], m.rotation(f - 1, j).angularDistance(m.rotation(f, j)));
+      out[ix(j)] = std::max(out[ix(j)], m.rotation(f - 1, j).angularDistance(m.rotation(f, j)));
   return out;
 }
 
@@ -68,27 +66,26 @@ void Synthesizer::reset() {
 }
 
 bool Synthesizer::same_take(int a, int b) const {
-  return a >= 0 && b >= 0 && a < db_.frames && b < db_.frames &&
-         take_of_[static_cast<std::size_t>(a)] == take_of_[static_cast<std::size_t>(b)];
+  return a >= 0 && b >= 0 && a < db_.frames && b < db_.frames && take_of_[ix(a)] == take_of_[ix(b)];
 }
 
 Eigen::Vector3d Synthesizer::root_of(int frame) const {
-  const auto& t = db_.takes[static_cast<std::size_t>(take_of_[static_cast<std::size_t>(frame)])];
+  const auto& t = db_.takes[ix(take_of_[ix(frame)])];
   return t.skeleton->joints.front().offset + t.motion->translation(frame - t.first, 0);
 }
 
 double Synthesizer::yaw_of(int frame) const {
-  const auto& t = db_.takes[static_cast<std::size_t>(take_of_[static_cast<std::size_t>(frame)])];
+  const auto& t = db_.takes[ix(take_of_[ix(frame)])];
   const Eigen::Vector3d forward = t.motion->rotation(frame - t.first, 0) * Eigen::Vector3d::UnitZ();
   return std::atan2(forward.x(), forward.z());
 }
 
 Synthesizer::Pose Synthesizer::source_pose(int frame, const Ground& g) const {
-  const auto& t = db_.takes[static_cast<std::size_t>(take_of_[static_cast<std::size_t>(frame)])];
+  const auto& t = db_.takes[ix(take_of_[ix(frame)])];
   const int f = frame - t.first;
   Pose p;
   p.local.resize(static_cast<std::size_t>(skeleton_.size()));
-  for (int j = 0; j < skeleton_.size(); ++j) p.local[static_cast<std::size_t>(j)] = t.motion->rotation(f, j);
+  for (int j = 0; j < skeleton_.size(); ++j) p.local[ix(j)] = t.motion->rotation(f, j);
   p.local.front() = (g.turn() * p.local.front()).normalized();
   p.root = g.apply(root_of(frame));
   return p;
@@ -118,8 +115,7 @@ int Synthesizer::start_blend(const Pose& shown, int to) {
   // frame, and at least still_speed.
   std::vector<double> limit(static_cast<std::size_t>(skeleton_.size()), params_.still_speed / db_.rate_hz);
   for (int t : in_play_)
-    for (std::size_t j = 0; j < limit.size(); ++j)
-      limit[j] = std::max(limit[j], fastest_[static_cast<std::size_t>(t)][j]);
+    for (std::size_t j = 0; j < limit.size(); ++j) limit[j] = std::max(limit[j], fastest_[ix(t)][j]);
   // Both clips are known ahead (the old one's continuation, the new one from `to`): play the
   // blend of each candidate length and keep the shortest that no joint exceeds its limit in,
   // else the one that exceeds least.
@@ -163,8 +159,7 @@ int Synthesizer::push(int frame) {
     // The pose shown last: held when a blend is cut short, and where the next blend starts.
     Pose shown;
     shown.local.resize(static_cast<std::size_t>(skeleton_.size()));
-    for (int j = 0; j < skeleton_.size(); ++j)
-      shown.local[static_cast<std::size_t>(j)] = out_.rotation(out_.frames - 1, j);
+    for (int j = 0; j < skeleton_.size(); ++j) shown.local[ix(j)] = out_.rotation(out_.frames - 1, j);
     shown.root = skeleton_.joints.front().offset + out_.translation(out_.frames - 1, 0);
     // The clip being left: its continuation when it has one and no blend is running, else the
     // pose shown, held.
@@ -185,8 +180,8 @@ int Synthesizer::push(int frame) {
     ground_ = g;
     if (blend_left_ == 0) in_play_.clear();
     for (int f : {last_, frame})
-      if (std::find(in_play_.begin(), in_play_.end(), take_of_[static_cast<std::size_t>(f)]) == in_play_.end())
-        in_play_.push_back(take_of_[static_cast<std::size_t>(f)]);
+      if (std::find(in_play_.begin(), in_play_.end(), take_of_[ix(f)]) == in_play_.end())
+        in_play_.push_back(take_of_[ix(f)]);
     // The relative turn of each joint starts on its shortest way.
     const Pose a = old_next_ >= 0 ? source_pose(old_next_, old_ground_) : old_pose_;
     const Pose b = source_pose(frame, ground_);
@@ -214,12 +209,12 @@ int Synthesizer::push(int frame) {
     }
     --blend_left_;
   }
-  const auto& t = db_.takes[static_cast<std::size_t>(take_of_[static_cast<std::size_t>(frame)])];
+  const auto& t = db_.takes[ix(take_of_[ix(frame)])];
   const int o = out_.frames++;
   out_.rotations.resize(static_cast<std::size_t>(out_.frames) * static_cast<std::size_t>(skeleton_.size()));
   out_.translations.resize(out_.rotations.size());
   for (int j = 0; j < skeleton_.size(); ++j) {
-    out_.rotation(o, j) = now.local[static_cast<std::size_t>(j)];
+    out_.rotation(o, j) = now.local[ix(j)];
     out_.translation(o, j) = t.motion->translation(frame - t.first, j);
   }
   out_.translation(o, 0) = now.root - skeleton_.joints.front().offset;

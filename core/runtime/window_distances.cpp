@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/base/index.h"
+
 namespace mg {
 
 namespace {
@@ -29,8 +31,8 @@ void InputHistory::store_row(int slot) {
   float* h = rows_.data() + static_cast<std::size_t>(slot) * static_cast<std::size_t>(6 * S_);
   for (int s = 0; s < S_; ++s)
     for (int a = 0; a < 3; ++a) {
-      h[3 * s + a] = acc_[static_cast<std::size_t>(slot * S_ + s)][a];
-      h[3 * S_ + 3 * s + a] = wg_ * gyro_[static_cast<std::size_t>(slot * S_ + s)][a];
+      h[3 * s + a] = acc_[ix(slot * S_ + s)][a];
+      h[3 * S_ + 3 * s + a] = wg_ * gyro_[ix(slot * S_ + s)][a];
     }
 }
 
@@ -39,15 +41,15 @@ void InputHistory::put(int t, const Eigen::Vector3f* acc, const Eigen::Vector3f*
   const int ring = W_ + 1;
   for (int s = 0; s < S_; ++s) {
     const auto k = static_cast<std::size_t>((t % ring) * S_ + s);
-    acc_[k] = tilt[static_cast<std::size_t>(s)] * acc[s];
-    gyro_[k] = gyro ? Eigen::Vector3f(tilt[static_cast<std::size_t>(s)] * gyro[s]) : Eigen::Vector3f::Zero();
+    acc_[k] = tilt[ix(s)] * acc[s];
+    gyro_[k] = gyro ? Eigen::Vector3f(tilt[ix(s)] * gyro[s]) : Eigen::Vector3f::Zero();
   }
   store_row(t % ring);
   if (t == 0)  // the window before the first frame repeats it
     for (int u = 1; u < ring; ++u) {
       for (int s = 0; s < S_; ++s) {
-        acc_[static_cast<std::size_t>(u * S_ + s)] = acc_[static_cast<std::size_t>(s)];
-        gyro_[static_cast<std::size_t>(u * S_ + s)] = gyro_[static_cast<std::size_t>(s)];
+        acc_[ix(u * S_ + s)] = acc_[ix(s)];
+        gyro_[ix(u * S_ + s)] = gyro_[ix(s)];
       }
       store_row(u);
     }
@@ -67,12 +69,11 @@ double InputHistory::rms(int t) const {
   double worst = 0;
   for (int s = 0; s < S_; ++s) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i)
-      mean += acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>();
+    for (int i = 0; i < n; ++i) mean += acc_[ix(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>();
     mean /= n;
     double var = 0;
     for (int i = 0; i < n; ++i)
-      var += (acc_[static_cast<std::size_t>(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
+      var += (acc_[ix(((t - 1 - i) % (W_ + 1)) * S_ + s)].cast<double>() - mean).squaredNorm();
     worst = std::max(worst, var / n);
   }
   return std::sqrt(worst);
@@ -105,20 +106,19 @@ WindowDistances::WindowDistances(const Database& db, int window, const std::vect
         c.first.push_back(first);
       }
       for (int f = 0; f < take.frames; ++f)
-        c.of_frame[static_cast<std::size_t>(take.first + f)] =
-            first + std::clamp(static_cast<int>(std::lround(f / r)), 0, n - 1);
+        c.of_frame[ix(take.first + f)] = first + std::clamp(static_cast<int>(std::lround(f / r)), 0, n - 1);
       c.frames += n;
     }
     c.diag.assign(static_cast<std::size_t>(c.frames), 0.0);
     for (int k = 0; k < c.frames; ++k)
       for (int s = 0; s < S_; ++s)
-        for (int x = 0; x < 3; ++x) c.acc.push_back(acc_v[static_cast<std::size_t>(k * S_ + s)][x]);
+        for (int x = 0; x < 3; ++x) c.acc.push_back(acc_v[ix(k * S_ + s)][x]);
     if (gyro)
       for (int k = 0; k < c.frames; ++k) {
         for (int s = 0; s < S_; ++s)
-          for (int x = 0; x < 3; ++x) c.full.push_back(acc_v[static_cast<std::size_t>(k * S_ + s)][x]);
+          for (int x = 0; x < 3; ++x) c.full.push_back(acc_v[ix(k * S_ + s)][x]);
         for (int s = 0; s < S_; ++s)
-          for (int x = 0; x < 3; ++x) c.full.push_back(wg * gyro_v[static_cast<std::size_t>(k * S_ + s)][x]);
+          for (int x = 0; x < 3; ++x) c.full.push_back(wg * gyro_v[ix(k * S_ + s)][x]);
       }
     tempi_.push_back(std::move(c));
   }
@@ -135,8 +135,8 @@ void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, 
     auto at = [&](int j) { return sig + static_cast<std::size_t>(j) * static_cast<std::size_t>(C); };
     int slot = c.base;
     for (int j = 0; j < N; ++j, slot = slot + 1 == N ? 0 : slot + 1) {
-      const int first = c.first[static_cast<std::size_t>(j)];
-      double& d = c.diag[static_cast<std::size_t>(slot)];
+      const int first = c.first[ix(j)];
+      double& d = c.diag[ix(slot)];
       if (exact || j == first) {
         d = 0;
         for (int i = 0; i < W_; ++i) d += term(history.row(t - i), at(std::max(j - i, first)), C);

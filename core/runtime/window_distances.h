@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/base/index.h"
 #include "core/database/database.h"
 
 namespace mg {
@@ -60,9 +61,9 @@ class WindowDistances {
     double best = std::numeric_limits<double>::infinity();
     for (const Tempo& c : tempi_) {
       // slot of copy frame k after the newest input t: (k - t) mod frames = k + base
-      int slot = c.of_frame[static_cast<std::size_t>(frame)] + c.base;
+      int slot = c.of_frame[ix(frame)] + c.base;
       if (slot >= c.frames) slot -= c.frames;
-      best = std::min(best, c.diag[static_cast<std::size_t>(slot)]);
+      best = std::min(best, c.diag[ix(slot)]);
     }
     return best;
   }

@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 #include "core/math/units.h"
 
@@ -98,12 +99,10 @@ Column classify(std::string_view raw) {
     const std::string& p = parts[i];
     if (axis_of(p) >= 0 && c.axis < 0)
       c.axis = axis_of(p);
-    else if (p == "g")
+    else if (p == "g" || p == "dps" || p == "deg/s" || p == "degs")  // the units kept
       c.scale = 1.0;
     else if (p == "ms2" || p == "m/s2" || p == "m/s^2" || p == "mps2" || p == "ms^2")
       c.scale = 1.0 / kStandardGravity;
-    else if (p == "dps" || p == "deg/s" || p == "degs")
-      c.scale = 1.0;
     else if (p == "rads" || p == "rad/s" || p == "rps")
       c.scale = 57.295779513082320877;
   }
@@ -190,9 +189,8 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
                          text::sanitize_utf8(std::string_view(cells[i]).substr(0, 40))));
       values[i] = *v;
     }
-    double t = time_col >= 0
-                   ? values[static_cast<std::size_t>(time_col)] * cols[static_cast<std::size_t>(time_col)].scale
-                   : static_cast<double>(n) / *options.rate_hz;
+    double t =
+        time_col >= 0 ? values[ix(time_col)] * cols[ix(time_col)].scale : static_cast<double>(n) / *options.rate_hz;
     if (!out[0].times_s.empty() && !(t > out[0].times_s.back()))
       fail(fmt::format("sample time {} s does not increase (previous {} s)", t, out[0].times_s.back()));
     for (std::size_t s = 0; s < sensors.size(); ++s) {
@@ -219,7 +217,7 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
   for (std::size_t s = 0; s < sensors.size(); ++s) {
     SensorStream& st = out[s];
     // Unit detection for columns that did not say: a worn sensor's median magnitude is near 1 g.
-    if (cols[static_cast<std::size_t>(sensors[s].acc[0])].scale == 0) {
+    if (cols[ix(sensors[s].acc[0])].scale == 0) {
       std::vector<double> mags;
       mags.reserve(st.acc_g.size());
       for (const auto& a : st.acc_g) mags.push_back(a.norm());

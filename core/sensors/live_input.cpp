@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/sensors/filter.h"
 #include "core/sensors/resample.h"
 
@@ -28,7 +29,7 @@ LiveFrames to_live_frames(const std::vector<SensorStream>& streams, double rate_
   const double t0 = first.times_s.front();
   out.frames = static_cast<int>(std::floor(first.duration_s() * rate_hz));
   std::vector<double> ft(static_cast<std::size_t>(out.frames));
-  for (int f = 0; f < out.frames; ++f) ft[static_cast<std::size_t>(f)] = t0 + f / rate_hz;
+  for (int f = 0; f < out.frames; ++f) ft[ix(f)] = t0 + f / rate_hz;
   out.acc.assign(static_cast<std::size_t>(out.frames) * streams.size(), Eigen::Vector3f::Zero());
   if (gyro) out.gyro.assign(out.acc.size(), Eigen::Vector3f::Zero());
   if (out.frames == 0) return out;
@@ -42,8 +43,8 @@ LiveFrames to_live_frames(const std::vector<SensorStream>& streams, double rate_
     const SensorStream r = resample(st, ft);
     for (int f = 0; f < out.frames; ++f) {
       const std::size_t k = static_cast<std::size_t>(f) * streams.size() + s;
-      out.acc[k] = r.acc_g[static_cast<std::size_t>(f)].cast<float>();
-      if (gyro) out.gyro[k] = (r.gyro_dps[static_cast<std::size_t>(f)] * (std::numbers::pi / 180.0)).cast<float>();
+      out.acc[k] = r.acc_g[ix(f)].cast<float>();
+      if (gyro) out.gyro[k] = (r.gyro_dps[ix(f)] * (std::numbers::pi / 180.0)).cast<float>();
     }
   }
   return out;

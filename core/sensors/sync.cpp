@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/sensors/filter.h"
 #include "core/sensors/resample.h"
 
@@ -52,7 +53,7 @@ std::vector<double> cross_correlation(const std::vector<double>& v, const std::v
   std::vector<double> c(static_cast<std::size_t>(nv + nm - 1));
   for (std::ptrdiff_t lag = -(nm - 1); lag <= nv - 1; ++lag) {
     const std::size_t idx = lag >= 0 ? static_cast<std::size_t>(lag) : p - static_cast<std::size_t>(-lag);
-    c[static_cast<std::size_t>(lag + nm - 1)] = a[idx] / static_cast<double>(p);
+    c[ix(lag + nm - 1)] = a[idx] / static_cast<double>(p);
   }
   return c;
 }
@@ -109,12 +110,12 @@ LagScore score_ratio(const Signal& m, const Signal& v, double ratio, double cuto
     const auto K0 = static_cast<std::size_t>(k0), K1 = static_cast<std::size_t>(k1);
     const auto J0 = static_cast<std::size_t>(k0 - lag), J1 = static_cast<std::size_t>(k1 - lag);
     const double SV = sv[K1] - sv[K0], SVV = svv[K1] - svv[K0], SM = sm[J1] - sm[J0], SMM = smm[J1] - smm[J0];
-    const double SVM = c[static_cast<std::size_t>(lag + inm - 1)];
+    const double SVM = c[ix(lag + inm - 1)];
     const double dn = static_cast<double>(n);
     const double den = (dn * SVV - SV * SV) * (dn * SMM - SM * SM);
     if (!(den > 1e-18)) continue;
-    r[static_cast<std::size_t>(lag + inm - 1)] = (dn * SVM - SV * SM) / std::sqrt(den);
-    over[static_cast<std::size_t>(lag + inm - 1)] = static_cast<int>(n);
+    r[ix(lag + inm - 1)] = (dn * SVM - SV * SM) / std::sqrt(den);
+    over[ix(lag + inm - 1)] = static_cast<int>(n);
   }
   // Choose the lag by a lower confidence bound of r rather than r itself: Pearson r over a short
   // overlap is noisy, and on short takes spurious peaks at large offsets (half overlapping)

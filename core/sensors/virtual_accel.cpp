@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/math/units.h"
 #include "core/sensors/filter.h"
 
@@ -38,9 +39,8 @@ SensorStream virtual_accelerometer(const Skeleton& skeleton, const Motion& motio
   std::vector<Eigen::Quaterniond> rot(static_cast<std::size_t>(motion.frames));
   for (int f = 0; f < motion.frames; ++f) {
     const WorldPose pose = forward_kinematics(skeleton, motion, f);
-    rot[static_cast<std::size_t>(f)] = pose.rotations[static_cast<std::size_t>(j)];
-    pos[static_cast<std::size_t>(f)] =
-        pose.positions[static_cast<std::size_t>(j)] + rot[static_cast<std::size_t>(f)] * spec.offset;
+    rot[ix(f)] = pose.rotations[ix(j)];
+    pos[ix(f)] = pose.positions[ix(j)] + rot[ix(f)] * spec.offset;
   }
   const auto force = specific_force_g(pos, motion.rate_hz, spec.smoothing_hz);
   SensorStream s;
@@ -50,8 +50,8 @@ SensorStream virtual_accelerometer(const Skeleton& skeleton, const Motion& motio
   s.regular = true;
   for (int f = 0; f < motion.frames; ++f) {
     s.times_s.push_back(f / motion.rate_hz);
-    const Eigen::Quaterniond sensor = rot[static_cast<std::size_t>(f)] * spec.orientation;
-    s.acc_g.push_back(sensor.conjugate() * force[static_cast<std::size_t>(f)]);
+    const Eigen::Quaterniond sensor = rot[ix(f)] * spec.orientation;
+    s.acc_g.push_back(sensor.conjugate() * force[ix(f)]);
   }
   return s;
 }
@@ -64,16 +64,15 @@ SensorStream virtual_accelerometer(const MarkerSet& markers, const std::string& 
   int last = -1;
   for (int f = 0; f < markers.frames; ++f) {
     if (!markers.valid(f, m)) continue;
-    pos[static_cast<std::size_t>(f)] = markers.at(f, m);
+    pos[ix(f)] = markers.at(f, m);
     for (int g = last + 1; g < f; ++g) {
       const double w = last < 0 ? 1.0 : static_cast<double>(g - last) / (f - last);
-      pos[static_cast<std::size_t>(g)] =
-          last < 0 ? markers.at(f, m) : Eigen::Vector3d((1 - w) * markers.at(last, m) + w * markers.at(f, m));
+      pos[ix(g)] = last < 0 ? markers.at(f, m) : Eigen::Vector3d((1 - w) * markers.at(last, m) + w * markers.at(f, m));
     }
     last = f;
   }
   if (last < 0) throw InvalidArgument("virtual accelerometer: marker '" + marker + "' has no valid sample");
-  for (int g = last + 1; g < markers.frames; ++g) pos[static_cast<std::size_t>(g)] = markers.at(last, m);
+  for (int g = last + 1; g < markers.frames; ++g) pos[ix(g)] = markers.at(last, m);
   SensorStream s;
   s.name = "virtual_" + marker;
   s.site = marker;

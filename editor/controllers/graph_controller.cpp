@@ -33,7 +33,7 @@ GraphController::GraphController(Document* doc, QWidget* view_parent)
     QString error;
     fail_unless(doc_->delete_transition(e, &error), error);
   });
-  connect(graph_view_, &GraphView::merge_requested, this, [this](std::vector<int> nodes) {
+  connect(graph_view_, &GraphView::merge_requested, this, [this](const std::vector<int>& nodes) {
     QString error;
     fail_unless(doc_->merge_nodes(nodes, &error), error);
   });

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/index.h"
 #include "editor/document/document.h"
 #include "editor/jobs/playback_job.h"
 #include "editor/views/graph_view.h"
@@ -75,7 +76,7 @@ bool PlaybackController::start(int take, const SearchSettings& settings, QString
   }
   panel_->set_busy(true, 0);
   panel_->show_step(tr("Searching and synthesizing..."));
-  job_->start(doc_->project().takes[static_cast<std::size_t>(take)], graph, db, settings);
+  job_->start(doc_->project().takes[ix(take)], graph, db, settings);
   return true;
 }
 
@@ -85,8 +86,7 @@ void PlaybackController::show_frame(int frame) {
     return;
   }
   const auto g = doc_->graph();
-  const PlayedFrame& f =
-      playback_->walk[static_cast<std::size_t>(std::clamp(frame, 0, static_cast<int>(playback_->walk.size()) - 1))];
+  const PlayedFrame& f = playback_->walk[ix(std::clamp(frame, 0, static_cast<int>(playback_->walk.size()) - 1))];
   graph_view_->set_walk(edges_, f.clip);
   graph_view_->set_cursor(f.frame);
   QString labels;

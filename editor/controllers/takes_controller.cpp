@@ -4,6 +4,7 @@
 #include <QSignalBlocker>
 #include <QTreeWidget>
 
+#include "core/base/index.h"
 #include "editor/document/document.h"
 #include "editor/views/signal_plot.h"
 
@@ -29,9 +30,7 @@ TakesController::TakesController(Document* doc, QWidget* view_parent)
   });
   connect(doc_, &Document::sync_changed, this, [this](int t, int s) {
     update_sensor_item(t, s);
-    if (t == take_ && s == sensor_)
-      plot_->set_offset(
-          doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)].sync.offset_s);
+    if (t == take_ && s == sensor_) plot_->set_offset(doc_->project().takes[ix(t)].sensors[ix(s)].sync.offset_s);
     emit sync_changed(t, s);
   });
 }
@@ -61,7 +60,7 @@ void TakesController::fill() {
 void TakesController::update_sensor_item(int t, int s) {
   QTreeWidgetItem* take_item = browser_->topLevelItem(t);
   if (!take_item || s < 0 || s >= take_item->childCount()) return;
-  const SensorEntry& e = doc_->project().takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(s)];
+  const SensorEntry& e = doc_->project().takes[ix(t)].sensors[ix(s)];
   QTreeWidgetItem* item = take_item->child(s);
   item->setText(0, QStringLiteral("%1 @ %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
   const char* source = e.sync.source == SensorSync::Source::manual      ? "manual"
@@ -77,12 +76,12 @@ void TakesController::show_sensor(int t, int s) {
   const auto take = doc_->loaded_take(t);
   const Project& p = doc_->project();
   take_ = take ? t : -1;
-  sensor_ = take && s >= 0 && s < static_cast<int>(p.takes[static_cast<std::size_t>(t)].sensors.size()) ? s : -1;
+  sensor_ = take && s >= 0 && s < static_cast<int>(p.takes[ix(t)].sensors.size()) ? s : -1;
   if (sensor_ < 0) {
     plot_->clear();
     return;
   }
-  const SensorEntry& se = p.takes[static_cast<std::size_t>(t)].sensors[static_cast<std::size_t>(sensor_)];
+  const SensorEntry& se = p.takes[ix(t)].sensors[ix(sensor_)];
   const SensorStream* measured = nullptr;
   for (const auto& stream : take->sensors)
     if (stream.name == se.name) measured = &stream;

@@ -3,6 +3,7 @@
 #include <QUndoCommand>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
@@ -86,7 +87,7 @@ void Document::prepare_database(const GraphParams& params) {
   delete prepare_;  // a preparation for an earlier project is cancelled and waited for
   prepare_ = new BuildGraphJob(this);
   const std::weak_ptr<BuiltGraph> loaded = state_;
-  connect(prepare_, &BuildGraphJob::finished, this, [this, loaded](std::shared_ptr<const BuiltGraph> b) {
+  connect(prepare_, &BuildGraphJob::finished, this, [this, loaded](const std::shared_ptr<const BuiltGraph>& b) {
     const auto s = loaded.lock();
     if (!s) return;  // the project was closed, or the state undone away for good
     s->database = b->database;
@@ -157,7 +158,7 @@ std::shared_ptr<const Take> Document::loaded_take(int index) const {
 void Document::request_take(int index) {
   if (index < 0 || index >= static_cast<int>(project_.takes.size()) || takes_.count(index) || loading_.count(index))
     return;
-  const TakeEntry entry = project_.takes[static_cast<std::size_t>(index)];
+  const TakeEntry entry = project_.takes[ix(index)];
   const quint64 generation = generation_;
   loading_[index] = run_in_background<Take>(
       this, [entry]() { return std::make_shared<const Take>(load_take(entry)); }, tr("cancelled"),
@@ -177,10 +178,9 @@ std::shared_ptr<const SensorStream> Document::virtual_sensor(int take_index, int
   auto& slot = virtual_[{take_index, sensor}];
   if (!slot) {
     const auto t = loaded_take(take_index);
-    const auto& entry = project_.takes[static_cast<std::size_t>(take_index)];
+    const auto& entry = project_.takes[ix(take_index)];
     if (!t || sensor < 0 || sensor >= static_cast<int>(entry.sensors.size())) return nullptr;
-    slot = std::make_shared<const SensorStream>(
-        mg::virtual_sensor(*t, entry.sensors[static_cast<std::size_t>(sensor)].site));
+    slot = std::make_shared<const SensorStream>(mg::virtual_sensor(*t, entry.sensors[ix(sensor)].site));
   }
   return slot;
 }

@@ -19,8 +19,8 @@ namespace mg::editor {
 /// `done(result, error)` runs on the owner's thread: result set on success, error set (the
 /// exception's message, or `cancelled` for mg::Cancelled) otherwise.
 template <typename T>
-QFuture<void> run_in_background(QObject* owner, std::function<std::shared_ptr<const T>()> work, QString cancelled,
-                                std::function<void(std::shared_ptr<const T>, QString)> done) {
+QFuture<void> run_in_background(QObject* owner, std::function<std::shared_ptr<const T>()> work,
+                                const QString& cancelled, std::function<void(std::shared_ptr<const T>, QString)> done) {
   return QtConcurrent::run([owner, work = std::move(work), cancelled, done = std::move(done)]() {
     std::shared_ptr<const T> result;
     QString error;

@@ -15,7 +15,7 @@ void BuildGraphJob::report(const QString& stage, double fraction) {
 void BuildGraphJob::start(const Project& project, const GraphParams& params, bool graph_too) {
   launch<BuiltGraph>([this, project, params, graph_too]() { return run(project, params, graph_too); },
                      tr("Build cancelled"),
-                     [this](std::shared_ptr<const BuiltGraph> built, QString error) {
+                     [this](const std::shared_ptr<const BuiltGraph>& built, const QString& error) {
                        if (built)
                          emit finished(built);
                        else if (BackgroundJob::cancelled())

@@ -18,7 +18,7 @@ void EvaluationJob::start(const Project& project, const EvaluationRequest& reque
                                                                  request.options.actions, request.options.grace_s));
       },
       tr("Evaluation cancelled"),
-      [this](std::shared_ptr<const EvalResult> result, QString error) {
+      [this](const std::shared_ptr<const EvalResult>& result, const QString& error) {
         if (result)
           emit finished(result);
         else

@@ -2,8 +2,8 @@
 
 namespace mg::editor {
 
-void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph,
-                        std::shared_ptr<const Database> db, const SearchSettings& settings) {
+void PlaybackJob::start(const TakeEntry& entry, const std::shared_ptr<const MotionGraph>& graph,
+                        const std::shared_ptr<const Database>& db, const SearchSettings& settings) {
   launch<Playback>(
       [this, entry, graph, db, settings]() {
         try {
@@ -21,7 +21,7 @@ void PlaybackJob::start(const TakeEntry& entry, std::shared_ptr<const MotionGrap
         }
       },
       tr("Playback cancelled"),
-      [this](std::shared_ptr<const Playback> result, QString error) {
+      [this](const std::shared_ptr<const Playback>& result, const QString& error) {
         if (result)
           emit finished(result);
         else

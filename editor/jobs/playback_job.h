@@ -16,8 +16,8 @@ class PlaybackJob : public BackgroundJob {
  public:
   using BackgroundJob::BackgroundJob;
   /// Starts unless running (the graph and the database are kept alive by the run).
-  void start(const TakeEntry& entry, std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
-             const SearchSettings& settings = {});
+  void start(const TakeEntry& entry, const std::shared_ptr<const MotionGraph>& graph,
+             const std::shared_ptr<const Database>& db, const SearchSettings& settings = {});
 
  signals:
   void progress(double fraction);

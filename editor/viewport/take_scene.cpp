@@ -17,6 +17,8 @@
 #include <vtkSphereSource.h>
 #include <vtkTubeFilter.h>
 
+#include "core/base/index.h"
+
 namespace mg::editor {
 namespace {
 
@@ -186,7 +188,7 @@ void TakeScene::add_motion(const Skeleton& skeleton, const Motion& motion) {
 void TakeScene::add_skeleton(const Skeleton& skeleton) {
   joints_ = skeleton.size();
   for (int j = 0; j < joints_; ++j) {
-    const int parent = skeleton.joints[static_cast<std::size_t>(j)].parent;
+    const int parent = skeleton.joints[ix(j)].parent;
     if (parent >= 0) bones_.emplace_back(parent, j);
   }
   joint_points_ = vtkSmartPointer<vtkPoints>::New();

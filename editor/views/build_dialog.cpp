@@ -78,7 +78,7 @@ BuildDialog::BuildDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
     bar_->setValue(static_cast<int>(1000 * overall));
     stage_->setText(tr("Building: %1 (%2 %)").arg(stage).arg(static_cast<int>(100 * f)));
   });
-  connect(job_, &BuildGraphJob::finished, this, [this](std::shared_ptr<const BuiltGraph> b) {
+  connect(job_, &BuildGraphJob::finished, this, [this](const std::shared_ptr<const BuiltGraph>& b) {
     doc_->take_build(b);
     stage_->setText(tr("Built: %1 nodes, %2 transitions").arg(b->stats.nodes).arg(b->stats.transitions));
     bar_->setValue(1000);

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/index.h"
+
 namespace mg::editor {
 namespace {
 
@@ -106,7 +108,7 @@ void DistanceCanvas::rebuild_image() {
     image_ = QImage(j1 - j0, i1 - i0, QImage::Format_RGB32);
     for (int r = 0; r < i1 - i0; ++r) {
       auto* line = reinterpret_cast<QRgb*>(image_.scanLine(r));
-      for (int c = 0; c < j1 - j0; ++c) line[c] = colour(block[static_cast<std::size_t>(r) * (j1 - j0) + c]);
+      for (int c = 0; c < j1 - j0; ++c) line[c] = colour(block[ix(r) * (j1 - j0) + c]);
     }
     image_view_ = QRectF(j0, i0, j1 - j0, i1 - i0);
   } else {
@@ -117,7 +119,7 @@ void DistanceCanvas::rebuild_image() {
     image_ = QImage(p1 - p0, q1 - q0, QImage::Format_RGB32);
     for (int r = q0; r < q1; ++r) {
       auto* line = reinterpret_cast<QRgb*>(image_.scanLine(r - q0));
-      for (int c = p0; c < p1; ++c) line[c - p0] = colour(scan_->image[static_cast<std::size_t>(r) * s + c]);
+      for (int c = p0; c < p1; ++c) line[c - p0] = colour(scan_->image[ix(r) * s + c]);
     }
     const double f = static_cast<double>(n) / s;
     image_view_ = QRectF(p0 * f, q0 * f, (p1 - p0) * f, (q1 - q0) * f);

@@ -81,8 +81,8 @@ EvaluationView::EvaluationView(QWidget* parent) : QWidget(parent) {
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   rl->addWidget(summary_);
   auto* legend = new QLabel(tr("Per action, over its n test takes: CR the action was recognised, IR another "
-                                "action was shown most, NR none was shown."),
-                             report_);
+                               "action was shown most, NR none was shown."),
+                            report_);
   legend->setWordWrap(true);
   rl->addWidget(legend);
   table_ = new QTableWidget(0, 5, report_);

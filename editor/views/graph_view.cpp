@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/index.h"
+
 namespace mg::editor {
 namespace {
 
@@ -84,14 +86,14 @@ double GraphView::left() const { return std::clamp(names_width_ + 14, kMinLeft, 
 double GraphView::lane_y(int take) const { return kTop + pan_y_ + (take + 0.5) * kLane; }
 
 double GraphView::frame_x(int take, int frame) const {
-  const auto& t = graph_->takes[static_cast<std::size_t>(take)];
+  const auto& t = graph_->takes[ix(take)];
   const double span = std::max(50.0, width() - left() - kRingSpace - 10);
   return left() + pan_x_ + (frame - t.first) / static_cast<double>(max_frames_) * span * zoom_;
 }
 
 QPointF GraphView::ring_position(int node) const {
   const auto& n = graph_->node(node);
-  const auto& ring = graph_->rings[static_cast<std::size_t>(n.ring)];
+  const auto& ring = graph_->rings[ix(n.ring)];
   const auto at = std::find(ring.nodes.begin(), ring.nodes.end(), node) - ring.nodes.begin();
   const double r = 40, a = -M_PI / 2 + 2 * M_PI * static_cast<double>(at) / static_cast<double>(ring.nodes.size());
   const QPointF centre(width() - kRingSpace / 2, kTop + 55 + n.ring * 110);
@@ -171,7 +173,7 @@ std::pair<int, int> GraphView::hit(const QPointF& pos) const {
 
 QString GraphView::describe_node(int node) const {
   const auto& n = graph_->node(node);
-  const auto& t = graph_->takes[static_cast<std::size_t>(n.take)];
+  const auto& t = graph_->takes[ix(n.take)];
   QString s = tr("node %1: %2, frame %3").arg(node).arg(QString::fromStdString(t.name)).arg(n.frame - t.first);
   if (n.ring >= 0)
     s += n.gateway ? tr(", gateway of default ring %1").arg(n.ring) : tr(", default ring %1").arg(n.ring);
@@ -184,7 +186,7 @@ QString GraphView::describe_edge(int edge) const {
   const auto& e = graph_->edge(edge);
   QString s;
   if (e.kind == EdgeKind::clip) {
-    const auto& t = graph_->takes[static_cast<std::size_t>(graph_->node(e.from).take)];
+    const auto& t = graph_->takes[ix(graph_->node(e.from).take)];
     QStringList labels;
     for (const auto& l : e.labels) labels << QString::fromStdString(l);
     s = tr("clip %1: %2 frames %3-%4")

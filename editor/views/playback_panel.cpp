@@ -7,6 +7,7 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "core/base/index.h"
 #include "editor/views/search_settings_edit.h"
 
 namespace mg::editor {
@@ -43,7 +44,7 @@ PlaybackPanel::PlaybackPanel(QWidget* parent) : QWidget(parent) {
       show_step(error);
       return;
     }
-    emit play_requested(indices_[static_cast<std::size_t>(i)], settings);
+    emit play_requested(indices_[ix(i)], settings);
   });
   set_ready(false);
 }

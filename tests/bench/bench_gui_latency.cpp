@@ -109,14 +109,15 @@ int main(int argc, char** argv) {
   QObject::connect(&w, &MainWindow::load_failed, [&](const QString& m) { failure = m; });
 
   const int idle_ms = quick ? 300 : 2000, redraws = quick ? 20 : 120;
-  runs.push_back(measure("idle window (baseline)", [] {}, [&, t = QElapsedTimer()]() mutable {
-    if (!t.isValid()) t.start();
-    return t.elapsed() >= idle_ms;
-  }));
+  runs.push_back(measure(
+      "idle window (baseline)", [] {},
+      [&, t = QElapsedTimer()]() mutable {
+        if (!t.isValid()) t.start();
+        return t.elapsed() >= idle_ms;
+      }));
   int next = 0;
   runs.push_back(measure(
-      "open the project, import every take",
-      [&]() { w.open_file(QString::fromStdString(project.string())); },
+      "open the project, import every take", [&]() { w.open_file(QString::fromStdString(project.string())); },
       [&]() {
         if (w.loading()) return false;
         if (next >= static_cast<int>(doc->project().takes.size())) return true;
@@ -136,7 +137,8 @@ int main(int argc, char** argv) {
     mg::editor::BuildDialog* dialog = w.open_build_dialog();
     bool built = false;
     QObject::connect(dialog->job(), &mg::editor::BuildGraphJob::finished, [&]() { built = true; });
-    runs.push_back(measure("build the motion graph", [&]() { dialog->start(); }, [&]() { return built; }));
+    runs.push_back(measure(
+        "build the motion graph", [&]() { dialog->start(); }, [&]() { return built; }));
     bool played = false;
     auto* playback = w.findChild<mg::editor::PlaybackJob*>();
     QObject::connect(playback, &mg::editor::PlaybackJob::finished, [&]() { played = true; });
@@ -161,7 +163,8 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  nlohmann::json out = {{"machine", mgtool::machine_json()}, {"probe_interval_ms", 1}, {"runs", nlohmann::json::array()}};
+  nlohmann::json out = {
+      {"machine", mgtool::machine_json()}, {"probe_interval_ms", 1}, {"runs", nlohmann::json::array()}};
   if (!json) {
     fmt::print("machine: {}, {} hardware threads; display: {}\n", mgtool::cpu_model(),
                out["machine"]["hardware_threads"].get<unsigned>(), qPrintable(QGuiApplication::platformName()));

@@ -25,6 +25,7 @@
 #include <QUndoStack>
 #include <set>
 
+#include "core/base/index.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_file.h"
@@ -433,7 +434,7 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   bool curled = false;
   for (int k : {30, 200, 300}) {
     win.w.set_frame(k);
-    const PlayedFrame& f = p->walk[static_cast<std::size_t>(k)];
+    const PlayedFrame& f = p->walk[ix(k)];
     EXPECT_EQ(win.w.graph_view()->walk_current(), f.clip);
     EXPECT_TRUE(panel->step_text().contains(QStringLiteral("clip %1").arg(f.clip))) << panel->step_text().toStdString();
     EXPECT_TRUE(panel->step_text().contains(QStringLiteral("threshold")));

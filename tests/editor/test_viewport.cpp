@@ -18,6 +18,7 @@
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "core/base/index.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "editor/document/document.h"
@@ -357,7 +358,7 @@ TEST(MainWindow, SensorsAreDrawnOnTheirSegmentsWithTheForceArrow) {
   // The arrows are on the forearms: their start is the forearm joint.
   const int forearm = w.take()->skeleton->find("left_forearm");
   const auto pose = forward_kinematics(*w.take()->skeleton, *w.take()->motion, 120);
-  EXPECT_LT((arrows[0].first - pose.positions[static_cast<std::size_t>(forearm)]).norm(), 1e-9);
+  EXPECT_LT((arrows[0].first - pose.positions[ix(forearm)]).norm(), 1e-9);
   // And they are drawn: the pixel just below each arrow's tip is not background.
   const QImage img = w.viewport()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
   for (const auto& [from, to] : arrows) {

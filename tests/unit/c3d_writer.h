@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/base/index.h"
+
 namespace mg::test {
 
 struct C3dSpec {
@@ -141,10 +143,9 @@ inline std::string make_c3d(const C3dSpec& s) {
     for (const auto& m : fr)
       for (int k = 0; k < 4; ++k) {
         if (s.float_storage)
-          d.f32(m[static_cast<std::size_t>(k)]);
+          d.f32(m[ix(k)]);
         else
-          d.i16(k == 3 ? static_cast<int>(m[3])
-                       : static_cast<int>(std::lround(m[static_cast<std::size_t>(k)] / s.scale)));
+          d.i16(k == 3 ? static_cast<int>(m[3]) : static_cast<int>(std::lround(m[ix(k)] / s.scale)));
       }
   d.pad_to_block();
   return h.b + p.b + d.b;

@@ -10,8 +10,7 @@
 namespace mg::test {
 
 /// The database of the takes (name, file under ../shared/data), built with `params`.
-inline Database database_of(const std::vector<std::pair<std::string, std::string>>& takes,
-                            DatabaseParams params = {}) {
+inline Database database_of(const std::vector<std::pair<std::string, std::string>>& takes, DatabaseParams params = {}) {
   Project p;
   p.database = params;
   for (const auto& [name, file] : takes) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/index.h"
 #include "core/graph/graph_build.h"
 #include "core/runtime/local_search.h"
 #include "tests/unit/demo_support.h"
@@ -31,7 +32,7 @@ inline const Demo& demo() {
 /// Plays a take's own sensor frames through the search; returns the labels played per frame.
 inline std::vector<std::set<std::string>> play(LocalSearch& search, const Database& db, const MotionGraph& g,
                                                int take) {
-  const auto& t = db.takes[static_cast<std::size_t>(take)];
+  const auto& t = db.takes[ix(take)];
   std::vector<std::set<std::string>> played;
   for (int f = t.first; f < t.first + t.frames; ++f) {
     const SearchStep s = search.step(&db.sensor(f, 0));
@@ -61,7 +62,7 @@ inline Retrieval self_retrieval(LocalSearch& search, const Demo& d, int grace) {
       ++r.repetitions;
       bool hit = false;
       for (int f = l.begin; f < std::min(take.first + take.frames, l.end + grace); ++f)
-        hit |= played[static_cast<std::size_t>(f - take.first)].count(l.name) > 0;
+        hit |= played[ix(f - take.first)].count(l.name) > 0;
       r.recognised += hit;
       shown |= hit;
     }

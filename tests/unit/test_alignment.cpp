@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/graph/alignment.h"
 #include "tests/unit/database_support.h"
@@ -60,10 +61,9 @@ TEST(Alignment, RecoversAKnownTurnAndShift) {
   truth.dx = 0.7;
   truth.dz = -1.3;
   for (int i = 0; i < 40; ++i) {
-    b[static_cast<std::size_t>(i)] = Eigen::Vector3f(u(rng), 1 + u(rng), u(rng));
-    a[static_cast<std::size_t>(i)] =
-        apply_alignment(truth, b[static_cast<std::size_t>(i)].cast<double>()).cast<float>();
-    w[static_cast<std::size_t>(i)] = 0.5f + 0.5f * std::abs(u(rng));
+    b[ix(i)] = Eigen::Vector3f(u(rng), 1 + u(rng), u(rng));
+    a[ix(i)] = apply_alignment(truth, b[ix(i)].cast<double>()).cast<float>();
+    w[ix(i)] = 0.5f + 0.5f * std::abs(u(rng));
   }
   const Alignment t = align_point_clouds(a.data(), b.data(), w.data(), 40);
   EXPECT_NEAR(t.theta, 2.1, 1e-5);

@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 #include "core/database/import.h"
 #include "core/mocap/asf_amc.h"
@@ -154,12 +155,12 @@ TEST_P(AcclaimTest, WorldPositionsMatchTheAcclaimDefinition) {
     const WorldPose pose = forward_kinematics(sk, d.motion, frame - 1);
     int compared = 0;
     for (int j = 0; j < sk.size(); ++j) {
-      const Joint& jt = sk.joints[static_cast<std::size_t>(j)];
+      const Joint& jt = sk.joints[ix(j)];
       // Our joint for bone b sits at b's start = the tip of b's parent; end sites at b's tip.
       std::string bone =
           jt.end_site ? jt.name.substr(0, jt.name.size() - 4) : (jt.parent < 0 ? "root" : bones.at(jt.name).parent);
       const Eigen::Vector3d expect = ref.at(bone) * d.asf.metres_per_unit;
-      EXPECT_LT((pose.positions[static_cast<std::size_t>(j)] - expect).norm(), 1e-9) << jt.name << " frame " << frame;
+      EXPECT_LT((pose.positions[ix(j)] - expect).norm(), 1e-9) << jt.name << " frame " << frame;
       ++compared;
     }
     EXPECT_EQ(compared, sk.size());

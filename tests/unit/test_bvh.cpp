@@ -6,6 +6,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/mocap/bvh.h"
 #include "tests/unit/support.h"
 
@@ -64,10 +65,9 @@ TEST_P(CmuBvhTest, BoneLengthsStayConstantThroughTheTake) {
   for (int f = 0; f < d.motion.frames; f += 37) {
     const WorldPose p = forward_kinematics(d.skeleton, d.motion, f);
     for (int j = 1; j < d.skeleton.size(); ++j) {
-      const Joint& jt = d.skeleton.joints[static_cast<std::size_t>(j)];
+      const Joint& jt = d.skeleton.joints[ix(j)];
       if (jt.parent < 0) continue;
-      const double len =
-          (p.positions[static_cast<std::size_t>(j)] - p.positions[static_cast<std::size_t>(jt.parent)]).norm();
+      const double len = (p.positions[ix(j)] - p.positions[ix(jt.parent)]).norm();
       EXPECT_NEAR(len, jt.offset.norm(), 1e-9);
     }
   }
@@ -85,15 +85,10 @@ TEST_P(CmuBvhTest, RoundTripIsExactToFloatPrecision) {
   ASSERT_EQ(b.skeleton.size(), a.skeleton.size());
   EXPECT_NEAR(b.motion.rate_hz, a.motion.rate_hz, 1e-6);
   for (int j = 0; j < a.skeleton.size(); ++j) {
-    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].name, a.skeleton.joints[static_cast<std::size_t>(j)].name);
-    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].parent,
-              a.skeleton.joints[static_cast<std::size_t>(j)].parent);
-    EXPECT_LT(
-        (b.skeleton.joints[static_cast<std::size_t>(j)].offset - a.skeleton.joints[static_cast<std::size_t>(j)].offset)
-            .norm(),
-        1e-9);
-    EXPECT_EQ(b.skeleton.joints[static_cast<std::size_t>(j)].channels,
-              a.skeleton.joints[static_cast<std::size_t>(j)].channels);
+    EXPECT_EQ(b.skeleton.joints[ix(j)].name, a.skeleton.joints[ix(j)].name);
+    EXPECT_EQ(b.skeleton.joints[ix(j)].parent, a.skeleton.joints[ix(j)].parent);
+    EXPECT_LT((b.skeleton.joints[ix(j)].offset - a.skeleton.joints[ix(j)].offset).norm(), 1e-9);
+    EXPECT_EQ(b.skeleton.joints[ix(j)].channels, a.skeleton.joints[ix(j)].channels);
   }
   const auto pa = world_positions(a.skeleton, a.motion), pb = world_positions(b.skeleton, b.motion);
   double worst = 0;

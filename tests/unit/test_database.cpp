@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/database/take_sync.h"
 #include "core/sensors/accel_csv.h"
@@ -62,7 +63,7 @@ TEST(Database, UtdTakesAtOneRateWithMeasuredSensors) {
     raw /= takes[i].sensors[0].samples();
     for (int f = 0; f < db.takes[i].frames; ++f) {
       ours += db.sensor(db.takes[i].first + f, 0).cast<double>();
-      EXPECT_EQ(db.sensor_source[static_cast<std::size_t>(db.takes[i].first + f)], SensorSource::measured);
+      EXPECT_EQ(db.sensor_source[ix(db.takes[i].first + f)], SensorSource::measured);
     }
     ours /= db.takes[i].frames;
     EXPECT_LT((raw - ours).norm(), 0.05) << p.takes[i].name;
@@ -83,8 +84,7 @@ TEST(Database, MissingSensorsAreFilledWithTheVirtualSignalAndFlagged) {
   for (const auto& e : p.takes) takes.push_back(load_take(e));
   const Database db = build_database(takes, p.takes, p.database);
   const DatabaseTake& t1 = db.takes[1];
-  for (int f = 0; f < t1.frames; ++f)
-    EXPECT_EQ(db.sensor_source[static_cast<std::size_t>(t1.first + f)], SensorSource::virtual_signal);
+  for (int f = 0; f < t1.frames; ++f) EXPECT_EQ(db.sensor_source[ix(t1.first + f)], SensorSource::virtual_signal);
   // The independent reference is the accelerometer that was worn: the same database built with
   // take 1's real sensor. The filled-in signal's magnitude follows it over the take (the
   // orientation of the virtual sensor is the site's, not the worn unit's, so the magnitude is
@@ -96,7 +96,7 @@ TEST(Database, MissingSensorsAreFilledWithTheVirtualSignalAndFlagged) {
   ASSERT_EQ(real.takes[1].frames, t1.frames);
   std::vector<double> a, b;
   for (int f = 0; f < t1.frames; ++f) {
-    EXPECT_EQ(real.sensor_source[static_cast<std::size_t>(real.takes[1].first + f)], SensorSource::measured);
+    EXPECT_EQ(real.sensor_source[ix(real.takes[1].first + f)], SensorSource::measured);
     a.push_back(db.sensor(t1.first + f, 0).norm());
     b.push_back(real.sensor(real.takes[1].first + f, 0).norm());
   }
@@ -117,7 +117,7 @@ TEST(Database, MissingSensorsAreFilledWithTheVirtualSignalAndFlagged) {
   DatabaseParams no_fill = p.database;
   no_fill.fill_missing_sensors = false;
   const Database db2 = build_database(takes, p.takes, no_fill);
-  EXPECT_EQ(db2.sensor_source[static_cast<std::size_t>(db2.takes[1].first)], SensorSource::missing);
+  EXPECT_EQ(db2.sensor_source[ix(db2.takes[1].first)], SensorSource::missing);
   EXPECT_EQ(db2.sensor_source[0], SensorSource::measured);
 }
 
@@ -145,7 +145,7 @@ TEST(Database, SkeletalTakesGiveJointCloudsFromTheResampledMotion) {
     const WorldPose pa = forward_kinematics(*orig.skeleton, *orig.motion, a);
     const WorldPose pb = forward_kinematics(*orig.skeleton, *orig.motion, std::min(a + 1, orig.motion->frames - 1));
     for (int j = 0; j < 31; ++j) {
-      const auto ji = static_cast<std::size_t>(orig.skeleton->find(db.points[static_cast<std::size_t>(j)]));
+      const auto ji = static_cast<std::size_t>(orig.skeleton->find(db.points[ix(j)]));
       const Eigen::Vector3d expect = (1 - w) * pa.positions[ji] + w * pb.positions[ji];
       EXPECT_LT((db.point(db.takes[1].first + f, j).cast<double>() - expect).norm(), 2e-5) << f << " " << j;
     }
@@ -185,12 +185,12 @@ TEST(Database, PointBonesOfARealTakeAreItsSkeletonsLinks) {
   int links = 0;  // joints that are points and whose parent is one too
   for (const auto& j : s.joints)
     links += j.parent >= 0 && std::count(db.points.begin(), db.points.end(), j.name) &&
-             std::count(db.points.begin(), db.points.end(), s.joints[static_cast<std::size_t>(j.parent)].name);
+             std::count(db.points.begin(), db.points.end(), s.joints[ix(j.parent)].name);
   EXPECT_EQ(static_cast<int>(bones.size()), links);
   EXPECT_EQ(static_cast<int>(bones.size()), db.point_count() - 1) << "one root, every other point has a bone";
   for (const auto& [a, b] : bones) {
-    const int child = s.find(db.points[static_cast<std::size_t>(b)]);
-    EXPECT_EQ(s.joints[static_cast<std::size_t>(child)].parent, s.find(db.points[static_cast<std::size_t>(a)]));
+    const int child = s.find(db.points[ix(b)]);
+    EXPECT_EQ(s.joints[ix(child)].parent, s.find(db.points[ix(a)]));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/database/manifest.h"
 #include "core/database/take_sync.h"
 #include "core/demo/demo.h"
@@ -87,7 +88,7 @@ TEST_F(DemoFiles, DefaultPosesAreHeldStillAndActionsMove) {
     double lo = 1e9, hi = -1e9, travel = 0;
     Eigen::Vector3d prev = Eigen::Vector3d::Zero();
     for (int f = 0; f < t.frames(); ++f) {
-      const Eigen::Vector3d p = forward_kinematics(*t.skeleton, *t.motion, f).positions[static_cast<std::size_t>(hand)];
+      const Eigen::Vector3d p = forward_kinematics(*t.skeleton, *t.motion, f).positions[ix(hand)];
       lo = std::min(lo, p.y());
       hi = std::max(hi, p.y());
       if (f > 0) travel += (p - prev).norm();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/graph/distance.h"
 #include "tests/unit/database_support.h"
@@ -20,7 +21,7 @@ long double reference_distance(const Database& db, int i, int j, int k) {
   long double sw = 0, ax = 0, az = 0, bx = 0, bz = 0;
   for (int m = 0; m < k; ++m)
     for (int p = 0; p < J; ++p) {
-      const long double w = db.weights[static_cast<std::size_t>(p)];
+      const long double w = db.weights[ix(p)];
       sw += w;
       ax += w * db.point(i + m, p).x();
       az += w * db.point(i + m, p).z();
@@ -31,7 +32,7 @@ long double reference_distance(const Database& db, int i, int j, int k) {
   long double num = 0, den = 0;
   for (int m = 0; m < k; ++m)
     for (int p = 0; p < J; ++p) {
-      const long double w = db.weights[static_cast<std::size_t>(p)];
+      const long double w = db.weights[ix(p)];
       const long double x1 = db.point(i + m, p).x() - ax, z1 = db.point(i + m, p).z() - az;
       const long double x2 = db.point(j + m, p).x() - bx, z2 = db.point(j + m, p).z() - bz;
       num += w * (x1 * z2 - z1 * x2);
@@ -41,7 +42,7 @@ long double reference_distance(const Database& db, int i, int j, int k) {
   long double d = 0;
   for (int m = 0; m < k; ++m)
     for (int p = 0; p < J; ++p) {
-      const long double w = db.weights[static_cast<std::size_t>(p)];
+      const long double w = db.weights[ix(p)];
       const long double x2 = db.point(j + m, p).x() - bx, z2 = db.point(j + m, p).z() - bz;
       const long double ex = db.point(i + m, p).x() - ax - (c * x2 + s * z2);
       const long double ez = db.point(i + m, p).z() - az - (-s * x2 + c * z2);
@@ -65,7 +66,7 @@ Agreement compare_block(const Database& db, const DistanceEngine& engine, int r0
   Agreement a;
   for (int i = r0; i < r1; i += step)
     for (int j = c0; j < c1; j += step) {
-      const float fast = block[static_cast<std::size_t>(i - r0) * (c1 - c0) + (j - c0)];
+      const float fast = block[ix(i - r0) * (c1 - c0) + (j - c0)];
       if (!engine.valid(i) || !engine.valid(j)) {
         EXPECT_EQ(fast, std::numeric_limits<float>::infinity()) << i << "," << j;
         continue;
@@ -143,7 +144,7 @@ std::vector<LocalMinimum> minima_of(const DistanceEngine& e, const std::vector<f
   const int n = e.frames();
   auto at = [&](int i, int j) {
     if (i < 0 || j < 0 || i >= n || j >= n) return std::numeric_limits<float>::infinity();
-    return d[static_cast<std::size_t>(i) * n + j];
+    return d[ix(i) * n + j];
   };
   std::vector<LocalMinimum> out;
   for (int i = 0; i < n; ++i)
@@ -213,7 +214,7 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
     for (int j = i; j < db.frames; ++j)
       if (engine.valid(i) && engine.valid(j) && !(engine.take_of(i) == engine.take_of(j) && j - i < 30)) {
         ++pairs;
-        lowest = std::min(lowest, full[static_cast<std::size_t>(i) * db.frames + j]);
+        lowest = std::min(lowest, full[ix(i) * db.frames + j]);
       }
   EXPECT_EQ(scan.histogram.total, pairs);
   EXPECT_LE(scan.histogram.quantile(0.0), lowest * 1.03);
@@ -221,15 +222,13 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
   ASSERT_EQ(scan.image.size(), 2500u);
   EXPECT_EQ(*std::min_element(scan.image.begin(), scan.image.end()), 0.f);
   for (int a = 0; a < 50; ++a)
-    for (int b = 0; b < 50; ++b)
-      EXPECT_EQ(scan.image[static_cast<std::size_t>(a) * 50 + b], scan.image[static_cast<std::size_t>(b) * 50 + a]);
+    for (int b = 0; b < 50; ++b) EXPECT_EQ(scan.image[ix(a) * 50 + b], scan.image[ix(b) * 50 + a]);
   // Each pixel is the minimum over its block of the full matrix (valid pairs, both halves).
   std::vector<float> expected_image(2500, std::numeric_limits<float>::infinity());
   for (int i = 0; i < db.frames; ++i)
     for (int j = 0; j < db.frames; ++j) {
-      auto& px = expected_image[static_cast<std::size_t>(i * 50 / db.frames) * 50 +
-                                static_cast<std::size_t>(j * 50 / db.frames)];
-      px = std::min(px, full[static_cast<std::size_t>(i) * db.frames + j]);
+      auto& px = expected_image[ix(i * 50 / db.frames) * 50 + static_cast<std::size_t>(j * 50 / db.frames)];
+      px = std::min(px, full[ix(i) * db.frames + j]);
     }
   for (std::size_t p = 0; p < expected_image.size(); ++p) {
     if (std::isinf(expected_image[p])) {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/base/text.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
@@ -174,8 +175,7 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   auto show = [&](int from, int n, const std::string& label) {
     const auto [clip, frame] = labelled_frame(p, label);
     ASSERT_GE(clip, 0) << label;
-    for (int t = from; t < from + n; ++t)
-      w.clip[static_cast<std::size_t>(t)] = clip, w.frame[static_cast<std::size_t>(t)] = frame;
+    for (int t = from; t < from + n; ++t) w.clip[ix(t)] = clip, w.frame[ix(t)] = frame;
   };
   int rest_with_error = -1;
   for (std::size_t i = 0; i < p.stream.segments.size(); ++i) {
@@ -217,7 +217,7 @@ TEST(Evaluation, BothModesOnOneUtdSubjectAndOursIsBetter) {
   // Train labels are cut to the moving part, within their take: the still ends are rest.
   int labelled = 0;
   for (const auto& l : p.db.labels) {
-    const auto& t = p.db.takes[static_cast<std::size_t>(p.db.take_of(l.begin))];
+    const auto& t = p.db.takes[ix(p.db.take_of(l.begin))];
     EXPECT_LE(l.end, t.first + t.frames) << l.name;
     labelled += l.end - l.begin;
   }
@@ -300,11 +300,11 @@ TEST(Evaluation, FillerMotionsAreRivalsThatAreNeverPlayed) {
   std::vector<char> filler_frame(static_cast<std::size_t>(p.db.frames), 0);
   for (const auto& l : p.db.labels)
     if (std::find(kActions.begin(), kActions.end(), l.name) == kActions.end())
-      for (int f = l.begin; f < l.end; ++f) filler_frame[static_cast<std::size_t>(f)] = 1;
+      for (int f = l.begin; f < l.end; ++f) filler_frame[ix(f)] = 1;
   for (const auto& r : p.graph.rings)
-    for (int f = r.first; f < r.first + r.length; ++f) filler_frame[static_cast<std::size_t>(f)] = 0;
+    for (int f = r.first; f < r.first + r.length; ++f) filler_frame[ix(f)] = 0;
   int shown = 0;
-  for (std::size_t t = 0; t < walk.frame.size(); ++t) shown += filler_frame[static_cast<std::size_t>(walk.frame[t])];
+  for (std::size_t t = 0; t < walk.frame.size(); ++t) shown += filler_frame[ix(walk.frame[t])];
   EXPECT_EQ(shown, 0);
 
   // A filler that is an action, has no train take or is not a label; fillers in the paper mode.

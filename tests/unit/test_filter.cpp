@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/sensors/filter.h"
 #include "core/sensors/resample.h"
 
@@ -11,7 +12,7 @@ namespace {
 
 std::vector<double> sine(double hz, double rate, int n, double amp = 1.0) {
   std::vector<double> x(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = amp * std::sin(2 * M_PI * hz * i / rate);
+  for (int i = 0; i < n; ++i) x[ix(i)] = amp * std::sin(2 * M_PI * hz * i / rate);
   return x;
 }
 
@@ -49,7 +50,7 @@ TEST(Filter, ZeroPhaseHasNoLagAndSquaredGain) {
     double bv = -1e9;
     for (int lag = -10; lag <= 10; ++lag) {
       double s = 0;
-      for (int i = 100; i < 900; ++i) s += x[static_cast<std::size_t>(i)] * z[static_cast<std::size_t>(i + lag)];
+      for (int i = 100; i < 900; ++i) s += x[ix(i)] * z[ix(i + lag)];
       if (s > bv) bv = s, best = lag;
     }
     return best;

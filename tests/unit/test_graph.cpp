@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
@@ -75,7 +76,7 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
       EXPECT_EQ(to.frame, e.last);
       EXPECT_EQ(from.take, to.take);
       EXPECT_LT(e.first, e.last);
-      for (int f = e.first; f < e.last; ++f) ++covered[static_cast<std::size_t>(f)];
+      for (int f = e.first; f < e.last; ++f) ++covered[ix(f)];
       // Labels: exactly those of the database overlapping the clip.
       std::set<std::string> expected;
       for (const auto& l : db.labels)
@@ -92,7 +93,7 @@ TEST(Graph, ClipsTransitionsAndSelfLoopsAreConsistentBeforePruning) {
       EXPECT_EQ(e.from, e.to);
     }
   }
-  for (int f = 0; f < db.frames; ++f) ASSERT_EQ(covered[static_cast<std::size_t>(f)], 1) << "frame " << f;
+  for (int f = 0; f < db.frames; ++f) ASSERT_EQ(covered[ix(f)], 1) << "frame " << f;
   // A self loop at exactly the nodes with an outgoing clip.
   std::set<int> with_clip, with_loop;
   for (const auto& e : g.edges) {
@@ -341,7 +342,7 @@ TEST(Graph, GlobalFramesMapToTheirTakesFramesAtTheTakesRate) {
   for (const auto& t : demo.takes)
     for (int k = 0; k < t.frames; k += 7) {
       const TakeFrame back = demo.take_frame(demo.global_frame(t.name, 2 * k, 2 * demo.rate_hz), 2 * demo.rate_hz);
-      EXPECT_EQ(demo.takes[static_cast<std::size_t>(back.take)].name, t.name);
+      EXPECT_EQ(demo.takes[ix(back.take)].name, t.name);
       EXPECT_EQ(back.frame, 2 * k);
     }
   EXPECT_EQ(MotionGraph{}.take_frame(3, 60).take, -1);

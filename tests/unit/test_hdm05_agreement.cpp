@@ -11,6 +11,7 @@
 
 #include <algorithm>
 
+#include "core/base/index.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/c3d.h"
 #include "tests/unit/support.h"
@@ -42,11 +43,11 @@ Agreement wrist_agreement(const MarkerSet& ms, const Skeleton& sk, const Motion&
     Eigen::Vector3d mid = 0.5 * (ms.at(f, ma) + ms.at(f, mb));
     if (turn) mid = c3d_to_hdm05_amc(mid);
     const WorldPose pose = forward_kinematics(sk, m, f);
-    const Eigen::Vector3d jp = pose.positions[static_cast<std::size_t>(j)];
-    const Eigen::Vector3d hp = pose.positions[static_cast<std::size_t>(h)];
+    const Eigen::Vector3d jp = pose.positions[ix(j)];
+    const Eigen::Vector3d hp = pose.positions[ix(h)];
     const double t = std::clamp((mid - jp).dot(hp - jp) / (hp - jp).squaredNorm(), 0.0, 1.0);
     d.push_back((jp + t * (hp - jp) - mid).norm());
-    local.push_back(pose.rotations[static_cast<std::size_t>(fa)].conjugate() * (mid - jp));
+    local.push_back(pose.rotations[ix(fa)].conjugate() * (mid - jp));
   }
   Agreement r;
   r.frames = static_cast<int>(d.size());

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/database/database.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
@@ -58,7 +59,7 @@ TEST(MatchSearch, FillersAreNeverShownAndTheOtherActionsStillAre) {
       if (filler) continue;
       ++repetitions;
       bool hit = false;
-      for (int f = l.begin; f < l.end; ++f) hit |= played[static_cast<std::size_t>(f - take.first)].count(l.name) > 0;
+      for (int f = l.begin; f < l.end; ++f) hit |= played[ix(f - take.first)].count(l.name) > 0;
       recognised += hit;
       shown |= hit;
     }
@@ -134,7 +135,7 @@ TEST(FrameTable, ClassesVariancesAndMotionClocksOfTheDemo) {
   EXPECT_EQ(t.classes, static_cast<int>(names.size()) - 1);  // every label but the filler
   std::vector<char> ring(static_cast<std::size_t>(d.db.frames), 0);
   for (const auto& r : d.graph.rings)
-    for (int f = r.first; f < r.first + r.length; ++f) ring[static_cast<std::size_t>(f)] = 1;
+    for (int f = r.first; f < r.first + r.length; ++f) ring[ix(f)] = 1;
   std::map<std::string, std::set<int>> classes_of;
   for (const auto& l : d.db.labels)
     for (int f = l.begin; f < l.end; ++f) {
@@ -164,11 +165,11 @@ TEST(FrameTable, ClassesVariancesAndMotionClocksOfTheDemo) {
     for (int f = j - W + 1; f <= j; ++f) mean += d.db.sensor(f, s).cast<double>() / W;
     for (int f = j - W + 1; f <= j; ++f) var += (d.db.sensor(f, s).cast<double>() - mean).squaredNorm() / W;
   }
-  EXPECT_NEAR(t.variance_acc[static_cast<std::size_t>(j)], var / d.db.sensor_count(), 1e-5);
+  EXPECT_NEAR(t.variance_acc[ix(j)], var / d.db.sensor_count(), 1e-5);
   // The clock: 0 at an onset, one frame's time more at each following moving frame.
   int onsets = 0;
   for (int f = take.first + 1; f < take.first + take.frames; ++f) {
-    const float a = t.since_onset[static_cast<std::size_t>(f - 1)], b = t.since_onset[static_cast<std::size_t>(f)];
+    const float a = t.since_onset[ix(f - 1)], b = t.since_onset[ix(f)];
     if (b == 0) ++onsets;
     if (a >= 0 && b > 0) {
       EXPECT_NEAR(b - a, 1 / d.db.rate_hz, 1e-5) << f;
@@ -249,7 +250,7 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
       if (t % 997 != 500 && t != p.stream.frames - 1) continue;
       EXPECT_EQ(ms.uses_gyro(), gyro);
       for (int f = 0; f < p.db.frames; f += 37) {
-        const int first = p.db.takes[static_cast<std::size_t>(p.db.take_of(f))].first;
+        const int first = p.db.takes[ix(p.db.take_of(f))].first;
         long double d = 0;
         for (int i = 0; i < W; ++i) {
           const int u = std::max(0, t - i), j = std::max(first, f - i);
@@ -281,8 +282,7 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
   std::vector<int> label(static_cast<std::size_t>(p.db.frames), -1);  // index into kActions
   for (const auto& l : p.db.labels)
     for (int f = l.begin; f < l.end; ++f)
-      label[static_cast<std::size_t>(f)] =
-          static_cast<int>(std::find(kActions.begin(), kActions.end(), l.name) - kActions.begin());
+      label[ix(f)] = static_cast<int>(std::find(kActions.begin(), kActions.end(), l.name) - kActions.begin());
   const StreamSegment* still = nullptr;
   for (const auto& seg : p.stream.segments)
     if (seg.kind == SegmentKind::rest && (!still || seg.frames > still->frames)) still = &seg;
@@ -310,7 +310,7 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
       a.x() += static_cast<float>(0.04 * std::sqrt(2.0) * std::sin(2 * std::numbers::pi * 5 * k / hz));
       input.push_back(a);
       s = ms.step(&a, &zero);
-      const int l = p.graph.edge(s.clip).ring ? -1 : label[static_cast<std::size_t>(s.frame)];
+      const int l = p.graph.edge(s.clip).ring ? -1 : label[ix(s.frame)];
       // An action stretch that begins a second after the take ended is a false start.
       if (l >= 0 && l != shown && k >= hz) ++starts;
       shown = l;
@@ -320,9 +320,8 @@ TEST(MatchSearch, TremblingRestEndsTheActionAndStartsNone) {
     for (int e = W; e <= rest; ++e) {
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double var = 0;
-      for (int i = e - W; i < e; ++i) mean += input[static_cast<std::size_t>(i)].cast<double>() / W;
-      for (int i = e - W; i < e; ++i)
-        var += (input[static_cast<std::size_t>(i)].cast<double>() - mean).squaredNorm() / W;
+      for (int i = e - W; i < e; ++i) mean += input[ix(i)].cast<double>() / W;
+      for (int i = e - W; i < e; ++i) var += (input[ix(i)].cast<double>() - mean).squaredNorm() / W;
       lo = std::min(lo, std::sqrt(var)), hi = std::max(hi, std::sqrt(var));
     }
     EXPECT_GT(lo, ms.params().still_g) << seg.take;
@@ -385,7 +384,7 @@ TEST(MatchSearch, StartsOnlyAMotionThatHasBeenTheBestSinceOnset) {
         const int motion = ms.motion_of(s.frame);
         ASSERT_GE(motion, 0) << "t " << t;
         ++starts[stability];
-        EXPECT_GE(share[static_cast<std::size_t>(motion)], stability - 1e-12) << "t " << t;
+        EXPECT_GE(share[ix(motion)], stability - 1e-12) << "t " << t;
       }
       share.clear();
       for (int m = 0; m < static_cast<int>(kActions.size()); ++m) share.push_back(ms.best_share(m));
@@ -422,7 +421,7 @@ TEST(MatchSearch, StartsFromRestWhereTheRecordedMotionStarts) {
   // Seconds from the onset of the recorded motion holding `frame` (where the window last reached
   // the onset level), or, below the level, minus the time to the next onset in its take.
   auto motion_onset_s = [&](int frame) {
-    const auto& take = p.db.takes[static_cast<std::size_t>(p.db.take_of(frame))];
+    const auto& take = p.db.takes[ix(p.db.take_of(frame))];
     auto on = [&](int f) { return rms([&](int g) { return p.db.sensor(g, 0); }, take.first, f) >= mp.onset_g; };
     if (on(frame)) {
       int f = frame;

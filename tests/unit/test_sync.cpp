@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/base/index.h"
 #include "core/database/manifest.h"
 #include "core/sensors/resample.h"
 #include "core/sensors/sync.h"
@@ -124,7 +125,7 @@ TEST(UtdSessionSync, RecoversKnownShiftsAndRateErrors) {
     for (std::size_t i = 0; i < grid.size(); ++i)
       reference.times_s.push_back(t0 + grid[i]), reference.acc_g.push_back(vg.acc_g[i]);
     for (int i = 0; i < s.samples(); ++i)
-      measured.times_s.push_back(t0 + i / s.rate_hz), measured.acc_g.push_back(s.acc_g[static_cast<std::size_t>(i)]);
+      measured.times_s.push_back(t0 + i / s.rate_hz), measured.acc_g.push_back(s.acc_g[ix(i)]);
     t0 += dur;
     frame_s = std::max(frame_s, 1.0 / t.markers->rate_hz);
     ++trials;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/graph/graph_build.h"
 #include "core/runtime/local_search.h"
 #include "core/runtime/synthesizer.h"
@@ -87,15 +88,14 @@ TEST(Synthesizer, NoJointTurnsFasterAtATransitionThanInItsTakes) {
     const Motion& m = synth.motion();
     ASSERT_EQ(m.frames, static_cast<int>(shown.size()));
     for (int i = 1; i < m.frames; ++i) {
-      const auto& takes = mixing[static_cast<std::size_t>(i)];
+      const auto& takes = mixing[ix(i)];
       if (takes.empty()) continue;
       for (int j = 0; j < m.joints; ++j) {
         // The fastest any take mixed turns this joint; a joint they all hold still may settle slowly.
         double limit = SynthParams{}.still_speed / db.rate_hz;
-        for (int t : takes) limit = std::max(limit, fastest[static_cast<std::size_t>(t)][static_cast<std::size_t>(j)]);
+        for (int t : takes) limit = std::max(limit, fastest[ix(t)][ix(j)]);
         EXPECT_LE(m.rotation(i - 1, j).angularDistance(m.rotation(i, j)), limit + 1e-9)
-            << search_mode_name(mode) << " frame " << i << " joint "
-            << synth.skeleton().joints[static_cast<std::size_t>(j)].name;
+            << search_mode_name(mode) << " frame " << i << " joint " << synth.skeleton().joints[ix(j)].name;
       }
       const Eigen::Vector3d p = m.translation(i - 1, 0), q = m.translation(i, 0);
       EXPECT_LE(Eigen::Vector2d(q.x() - p.x(), q.z() - p.z()).norm(), fastest_step + 1e-9)

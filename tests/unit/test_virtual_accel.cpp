@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/base/index.h"
 #include "core/mocap/bvh.h"
 #include "core/sensors/virtual_accel.h"
 #include "tests/unit/support.h"
@@ -59,7 +60,7 @@ TEST(VirtualAccelerometer, CircularMotionMatchesTheAnalyticSpecificForce) {
     const Eigen::Vector3d expect =
         Eigen::Vector3d(-w * w * r * std::cos(w * t), 9.80665, -w * w * r * std::sin(w * t)) / 9.80665;
     const double tol = std::abs(f - 300) < 4 ? 0.05 : 0.01;
-    EXPECT_LT((s.acc_g[static_cast<std::size_t>(f)] - expect).norm(), tol) << "frame " << f;
+    EXPECT_LT((s.acc_g[ix(f)] - expect).norm(), tol) << "frame " << f;
   }
 }
 
@@ -78,8 +79,7 @@ TEST(VirtualAccelerometer, RealTakeStaysPhysical) {
   // gravity's reaction, 1 g up: the mean acceleration is the change of velocity over the take.
   const int j = d.skeleton.find("RightWrist");
   std::vector<Eigen::Vector3d> pos;
-  for (int f = 0; f < d.motion.frames; ++f)
-    pos.push_back(forward_kinematics(d.skeleton, d.motion, f).positions[static_cast<std::size_t>(j)]);
+  for (int f = 0; f < d.motion.frames; ++f) pos.push_back(forward_kinematics(d.skeleton, d.motion, f).positions[ix(j)]);
   const auto world = specific_force_g(pos, d.motion.rate_hz, 0);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& a : world) mean += a;
