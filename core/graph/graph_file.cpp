@@ -225,13 +225,35 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       e.removed = removal_from_string(o.value("removed", std::string()));
       g.edges.push_back(std::move(e));
     }
+    // What the searches rely on: each ring a run of frames inside the takes with its nodes,
+    // each of them marked as its own; each node's ring one that exists.
     where = "rings";
-    for (const json& r : j.at("rings")) {
-      DefaultRing ring{int_at(r, "pose"), int_at(r, "first"), int_at(r, "length"), r.at("worst_distance").get<double>(),
-                       ints_at(r, "nodes")};
-      for (int v : ring.nodes)
+    const json& rings = j.at("rings");
+    if (!rings.is_array()) throw std::invalid_argument("must be a list");
+    for (std::size_t r = 0; r < rings.size(); ++r) {
+      where = "ring " + std::to_string(r);
+      const json& o = rings[r];
+      DefaultRing ring{int_at(o, "pose"), int_at(o, "first"), int_at(o, "length"), o.at("worst_distance").get<double>(),
+                       ints_at(o, "nodes")};
+      check_frame(ring.pose, "pose");
+      if (ring.length < 1 || ring.first < 0 || ring.first > frames - ring.length)
+        throw std::invalid_argument("its frames (first " + std::to_string(ring.first) + ", length " +
+                                    std::to_string(ring.length) + ") do not lie inside the takes");
+      if (ring.nodes.empty()) throw std::invalid_argument("has no nodes");
+      for (int v : ring.nodes) {
         if (v < 0 || v >= n_nodes) throw std::invalid_argument("ring node out of range");
+        if (g.nodes[ix(v)].ring != static_cast<int>(r))
+          throw std::invalid_argument("node " + std::to_string(v) + " is not marked as one of its nodes");
+      }
       g.rings.push_back(std::move(ring));
+    }
+    for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+      where = "node " + std::to_string(i);
+      const GraphNode& n = g.nodes[i];
+      if (n.ring < -2 || n.ring >= static_cast<int>(g.rings.size()))
+        throw std::invalid_argument("ring " + std::to_string(n.ring) + " does not exist");
+      if (n.removed == Removal::merged && (n.merged_into < 0 || n.merged_into == static_cast<int>(i)))
+        throw std::invalid_argument("merged into no other node");
     }
   } catch (const ParseError&) {
     throw;

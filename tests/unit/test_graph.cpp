@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <queue>
 #include <set>
@@ -394,6 +395,42 @@ TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
   // A failed load leaves an existing file alone, and a save replaces it whole.
   save_graph(r.graph, dir / "kept.mggraph");
   EXPECT_EQ(read_file(dir / "kept.mggraph"), good);
+}
+
+// What the searches index without looking (issue 16: an empty ring crashed `play`): a graph
+// file whose rings or ring marks do not hold together is refused with the ring or node named.
+TEST(GraphFile, RingsThatTheSearchesRelyOnAreChecked) {
+  const MotionGraph& good = demo_build().graph;
+  ASSERT_FALSE(good.rings.empty());
+  const auto dir = test::scratch_dir("graph_rings");
+  auto error_of = [&](const std::function<void(MotionGraph&)>& damage) {
+    MotionGraph g = good;
+    damage(g);
+    write_file_atomic(dir / "bad.mggraph", graph_to_json(g));
+    return test::parse_error_of([&] { load_graph(dir / "bad.mggraph"); });
+  };
+  const int frames = good.takes.back().first + good.takes.back().frames;
+  const int ring_node = good.rings[0].nodes[0];
+  const std::pair<std::function<void(MotionGraph&)>, std::string> cases[] = {
+      {[](MotionGraph& g) { g.rings[0].nodes.clear(); }, "ring 0: has no nodes"},
+      {[](MotionGraph& g) { g.rings[0].length = 0; }, "ring 0: its frames (first"},
+      {[](MotionGraph& g) { g.rings[0].first = 100000000; }, "do not lie inside the takes"},
+      {[&](MotionGraph& g) { g.rings[0].first = frames - g.rings[0].length + 1; }, "do not lie inside the takes"},
+      {[](MotionGraph& g) { g.rings[0].pose = -3; }, "ring 0: pose -3 outside the takes"},
+      {[&](MotionGraph& g) { g.node(ring_node).ring = -1; },
+       "ring 0: node " + std::to_string(ring_node) + " is not marked as one of its nodes"},
+      {[](MotionGraph& g) { g.nodes[0].ring = 99; }, "node 0: ring 99 does not exist"},
+      {[](MotionGraph& g) {
+         g.nodes[1].removed = Removal::merged;
+         g.nodes[1].merged_into = -1;
+       },
+       "node 1: merged into no other node"},
+  };
+  for (const auto& [damage, expected] : cases) {
+    const std::string error = error_of(damage);
+    EXPECT_NE(error.find("bad.mggraph"), std::string::npos) << error;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+  }
 }
 
 TEST(GraphFile, TheFuzzSeedIsAValidGraph) {

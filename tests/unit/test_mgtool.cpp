@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <csignal>
 #include <thread>
+#include <tuple>
 
 #include "tests/unit/support.h"
 
@@ -259,6 +260,73 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("no take named nosuchtake"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "c.mggraph"));
+}
+
+// Planted links (issue 16, class 3): a link where the old saver put its temporary file, and
+// the output itself a link to someone else's file. The build writes its graph, and neither link
+// target changes; no temporary file is left beside the output.
+TEST(MgtoolHostile, APlantedLinkIsNeverWrittenThrough) {
+  const auto dir = mg::test::scratch_dir("mgtool_links");
+  const std::string proj = demo_project(dir);
+  const auto victim = dir / "someone_elses.txt", other = dir / "another.txt";
+  std::ofstream(victim) << "precious\n";
+  std::ofstream(other) << "also precious\n";
+  const auto graph = dir / "g.mggraph", linked = dir / "linked.mggraph";
+  std::filesystem::create_symlink(victim, dir / "g.mggraph.tmp~");
+  std::filesystem::create_symlink(other, linked);
+  ToolRun r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run("build " + proj + " -o " + linked.string() + " --threshold 4% --keep-project");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(slurp(victim), "precious\n");
+  EXPECT_EQ(slurp(other), "also precious\n");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "g.mggraph.tmp~")) << "the planted link is left alone";
+  for (const auto& out : {graph, linked}) {
+    EXPECT_FALSE(std::filesystem::is_symlink(out)) << out;
+    EXPECT_EQ(nlohmann::json::parse(slurp(out))["format_version"], 1) << out;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_NE(entry.path().filename().string().rfind(".g.mggraph.", 0), 0u) << "left over: " << entry.path();
+  // Saving over the project keeps its permissions.
+  std::filesystem::permissions(proj, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                         std::filesystem::perms::group_read);
+  r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(
+      std::filesystem::status(proj).permissions() & std::filesystem::perms::all,
+      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write | std::filesystem::perms::group_read);
+}
+
+// A graph file that would crash the search (issue 16, class 1: a ring outside the takes, an
+// empty ring) is refused by `play` in both modes with the file and the ring named.
+TEST(MgtoolHostile, AGraphTheSearchCannotUseIsRefusedNotCrashedOn) {
+  const auto dir = mg::test::scratch_dir("mgtool_bad_ring");
+  const std::string proj = demo_project(dir);
+  const auto graph = dir / "demo.mggraph";
+  ToolRun r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json good = nlohmann::json::parse(slurp(graph));
+  std::string sensor;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "demo"))
+    if (e.path().filename().string().find("curl_right") != std::string::npos &&
+        e.path().string().ends_with(".accel.csv"))
+      sensor = e.path().string();
+  ASSERT_FALSE(sensor.empty());
+  for (const auto& [key, value, expected] : std::vector<std::tuple<std::string, nlohmann::json, std::string>>{
+           {"first", 100000000, "ring 0: its frames"}, {"nodes", nlohmann::json::array(), "ring 0: has no nodes"}}) {
+    nlohmann::json bad = good;
+    bad["rings"][0][key] = value;
+    const auto file = dir / ("bad_" + key + ".mggraph");
+    std::ofstream(file) << bad.dump();
+    for (const char* mode : {"match", "paper"}) {
+      r = run("play " + file.string() + " --project " + proj + " --sensor " + sensor + " -o " +
+              (dir / "out.bvh").string() + " --mode " + mode);
+      EXPECT_EQ(r.status, 1) << mode << ": " << r.out;
+      EXPECT_NE(r.out.find(file.string()), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+      EXPECT_FALSE(std::filesystem::exists(dir / "out.bvh"));
+    }
+  }
 }
 
 TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
