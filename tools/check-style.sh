@@ -21,7 +21,7 @@ echo "check-style: clang-format: ${#sources[@]} files formatted"
 [ "$mode" = "--format-only" ] && exit 0
 [ -f build/dev/compile_commands.json ] || { echo "check-style: build the dev preset first" >&2; exit 1; }
 if [ "$mode" = "--all" ]; then
-  mapfile -t files < <(python3 -c "import json,os,re;print('\n'.join(sorted({os.path.relpath(os.path.join(e['directory'],e['file'])) for e in json.load(open('build/dev/compile_commands.json')) if re.match(r'(core|app|editor)/.*\.cpp$', os.path.relpath(os.path.join(e['directory'],e['file'])))})))")
+  mapfile -t files < <(tools/tidy-stamps.py all)
 else
   mapfile -t files < <(tools/tidy-stamps.py stale)
 fi

@@ -8,7 +8,8 @@ every source that includes it stale again. tools/clang-tidy.stamps (tracked, rew
 `./build.sh lint`, which checks everything) and build/clang-tidy.stamps (this checkout's own,
 written after each clean partial run) hold the stamps of clean sources.
 
-  tidy-stamps.py stale              the sources (core/, app/, editor/) without a clean stamp
+  tidy-stamps.py all                every source (core/, app/, editor/)
+  tidy-stamps.py stale              the sources without a clean stamp
   tidy-stamps.py record FILE...     stamp these as clean in build/clang-tidy.stamps
   tidy-stamps.py record --all       stamp every source as clean in tools/clang-tidy.stamps
 """
@@ -91,9 +92,11 @@ def write(path, table):
 
 
 def main(argv):
+    if argv[:1] == ["all"]:
+        print("\n".join(sorted(sources())))
+        return 0
     if argv[:1] == ["stale"]:
-        now, clean = stamps(), {**read(TRACKED)}
-        local = read(LOCAL)
+        now, clean, local = stamps(), read(TRACKED), read(LOCAL)
         for p, s in now.items():
             if clean.get(p) != s and local.get(p) == s:
                 clean[p] = s
@@ -107,7 +110,8 @@ def main(argv):
     if argv[:1] == ["record"]:
         now, local = stamps(), read(LOCAL)
         for p in argv[1:]:
-            local[os.path.relpath(os.path.abspath(p), ROOT)] = now[os.path.relpath(os.path.abspath(p), ROOT)]
+            source = os.path.relpath(os.path.abspath(p), ROOT)
+            local[source] = now[source]
         write(LOCAL, local)
         return 0
     print(__doc__, file=sys.stderr)

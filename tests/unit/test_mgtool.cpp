@@ -306,12 +306,7 @@ TEST(MgtoolHostile, AGraphTheSearchCannotUseIsRefusedNotCrashedOn) {
   ToolRun r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json good = nlohmann::json::parse(slurp(graph));
-  std::string sensor;
-  for (const auto& e : std::filesystem::directory_iterator(dir / "demo"))
-    if (e.path().filename().string().find("curl_right") != std::string::npos &&
-        e.path().string().ends_with(".accel.csv"))
-      sensor = e.path().string();
-  ASSERT_FALSE(sensor.empty());
+  const std::string sensor = (dir / "demo" / "demo_curl_right.accel.csv").string();
   for (const auto& [key, value, expected] : std::vector<std::tuple<std::string, nlohmann::json, std::string>>{
            {"first", 100000000, "ring 0: its frames"}, {"nodes", nlohmann::json::array(), "ring 0: has no nodes"}}) {
     nlohmann::json bad = good;
