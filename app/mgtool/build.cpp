@@ -13,6 +13,7 @@
 #include "app/mgtool/bench_common.h"
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
+#include "core/base/output_guard.h"
 #include "core/base/text.h"
 #include "core/database/database.h"
 #include "core/database/project.h"
@@ -68,8 +69,13 @@ int default_pose_frame(const mg::Database& db, const std::string& spec) {
 }
 
 int build(const BuildArgs& a) {
+  const mg::FileStamp project_stamp = mg::file_stamp(a.project);
   mg::Project p = mg::load_project(a.project);
   apply_joints(p, a.joints);
+  // The graph the project records now is what this build replaces, so it is no input.
+  std::vector<std::filesystem::path> inputs = mg::input_files(p);
+  if (!p.graph.empty()) inputs.pop_back();
+  mg::check_outputs({{a.out, "-o", mg::FileKind::graph}}, inputs);
   const bool tty = isatty(fileno(stderr)) != 0;
   g_interrupted = false;
   auto previous = std::signal(SIGINT, on_sigint);
@@ -114,9 +120,11 @@ int build(const BuildArgs& a) {
     return true;
   });
   if (tty && !a.progress) fmt::print(stderr, "\r{:<20}\r", "");
+  if (!a.keep_project) mg::check_unchanged(a.project, project_stamp, "the graph (and its entry in the project)");
   mg::save_graph(result.graph, a.out);
   if (!a.keep_project) {
     p.graph = std::filesystem::absolute(a.out);
+    mg::check_unchanged(a.project, project_stamp, "the graph's entry in the project");
     mg::save_project(p, a.project);
   }
 

@@ -12,7 +12,7 @@ Action add_demo_command(CLI::App& app) {
     std::string out;
     std::uint64_t seed = 1;
     int repetitions = 5;
-    bool json = false, split = false;
+    bool json = false, split = false, force = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("demo", "Write the built-in demo performer (BVH, accelerometer CSV, manifest)");
@@ -20,12 +20,14 @@ Action add_demo_command(CLI::App& app) {
   c->add_option("--seed", a->seed, "random seed (the demo is deterministic for a seed)");
   c->add_option("--repetitions", a->repetitions, "repetitions per action (default 5)")->check(CLI::Range(1, 100));
   c->add_flag("--split", a->split, "one take per repetition, with a repetition column (for mgtool eval)");
+  c->add_flag("--force", a->force, "replace files in OUT_DIR that differ from the demo's (an edited manifest)");
   c->add_flag("--json", a->json, "print JSON");
   return [a]() {
     mg::demo::DemoOptions o;
     o.seed = a->seed;
     o.repetitions = a->repetitions;
     o.split_repetitions = a->split;
+    o.replace_changed = a->force;
     const auto manifest = mg::demo::write_demo(a->out, o);
     const std::size_t takes =
         mg::demo::action_names().size() * (a->split ? static_cast<std::size_t>(a->repetitions) : 1) +

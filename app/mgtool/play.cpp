@@ -12,6 +12,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/output_guard.h"
 #include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/graph/graph_file.h"
@@ -58,6 +59,11 @@ int play(const PlayArgs& a) {
   const mg::SearchSettings settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(find_project(a));
+  std::vector<std::filesystem::path> inputs = mg::input_files(project);
+  inputs.insert(inputs.end(), {a.graph, a.sensor});
+  std::vector<mg::PlannedOutput> outputs{{a.out, "-o", mg::FileKind::bvh}};
+  if (!a.walk.empty()) outputs.push_back({a.walk, "--walk", mg::FileKind::walk});
+  mg::check_outputs(outputs, inputs);
   const mg::Database db = mg::build_database(project);
 
   // The recorded stream: one sensor per database site.
@@ -98,7 +104,8 @@ int play(const PlayArgs& a) {
   nlohmann::ordered_json summary{{"frames", input.frames},        {"rate_hz", db.rate_hz},      {"mode", a.mode},
                                  {"clips_entered", steps.size()}, {"transitions", transitions}, {"bvh", a.out}};
   if (!a.walk.empty()) {
-    nlohmann::ordered_json w = summary;
+    nlohmann::ordered_json w{{"format", "motion-graph-studio.walk"}};
+    w.update(summary);
     w["graph"] = a.graph;
     w["sensor"] = a.sensor;
     w["walk"] = steps;

@@ -9,6 +9,8 @@
 #include <set>
 
 #include "app/mgtool/commands.h"
+#include "core/base/error.h"
+#include "core/base/output_guard.h"
 #include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/database/take_sync.h"
@@ -19,13 +21,28 @@ namespace {
 struct ProjectArgs {
   std::string out, manifest, project;
   double rate = 60;
-  bool json = false, override_manual = false, no_drift = false;
+  bool json = false, override_manual = false, no_drift = false, force = false;
   unsigned threads = 0;
 };
 
 int create(const ProjectArgs& a) {
   mg::Project p = mg::project_from_manifest(a.manifest);
   p.database.rate_hz = a.rate;
+  std::vector<std::filesystem::path> inputs = mg::input_files(p);
+  inputs.push_back(a.manifest);
+  mg::check_outputs({{a.out, "OUT", mg::FileKind::project}}, inputs);
+  if (mg::sniff_file_kind(a.out) == mg::FileKind::project && !a.force) {
+    std::vector<std::string> lost;
+    try {
+      lost = mg::edits_lost(mg::load_project(a.out), p);
+    } catch (const mg::ParseError& e) {
+      lost.push_back(fmt::format("a project that does not load ({})", e.what()));
+    }
+    if (!lost.empty())
+      throw mg::InvalidArgument(
+          fmt::format("{}: already holds a project, and replacing it would lose {}; give --force to replace it anyway",
+                      a.out, fmt::join(lost, ", ")));
+  }
   mg::save_project(p, a.out);
   if (a.json)
     fmt::print("{}\n", nlohmann::json{{"project", a.out}, {"takes", p.takes.size()}}.dump(2));
@@ -63,6 +80,7 @@ int info(const ProjectArgs& a) {
 }
 
 int sync(const ProjectArgs& a) {
+  const mg::FileStamp stamp = mg::file_stamp(a.project);
   mg::Project p = mg::load_project(a.project);
   mg::SyncOptions o;
   o.estimate_drift = !a.no_drift;
@@ -73,6 +91,7 @@ int sync(const ProjectArgs& a) {
         return true;
       });
   if (tty) fmt::print(stderr, "\n");
+  mg::check_unchanged(a.project, stamp, "the synchronisation");
   mg::save_project(p, a.project);
   nlohmann::json takes = nlohmann::json::array();
   int failed = 0;
@@ -120,6 +139,8 @@ Action add_project_commands(CLI::App& app) {
   c->add_option("--manifest", a->manifest, "manifest CSV: take, action, motion, sensor, sensor_site, ...")->required();
   c->add_option("--rate", a->rate, "database frame rate in Hz (default 60)")->check(CLI::Range(1.0, 1000.0));
   c->add_flag("--json", a->json, "print JSON");
+  c->add_flag("--force", a->force,
+              "replace an existing project even when its edits (sync, labels, graph) would be lost");
   CLI::App* i = project->add_subcommand("info", "Summarise a project");  // chosen when create is not
   i->add_option("PROJECT", a->project, "project file")->required()->check(CLI::ExistingFile);
   i->add_flag("--json", a->json, "print JSON");

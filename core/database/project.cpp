@@ -331,6 +331,75 @@ Project project_from_json(const std::string& text, const std::string& file, cons
   return p;
 }
 
+std::vector<ReferencedFile> referenced_files(const Project& p) {
+  std::vector<ReferencedFile> out;
+  const auto add = [&](const std::filesystem::path& f, std::string role) {
+    if (!f.empty()) out.push_back({std::filesystem::absolute(f).lexically_normal(), std::move(role)});
+  };
+  for (const TakeEntry& t : p.takes) {
+    add(t.motion, "take " + t.name + ": motion");
+    add(t.skeleton, "take " + t.name + ": skeleton");
+    add(t.sensor, "take " + t.name + ": sensor");
+  }
+  add(p.graph, "graph");
+  return out;
+}
+
+std::vector<std::filesystem::path> input_files(const Project& p) {
+  std::vector<std::filesystem::path> out;
+  if (!p.path.empty()) out.push_back(p.path);
+  for (const auto& f : referenced_files(p)) out.push_back(f.path);
+  return out;
+}
+
+std::vector<std::string> edits_lost(const Project& old_project, const Project& new_project) {
+  // Compared as stored, with every path absolute, so that only what differs counts.
+  const json a = json::parse(project_to_json(old_project, "/")), b = json::parse(project_to_json(new_project, "/"));
+  std::vector<std::string> lost;
+  const auto count = [&](int n, std::string_view one, std::string_view many) {
+    if (n > 0) lost.push_back(n == 1 ? fmt::format("1 {}", one) : fmt::format("{} {}", n, many));
+  };
+  std::map<std::string, const json*> now;
+  for (const json& t : b.at("takes")) now[t.at("name").get<std::string>()] = &t;
+  int gone = 0, labels = 0, syncs = 0, sensors = 0, other = 0;
+  for (const json& t : a.at("takes")) {
+    const auto it = now.find(t.at("name").get<std::string>());
+    if (it == now.end()) {
+      ++gone;
+      continue;
+    }
+    const json& n = *it->second;
+    labels += t.at("labels") != n.at("labels");
+    std::map<std::string, const json*> their;
+    for (const json& s : n.at("sensors")) their[s.at("name").get<std::string>()] = &s;
+    for (const json& s : t.at("sensors")) {
+      const auto k = their.find(s.at("name").get<std::string>());
+      const bool synced = s.at("sync").at("source") != "none";
+      if (synced && (k == their.end() || k->second->at("sync") != s.at("sync"))) ++syncs;
+      if (k == their.end() || k->second->at("site") != s.at("site") ||
+          k->second->at("orientation_wxyz") != s.at("orientation_wxyz"))
+        ++sensors;
+    }
+    json ta = t, tb = n;
+    for (const char* key : {"labels", "sensors"}) {
+      ta.erase(key);
+      tb.erase(key);
+    }
+    other += ta != tb;
+  }
+  count(gone, "take that the new project does not have", "takes that the new project does not have");
+  count(syncs, "sensor synchronisation", "sensor synchronisations");
+  count(labels, "take's labels", "takes' labels");
+  count(sensors, "sensor site or orientation", "sensor sites or orientations");
+  count(other, "take's files, rate or metadata", "takes' files, rates or metadata");
+  if (!old_project.graph.empty() && a.at("graph") != b.at("graph"))
+    lost.push_back("the graph " + old_project.graph.filename().string());
+  if (a.at("database") != b.at("database")) lost.push_back("the database settings (rate, points, weights)");
+  if (a.at("search") != b.at("search")) lost.push_back("the search settings");
+  if (a.at("evaluation") != b.at("evaluation")) lost.push_back("the evaluation setup");
+  return lost;
+}
+
 Project load_project(const std::filesystem::path& path) {
   const auto base = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   Project p = project_from_json(read_file(path), path.string(), std::filesystem::absolute(base));

@@ -80,6 +80,21 @@ struct Project {
   TakeEntry* find(const std::string& take);
 };
 
+/// A file a project reads, with what it is for ("take walk_01: motion").
+struct ReferencedFile {
+  std::filesystem::path path;  ///< absolute
+  std::string role;
+};
+/// Every file the project refers to: each take's motion, skeleton and sensor, and the graph.
+std::vector<ReferencedFile> referenced_files(const Project& project);
+/// The paths of referenced_files, for check_outputs' inputs; with the project file when it has one.
+std::vector<std::filesystem::path> input_files(const Project& project);
+
+/// What replacing `old_project` by `new_project` would lose, one phrase each ("4 sensor
+/// synchronisations", "the graph demo.mggraph", "labels of 2 takes"); empty when nothing the
+/// user could have edited differs.
+std::vector<std::string> edits_lost(const Project& old_project, const Project& new_project);
+
 /// One entry per manifest row (metadata, action label over the whole take, sensor site).
 Project project_from_manifest(const std::filesystem::path& manifest);
 

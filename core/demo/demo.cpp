@@ -379,9 +379,10 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
       for (auto& r : split_repetitions(d)) takes.push_back(std::move(r));
     }
   }
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
   for (const DemoTake& d : takes) {
     const Take& t = d.take;
-    write_bvh(dir / (t.name + ".bvh"), *t.skeleton, *t.motion, 1.0);
+    files.emplace_back(dir / (t.name + ".bvh"), format_bvh(*t.skeleton, *t.motion, 1.0));
     std::string csv = "time_s";
     for (const auto& s : t.sensors) csv += fmt::format(",{0}_acc_x_g,{0}_acc_y_g,{0}_acc_z_g", s.name);
     csv += "\n";
@@ -392,7 +393,7 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
         csv += fmt::format(",{:.5f},{:.5f},{:.5f}", s.acc_g[i].x(), s.acc_g[i].y(), s.acc_g[i].z());
       csv += "\n";
     }
-    write_file_atomic(dir / (t.name + ".accel.csv"), csv);
+    files.emplace_back(dir / (t.name + ".accel.csv"), std::move(csv));
     std::string labels;
     for (const Label& l : t.labels)
       labels += fmt::format("{}{}:{}-{}", labels.empty() ? "" : ";", l.name, l.begin, l.end);
@@ -400,7 +401,27 @@ std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOpt
                             t.name, labels, t.metadata.at("performer"),
                             t.metadata.at(o.split_repetitions ? "repetition" : "repetitions"), d.sensor_offset_s);
   }
-  write_file_atomic(dir / "manifest.csv", manifest);
+  files.emplace_back(dir / "manifest.csv", std::move(manifest));
+
+  // Nothing is written while a file there differs from what the demo would put in its place.
+  std::vector<std::string> changed;
+  for (const auto& [path, content] : files) {
+    if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::not_found) continue;
+    std::string old;
+    try {
+      old = read_file(path);
+    } catch (const ParseError&) {
+      old = std::string(1, '\0');  // a folder, device or unreadable file: never the same
+    }
+    if (old != content) changed.push_back(path.filename().string());
+  }
+  if (!changed.empty() && !o.replace_changed)
+    throw InvalidArgument(
+        fmt::format("{}: already holds {} file(s) the demo would change ({}{}); choose an empty "
+                    "folder or give --force to replace them",
+                    dir.string(), changed.size(), changed.front(),
+                    changed.size() > 1 ? fmt::format(" and {} more", changed.size() - 1) : ""));
+  for (const auto& [path, content] : files) write_file_atomic(path, content);
   return dir / "manifest.csv";
 }
 

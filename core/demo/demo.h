@@ -33,6 +33,9 @@ struct DemoOptions {
   /// action, and a `repetition` column (1..N; 0 for the default poses), so that repetitions can
   /// be split into train and test (mgtool eval --train repetition=1,2,3).
   bool split_repetitions = false;
+  /// write_demo: replace files in the folder that differ from what the demo writes (an edited
+  /// manifest, a take of the same name). Without it such a folder is refused untouched.
+  bool replace_changed = false;
 };
 
 struct DemoTake {
@@ -48,7 +51,9 @@ std::vector<DemoTake> split_repetitions(const DemoTake& take, double margin_s = 
 
 /// Writes the demo as ordinary files into `dir`: one BVH and one accelerometer CSV per take and
 /// `manifest.csv` (take, action, motion, sensor, sensor_site, performer, repetitions,
-/// true_offset_s). Returns the manifest path. Throws ParseError when a file cannot be written.
+/// true_offset_s). Returns the manifest path. Throws ParseError when a file cannot be written,
+/// and InvalidArgument, writing nothing, when the folder holds files of those names that differ
+/// from what would be written (unless `replace_changed`).
 std::filesystem::path write_demo(const std::filesystem::path& dir, const DemoOptions& options = {});
 
 }  // namespace mg::demo

@@ -4,6 +4,7 @@
 
 #include "core/base/error.h"
 #include "core/base/index.h"
+#include "core/base/output_guard.h"
 #include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
@@ -138,6 +139,11 @@ bool Document::save(QString* error) {
   try {
     if (state_->graph) {
       const auto path = graph_path();
+      // The project's graph entry may name any file (a hand-edited or shared project): never
+      // a take or the project itself, nor a file that is no graph.
+      std::vector<std::filesystem::path> inputs = input_files(project_);
+      if (!project_.graph.empty()) inputs.pop_back();
+      check_outputs({{path, "graph", FileKind::graph}}, inputs);
       save_graph(*state_->graph, path);
       project_.graph = std::filesystem::absolute(path);
     }

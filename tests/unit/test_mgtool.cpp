@@ -16,29 +16,17 @@
 #include <thread>
 #include <tuple>
 
+#include "tests/unit/mgtool_support.h"
 #include "tests/unit/support.h"
 
 extern char** environ;
 
 namespace {
 
-struct ToolRun {
-  int status = -1;
-  std::string out;
-};
-
-ToolRun run(const std::string& args) {
-  const std::string cmd = std::string(MGTOOL_PATH) + " " + args + " 2>&1";
-  ToolRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using mg::test::demo_project;
+using mg::test::run;
+using mg::test::slurp;
+using mg::test::ToolRun;
 
 nlohmann::json info(const std::string& rel, const std::string& extra = "") {
   const ToolRun r = run("info --json " + mg::test::data_file(rel).string() + extra);
@@ -208,19 +196,6 @@ TEST(Mgtool, CorruptProjectIsOneLineAndExitStatusOne) {
   EXPECT_NE(r.out.find("bad.mgproj:byte"), std::string::npos) << r.out;
 }
 
-// The demo performer as a project (no shared data needed).
-std::string demo_project(const std::filesystem::path& dir) {
-  EXPECT_EQ(run("demo " + (dir / "demo").string()).status, 0);
-  const std::string proj = (dir / "demo.mgproj").string();
-  EXPECT_EQ(run("project create " + proj + " --manifest " + (dir / "demo" / "manifest.csv").string()).status, 0);
-  return proj;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   const auto dir = mg::test::scratch_dir("mgtool_build");
   const std::string proj = demo_project(dir);
@@ -260,68 +235,6 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("no take named nosuchtake"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "c.mggraph"));
-}
-
-// Planted links (issue 16, class 3): a link where the old saver put its temporary file, and
-// the output itself a link to someone else's file. The build writes its graph, and neither link
-// target changes; no temporary file is left beside the output.
-TEST(MgtoolHostile, APlantedLinkIsNeverWrittenThrough) {
-  const auto dir = mg::test::scratch_dir("mgtool_links");
-  const std::string proj = demo_project(dir);
-  const auto victim = dir / "someone_elses.txt", other = dir / "another.txt";
-  std::ofstream(victim) << "precious\n";
-  std::ofstream(other) << "also precious\n";
-  const auto graph = dir / "g.mggraph", linked = dir / "linked.mggraph";
-  std::filesystem::create_symlink(victim, dir / "g.mggraph.tmp~");
-  std::filesystem::create_symlink(other, linked);
-  ToolRun r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
-  ASSERT_EQ(r.status, 0) << r.out;
-  r = run("build " + proj + " -o " + linked.string() + " --threshold 4% --keep-project");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(slurp(victim), "precious\n");
-  EXPECT_EQ(slurp(other), "also precious\n");
-  EXPECT_TRUE(std::filesystem::is_symlink(dir / "g.mggraph.tmp~")) << "the planted link is left alone";
-  for (const auto& out : {graph, linked}) {
-    EXPECT_FALSE(std::filesystem::is_symlink(out)) << out;
-    EXPECT_EQ(nlohmann::json::parse(slurp(out))["format_version"], 1) << out;
-  }
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    EXPECT_NE(entry.path().filename().string().rfind(".g.mggraph.", 0), 0u) << "left over: " << entry.path();
-  // Saving over the project keeps its permissions.
-  std::filesystem::permissions(proj, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
-                                         std::filesystem::perms::group_read);
-  r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(
-      std::filesystem::status(proj).permissions() & std::filesystem::perms::all,
-      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write | std::filesystem::perms::group_read);
-}
-
-// A graph file that would crash the search (issue 16, class 1: a ring outside the takes, an
-// empty ring) is refused by `play` in both modes with the file and the ring named.
-TEST(MgtoolHostile, AGraphTheSearchCannotUseIsRefusedNotCrashedOn) {
-  const auto dir = mg::test::scratch_dir("mgtool_bad_ring");
-  const std::string proj = demo_project(dir);
-  const auto graph = dir / "demo.mggraph";
-  ToolRun r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
-  ASSERT_EQ(r.status, 0) << r.out;
-  const nlohmann::json good = nlohmann::json::parse(slurp(graph));
-  const std::string sensor = (dir / "demo" / "demo_curl_right.accel.csv").string();
-  for (const auto& [key, value, expected] : std::vector<std::tuple<std::string, nlohmann::json, std::string>>{
-           {"first", 100000000, "ring 0: its frames"}, {"nodes", nlohmann::json::array(), "ring 0: has no nodes"}}) {
-    nlohmann::json bad = good;
-    bad["rings"][0][key] = value;
-    const auto file = dir / ("bad_" + key + ".mggraph");
-    std::ofstream(file) << bad.dump();
-    for (const char* mode : {"match", "paper"}) {
-      r = run("play " + file.string() + " --project " + proj + " --sensor " + sensor + " -o " +
-              (dir / "out.bvh").string() + " --mode " + mode);
-      EXPECT_EQ(r.status, 1) << mode << ": " << r.out;
-      EXPECT_NE(r.out.find(file.string()), std::string::npos) << r.out;
-      EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
-      EXPECT_FALSE(std::filesystem::exists(dir / "out.bvh"));
-    }
-  }
 }
 
 TEST(Mgtool, DistancePrintsEverythingNeededToCheckIt) {
@@ -380,7 +293,9 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
   ASSERT_EQ(
       run("project create " + proj + " --manifest " + mg::test::data_file("utd-mhad/manifest.csv").string()).status, 0);
   const auto graph = dir / "utd.mggraph";
-  { std::ofstream(graph) << "the previous graph"; }
+  // Something a build may replace: a file that says it is a graph.
+  const std::string previous = R"({"format": "motion-graph-studio.graph", "note": "the previous graph"})";
+  { std::ofstream(graph) << previous; }
   const std::string tool = MGTOOL_PATH, out = graph.string();
   std::vector<std::string> args{tool, "build", proj, "-o", out, "--progress"};
   std::vector<char*> argv;
@@ -411,7 +326,7 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130) << seen;
-  EXPECT_EQ(slurp(graph), "the previous graph");
+  EXPECT_EQ(slurp(graph), previous);
   EXPECT_EQ(nlohmann::json::parse(slurp(proj)).value("graph", std::string()), "");
   for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary left behind
     EXPECT_TRUE(e.path().extension() == ".mgproj" || e.path().extension() == ".mggraph") << e.path();
