@@ -54,7 +54,8 @@ int default_pose_frame(const mg::Database& db, const std::string& spec) {
     if (!at.empty() && at.back() == 's') {
       const auto s = mg::text::to_double(at.substr(0, at.size() - 1));
       if (!s) throw mg::InvalidArgument("--default-pose '" + spec + "': bad time");
-      f = static_cast<int>(std::lround(*s * db.rate_hz));
+      // Checked before rounding: a time past the take (1e308 s) would not fit a frame number.
+      f = *s >= 0 && *s * db.rate_hz < t.frames ? static_cast<int>(std::lround(*s * db.rate_hz)) : -1;
     } else {
       const auto n = mg::text::to_int(at);
       if (!n) throw mg::InvalidArgument("--default-pose '" + spec + "': bad frame");

@@ -52,7 +52,8 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
   j["type1_error"] = r.type1_error;
   j["rest_segments"] = r.rest_segments;
   j["type2_error"] = r.type2_error;
-  j["lag_s"] = {{"median", r.lag_median_s}, {"p90", r.lag_p90_s}};
+  const auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  j["lag_s"] = {{"median", or_null(r.lag_median_s)}, {"p90", or_null(r.lag_p90_s)}};
   j["search_us_per_frame"] = r.search_us_per_frame;
   j["frames"] = r.frames;
   j["rate_hz"] = r.rate_hz;
@@ -97,8 +98,11 @@ int eval(const EvalArgs& a) {
     fmt::print("{:<20} {:>3} {:>6.2f} {:>6.2f} {:>6.2f}\n", s.action, s.n, s.cr, s.ir, s.nr);
   fmt::print("accuracy {:.3f}   Type I {:.3f} ({} rest segments)", r.accuracy, r.type1_error, r.rest_segments);
   for (const auto& [u, e] : r.type2_error) fmt::print("   Type II {} {:.2f}", u, e);
-  fmt::print("\nlag median {:.2f} s, p90 {:.2f} s   search {:.1f} us/frame\n", r.lag_median_s, r.lag_p90_s,
-             r.search_us_per_frame);
+  if (r.lag_median_s)
+    fmt::print("\nlag median {:.2f} s, p90 {:.2f} s", *r.lag_median_s, *r.lag_p90_s);
+  else
+    fmt::print("\nlag not measured (no action was recognised)");
+  fmt::print("   search {:.1f} us/frame\n", r.search_us_per_frame);
   return 0;
 }
 

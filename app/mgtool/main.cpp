@@ -37,6 +37,11 @@ int run(int argc, char** argv) {
   } catch (const mg::ParseError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "error: out of memory (nothing was written); the inputs or settings ask for more than this "
+                 "machine has\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

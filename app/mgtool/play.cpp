@@ -67,13 +67,15 @@ int play(const PlayArgs& a) {
   const mg::Database db = mg::build_database(project);
 
   // The recorded stream: one sensor per database site.
-  std::vector<mg::SensorStream> streams;
+  mg::LiveFrames input;
   try {
-    streams = mg::streams_for_sites(mg::read_accel_csv(a.sensor), db.sensor_sites, a.site);
+    input =
+        mg::to_live_frames(mg::streams_for_sites(mg::read_accel_csv(a.sensor), db.sensor_sites, a.site), db.rate_hz);
   } catch (const mg::InvalidArgument& e) {
     throw mg::InvalidArgument(a.sensor + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    mg::throw_out_of_memory(a.sensor);
   }
-  const mg::LiveFrames input = mg::to_live_frames(streams, db.rate_hz);
   const mg::Playback played = mg::play_stream(graph, db, input, settings);
 
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();

@@ -155,7 +155,7 @@ Action add_sync_command(CLI::App& app) {
   s->add_flag("--json", a->json, "print JSON");
   s->add_flag("--override-manual", a->override_manual, "re-estimate sensors the user synchronised by hand");
   s->add_flag("--no-drift", a->no_drift, "keep every rate ratio at 1");
-  s->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  s->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::Range(0u, 256u));
   return [a]() { return sync(*a); };
 }
 

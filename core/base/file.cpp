@@ -33,6 +33,10 @@ std::string read_file(const std::filesystem::path& path) {
   return data;
 }
 
+void throw_out_of_memory(const std::filesystem::path& path) {
+  throw ParseError(path.string(), {}, "not enough memory to read it (is a count or a duration in it absurd?)");
+}
+
 namespace {
 
 // The process's umask, read without changing it (umask(2) would, for every thread at once).

@@ -2,6 +2,7 @@
 // Whole-file reading and atomic writing shared by all formats.
 #include <cstddef>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <string_view>
 
@@ -22,5 +23,19 @@ std::string read_file(const std::filesystem::path& path);
 /// replaced one keeps its own. Throws ParseError naming the file on failure, leaving `path` as
 /// it was.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+/// Throws ParseError(path, "not enough memory to read it").
+[[noreturn]] void throw_out_of_memory(const std::filesystem::path& path);
+
+/// Reads a file with `parse(text)` and turns running out of memory into a ParseError naming the
+/// file, so that no reader ends a command with a bare "std::bad_alloc".
+template <class Parse>
+auto parse_file(const std::filesystem::path& path, Parse&& parse) -> decltype(parse(std::string())) {
+  try {
+    return parse(read_file(path));
+  } catch (const std::bad_alloc&) {
+    throw_out_of_memory(path);
+  }
+}
 
 }  // namespace mg

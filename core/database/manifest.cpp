@@ -6,6 +6,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 
 namespace mg {
@@ -27,6 +28,9 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
   const int c_take = col("take"), c_motion = col("motion"), c_action = col("action"), c_sensor = col("sensor"),
             c_site = col("sensor_site"), c_labels = col("labels");
   if (c_take < 0 || c_motion < 0) fail("manifest header must name the columns 'take' and 'motion'");
+  if (header.size() > kMaxManifestColumns)
+    fail(fmt::format("the header names {} columns, more than a manifest may have ({})", header.size(),
+                     kMaxManifestColumns));
   std::vector<ManifestRow> rows;
   std::set<std::string> names;
   while (lines.next(line)) {
@@ -34,6 +38,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
     const auto cells = text::split_csv(line);
     if (cells.size() != header.size())
       fail(fmt::format("row has {} cells, the header names {} columns", cells.size(), header.size()));
+    if (rows.size() == kMaxTakes) fail(fmt::format("more than {} takes in one manifest; split it", kMaxTakes));
     ManifestRow r;
     r.line = lines.line_number();
     auto get = [&](int c) { return c < 0 ? std::string() : text::sanitize_utf8(cells[ix(c)]); };
@@ -59,7 +64,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
                          ? text::to_int(std::string_view(item).substr(colon + 1, dash - colon - 1))
                          : std::nullopt;
       const auto e = b ? text::to_int(std::string_view(item).substr(dash + 1)) : std::nullopt;
-      if (!b || !e || *b < 0 || *e < *b || *e > 100'000'000 || colon == 0)
+      if (!b || !e || *b < 0 || *e < *b || *e > kMaxLabelFrame || colon == 0)
         fail(fmt::format("label '{}': expected name:begin-end with frames begin <= end", item));
       r.labels.push_back({item.substr(0, colon), static_cast<int>(*b), static_cast<int>(*e)});
     }
@@ -76,7 +81,7 @@ std::vector<ManifestRow> parse_manifest(std::string_view text_in, const std::str
 
 std::vector<ManifestRow> read_manifest(const std::filesystem::path& path) {
   const auto base = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  return parse_manifest(read_file(path), path.string(), base);
+  return parse_file(path, [&](const std::string& text) { return parse_manifest(text, path.string(), base); });
 }
 
 Take import_manifest_row(const ManifestRow& row, const ImportOptions& options) {

@@ -7,6 +7,8 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/json_file.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 #include "core/database/manifest.h"
 
@@ -79,6 +81,11 @@ Take load_take(const TakeEntry& e) {
     for (const auto& se : e.sensors)
       if (se.name == s.name) s.site = se.site;
   }
+  for (const Label& l : e.labels)
+    if (l.end > t.frames())
+      throw ParseError(
+          e.motion.string(), {},
+          fmt::format("take '{}': label '{}' ends at frame {}, the take has {}", e.name, l.name, l.end, t.frames()));
   t.labels = e.labels;
   t.metadata.insert(e.metadata.begin(), e.metadata.end());
   return t;
@@ -110,6 +117,25 @@ Project project_from_manifest(const std::filesystem::path& manifest) {
 }
 
 namespace {
+
+// Numbers as they enter from a project file: of the right type, finite and in range, so that a
+// hand-edited value fails here, naming itself, instead of later as a NaN or a wrapped integer.
+std::int64_t whole_in(const json& v, const std::string& what, std::int64_t lo, std::int64_t hi) {
+  if (!v.is_number_integer()) throw std::invalid_argument(what + " must be a whole number");
+  const bool above = v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi);
+  const std::int64_t x = above ? hi : v.get<std::int64_t>();
+  if (above || x < lo || x > hi)
+    throw std::invalid_argument(fmt::format("{} is {}, expected {} to {}", what, v.dump(), lo, hi));
+  return x;
+}
+
+double number_in(const json& v, const std::string& what, double lo, double hi) {
+  if (!v.is_number()) throw std::invalid_argument(what + " must be a number");
+  const double x = v.get<double>();
+  if (!(x >= lo && x <= hi))
+    throw std::invalid_argument(fmt::format("{} is {}, expected {} to {}", what, v.dump(), lo, hi));
+  return x;
+}
 
 // The search settings as JSON: the mode, each mode's values that differ from its defaults (as
 // numbers, booleans and arrays of numbers) and the fillers. Read back through the settings'
@@ -243,15 +269,7 @@ std::string project_to_json(const Project& p, const std::filesystem::path& base)
 }
 
 Project project_from_json(const std::string& text, const std::string& file, const std::filesystem::path& base) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)),
-                     "not valid JSON: " + std::string(e.what()));
-  } catch (const json::exception& e) {  // e.g. a number too large for any type (found by fuzz_project)
-    throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
-  }
+  json j = parse_json_file(text, file);
   Project p;
   try {
     if (!j.is_object() || !j.contains("format_version"))
@@ -269,11 +287,16 @@ Project project_from_json(const std::string& text, const std::string& file, cons
                       kProjectFormatVersion));
     migrate(j, version);
     const json& d = j.at("database");
-    p.database.rate_hz = d.at("rate_hz").get<double>();
-    if (!(p.database.rate_hz > 0 && p.database.rate_hz <= 1000))
-      throw std::invalid_argument("database rate_hz must lie in (0, 1000]");
+    p.database.rate_hz = number_in(d.at("rate_hz"), "database rate_hz", kMinCaptureRateHz, 1000);
     p.database.points = d.value("points", std::vector<std::string>{});
-    p.database.point_weights = d.value("point_weights", std::vector<double>{});
+    for (const json& w : d.value("point_weights", json::array()))
+      p.database.point_weights.push_back(number_in(w, "a database point weight", 0, 1000));
+    if (!p.database.point_weights.empty() && p.database.point_weights.size() != p.database.points.size())
+      throw std::invalid_argument(fmt::format("database: {} point weights for {} points",
+                                              p.database.point_weights.size(), p.database.points.size()));
+    if (!p.database.point_weights.empty() &&
+        std::none_of(p.database.point_weights.begin(), p.database.point_weights.end(), [](double w) { return w > 0; }))
+      throw std::invalid_argument("database: every point weight is 0");
     p.database.fill_missing_sensors = d.value("fill_missing_sensors", true);
     p.graph = resolve(j.value("graph", std::string()), base);
     if (j.contains("search")) p.search = search_from_json(j.at("search"));
@@ -289,6 +312,9 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       if (!(p.evaluation.rest_s >= 0.5 && p.evaluation.rest_s <= 60))
         throw std::invalid_argument("evaluation rest_s must lie in [0.5, 60]");
     }
+    if (j.at("takes").size() > kMaxTakes)
+      throw std::invalid_argument(
+          fmt::format("{} takes, more than a project may have ({})", j.at("takes").size(), kMaxTakes));
     for (const json& e : j.at("takes")) {
       TakeEntry t;
       t.name = e.at("name").get<std::string>();
@@ -297,11 +323,20 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       t.motion = resolve(e.at("motion").get<std::string>(), base);
       t.skeleton = resolve(e.value("skeleton", std::string()), base);
       t.sensor = resolve(e.value("sensor", std::string()), base);
-      if (e.contains("amc_rate_hz")) t.amc_rate_hz = e.at("amc_rate_hz").get<double>();
-      if (e.contains("bvh_metres_per_unit")) t.bvh_metres_per_unit = e.at("bvh_metres_per_unit").get<double>();
+      const std::string of = "take '" + t.name + "': ";
+      if (e.contains("amc_rate_hz"))
+        t.amc_rate_hz = number_in(e.at("amc_rate_hz"), of + "amc_rate_hz", kMinCaptureRateHz, kMaxCaptureRateHz);
+      if (e.contains("bvh_metres_per_unit"))
+        t.bvh_metres_per_unit = number_in(e.at("bvh_metres_per_unit"), of + "bvh_metres_per_unit", 1e-5, 1e3);
       t.metadata = e.value("metadata", std::map<std::string, std::string>{});
-      for (const json& l : e.value("labels", json::array()))
-        t.labels.push_back({l.at("name").get<std::string>(), l.at("begin").get<int>(), l.at("end").get<int>()});
+      for (const json& l : e.value("labels", json::array())) {
+        Label label{l.at("name").get<std::string>(), 0, 0};
+        if (label.name.empty()) throw std::invalid_argument(of + "a label without a name");
+        const std::string what = of + "label '" + label.name + "'";
+        label.begin = static_cast<int>(whole_in(l.at("begin"), what + " begin", 0, kMaxLabelFrame));
+        label.end = static_cast<int>(whole_in(l.at("end"), what + " end", label.begin, kMaxLabelFrame));
+        t.labels.push_back(std::move(label));
+      }
       for (const json& s : e.value("sensors", json::array())) {
         SensorEntry se;
         se.name = s.at("name").get<std::string>();
@@ -314,9 +349,11 @@ Project project_from_json(const std::string& text, const std::string& file, cons
         if (std::abs(norm - 1.0) > 1e-9) se.orientation.normalize();  // keep stored values bit for bit
         const json& sy = s.at("sync");
         se.sync.source = source_from(sy.value("source", std::string("none")));
-        se.sync.offset_s = sy.value("offset_s", 0.0);
+        const std::string sensor = of + "sensor '" + se.name + "' ";
+        se.sync.offset_s = number_in(sy.value("offset_s", json(0.0)), sensor + "offset_s", -kMaxRecordingSeconds,
+                                     kMaxRecordingSeconds);
         se.sync.rate_ratio = sy.value("rate_ratio", 1.0);
-        se.sync.confidence = sy.value("confidence", 0.0);
+        se.sync.confidence = number_in(sy.value("confidence", json(0.0)), sensor + "confidence", 0, 1);
         if (!(se.sync.rate_ratio > 0.5 && se.sync.rate_ratio < 2.0))
           throw std::invalid_argument("rate_ratio out of range");
         t.sensors.push_back(se);
@@ -402,7 +439,9 @@ std::vector<std::string> edits_lost(const Project& old_project, const Project& n
 
 Project load_project(const std::filesystem::path& path) {
   const auto base = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  Project p = project_from_json(read_file(path), path.string(), std::filesystem::absolute(base));
+  Project p = parse_file(path, [&](const std::string& text) {
+    return project_from_json(text, path.string(), std::filesystem::absolute(base));
+  });
   p.path = path;
   return p;
 }

@@ -34,8 +34,8 @@ std::string column(const ManifestRow& row, const std::string& name) {
   return it == row.metadata.end() ? std::string() : it->second;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return -1;
+std::optional<double> quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nullopt;
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto i = static_cast<std::size_t>(std::floor(pos));

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,7 +90,8 @@ struct EvalResult {
   double type1_error = 0;
   int rest_segments = 0;
   std::map<std::string, double> type2_error;  ///< per unknown action
-  double lag_median_s = -1, lag_p90_s = -1;
+  /// Seconds from an action's start to its first frame shown; none when nothing was recognised.
+  std::optional<double> lag_median_s, lag_p90_s;
   double search_us_per_frame = 0;
   std::vector<TakeResult> takes;
   std::map<std::string, std::map<std::string, int>> confusion;  ///< take label -> shown ("" none) -> count

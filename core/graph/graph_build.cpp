@@ -1,5 +1,6 @@
 #include "core/graph/graph_build.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -737,6 +738,12 @@ BuildResult build_motion_graph(const Database& db, const GraphParams& params,
   report("candidates", 0);
   const double threshold =
       params.threshold > 0 ? params.threshold : out.scan.histogram.quantile(params.threshold_quantile);
+  // A graph with a threshold that is no number could not be read back (JSON has no NaN).
+  if (!std::isfinite(threshold))
+    throw InvalidArgument(
+        fmt::format("the transition threshold came out as {} (are the point weights or the motion "
+                    "absurdly large?); nothing was written",
+                    threshold));
   const auto candidates = select_candidates(engine, out.scan, threshold,
                                             params.candidate_spacing > 0 ? params.candidate_spacing : params.window);
   st.seconds.candidates = since(t);

@@ -7,6 +7,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/json_file.h"
 
 namespace mg {
 
@@ -123,15 +124,7 @@ std::string graph_to_json(const MotionGraph& g) {
 }
 
 MotionGraph graph_from_json(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ParseError(file, FileLocation::at_byte(static_cast<std::int64_t>(e.byte)),
-                     "not valid JSON: " + std::string(e.what()));
-  } catch (const json::exception& e) {
-    throw ParseError(file, {}, "not valid JSON: " + std::string(e.what()));
-  }
+  const json j = parse_json_file(text, file);
   MotionGraph g;
   std::string where = "header";
   try {
@@ -263,7 +256,9 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
   return g;
 }
 
-MotionGraph load_graph(const std::filesystem::path& path) { return graph_from_json(read_file(path), path.string()); }
+MotionGraph load_graph(const std::filesystem::path& path) {
+  return parse_file(path, [&](const std::string& text) { return graph_from_json(text, path.string()); });
+}
 
 void save_graph(const MotionGraph& g, const std::filesystem::path& path) { write_file_atomic(path, graph_to_json(g)); }
 

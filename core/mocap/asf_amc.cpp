@@ -7,6 +7,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 #include "core/math/rotation.h"
 
@@ -288,11 +289,15 @@ AsfData parse_asf(std::string_view text_in, const std::string& file) {
   return out;
 }
 
-AsfData read_asf(const std::filesystem::path& path) { return parse_asf(read_file(path), path.string()); }
+AsfData read_asf(const std::filesystem::path& path) {
+  return parse_file(path, [&](const std::string& text) { return parse_asf(text, path.string()); });
+}
 
 AcclaimData parse_amc(std::string_view text_in, const std::string& file, const AsfData& asf,
                       const AcclaimOptions& options) {
-  if (!(options.rate_hz > 0 && options.rate_hz < 1e6)) throw InvalidArgument("AMC rate must be positive");
+  if (!(options.rate_hz >= kMinCaptureRateHz && options.rate_hz <= kMaxCaptureRateHz))
+    throw InvalidArgument(fmt::format("AMC rate {} Hz is not plausible (expected {} to {} Hz)", options.rate_hz,
+                                      kMinCaptureRateHz, kMaxCaptureRateHz));
   text::LineReader lines(text_in);
   std::string_view line;
   auto fail = [&](const std::string& msg) { throw ParseError(file, FileLocation::at_line(lines.line_number()), msg); };
@@ -362,6 +367,9 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
     frame_has_data = true;
   }
   if (!frame_has_data) fail(fmt::format("frame {} has no bone values", last_number));
+  if (frames / options.rate_hz > kMaxRecordingSeconds)
+    fail(fmt::format("{} frames at {} Hz make {:.0f} s, longer than a take can be ({} s); is the rate right?", frames,
+                     options.rate_hz, frames / options.rate_hz, kMaxRecordingSeconds));
   out.motion.rate_hz = options.rate_hz;
   out.motion.frames = frames;
   out.motion.joints = sk.size();
@@ -373,7 +381,7 @@ AcclaimData parse_amc(std::string_view text_in, const std::string& file, const A
 AcclaimData read_asf_amc(const std::filesystem::path& asf, const std::filesystem::path& amc,
                          const AcclaimOptions& options) {
   const AsfData a = read_asf(asf);
-  return parse_amc(read_file(amc), amc.string(), a, options);
+  return parse_file(amc, [&](const std::string& text) { return parse_amc(text, amc.string(), a, options); });
 }
 
 }  // namespace mg

@@ -7,6 +7,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 
 namespace mg {
@@ -148,8 +149,9 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
   p.expect_keyword("Frame");
   p.expect_keyword("Time:");
   const double frame_time = p.number("the frame time");
-  if (!(frame_time > 1e-6 && frame_time < 10.0))
-    p.fail(fmt::format("frame time {} s is not plausible (expected 1e-6 to 10 s)", frame_time));
+  if (!(frame_time >= 1 / kMaxCaptureRateHz && frame_time <= 1 / kMinCaptureRateHz))
+    p.fail(fmt::format("frame time {} s is not plausible (expected {} to {} s)", frame_time, 1 / kMaxCaptureRateHz,
+                       1 / kMinCaptureRateHz));
   // Each value takes at least two bytes ("0 "): a claim beyond that cannot be honoured, and is
   // refused before anything is allocated.
   const double needed = frames_d * total_channels * 2.0 - 1.0;
@@ -157,6 +159,10 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
     throw ParseError(
         file, FileLocation::at_line(frames_line),
         fmt::format("the header claims {} frames of {} channels, more than the file holds", frames_d, total_channels));
+  if (frames_d * frame_time > kMaxRecordingSeconds)
+    throw ParseError(file, FileLocation::at_line(frames_line),
+                     fmt::format("{} frames of {} s make {:.0f} s, longer than a take can be ({} s)", frames_d,
+                                 frame_time, frames_d * frame_time, kMaxRecordingSeconds));
   const int frames = static_cast<int>(frames_d);
 
   Unit unit{1.0, "given"};
@@ -201,7 +207,7 @@ BvhData parse_bvh(std::string_view text_in, const std::string& file, const BvhOp
 }
 
 BvhData read_bvh(const std::filesystem::path& path, const BvhOptions& options) {
-  return parse_bvh(read_file(path), path.string(), options);
+  return parse_file(path, [&](const std::string& text) { return parse_bvh(text, path.string(), options); });
 }
 
 namespace {

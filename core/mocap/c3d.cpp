@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 #include "core/math/units.h"
 
@@ -285,10 +286,14 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   if (auto v = as_u16(number(out, "ANALOG:USED"))) out.analog_channels = *v;
   if (auto v = number(out, "ANALOG:RATE")) out.analog_rate_hz = *v;
   if (out.analog_channels == 0 && b.u16(18) > 0) out.analog_channels = static_cast<int>(analog_per_frame / b.u16(18));
-  if (!(rate > 0 && rate < 1e6)) b.fail(20, fmt::format("point rate {} Hz is not plausible", rate));
+  if (!(rate >= kMinCaptureRateHz && rate <= kMaxCaptureRateHz))
+    b.fail(20, fmt::format("point rate {} Hz is not plausible (expected {} to {} Hz)", rate, kMinCaptureRateHz,
+                           kMaxCaptureRateHz));
   if (!std::isfinite(scale) || scale == 0) b.fail(12, "point scale is zero or not a number");
   if (data_block < 2) b.fail(16, fmt::format("data start block {} (expected 2 or later)", data_block));
-  if (frames > 100'000'000) b.fail(6, fmt::format("{} frames is not plausible", frames));
+  if (static_cast<double>(frames) / rate > kMaxRecordingSeconds)
+    b.fail(6, fmt::format("{} frames at {} Hz make {:.0f} s, longer than a take can be ({} s)", frames, rate,
+                          static_cast<double>(frames) / rate, kMaxRecordingSeconds));
 
   out.float_storage = scale < 0;
   out.point_scale = std::abs(scale);
@@ -342,6 +347,8 @@ C3dData parse_c3d(std::string_view data, const std::string& file) {
   return out;
 }
 
-C3dData read_c3d(const std::filesystem::path& path) { return parse_c3d(read_file(path), path.string()); }
+C3dData read_c3d(const std::filesystem::path& path) {
+  return parse_file(path, [&](const std::string& text) { return parse_c3d(text, path.string()); });
+}
 
 }  // namespace mg

@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 #include "core/math/units.h"
 
@@ -52,7 +53,8 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
     if (!lines.next(line)) fail("file ends after the section title, expected the rate line");
     const auto rate_cells = text::split_csv(line);
     const auto rate = text::to_double(rate_cells[0]);
-    if (!rate || !(*rate > 0 && *rate < 1e6)) fail("expected the sampling rate in Hz (a positive number)");
+    if (!rate || !(*rate >= kMinCaptureRateHz && *rate <= kMaxCaptureRateHz))
+      fail(fmt::format("expected the sampling rate in Hz ({} to {})", kMinCaptureRateHz, kMaxCaptureRateHz));
     if (!lines.next(line)) fail("file ends after the rate line, expected the names line");
     const auto names = text::split_csv(line);
     if (!lines.next(line)) fail("file ends after the names line, expected 'Frame,Sub Frame,...'");
@@ -144,6 +146,8 @@ NexusData parse_nexus_csv(std::string_view text_in, const std::string& file) {
   return out;
 }
 
-NexusData read_nexus_csv(const std::filesystem::path& path) { return parse_nexus_csv(read_file(path), path.string()); }
+NexusData read_nexus_csv(const std::filesystem::path& path) {
+  return parse_file(path, [&](const std::string& text) { return parse_nexus_csv(text, path.string()); });
+}
 
 }  // namespace mg

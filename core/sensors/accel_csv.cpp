@@ -8,6 +8,7 @@
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/limits.h"
 #include "core/base/text.h"
 #include "core/math/units.h"
 
@@ -166,8 +167,9 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
   }
   if (time_col < 0 && !options.rate_hz)
     fail("no time column (expected 'time_s', 'time' or 'timestamp'); give the sample rate instead");
-  if (options.rate_hz && !(*options.rate_hz > 0 && *options.rate_hz < 1e6))
-    throw InvalidArgument("sensor rate must be positive");
+  if (options.rate_hz && !(*options.rate_hz >= kMinCaptureRateHz && *options.rate_hz <= kMaxCaptureRateHz))
+    throw InvalidArgument(fmt::format("sensor rate {} Hz is not plausible (expected {} to {} Hz)", *options.rate_hz,
+                                      kMinCaptureRateHz, kMaxCaptureRateHz));
 
   std::vector<SensorStream> out(sensors.size());
   for (std::size_t s = 0; s < sensors.size(); ++s) {
@@ -193,6 +195,15 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
         time_col >= 0 ? values[ix(time_col)] * cols[ix(time_col)].scale : static_cast<double>(n) / *options.rate_hz;
     if (!out[0].times_s.empty() && !(t > out[0].times_s.back()))
       fail(fmt::format("sample time {} s does not increase (previous {} s)", t, out[0].times_s.back()));
+    // Resampling fills every gap at the database rate: what the file holds bounds what it costs.
+    if (!out[0].times_s.empty() && t - out[0].times_s.back() > kMaxSensorGapSeconds)
+      fail(
+          fmt::format("{:.6g} s without a sample since the previous row (at most {} s); is this two recordings in "
+                      "one file? split it",
+                      t - out[0].times_s.back(), kMaxSensorGapSeconds));
+    if (!out[0].times_s.empty() && t - out[0].times_s.front() > kMaxRecordingSeconds)
+      fail(fmt::format("the recording runs past {} s (a take's sensor stream is far shorter); split the file",
+                       kMaxRecordingSeconds));
     for (std::size_t s = 0; s < sensors.size(); ++s) {
       SensorStream& st = out[s];
       st.times_s.push_back(t);
@@ -236,7 +247,7 @@ std::vector<SensorStream> parse_accel_csv(std::string_view text_in, const std::s
 }
 
 std::vector<SensorStream> read_accel_csv(const std::filesystem::path& path, const AccelCsvOptions& options) {
-  return parse_accel_csv(read_file(path), path.string(), options);
+  return parse_file(path, [&](const std::string& text) { return parse_accel_csv(text, path.string(), options); });
 }
 
 }  // namespace mg

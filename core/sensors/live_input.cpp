@@ -4,8 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "core/base/error.h"
 #include "core/base/index.h"
+#include "core/base/limits.h"
 #include "core/sensors/filter.h"
 #include "core/sensors/resample.h"
 
@@ -26,6 +29,9 @@ LiveFrames to_live_frames(const std::vector<SensorStream>& streams, double rate_
   LiveFrames out;
   out.rate_hz = rate_hz;
   out.sites = static_cast<int>(streams.size());
+  if (!(first.duration_s() <= kMaxRecordingSeconds))
+    throw InvalidArgument(fmt::format("sensor {}: a stream of {:.0f} s is longer than a recording can be ({} s)",
+                                      first.name, first.duration_s(), kMaxRecordingSeconds));
   const double t0 = first.times_s.front();
   out.frames = static_cast<int>(std::floor(first.duration_s() * rate_hz));
   std::vector<double> ft(static_cast<std::size_t>(out.frames));

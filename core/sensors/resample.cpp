@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "core/base/error.h"
+#include "core/base/limits.h"
 #include "core/sensors/filter.h"
 
 namespace mg {
@@ -63,6 +66,9 @@ SensorStream resample(const SensorStream& s, std::span<const double> times) {
 Motion resample(const Motion& m, double rate_hz) {
   if (!(rate_hz > 0)) throw InvalidArgument("motion rate must be positive");
   if (m.frames == 0) return Motion(0, m.joints, rate_hz);
+  if (!(m.duration_s() <= kMaxRecordingSeconds))
+    throw InvalidArgument(
+        fmt::format("a motion of {:.0f} s is longer than a take can be ({} s)", m.duration_s(), kMaxRecordingSeconds));
   const int frames = std::max(1, static_cast<int>(std::lround(m.duration_s() * rate_hz)));
   Motion out(frames, m.joints, rate_hz);
   for (int f = 0; f < frames; ++f) {

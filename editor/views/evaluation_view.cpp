@@ -186,15 +186,17 @@ void EvaluationView::show_result(std::shared_ptr<const EvalResult> result) {
   }
   QStringList type2;
   for (const auto& [u, e] : r.type2_error) type2 << tr("%1 %2").arg(QString::fromStdString(u)).arg(e, 0, 'f', 2);
-  summary_->setText(tr("Mode %1: accuracy %2, Type I %3 (%4 rest segments), Type II %5, lag median %6 s, p90 %7 s, "
-                       "search %8 us/frame")
+  const QString lag =
+      r.lag_median_s
+          ? tr("lag median %1 s, p90 %2 s").arg(*r.lag_median_s, 0, 'f', 2).arg(r.lag_p90_s.value_or(0), 0, 'f', 2)
+          : tr("lag not measured (no action recognised)");
+  summary_->setText(tr("Mode %1: accuracy %2, Type I %3 (%4 rest segments), Type II %5, %6, search %7 us/frame")
                         .arg(QString::fromStdString(r.mode))
                         .arg(r.accuracy, 0, 'f', 3)
                         .arg(r.type1_error, 0, 'f', 3)
                         .arg(r.rest_segments)
                         .arg(type2.isEmpty() ? tr("not measured") : type2.join(QStringLiteral(", ")))
-                        .arg(r.lag_median_s, 0, 'f', 2)
-                        .arg(r.lag_p90_s, 0, 'f', 2)
+                        .arg(lag)
                         .arg(r.search_us_per_frame, 0, 'f', 1));
   // Confusion: rows the takes' labels, columns every label shown plus "none".
   std::vector<std::string> rows, cols;
@@ -246,7 +248,9 @@ QString EvaluationView::csv() const {
   s << "mode," << QString::fromStdString(r.mode) << '\n';
   s << "accuracy," << r.accuracy << '\n' << "type1_error," << r.type1_error << '\n';
   for (const auto& [u, e] : r.type2_error) s << "type2_error " << QString::fromStdString(u) << ',' << e << '\n';
-  s << "lag_median_s," << r.lag_median_s << '\n' << "lag_p90_s," << r.lag_p90_s << '\n';
+  // An empty cell when nothing was recognised: no made-up number for a spreadsheet to average.
+  const auto cell = [](const std::optional<double>& v) { return v ? QString::number(*v) : QString(); };
+  s << "lag_median_s," << cell(r.lag_median_s) << '\n' << "lag_p90_s," << cell(r.lag_p90_s) << '\n';
   s << "search_us_per_frame," << r.search_us_per_frame << '\n' << "frames," << r.frames << '\n';
   s << "\nconfusion (take's action; action shown most)";
   for (int j = 0; j < confusion_->columnCount(); ++j) s << ',' << confusion_->horizontalHeaderItem(j)->text();

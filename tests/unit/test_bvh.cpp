@@ -145,7 +145,7 @@ TEST(Bvh, ErrorsNameTheLine) {
   EXPECT_EQ(error_of(head + "Frames: -4\nFrame Time: 0.01\n"),
             "t.bvh:line 8: the frame count must be a whole number >= 0");
   EXPECT_EQ(error_of(head + "Frames: 1\nFrame Time: 0\n1 2 3\n"),
-            "t.bvh:line 9: frame time 0 s is not plausible (expected 1e-6 to 10 s)");
+            "t.bvh:line 9: frame time 0 s is not plausible (expected 0.0001 to 1 s)");
   EXPECT_EQ(error_of("HIERARCHY\nROOT a\n{\n OFFSET 0 0\n"),
             "t.bvh:line 4: unexpected end of file, expected an OFFSET value");
   EXPECT_EQ(error_of("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n"),

@@ -167,7 +167,7 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   EXPECT_EQ(r.type1_error, 0);
   for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 0) << u;
   EXPECT_EQ(r.rest_segments, 21);
-  EXPECT_EQ(r.lag_median_s, -1);
+  EXPECT_FALSE(r.lag_median_s.has_value()) << "no lag is made up when nothing was recognised";
 
   // Each known take shows its own label from 0.5 s after its start for a second; each unknown
   // take shows "boxing" for 10 frames; one rest shows "throw" in its middle.
@@ -187,8 +187,9 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   }
   r = score_walk(p.graph, p.db, p.stream, w, kActions, 1.0);
   EXPECT_DOUBLE_EQ(r.accuracy, 1.0);
-  EXPECT_NEAR(r.lag_median_s, 0.5, 1e-9);
-  EXPECT_NEAR(r.lag_p90_s, 0.5, 1e-9);
+  ASSERT_TRUE(r.lag_median_s && r.lag_p90_s);
+  EXPECT_NEAR(*r.lag_median_s, 0.5, 1e-9);
+  EXPECT_NEAR(*r.lag_p90_s, 0.5, 1e-9);
   for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 1.0) << u;
   EXPECT_NEAR(r.type1_error, 1.0 / 21, 1e-12);
   ASSERT_GT(rest_with_error, 0);
@@ -230,11 +231,11 @@ TEST(Evaluation, BothModesOnOneUtdSubjectAndOursIsBetter) {
   // onset gate), where the published search, which decides at every clip's middle, does.
   RecordProperty("paper_accuracy", std::to_string(paper.accuracy));
   RecordProperty("match_accuracy", std::to_string(ours.accuracy));
-  RecordProperty("match_lag_median_s", std::to_string(ours.lag_median_s));
+  RecordProperty("match_lag_median_s", std::to_string(ours.lag_median_s.value_or(-1)));
   EXPECT_EQ(ours.type1_error, 0);
   EXPECT_GT(paper.type1_error, 0);
   EXPECT_GT(ours.accuracy, paper.accuracy);
-  EXPECT_GT(ours.lag_median_s, 0);
+  EXPECT_GT(ours.lag_median_s.value_or(-1), 0);
   EXPECT_THROW(search_mode_from_name("nonsense"), InvalidArgument);
 }
 
@@ -413,7 +414,7 @@ TEST(Evaluation, DemoPerformerUnderTheSameProtocol) {
   // demo's actions, repeated as recorded but for noise, are shown at all.
   EXPECT_EQ(ours.type1_error, 0);
   EXPECT_GT(ours.accuracy, paper.accuracy);
-  EXPECT_GT(ours.lag_median_s, 0);
+  EXPECT_GT(ours.lag_median_s.value_or(-1), 0);
   // The same protocol on the project made from the manifest (what the editor runs) gives the same.
   const Protocol q = prepare_protocol(project_from_manifest(manifest), parse_row_filter("repetition=1,2,3"),
                                       parse_row_filter("repetition=4,5"), e);

@@ -64,7 +64,7 @@ TEST(NexusCsv, DevicesAndTrajectoriesWithGaps) {
 
 TEST(NexusCsv, ErrorsNameTheLine) {
   auto err = [](const std::string& t) { return test::parse_error_of([&] { parse_nexus_csv(t, "n.csv"); }); };
-  EXPECT_EQ(err("Trajectories\nfast\n"), "n.csv:line 2: expected the sampling rate in Hz (a positive number)");
+  EXPECT_EQ(err("Trajectories\nfast\n"), "n.csv:line 2: expected the sampling rate in Hz (1 to 10000)");
   EXPECT_EQ(err("Trajectories\n100\n,,A,,\nFrame,Sub Frame,X,Y\n,,mm,mm\n"),
             "n.csv:line 4: expected X,Y,Z triples after 'Frame,Sub Frame', found 2 columns");
   EXPECT_EQ(err("Trajectories\n100\n,,A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,two,3\n"),

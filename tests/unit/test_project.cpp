@@ -147,11 +147,11 @@ TEST(Project, CorruptFilesGetAClearErrorAndAreLeftAlone) {
             (dir / "other.mgproj").string() + ": not a Motion Graph Studio project (no format_version)");
   write_file_atomic(dir / "types.mgproj",
                     "{\"format_version\": 1, \"database\": {\"rate_hz\": \"fast\"}, \"takes\": []}");
-  EXPECT_NE(test::parse_error_of([&] { load_project(dir / "types.mgproj"); }).find("project content"),
-            std::string::npos);
+  EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "types.mgproj"); }),
+            (dir / "types.mgproj").string() + ": database rate_hz must be a number");
   write_file_atomic(dir / "rate.mgproj", "{\"format_version\": 1, \"database\": {\"rate_hz\": -5}, \"takes\": []}");
   EXPECT_EQ(test::parse_error_of([&] { load_project(dir / "rate.mgproj"); }),
-            (dir / "rate.mgproj").string() + ": database rate_hz must lie in (0, 1000]");
+            (dir / "rate.mgproj").string() + ": database rate_hz is -5, expected 1 to 1000");
 }
 
 TEST(Project, SynchronisationKeepsManualOffsetsAndReplacesUnsureOnes) {
