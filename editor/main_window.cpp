@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCryptographicHash>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -10,12 +11,14 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
 #include <QStyle>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <cmath>
+#include <cstdio>
 
 #include <QDockWidget>
 #include <QHeaderView>
@@ -23,6 +26,7 @@
 #include <QUndoStack>
 
 #include "core/base/index.h"
+#include "core/base/text.h"
 #include "core/graph/graph_build.h"
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/controllers/graph_controller.h"
@@ -331,14 +335,53 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     event->ignore();
 }
 
+bool MainWindow::approve_outside(const QString& project, const std::vector<ReferencedFile>& outside) {
+  QStringList files;
+  for (const auto& f : outside)
+    files << tr("%1  (%2)")
+                 .arg(QString::fromStdString(text::sanitize_utf8(f.path.string())),
+                      QString::fromStdString(text::sanitize_utf8(f.role)));
+  // Remembered per project file, with the list it was allowed for: a changed list asks again.
+  QSettings settings;
+  const QString key =
+      QStringLiteral("trusted_projects/") +
+      QString::fromLatin1(
+          QCryptographicHash::hash(QFileInfo(project).absoluteFilePath().toUtf8(), QCryptographicHash::Sha256).toHex());
+  const QString allowed = files.join(QLatin1Char('\n'));
+  if (settings.value(key).toString() == allowed) return true;
+  bool yes = false;
+  if (outside_prompt_) {
+    yes = outside_prompt_(project, files);
+  } else if (error_dialogs_) {
+    QMessageBox box(QMessageBox::Warning, tr("Open project"),
+                    tr("%1 reads %n file(s) outside its folder. Open it only if you expect them:", nullptr,
+                       static_cast<int>(files.size()))
+                        .arg(QFileInfo(project).fileName()),
+                    QMessageBox::Open | QMessageBox::Cancel, this);
+    box.setInformativeText(files.mid(0, 12).join(QLatin1Char('\n')) +
+                           (files.size() > 12 ? tr("\n... and %1 more").arg(files.size() - 12) : QString()));
+    box.setDefaultButton(QMessageBox::Cancel);
+    yes = box.exec() == QMessageBox::Open;
+  } else {
+    std::fprintf(stderr, "%s reads files outside its folder:\n%s\n", qPrintable(project), qPrintable(allowed));
+    return true;
+  }
+  if (yes) settings.setValue(key, allowed);
+  return yes;
+}
+
 void MainWindow::open_project(const QString& path) {
   if (!confirm_discard(tr("opening %1").arg(QFileInfo(path).fileName()))) {
     status(tr("Kept the open project (its changes are not saved)"));
     return;
   }
   QString error;
-  if (!doc_->open(path, &error)) {
-    report_load_error(tr("Open project"), error);
+  if (!doc_->open(path, &error,
+                  [&](const std::vector<ReferencedFile>& outside) { return approve_outside(path, outside); })) {
+    if (error.isEmpty())
+      status(tr("Did not open %1: it reads files outside its folder").arg(QFileInfo(path).fileName()));
+    else
+      report_load_error(tr("Open project"), error);
     return;
   }
   pending_ = {};

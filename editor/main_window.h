@@ -64,6 +64,12 @@ class MainWindow : public QMainWindow {
   /// so that nothing is ever lost unasked); tests give their own answer.
   using UnsavedPrompt = std::function<QMessageBox::StandardButton(const QString& what)>;
   void set_unsaved_prompt(UnsavedPrompt prompt) { unsaved_prompt_ = std::move(prompt); }
+  /// What the user answers, the first time a project is opened that reads files outside its
+  /// folder (each listed: path and what it is for): open it or not. By default a question box;
+  /// with dialogs off (screenshot runs) the files are listed on stderr and it opens. Once
+  /// allowed, the same project with the same outside files opens without asking.
+  using OutsidePrompt = std::function<bool(const QString& project, const QStringList& files)>;
+  void set_outside_prompt(OutsidePrompt prompt) { outside_prompt_ = std::move(prompt); }
   /// True when the project may be closed: no unsaved changes, or they were saved or discarded.
   bool confirm_discard(const QString& what);
 
@@ -140,6 +146,8 @@ class MainWindow : public QMainWindow {
   int play_start_frame_ = 0;
   bool error_dialogs_ = true;
   UnsavedPrompt unsaved_prompt_;
+  OutsidePrompt outside_prompt_;
+  bool approve_outside(const QString& project, const std::vector<ReferencedFile>& outside);
   Document* doc_ = nullptr;
   TakesController* takes_ = nullptr;
   GraphController* graph_ = nullptr;

@@ -1,6 +1,7 @@
 // mgstudio: the Motion Graph Studio editor.
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
 #include <QApplication>
+#include <QBuffer>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QDockWidget>
@@ -12,11 +13,37 @@
 #include <QTranslator>
 #include <clocale>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "core/base/file.h"
+#include "core/base/output_guard.h"
+#include "core/base/text.h"
+#include "core/database/project.h"
 
 #include "editor/document/document.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/vtk_viewport.h"
+
+namespace {
+
+// Encoded in memory, then saved like every other file (atomically, never through a link).
+QString save_png(const QImage& image, const QString& path) {
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  if (!image.save(&buffer, "PNG")) return QStringLiteral("cannot encode the PNG for %1").arg(path);
+  try {
+    mg::write_file_atomic(path.toStdString(),
+                          std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+  } catch (const std::exception& e) {
+    return QString::fromStdString(mg::text::sanitize_utf8(e.what()));
+  }
+  return {};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   mg::editor::prepare_gl_environment();
@@ -53,17 +80,40 @@ int main(int argc, char** argv) {
   cli.addOptions({shot, frame, size, dock});
   cli.process(app);
 
+  // A screenshot never replaces one of the files it shows, nor a file that is no PNG.
+  const QString out = cli.value(shot);
+  if (!out.isEmpty()) {
+    std::vector<std::filesystem::path> inputs;
+    for (const QString& f : cli.positionalArguments()) {
+      inputs.emplace_back(f.toStdString());
+      if (f.endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive)) try {
+          const auto more = mg::input_files(mg::load_project(f.toStdString()));
+          inputs.insert(inputs.end(), more.begin(), more.end());
+        } catch (const std::exception&) {
+          // the window reports it when it opens the project
+        }
+    }
+    try {
+      mg::check_outputs({{out.toStdString(), "--screenshot", mg::FileKind::png}}, inputs);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mgstudio: %s\n", mg::text::sanitize_utf8(e.what()).c_str());
+      return 1;
+    }
+  }
+
   mg::editor::MainWindow window;
   const QStringList wh = cli.value(size).split(QLatin1Char('x'));
   window.resize(wh.size() == 2 ? wh[0].toInt() : 1280, wh.size() == 2 ? wh[1].toInt() : 800);
   window.show();
 
-  const QString out = cli.value(shot);
   window.set_error_dialogs(out.isEmpty());
   const int first_frame = cli.value(frame).toInt();
+  bool failed = false;  // screenshot mode: something did not load, so no image is saved
   auto save_and_quit = [&]() {
+    if (failed) return;
     window.set_frame(first_frame);
     QTimer::singleShot(50, &window, [&]() {
+      if (failed) return;
       const QImage image = window.grab().toImage();
       if (!window.viewport()->gl_ok()) {
         std::fprintf(stderr, "mgstudio: OpenGL unavailable: %s\n", qPrintable(window.viewport()->gl_info()));
@@ -72,17 +122,23 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mgstudio: cannot write %s: the folder %s does not exist\n", qPrintable(out),
                      qPrintable(target.absolutePath()));
         QApplication::exit(1);
-      } else if (!image.save(out)) {
-        std::fprintf(stderr, "mgstudio: cannot write %s\n", qPrintable(out));
+      } else if (const QString error = save_png(image, out); !error.isEmpty()) {
+        std::fprintf(stderr, "mgstudio: %s\n", qPrintable(error));
         QApplication::exit(1);
       } else {
         QApplication::exit(0);
       }
     });
   };
+  // In screenshot mode any failure (a project, take or graph that does not load) ends the run
+  // with status 1 and no image. The exit is queued: a project that fails as it is opened does so
+  // before the event loop runs, and an exit asked for then would be forgotten.
   QObject::connect(&window, &mg::editor::MainWindow::load_failed, &app, [&](const QString& message) {
-    std::fprintf(stderr, "%s\n", qPrintable(message));
-    if (!out.isEmpty()) QApplication::exit(1);
+    std::fprintf(stderr, "%s\n", mg::text::sanitize_utf8(message.toStdString()).c_str());
+    if (out.isEmpty() || failed) return;
+    failed = true;
+    QMetaObject::invokeMethod(
+        &app, []() { QApplication::exit(1); }, Qt::QueuedConnection);
   });
   // A project's graph is shown once its database is ready (the graph and distance views fill
   // then), so a screenshot waits for that too.

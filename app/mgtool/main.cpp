@@ -5,6 +5,7 @@
 
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
+#include "core/base/text.h"
 
 namespace {
 
@@ -35,7 +36,7 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "cancelled: nothing was written\n");
     return 130;
   } catch (const mg::ParseError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    std::fprintf(stderr, "%s\n", mg::text::sanitize_utf8(e.what()).c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
@@ -43,7 +44,7 @@ int run(int argc, char** argv) {
                  "machine has\n");
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", mg::text::sanitize_utf8(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -11,6 +11,7 @@
 #include "app/mgtool/commands.h"
 #include "core/base/error.h"
 #include "core/base/output_guard.h"
+#include "core/base/text.h"
 #include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/database/take_sync.h"
@@ -62,11 +63,14 @@ int info(const ProjectArgs& a) {
     for (const auto& s : e.sensors) synced += s.sync.source != mg::SensorSync::Source::none;
     for (const auto& l : e.labels) labels.insert(l.name);
   }
-  const nlohmann::json j{{"takes", p.takes.size()},        {"frames", db.frames},
-                         {"rate_hz", p.database.rate_hz},  {"sensors", sensors},
-                         {"synchronised_sensors", synced}, {"labels", labels.size()},
-                         {"label_names", labels},          {"points", db.points},
-                         {"sensor_sites", db.sensor_sites}};
+  const auto outside = mg::files_outside_folder(p);
+  nlohmann::json outside_json = nlohmann::json::array();
+  for (const auto& f : outside) outside_json.push_back({{"path", f.path.string()}, {"role", f.role}});
+  const nlohmann::json j{
+      {"takes", p.takes.size()},        {"frames", db.frames},   {"files_outside_folder", outside_json},
+      {"rate_hz", p.database.rate_hz},  {"sensors", sensors},    {"synchronised_sensors", synced},
+      {"labels", labels.size()},        {"label_names", labels}, {"points", db.points},
+      {"sensor_sites", db.sensor_sites}};
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
   } else {
@@ -75,6 +79,10 @@ int info(const ProjectArgs& a) {
         "labels   {}\n",
         a.project, p.takes.size(), db.frames, p.database.rate_hz, db.frames / p.database.rate_hz, db.points.size(),
         sensors, synced, fmt::join(db.sensor_sites, ", "), labels.size());
+    if (!outside.empty()) {
+      fmt::print("  outside the project's folder ({} files; check that you expect them):\n", outside.size());
+      for (const auto& f : outside) fmt::print("    {}  ({})\n", mg::text::sanitize_utf8(f.path.string()), f.role);
+    }
   }
   return 0;
 }

@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include "core/base/text.h"
+
 namespace mg {
 namespace {
-std::string describe(const std::string& file, const FileLocation& where, const std::string& msg) {
+// A message quotes names and bytes from files: none of them reaches a terminal raw.
+std::string describe(const std::string& raw_file, const FileLocation& where, const std::string& raw_msg) {
+  const std::string file = text::sanitize_utf8(raw_file), msg = text::sanitize_utf8(raw_msg);
   if (where.line) return fmt::format("{}:line {}: {}", file, *where.line, msg);
   if (where.byte_offset) return fmt::format("{}:byte {}: {}", file, *where.byte_offset, msg);
   return fmt::format("{}: {}", file, msg);

@@ -127,7 +127,10 @@ std::string sanitize_utf8(std::string_view s) {
       len = 4;
     bool ok = len > 0 && i + len <= s.size();
     for (std::size_t k = 1; ok && k < len; ++k) ok = (u[i + k] & 0xC0) == 0x80;
-    if (ok && len == 1 && c < 0x20 && c != '\t') ok = false;  // control characters
+    // Control characters (C0, DEL and the C1 range U+0080..U+009F) could move a terminal's
+    // cursor or clear its screen when a message is printed.
+    if (ok && len == 1 && ((c < 0x20 && c != '\t') || c == 0x7F)) ok = false;
+    if (ok && len == 2 && c == 0xC2 && u[i + 1] < 0xA0) ok = false;
     if (ok) {
       out.append(s.substr(i, len));
       i += len;

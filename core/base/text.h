@@ -30,8 +30,8 @@ std::vector<std::string> split_list(std::string_view s, char sep = ',', bool ski
 /// trimmed of blanks and CR.
 std::vector<std::string> split_csv(std::string_view line);
 
-/// Replaces bytes that are not valid UTF-8 by '?', so names from hostile files can be printed
-/// and stored in JSON safely.
+/// Replaces bytes that are not valid UTF-8, and control characters (but tab), by '?', so names
+/// and messages from hostile files can be printed to a terminal and stored in JSON safely.
 std::string sanitize_utf8(std::string_view s);
 
 /// Iterates over the lines of a text, 1-based line numbers, without the line terminator

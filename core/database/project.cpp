@@ -382,6 +382,19 @@ std::vector<ReferencedFile> referenced_files(const Project& p) {
   return out;
 }
 
+std::vector<ReferencedFile> files_outside_folder(const Project& p) {
+  std::vector<ReferencedFile> out;
+  if (p.path.empty()) return out;
+  std::error_code ec;
+  const auto folder = std::filesystem::weakly_canonical(std::filesystem::absolute(p.path).parent_path(), ec);
+  for (const ReferencedFile& f : referenced_files(p)) {
+    const auto real = std::filesystem::weakly_canonical(f.path, ec);
+    const auto rel = (ec ? f.path : real).lexically_relative(folder);
+    if (ec || rel.empty() || *rel.begin() == "..") out.push_back(f);
+  }
+  return out;
+}
+
 std::vector<std::filesystem::path> input_files(const Project& p) {
   std::vector<std::filesystem::path> out;
   if (!p.path.empty()) out.push_back(p.path);

@@ -87,6 +87,10 @@ struct ReferencedFile {
 };
 /// Every file the project refers to: each take's motion, skeleton and sensor, and the graph.
 std::vector<ReferencedFile> referenced_files(const Project& project);
+/// The referenced files that lie outside the project's folder once links are resolved (an
+/// absolute or `../` path, or a link inside the folder to a file elsewhere): a project shared
+/// with someone could otherwise make their tools read any file they can. Empty without a path.
+std::vector<ReferencedFile> files_outside_folder(const Project& project);
 /// The paths of referenced_files, for check_outputs' inputs; with the project file when it has one.
 std::vector<std::filesystem::path> input_files(const Project& project);
 

@@ -12,6 +12,7 @@ GraphController::GraphController(Document* doc, QWidget* view_parent)
       graph_view_(new GraphView(view_parent)),
       distance_view_(new DistanceView(view_parent)) {
   connect(doc_, &Document::graph_changed, this, &GraphController::on_graph_changed);
+  connect(doc_, &Document::graph_error, graph_view_, &GraphView::set_problem);
   connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this, &GraphController::pair_requested);
   connect(graph_view_, &GraphView::node_selected, this, [this](int v) {
     const auto g = doc_->graph();
@@ -62,6 +63,7 @@ void GraphController::fail_unless(bool applied, const QString& error) {
 }
 
 void GraphController::on_graph_changed(GraphChange what) {
+  graph_view_->set_problem({});  // a new graph, or a new project whose graph error follows
   graph_view_->set_graph(doc_->graph());
   const auto& b = doc_->built();
   if (has(what, GraphChange::distances)) {

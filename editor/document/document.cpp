@@ -102,9 +102,13 @@ void Document::prepare_database(const GraphParams& params) {
   prepare_->start(project_, params, false);
 }
 
-bool Document::open(const QString& path, QString* error) {
+bool Document::open(const QString& path, QString* error, const ApproveOutside& approve) {
   try {
     Project p = load_project(path.toStdString());
+    if (const auto outside = files_outside_folder(p); !outside.empty() && approve && !approve(outside)) {
+      if (error) error->clear();
+      return false;
+    }
     project_ = std::move(p);
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());

@@ -32,9 +32,12 @@ class Document : public QObject {
   explicit Document(QObject* parent = nullptr);
   ~Document() override;  ///< waits for takes still being imported
 
-  /// Reads a project file; on failure returns false with the reader's message and keeps the
-  /// project that was open.
-  bool open(const QString& path, QString* error);
+  /// Asked, with the files, before a project that reads files outside its folder is opened
+  /// (nothing of it has been read but the project file); false: it is not opened.
+  using ApproveOutside = std::function<bool(const std::vector<ReferencedFile>& outside)>;
+  /// Reads a project file; on failure (or when `approve` declines) returns false with the
+  /// reader's message (empty when declined) and keeps the project that was open.
+  bool open(const QString& path, QString* error, const ApproveOutside& approve = {});
   /// Saves atomically to the file it came from.
   bool save(QString* error);
   bool is_open() const { return open_; }

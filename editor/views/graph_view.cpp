@@ -36,6 +36,11 @@ GraphView::GraphView(QWidget* parent) : QWidget(parent) {
   setMouseTracking(false);
 }
 
+void GraphView::set_problem(const QString& problem) {
+  problem_ = problem;
+  update();
+}
+
 void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
   graph_ = std::move(graph);
   max_frames_ = 1;
@@ -216,8 +221,16 @@ void GraphView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(32, 34, 40));
   if (!graph_) {
-    p.setPen(Qt::lightGray);
-    p.drawText(rect(), Qt::AlignCenter, tr("No motion graph: Graph > Build motion graph"));
+    if (problem_.isEmpty()) {
+      p.setPen(Qt::lightGray);
+      p.drawText(rect(), Qt::AlignCenter, tr("No motion graph: Graph > Build motion graph"));
+    } else {
+      p.setPen(QColor(240, 170, 80));
+      p.drawText(rect().adjusted(24, 24, -24, -24), Qt::AlignCenter | Qt::TextWordWrap,
+                 tr("The project's motion graph could not be read:\n%1\n\nGraph > Build motion graph makes a new "
+                    "one.")
+                     .arg(problem_));
+    }
     return;
   }
   p.setRenderHint(QPainter::Antialiasing);

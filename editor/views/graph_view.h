@@ -23,6 +23,10 @@ class GraphView : public QWidget {
   explicit GraphView(QWidget* parent = nullptr);
 
   void set_graph(std::shared_ptr<const MotionGraph> graph);
+  /// Why there is no graph to show (the project's graph file failed to load), drawn in the view
+  /// until a graph is shown; empty: none.
+  void set_problem(const QString& problem);
+  const QString& problem() const { return problem_; }
   const MotionGraph* graph() const { return graph_.get(); }
   void set_show_removed(bool on);
   bool show_removed() const { return show_removed_; }
@@ -77,6 +81,7 @@ class GraphView : public QWidget {
   bool drawn(int edge) const;
 
   std::shared_ptr<const MotionGraph> graph_;
+  QString problem_;
   bool show_removed_ = true;
   int cursor_ = -1;
   std::set<int> selected_nodes_;

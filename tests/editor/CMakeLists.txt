@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(mg_editor_tests test_viewport.cpp test_graph_editor.cpp test_view_baselines.cpp)
+add_executable(mg_editor_tests test_viewport.cpp test_graph_editor.cpp test_view_baselines.cpp test_editor_hostile.cpp)
 target_link_libraries(mg_editor_tests PRIVATE mg_demo mg_editor mg_test_support Qt6::Test GTest::gtest mg_options)
 target_compile_definitions(mg_editor_tests PRIVATE
   MG_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
@@ -24,3 +24,11 @@ add_test(NAME mgstudio_screenshot_cli
          COMMAND ${CMAKE_COMMAND} -DMGSTUDIO=$<TARGET_FILE:mgstudio> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/actual/cli_shot.png
                  -DINPUT=${PROJECT_SOURCE_DIR}/tests/fixtures/t_pose.bvh -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_cli.cmake)
 set_tests_properties(mgstudio_screenshot_cli PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
+# mgstudio as scripts run it: screenshots of broken projects end, outputs never replace inputs.
+add_executable(mg_mgstudio_cli_tests test_mgstudio_cli.cpp)
+target_link_libraries(mg_mgstudio_cli_tests PRIVATE mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json mg_options)
+target_compile_definitions(mg_mgstudio_cli_tests PRIVATE MGSTUDIO_PATH="$<TARGET_FILE:mgstudio>" MGTOOL_PATH="$<TARGET_FILE:mgtool>")
+add_dependencies(mg_mgstudio_cli_tests mgstudio mgtool)
+gtest_discover_tests(mg_mgstudio_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui RUN_SERIAL TRUE
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb")

@@ -18,10 +18,10 @@ struct ToolRun {
   std::string out;
 };
 
-inline ToolRun run(const std::string& args) {
-  const std::string cmd = std::string(MGTOOL_PATH) + " " + args + " 2>&1";
+// Runs a shell command line, its stderr with its stdout.
+inline ToolRun run_command(const std::string& command) {
   ToolRun r;
-  FILE* p = popen(cmd.c_str(), "r");
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
   std::size_t n;
@@ -30,6 +30,8 @@ inline ToolRun run(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+inline ToolRun run(const std::string& args) { return run_command(std::string(MGTOOL_PATH) + " " + args); }
 
 // The demo performer as a project (no shared data needed).
 inline std::string demo_project(const std::filesystem::path& dir) {
