@@ -25,6 +25,9 @@ inline constexpr std::size_t kMaxTakes = 20000;
 /// Largest frame a label may name (a take of six hours at 4.6 kHz).
 inline constexpr int kMaxLabelFrame = 100'000'000;
 
+/// Most frames a motion graph may span (six hours at 1000 Hz, with room to spare).
+inline constexpr int kMaxGraphFrames = 1 << 30;
+
 /// Most columns of a manifest (each one a metadata key of every take).
 inline constexpr std::size_t kMaxManifestColumns = 1000;
 

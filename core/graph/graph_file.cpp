@@ -8,6 +8,7 @@
 #include "core/base/file.h"
 #include "core/base/index.h"
 #include "core/base/json_file.h"
+#include "core/base/limits.h"
 
 namespace mg {
 
@@ -28,6 +29,16 @@ int to_int(const json& v, const char* what) {
 }
 int int_at(const json& o, const char* key) { return to_int(o.at(key), key); }
 int int_or(const json& o, const char* key, int fallback) { return o.contains(key) ? to_int(o.at(key), key) : fallback; }
+// A real number of the file within [lo, hi] (which also refuses what is no number).
+double real_at(const json& o, const char* key, double lo, double hi) {
+  const json& v = o.at(key);
+  if (!v.is_number()) throw std::invalid_argument(std::string(key) + " must be a number");
+  const double x = v.get<double>();
+  if (!(x >= lo && x <= hi))
+    throw std::invalid_argument(std::string(key) + " is " + v.dump() + ", expected " + json(lo).dump() + " to " +
+                                json(hi).dump());
+  return x;
+}
 std::vector<int> ints_at(const json& o, const char* key) {
   const json& a = o.at(key);
   if (!a.is_array()) throw std::invalid_argument(std::string(key) + " must be a list");
@@ -142,6 +153,7 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       GraphTake gt{t.at("name").get<std::string>(), int_at(t, "first"), int_at(t, "frames")};
       if (gt.first != frames || gt.frames < 1)
         throw std::invalid_argument("take '" + gt.name + "' does not follow the previous one");
+      if (gt.frames > kMaxGraphFrames - frames) throw std::invalid_argument("the takes hold too many frames");
       frames += gt.frames;
       g.takes.push_back(std::move(gt));
     }
@@ -149,17 +161,21 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     const json& p = j.at("params");
     g.params.window = int_at(p, "window");
     if (g.params.window < 1 || g.params.window > 1000) throw std::invalid_argument("window out of range");
-    g.params.threshold = p.at("threshold").get<double>();
-    g.params.threshold_quantile = p.at("threshold_quantile").get<double>();
-    g.params.trivial_gap_s = p.at("trivial_gap_s").get<double>();
+    constexpr double big = 1e30;  // distances have no natural bound; anything finite below this
+    g.params.threshold = real_at(p, "threshold", -big, big);
+    g.params.threshold_quantile = real_at(p, "threshold_quantile", 0, 1);
+    g.params.trivial_gap_s = real_at(p, "trivial_gap_s", 0, 3600);
     g.params.candidate_spacing = int_at(p, "candidate_spacing");
     g.params.prune_per_label = p.at("prune_per_label").get<bool>();
     g.params.merge_radius = int_at(p, "merge_radius");
-    g.params.merge_tolerance = p.at("merge_tolerance").get<double>();
-    g.params.default_run_s = p.at("default_run_s").get<double>();
-    g.params.default_tolerance_m = p.at("default_tolerance_m").get<double>();
+    g.params.merge_tolerance = real_at(p, "merge_tolerance", -big, big);
+    g.params.default_run_s = real_at(p, "default_run_s", 0, 3600);
+    g.params.default_tolerance_m = real_at(p, "default_tolerance_m", 0, 100);
     g.params.default_poses = ints_at(p, "default_poses");
-    g.threshold = j.at("threshold").get<double>();
+    for (int f : g.params.default_poses)
+      if (f < 0 || f >= frames) throw std::invalid_argument("default pose " + std::to_string(f) + " outside the takes");
+    where = "header";
+    g.threshold = real_at(j, "threshold", 0, big);
     const json& nodes = j.at("nodes");
     const json& edges = j.at("edges");
     const auto n_nodes = static_cast<int>(nodes.size());
@@ -181,6 +197,7 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
       n.ring = int_or(o, "ring", -1);
       n.gateway = o.value("gateway", false);
       n.merged_frames = o.contains("merged_frames") ? ints_at(o, "merged_frames") : std::vector<int>{n.frame};
+      for (int f : n.merged_frames) check_frame(f, "merged frame");
       n.removed = removal_from_string(o.value("removed", std::string()));
       n.merged_into = int_or(o, "merged_into", -1);
       if (n.merged_into < -1 || n.merged_into >= n_nodes) throw std::invalid_argument("merged_into out of range");
@@ -209,10 +226,12 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
         e.blend = int_at(o, "blend");
         if (e.blend < 1 || e.blend > 1000) throw std::invalid_argument("blend out of range");
         check_frame(e.source, "source");
-        check_frame(e.target + e.blend, "target");
-        e.distance = o.at("distance").get<double>();
+        check_frame(e.target, "target");
+        if (e.target > frames - e.blend) throw std::invalid_argument("target window runs past the takes");
+        e.distance = real_at(o, "distance", 0, big);
         const json& a = o.at("alignment");
-        e.alignment = {a.at("theta").get<double>(), a.at("dx").get<double>(), a.at("dz").get<double>(), e.distance};
+        e.alignment = {real_at(a, "theta", -10, 10), real_at(a, "dx", -big, big), real_at(a, "dz", -big, big),
+                       e.distance};
       }
       e.ring = o.value("ring", false);
       e.removed = removal_from_string(o.value("removed", std::string()));
@@ -226,7 +245,7 @@ MotionGraph graph_from_json(const std::string& text, const std::string& file) {
     for (std::size_t r = 0; r < rings.size(); ++r) {
       where = "ring " + std::to_string(r);
       const json& o = rings[r];
-      DefaultRing ring{int_at(o, "pose"), int_at(o, "first"), int_at(o, "length"), o.at("worst_distance").get<double>(),
+      DefaultRing ring{int_at(o, "pose"), int_at(o, "first"), int_at(o, "length"), real_at(o, "worst_distance", 0, big),
                        ints_at(o, "nodes")};
       check_frame(ring.pose, "pose");
       if (ring.length < 1 || ring.first < 0 || ring.first > frames - ring.length)
