@@ -19,6 +19,7 @@
 #include "core/database/import.h"
 #include "core/database/manifest.h"
 #include "core/database/project.h"
+#include "core/devices/hid_capture.h"
 #include "core/graph/graph_file.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
@@ -186,7 +187,15 @@ int main(int argc, char** argv) {
          [&](const std::string& b) { mg::project_from_json(b, "seed.mgproj", fixtures); });
     seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"),
          [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
+    const auto hid = [](const std::string& b) { mg::parse_hid_capture(b, "seed.txt"); };
+    seed("fuzz_hid_capture", "recorder.hid",
+         "# a hid-recorder file\nD: 0\nR: 3 05 01 09\nN: Nintendo RVL-CNT-01\nI: 5 057e 0306\n"
+         "E: 000000.000000 6 31 00 00 80 80 98\nE: 000000.010012 3 30 00 08\n",
+         hid);
     if (have_data) {
+      for (const char* f : {"wii-remote-bt-0017AB-ubuntu-page.txt", "ds4-usb-clone1-run2.txt",
+                            "wii-eeprom-calibration-wiibrew.txt", "dualsense-calibration-dualsense-ts.txt"})
+        seed("fuzz_hid_capture", f, file(data / "hid-captures" / f), hid);
       for (const char* f : {"cmu-bvh/131_01.bvh", "cmu-bvh/131_02.bvh"})
         seed("fuzz_bvh", fs::path(f).stem().string() + "_4frames.bvh", cut_bvh(file(data / f), 4),
              [](const std::string& b) { mg::parse_bvh(b, "seed.bvh"); });

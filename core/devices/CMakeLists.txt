@@ -1,0 +1,1 @@
+mg_add_core_library(mg_devices SOURCES hid_capture.cpp DEPS mg_base fmt::fmt)
