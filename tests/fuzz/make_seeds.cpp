@@ -10,6 +10,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "core/database/manifest.h"
 #include "core/database/project.h"
 #include "core/devices/hid_capture.h"
+#include "core/devices/wiimote.h"
 #include "core/graph/graph_file.h"
 #include "core/mocap/asf_amc.h"
 #include "core/mocap/bvh.h"
@@ -48,7 +51,8 @@ void seed(const std::string& target, const std::string& name, const std::string&
   }
   fs::create_directories(out_dir / target);
   std::ofstream(out_dir / target / name, std::ios::binary) << bytes;
-  written.emplace_back(name, bytes);
+  // Format detection knows the motion and sensor formats, not controller captures.
+  if (target != "fuzz_hid_capture" && target != "fuzz_wiimote") written.emplace_back(name, bytes);
   std::printf("%-16s %-40s %7zu bytes\n", target.c_str(), name.c_str(), bytes.size());
 }
 
@@ -188,6 +192,24 @@ int main(int argc, char** argv) {
     seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"),
          [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
     const auto hid = [](const std::string& b) { mg::parse_hid_capture(b, "seed.txt"); };
+    // Wii Remote reports as the remote sends them: each seed must decode as what it is.
+    const auto decodes = [](const std::string& b) {
+      const auto* p = reinterpret_cast<const std::uint8_t*>(b.data());
+      const std::span<const std::uint8_t> r(p, b.size());
+      if (!mg::wiimote::parse_core(r) && !mg::wiimote::parse_status(r) && !mg::wiimote::parse_read_reply(r) &&
+          !mg::wiimote::parse_calibration(r))
+        throw std::runtime_error("the seed does not decode");
+    };
+    seed("fuzz_wiimote", "core_0x31.bin", std::string("\x31\x40\x20\x86\x8a\xa5", 6), decodes);
+    seed("fuzz_wiimote", "status_0x20.bin", std::string("\x20\x00\x00\x10\x00\x00\x78", 7), decodes);
+    seed("fuzz_wiimote", "eeprom.bin", std::string("\x82\x82\x82\x15\x9c\x9c\x9e\x38\x40\x3e", 10), decodes);
+    {
+      std::string reply(22, '\0');
+      reply[0] = 0x21;
+      reply[3] = static_cast<char>(0x90);  // 10 bytes, no error
+      reply[5] = 0x16;
+      seed("fuzz_wiimote", "read_reply_0x21.bin", reply, decodes);
+    }
     seed("fuzz_hid_capture", "recorder.hid",
          "# a hid-recorder file\nD: 0\nR: 3 05 01 09\nN: Nintendo RVL-CNT-01\nI: 5 057e 0306\n"
          "E: 000000.000000 6 31 00 00 80 80 98\nE: 000000.010012 3 30 00 08\n",
