@@ -1,0 +1,127 @@
+#include "core/devices/fake_wiimote.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mg {
+
+FakeWiimote::FakeWiimote() {
+  // WiiBrew's calibration sample in both copies: zero (521, 521, 521), one g (627, 626, 632).
+  const std::array<std::uint8_t, 10> block{0x82, 0x82, 0x82, 0x15, 0x9C, 0x9C, 0x9E, 0x38, 0x40, 0x3E};
+  poke_eeprom(wiimote::kCalibrationAddress, block);
+  poke_eeprom(wiimote::kCalibrationBackupAddress, block);
+  motion_ = [](double) { return wiimote::Accel10{521, 521, 632}; };
+}
+
+void FakeWiimote::poke_eeprom(std::uint32_t address, std::span<const std::uint8_t> bytes) {
+  for (std::size_t i = 0; i < bytes.size() && address + i < eeprom_.size(); ++i) eeprom_[address + i] = bytes[i];
+}
+
+std::vector<std::uint8_t> FakeWiimote::status_report() const {
+  return {wiimote::kStatus, 0, 0, static_cast<std::uint8_t>(leds_ << 4), 0, 0, battery_};
+}
+
+bool FakeWiimote::write(std::span<const std::uint8_t> r) {
+  if (gone_at_ && now_ >= *gone_at_) return false;
+  written_.emplace_back(r.begin(), r.end());
+  if (r.empty()) return true;
+  const double at = now_ + kReplyDelayS;
+  switch (r[0]) {
+    case 0x12:
+      if (r.size() >= 3) {
+        continuous_ = (r[1] & 0x04) != 0;
+        mode_ = r[2];
+        next_stream_ = std::max(next_stream_, at);
+      }
+      break;
+    case 0x15:
+      replies_.emplace_back(at, status_report());
+      break;
+    case 0x11:
+      if (r.size() >= 2) leds_ = static_cast<std::uint8_t>(r[1] >> 4);
+      break;
+    case 0x17:
+      if (r.size() >= 7) {
+        const std::uint32_t address = static_cast<std::uint32_t>(r[3] << 8 | r[4]);
+        std::size_t size = static_cast<std::size_t>(r[5] << 8 | r[6]);
+        std::uint32_t a = address;
+        double t = at;
+        do {
+          std::vector<std::uint8_t> reply(22, 0);
+          reply[0] = wiimote::kReadReply;
+          reply[4] = static_cast<std::uint8_t>(a >> 8);
+          reply[5] = static_cast<std::uint8_t>(a & 0xFF);
+          const std::size_t n = std::min<std::size_t>(16, size);
+          if (a + n > eeprom_.size() || n == 0) {
+            reply[3] = 0x08;  // no such address
+            size = 0;
+          } else {
+            reply[3] = static_cast<std::uint8_t>((n - 1) << 4);
+            std::copy_n(eeprom_.begin() + a, n, reply.begin() + 6);
+            size -= n;
+            a += static_cast<std::uint32_t>(n);
+          }
+          replies_.emplace_back(t, std::move(reply));
+          t += kReplyDelayS;
+        } while (size > 0);
+      }
+      break;
+    default:
+      break;
+  }
+  return true;
+}
+
+HidRead FakeWiimote::deliver(std::vector<std::uint8_t> bytes, double t) {
+  if (pad_ > bytes.size()) bytes.resize(pad_, 0);
+  now_ = std::max(now_, t);
+  HidRead out;
+  out.status = HidRead::Status::report;
+  out.bytes = std::move(bytes);
+  out.time_s = now_;
+  return out;
+}
+
+HidRead FakeWiimote::read(std::chrono::milliseconds timeout) {
+  const double until = now_ + static_cast<double>(timeout.count()) / 1000.0;
+  // The earliest of: a reply, an unsolicited status, the next stream report.
+  double t_reply = replies_.empty() ? INFINITY : replies_.front().first;
+  const auto unsolicited = std::min_element(unsolicited_.begin(), unsolicited_.end());
+  const double t_status = unsolicited == unsolicited_.end() ? INFINITY : *unsolicited;
+  const bool streaming = continuous_ || mode_ != wiimote::kButtons;
+  const double t_stream = streaming ? next_stream_ : INFINITY;
+  const double t = std::min({t_reply, t_status, t_stream});
+  if (gone_at_ && std::min(t, until) >= *gone_at_) {
+    now_ = std::max(now_, *gone_at_);
+    HidRead out;
+    out.status = HidRead::Status::gone;
+    out.time_s = now_;
+    return out;
+  }
+  if (t > until) {
+    now_ = until;
+    HidRead out;
+    out.time_s = now_;
+    return out;
+  }
+  if (t == t_reply) {
+    auto bytes = std::move(replies_.front().second);
+    replies_.pop_front();
+    return deliver(std::move(bytes), t);
+  }
+  if (t == t_status) {
+    unsolicited_.erase(unsolicited);
+    mode_ = wiimote::kButtons;  // what the real remote does after any status report
+    continuous_ = false;
+    return deliver(status_report(), t);
+  }
+  next_stream_ = t + kPeriodS;
+  if (mode_ != wiimote::kButtonsAccel) return deliver({wiimote::kButtons, 0, 0}, t);
+  const wiimote::Accel10 a = motion_(t);
+  return deliver({wiimote::kButtonsAccel, static_cast<std::uint8_t>((a.x & 3) << 5),
+                  static_cast<std::uint8_t>((a.y & 2) << 4 | (a.z & 2) << 5), static_cast<std::uint8_t>(a.x >> 2),
+                  static_cast<std::uint8_t>(a.y >> 2), static_cast<std::uint8_t>(a.z >> 2)},
+                 t);
+}
+
+}  // namespace mg

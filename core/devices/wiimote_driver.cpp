@@ -1,0 +1,104 @@
+#include "core/devices/wiimote_driver.h"
+
+namespace mg {
+
+using std::chrono::milliseconds;
+
+std::optional<std::vector<std::uint8_t>> WiimoteDriver::await(std::uint8_t id, std::optional<std::uint16_t> address,
+                                                              milliseconds timeout) {
+  const double until = t_.now() + static_cast<double>(timeout.count()) / 1000.0;
+  while (t_.now() < until) {
+    const auto left = milliseconds(std::max<long long>(1, static_cast<long long>((until - t_.now()) * 1000)));
+    HidRead r = t_.read(left);
+    if (r.status == HidRead::Status::gone) {
+      gone_ = true;
+      return std::nullopt;
+    }
+    if (r.status == HidRead::Status::timeout) continue;
+    if (r.bytes.front() == wiimote::kStatus && id != wiimote::kStatus) {
+      if (const auto s = wiimote::parse_status(r.bytes)) on_status(*s);
+      continue;
+    }
+    if (r.bytes.front() != id) continue;  // stream reports while waiting
+    if (address) {
+      const auto reply = wiimote::parse_read_reply(r.bytes);
+      if (!reply || reply->address != *address) continue;
+    }
+    return std::move(r.bytes);
+  }
+  return std::nullopt;
+}
+
+std::optional<wiimote::Calibration> WiimoteDriver::read_block(std::uint32_t address) {
+  for (int attempt = 0; attempt < 2 && !gone_; ++attempt) {  // once more if the reply got lost
+    if (!t_.write(wiimote::read_eeprom(address, wiimote::kCalibrationBytes, rumble_))) {
+      gone_ = true;
+      return std::nullopt;
+    }
+    const auto bytes = await(wiimote::kReadReply, static_cast<std::uint16_t>(address), milliseconds(500));
+    if (!bytes) continue;
+    const auto reply = wiimote::parse_read_reply(*bytes);
+    if (!reply || reply->error != 0) return std::nullopt;
+    return wiimote::parse_calibration(reply->data);
+  }
+  return std::nullopt;
+}
+
+void WiimoteDriver::on_status(const wiimote::Status& s) {
+  battery_ = s.battery;
+  extension_ = s.extension;
+}
+
+std::string WiimoteDriver::start(int player) {
+  if (!t_.write(wiimote::status_request(rumble_))) return "the remote is gone";
+  const auto status = await(wiimote::kStatus, std::nullopt, milliseconds(1000));
+  if (!status) return gone_ ? "the remote is gone" : "no status reply within 1 s: not a Wii Remote, or asleep";
+  on_status(*wiimote::parse_status(*status));
+  if (auto c = read_block(wiimote::kCalibrationAddress)) {
+    calibration_ = *c;
+    calibrated_ = true;
+  } else if (auto b = read_block(wiimote::kCalibrationBackupAddress)) {
+    calibration_ = *b;
+    calibrated_ = true;
+  }
+  if (gone_) return "the remote is gone";
+  if (!t_.write(wiimote::player_leds(player, rumble_)) ||
+      !t_.write(wiimote::report_mode(wiimote::kButtonsAccel, true, rumble_)))
+    return "the remote is gone";
+  return {};
+}
+
+std::optional<ImuSample> WiimoteDriver::next(milliseconds timeout) {
+  const double until = t_.now() + static_cast<double>(timeout.count()) / 1000.0;
+  while (!gone_) {
+    const double left_s = until - t_.now();
+    if (left_s <= 0) return std::nullopt;
+    HidRead r = t_.read(milliseconds(std::max<long long>(1, static_cast<long long>(left_s * 1000))));
+    if (r.status == HidRead::Status::gone) {
+      gone_ = true;
+      break;
+    }
+    if (r.status == HidRead::Status::timeout) continue;
+    if (const auto s = wiimote::parse_status(r.bytes)) {
+      on_status(*s);
+      // The remote now reports buttons only: ask for the accelerometer again.
+      ++rearms_;
+      if (!t_.write(wiimote::report_mode(wiimote::kButtonsAccel, true, rumble_))) gone_ = true;
+      continue;
+    }
+    const auto core = wiimote::parse_core(r.bytes);
+    if (!core || !core->accel) {
+      ++ignored_;
+      continue;
+    }
+    ImuSample s;
+    s.time_s = r.time_s;
+    s.raw = Eigen::Vector3i(core->accel->x, core->accel->y, core->accel->z);
+    s.acc_g = calibration_.to_g(*core->accel);
+    s.buttons = core->buttons;
+    return s;
+  }
+  return std::nullopt;
+}
+
+}  // namespace mg
