@@ -27,6 +27,12 @@ std::vector<ImuSample> samples_until(WiimoteDriver& d, double until_s, const Hid
   return out;
 }
 
+// Starts the driver as player 1 and collects its samples until `until_s`.
+std::vector<ImuSample> start_and_stream(FakeWiimote& remote, WiimoteDriver& driver, double until_s) {
+  EXPECT_EQ(driver.start(1), "");
+  return samples_until(driver, until_s, remote);
+}
+
 TEST(WiimoteDriver, BringsTheRemoteUpAndStreamsCalibratedSamples) {
   FakeWiimote remote;
   WiimoteDriver driver(remote);
@@ -80,8 +86,7 @@ TEST(WiimoteDriver, AnUnsolicitedStatusReportIsFollowedByTheModeAgain) {
   remote.send_status_at(0.5);
   remote.set_battery(0x40);
   WiimoteDriver driver(remote);
-  ASSERT_EQ(driver.start(1), "");
-  const auto samples = samples_until(driver, 1.0, remote);
+  const auto samples = start_and_stream(remote, driver, 1.0);
   EXPECT_EQ(driver.rearms(), 1);
   EXPECT_EQ(driver.battery(), 0x40);
   EXPECT_EQ(remote.mode(), wiimote::kButtonsAccel);
@@ -97,8 +102,7 @@ TEST(WiimoteDriver, PaddedReadsAndAVanishingRemote) {
   remote.pad_reads_to(22);
   remote.disconnect_at(0.3);
   WiimoteDriver driver(remote);
-  ASSERT_EQ(driver.start(1), "");
-  const auto samples = samples_until(driver, 1.0, remote);
+  const auto samples = start_and_stream(remote, driver, 1.0);
   EXPECT_TRUE(driver.gone());
   EXPECT_GE(samples.size(), 25u);
   EXPECT_LE(samples.back().time_s, 0.3);
