@@ -18,5 +18,6 @@ Action add_build_commands(CLI::App& app);
 Action add_eval_command(CLI::App& app);
 Action add_play_command(CLI::App& app);
 Action add_settings_command(CLI::App& app);
+Action add_devices_command(CLI::App& app);
 
 }  // namespace mgtool

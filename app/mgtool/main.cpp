@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   commands.emplace_back("eval", mgtool::add_eval_command(app));
   commands.emplace_back("play", mgtool::add_play_command(app));
   commands.emplace_back("settings", mgtool::add_settings_command(app));
+  commands.emplace_back("devices", mgtool::add_devices_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

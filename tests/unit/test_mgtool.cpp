@@ -444,4 +444,19 @@ TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
   EXPECT_NE(r.out.find("--project"), std::string::npos) << r.out;
 }
 
+// No controller is attached on the test machines: the command says so and succeeds.
+TEST(Mgtool, DevicesListsTheAttachedControllersOrSaysThereAreNone) {
+  ToolRun r = run("devices --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["controllers"].is_array());
+  r = run("devices");
+  EXPECT_EQ(r.status, 0) << r.out;
+  if (j["controllers"].empty()) {
+    EXPECT_NE(r.out.find("no controllers attached"), std::string::npos) << r.out;
+  } else {
+    for (const auto& c : j["controllers"]) EXPECT_NE(r.out.find(c["path"].get<std::string>()), std::string::npos);
+  }
+}
+
 }  // namespace

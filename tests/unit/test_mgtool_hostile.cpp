@@ -263,9 +263,11 @@ TEST(MgtoolHostile, AbsurdNumbersAndRepeatedKeysAreRefusedWhereTheyEnter) {
            {"reversed", 50, 10, "end is 10, expected 50 to"},
            {"huge", 0, nlohmann::json(std::uint64_t{1} << 63), "end is 9223372036854775808, expected 0 to"},
            {"fraction", 0.5, 10, "begin must be a whole number"}}) {
+    // Copies: clang 14 cannot capture structured bindings in a lambda.
+    const nlohmann::json first = begin, last = end;
     const std::string file = edited(name + ".mgproj", [&](nlohmann::json& j) {
-      j["takes"][0]["labels"][0]["begin"] = begin;
-      j["takes"][0]["labels"][0]["end"] = end;
+      j["takes"][0]["labels"][0]["begin"] = first;
+      j["takes"][0]["labels"][0]["end"] = last;
     });
     refused("project info " + file, file + ": take 'demo_curl_right': label 'curl_right'");
     refused("project info " + file, expected);

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/base/error.h"
+#include "core/devices/controllers.h"
 #include "core/devices/fake_wiimote.h"
+#include "core/devices/hidapi_transport.h"
 #include "core/devices/transport.h"
 #include "core/devices/wiimote_driver.h"
 #include "tests/unit/support.h"
@@ -153,6 +156,42 @@ TEST(ReplayTransport, PlaysACaptureAtItsTimesAndAnswersFeatureReads) {
   ASSERT_TRUE(feature);
   EXPECT_EQ(feature->front(), 0x02);
   EXPECT_FALSE(ds4.get_feature(0x77));
+}
+
+}  // namespace
+}  // namespace mg
+
+namespace mg {
+namespace {
+
+TEST(Controllers, EverySharedCaptureIsAKnownController) {
+  const auto dir = test::data_file("hid-captures");
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir;
+  const std::vector<std::pair<std::string, ControllerKind>> files{
+      {"wii-remote-bt-0017AB-ubuntu-sync.txt", ControllerKind::wii_remote},
+      {"joycon-l-bt-blueretro.txt", ControllerKind::joycon_left},
+      {"joycon-r-bt-blueretro.txt", ControllerKind::joycon_right},
+      {"switch-pro-bt-E8DA20-steam.txt", ControllerKind::pro_controller},
+      {"ds4-usb-clone1-run1.txt", ControllerKind::dualshock4},
+      {"ds4-bt-1C666D-steam.txt", ControllerKind::dualshock4},
+      {"dualsense-usb-nondebug.txt", ControllerKind::dualsense},
+      {"dualsense-bt-4CB99B-blueretro.txt", ControllerKind::dualsense}};
+  for (const auto& [file, kind] : files) {
+    const HidCapture c = read_hid_capture(dir / file);
+    EXPECT_EQ(controller_kind(c.vendor_id, c.product_id), kind) << file;
+  }
+  EXPECT_FALSE(controller_kind(0x046d, 0xc52b)) << "a Logitech receiver is no controller of ours";
+  EXPECT_EQ(controller_name(ControllerKind::joycon_right), "Joy-Con (R)");
+  EXPECT_EQ(controller_id(ControllerKind::dualsense_edge), "dualsense-edge");
+}
+
+TEST(HidapiTransport, ADeviceThatCannotBeOpenedIsNamed) {
+  try {
+    HidapiTransport t("/dev/hidraw-none");
+    ADD_FAILURE() << "opened a device that does not exist";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/hidraw-none: cannot open the device"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
