@@ -49,9 +49,12 @@ mg::Database search_database(const std::string& manifest, int frames) {
 
 struct Cost {
   double median = 0, p99 = 0, max = 0;
+  double steady_max = 0;  ///< the max after the first `settle` steps
 };
 
-Cost time_steps(const std::function<void(int)>& step, int steps) {
+// A session's first steps do what it does once: the first frame sums every window anew, and the
+// tilt calibration (within its first 2 s) does again. `settle` steps are left out of steady_max.
+Cost time_steps(const std::function<void(int)>& step, int steps, int settle = 0) {
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(steps));
   for (int t = 0; t < steps; ++t) {
@@ -59,7 +62,8 @@ Cost time_steps(const std::function<void(int)>& step, int steps) {
     step(t);
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
-  return {quantile(us, 0.5), quantile(us, 0.99), quantile(us, 1.0)};
+  const std::vector<double> after(us.begin() + std::min<std::ptrdiff_t>(settle, steps - 1), us.end());
+  return {quantile(us, 0.5), quantile(us, 0.99), quantile(us, 1.0), quantile(after, 1.0)};
 }
 
 }  // namespace
@@ -75,12 +79,13 @@ int bench_search(const SearchBenchArgs& a) {
     auto rates = [&](int t) { return db.gyro_everywhere() ? &db.gyro((db.frames / 2 + t) % db.frames, 0) : nullptr; };
     nlohmann::ordered_json row{
         {"frames", db.frames}, {"takes", db.takes.size()}, {"nodes", built.stats.nodes}, {"edges", built.stats.edges}};
+    const int settle = static_cast<int>(std::lround(2.0 * db.rate_hz)) + 1;
     for (const auto& mode : mg::search_modes()) {
       mg::SearchSettings settings;
       settings.mode = mg::search_mode_from_name(mode);
       auto search = mg::make_search(built.graph, db, settings);
-      const Cost c = time_steps([&](int t) { search->step(input(t), rates(t)); }, a.steps);
-      row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}};
+      const Cost c = time_steps([&](int t) { search->step(input(t), rates(t)); }, a.steps, settle);
+      row[mode] = {{"median_us", c.median}, {"p99_us", c.p99}, {"max_us", c.max}, {"max_after_2s_us", c.steady_max}};
     }
     // Like for like with the baseline below: one tempo, accelerations only, incremental sums.
     {
@@ -149,14 +154,18 @@ int bench_search(const SearchBenchArgs& a) {
     return 0;
   }
   fmt::print("{}\n", j["machine"].dump());
-  fmt::print("{:>8} {:>6} {:>13} {:>13} {:>13} {:>13} {:>15} {:>15}\n", "frames", "nodes", "paper med us",
-             "paper p99 us", "match med us", "match p99 us", "1-tempo med us", "direct med us");
+  fmt::print("{:>8} {:>6} {:>13} {:>13} {:>13} {:>13} {:>13} {:>15} {:>15}\n", "frames", "nodes", "paper med us",
+             "paper p99 us", "match med us", "match p99 us", "match max us", "1-tempo med us", "direct med us");
   for (const auto& r : rows)
-    fmt::print("{:>8} {:>6} {:>13.2f} {:>13.2f} {:>13.1f} {:>13.1f} {:>15.1f} {:>15.0f}\n", r["frames"].get<int>(),
-               r["nodes"].get<int>(), r["paper"]["median_us"].get<double>(), r["paper"]["p99_us"].get<double>(),
-               r["match"]["median_us"].get<double>(), r["match"]["p99_us"].get<double>(),
+    fmt::print("{:>8} {:>6} {:>13.2f} {:>13.2f} {:>13.1f} {:>13.1f} {:>13.0f} {:>15.1f} {:>15.0f}\n",
+               r["frames"].get<int>(), r["nodes"].get<int>(), r["paper"]["median_us"].get<double>(),
+               r["paper"]["p99_us"].get<double>(), r["match"]["median_us"].get<double>(),
+               r["match"]["p99_us"].get<double>(), r["match"]["max_after_2s_us"].get<double>(),
                r["match_one_tempo_no_gyro"]["median_us"].get<double>(),
                r["direct_matching"]["median_us"].get<double>());
+  fmt::print(
+      "match max us: the slowest step after the first 2 s (the first frame and the tilt calibration sum\n"
+      "every window anew, once per session; max_us in --json has them)\n");
   fmt::print(
       "synthesis (demo performer, {} frames, {} joints, {} discontinuities): median {:.1f} us, p99 {:.1f} us, max "
       "{:.0f} us\n",

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <deque>
 #include <map>
 #include <thread>
 
@@ -17,7 +18,6 @@
 #include "core/base/index.h"
 #include "core/base/limits.h"
 #include "core/database/project.h"
-#include "core/devices/capture_decode.h"
 #include "core/devices/driver.h"
 #include "core/devices/fake_backend.h"
 #include "core/devices/hidapi_transport.h"
@@ -53,23 +53,24 @@ std::pair<std::string, int> source_and_site(const std::string& arg, const std::s
   return {arg.substr(0, eq), static_cast<int>(it - db.sensor_sites.begin())};
 }
 
-// The rate a capture's samples come at: the median period of its decoded samples.
-double capture_rate(const mg::DecodedCapture& d, const std::string& file) {
-  std::vector<double> t;
-  for (const auto& r : d.reports)
-    for (const auto& s : r.samples)
-      if (r.time_s) t.push_back(s.time_s);
+// A source's sample rate: the median period of its first samples (a capture's or a live
+// controller's own, which may differ from the kind's nominal rate: a DualSense over Bluetooth
+// sends about 800 Hz, over USB 250 Hz). `fallback` when there are too few to tell.
+double measured_rate(const std::deque<mg::ImuSample>& samples, double fallback, const std::string& source) {
   std::vector<double> periods;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (t[i] > t[i - 1]) periods.push_back(t[i] - t[i - 1]);
-  if (periods.size() < 2) return mg::nominal_rate_hz(d.kind);
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    if (samples[i].time_s > samples[i - 1].time_s) periods.push_back(samples[i].time_s - samples[i - 1].time_s);
+  if (periods.size() < 2) return fallback;
   std::nth_element(periods.begin(), periods.begin() + static_cast<std::ptrdiff_t>(periods.size() / 2), periods.end());
   const double rate = 1.0 / periods[periods.size() / 2];
   if (!(rate >= mg::kMinCaptureRateHz && rate <= mg::kMaxCaptureRateHz))
-    throw mg::InvalidArgument(fmt::format("{}: its samples come at {:.3g} Hz, outside {} to {} Hz", file, rate,
+    throw mg::InvalidArgument(fmt::format("{}: its samples come at {:.3g} Hz, outside {} to {} Hz", source, rate,
                                           mg::kMinCaptureRateHz, mg::kMaxCaptureRateHz));
   return rate;
 }
+
+// How many samples of each source are read before the search starts, to measure its rate.
+constexpr std::size_t kRateProbeSamples = 64;
 
 std::string label_text(const std::vector<std::string>* labels) {
   if (!labels || labels->empty()) return "-";
@@ -149,22 +150,40 @@ int live(const LiveArgs& a) {
     std::vector<std::unique_ptr<mg::ReplayTransport>> transports;
     std::vector<std::unique_ptr<mg::ControllerDriver>> drivers;
     std::vector<double> rates(db.sensor_sites.size());
+    std::vector<std::deque<mg::ImuSample>> pending(sources.size());  // read, not yet pushed
     bool gyro = true;
     for (std::size_t i = 0; i < sources.size(); ++i) {
       const std::string& file = sources[i].first;
       captures.push_back(mg::read_hid_capture(file));
-      const mg::DecodedCapture decoded = mg::decode_capture(captures.back(), file);
-      rates[mg::ix(sources[i].second)] = capture_rate(decoded, file);
-      gyro = gyro && decoded.has_gyro;
-      transports.push_back(std::make_unique<mg::ReplayTransport>(captures.back()));
-      drivers.push_back(mg::make_driver(decoded.kind, decoded.bus, *transports.back()));
+      const mg::HidCapture& capture = captures.back();
+      const auto kind = mg::controller_kind(capture.vendor_id, capture.product_id);
+      if (!kind)
+        throw mg::InvalidArgument(fmt::format("{}: vendor {:04x} product {:04x} is not a supported controller", file,
+                                              capture.vendor_id, capture.product_id));
+      transports.push_back(std::make_unique<mg::ReplayTransport>(capture));
+      drivers.push_back(mg::make_driver(*kind, capture.bus, *transports.back()));
       const std::string why = drivers.back()->start(static_cast<int>(i) + 1);
       if (!why.empty()) throw mg::InvalidArgument(fmt::format("{}: the driver did not start: {}", file, why));
+      while (pending[i].size() < kRateProbeSamples)
+        if (auto s = drivers.back()->next(std::chrono::milliseconds(1000)))
+          pending[i].push_back(std::move(*s));
+        else
+          break;
+      rates[mg::ix(sources[i].second)] = measured_rate(pending[i], mg::nominal_rate_hz(*kind), file);
+      gyro = gyro && !pending[i].empty() && pending[i].front().gyro_dps.has_value();
     }
     mg::LiveRunner runner(graph, db, settings, rates, {}, gyro && db.gyro_everywhere(), false);
     std::vector<std::optional<mg::ImuSample>> head(drivers.size());
     std::vector<std::int64_t> samples(drivers.size(), 0);
-    for (std::size_t i = 0; i < drivers.size(); ++i) head[i] = drivers[i]->next(std::chrono::milliseconds(1000));
+    const auto advance = [&](std::size_t i) {
+      if (!pending[i].empty()) {
+        head[i] = std::move(pending[i].front());
+        pending[i].pop_front();
+      } else {
+        head[i] = drivers[i]->next(std::chrono::milliseconds(1000));
+      }
+    };
+    for (std::size_t i = 0; i < drivers.size(); ++i) advance(i);
     while (!interrupted) {
       std::size_t pick = drivers.size();
       for (std::size_t i = 0; i < drivers.size(); ++i)
@@ -176,7 +195,7 @@ int live(const LiveArgs& a) {
       ++samples[pick];
       for (const auto& step : runner.run_ready())
         report.take(step, graph, db, std::chrono::duration<double, std::milli>(clock::now() - started).count());
-      head[pick] = drivers[pick]->next(std::chrono::milliseconds(1000));
+      advance(pick);
     }
     for (std::size_t i = 0; i < sources.size(); ++i)
       device_rows.push_back(
@@ -208,8 +227,7 @@ int live(const LiveArgs& a) {
     while (slot_site.size() < sources.size() && clock::now() < wait_until && !interrupted) {
       for (const auto& d : manager.devices())
         for (const auto& [id, site] : sources)
-          if ((d.identity == id || d.info.path == id || std::to_string(d.device) == id) && d.connected &&
-              !slot_site.count(d.device)) {
+          if ((d.identity == id || d.info.path == id) && d.connected && !slot_site.count(d.device)) {
             slot_site[d.device] = site;
             rates[mg::ix(site)] = mg::nominal_rate_hz(d.info.kind);
           }
@@ -228,8 +246,26 @@ int live(const LiveArgs& a) {
       if (slot_site.count(d.device))
         gyro =
             gyro && d.info.kind != mg::ControllerKind::wii_remote && d.info.kind != mg::ControllerKind::wii_remote_plus;
-    mg::LiveRunner runner(graph, db, settings, rates, {}, gyro && db.gyro_everywhere(), false);
+    // Each controller's own rate, from its first samples (up to 1 s of them).
     std::vector<mg::DeviceSample> batch;
+    std::vector<std::deque<mg::ImuSample>> probe(db.sensor_sites.size());
+    const auto probe_until = clock::now() + std::chrono::seconds(1);
+    const auto probed = [&] {
+      return std::all_of(probe.begin(), probe.end(), [](const auto& p) { return p.size() >= kRateProbeSamples; });
+    };
+    while (!probed() && clock::now() < probe_until && !interrupted) {
+      batch.clear();
+      manager.drain(batch);
+      for (auto& s : batch)
+        if (const auto it = slot_site.find(s.device); it != slot_site.end())
+          probe[mg::ix(it->second)].push_back(std::move(s.sample));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    for (std::size_t site = 0; site < probe.size(); ++site)
+      rates[site] = measured_rate(probe[site], rates[site], db.sensor_sites[site]);
+    mg::LiveRunner runner(graph, db, settings, rates, {}, gyro && db.gyro_everywhere(), false);
+    for (std::size_t site = 0; site < probe.size(); ++site)
+      for (const auto& s : probe[site]) runner.push(static_cast<int>(site), s);
     const double started_s = std::chrono::duration<double>(clock::now() - origin).count();
     while (!interrupted) {
       const double now_s = std::chrono::duration<double>(clock::now() - origin).count();
@@ -304,7 +340,7 @@ Action add_live_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "live", "Run the online search from worn controllers or replayed captures; print the walk as it goes");
   c->add_option("GRAPH", a->graph, "motion graph (.mggraph)")->required()->check(CLI::ExistingFile);
-  c->add_option("--device", a->devices, "controller ID=SITE (ID: serial, path or number from `mgtool devices`)");
+  c->add_option("--device", a->devices, "controller ID=SITE (ID: its serial or path, as `mgtool devices` lists them)");
   c->add_option("--replay", a->replays, "capture CAPTURE=SITE, replayed through its controller's driver");
   c->add_option("--mode", a->mode, "search: match (default) or paper")->check(CLI::IsMember({"match", "paper"}));
   c->add_option("--set", a->settings, "search setting KEY=VALUE (mgtool settings lists them)");

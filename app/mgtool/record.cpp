@@ -54,7 +54,7 @@ void check_output_folder(const fs::path& dir) {
 bool wanted(const mg::DeviceStatus& d, const std::vector<std::string>& ids) {
   if (ids.empty()) return true;
   for (const auto& id : ids)
-    if (id == d.identity || id == d.info.path || id == std::to_string(d.device)) return true;
+    if (id == d.identity || id == d.info.path) return true;
   return false;
 }
 
@@ -123,7 +123,8 @@ Action add_record_command(CLI::App& app) {
   auto a = std::make_shared<RecordArgs>();
   CLI::App* c = app.add_subcommand(
       "record", "Record the attached controllers: a capture (replayable) and an accelerometer CSV per device");
-  c->add_option("--device", a->devices, "record only this controller (serial, path or number from `mgtool devices`)");
+  c->add_option("--device", a->devices,
+                "record only this controller (its serial or path, as `mgtool devices` lists them)");
   c->add_option("--seconds", a->seconds, "how long to record")
       ->required()
       ->check(CLI::Range(0.1, mg::kMaxRecordingSeconds));

@@ -17,10 +17,10 @@ DecodedCapture decode_capture(const HidCapture& capture, const std::string& file
         file));
   const auto kind = controller_kind(capture.vendor_id, capture.product_id);
   if (!kind)
-    throw InvalidArgument(
-        fmt::format("{}: vendor {:04x} product {:04x} is no supported controller (Wii Remote, Joy-Con, Pro Controller, "
-                    "DualShock 4, DualSense)",
-                    file, capture.vendor_id, capture.product_id));
+    throw InvalidArgument(fmt::format(
+        "{}: vendor {:04x} product {:04x} is not a supported controller (Wii Remote, Joy-Con, Pro Controller, "
+        "DualShock 4, DualSense)",
+        file, capture.vendor_id, capture.product_id));
   DecodedCapture out;
   out.kind = *kind;
   out.vendor_id = capture.vendor_id;

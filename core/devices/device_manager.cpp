@@ -1,5 +1,7 @@
 #include "core/devices/device_manager.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "core/base/error.h"
@@ -21,8 +23,9 @@ struct DeviceManager::Slot {
   std::atomic<std::int64_t> samples{0}, dropped{0};
   std::atomic<double> rate{0};
   std::atomic<bool> calibrated{false};
-  int connections = 0;        // under the manager's mutex
-  DeviceRecording recording;  // under the manager's mutex
+  std::atomic<int> rumble_ms{0};  // a pulse asked for, not yet started
+  int connections = 0;            // under the manager's mutex
+  DeviceRecording recording;      // under the manager's mutex
 };
 
 DeviceManager::DeviceManager(DeviceBackend& backend, Options options) : backend_(backend), options_(options) {}
@@ -152,15 +155,14 @@ void DeviceManager::reader(Slot& slot, std::unique_ptr<HidTransport> transport, 
   std::deque<double> last_second;
   int battery = -1;
   const auto deliver = [&](const ImuSample& sample) {
-    const auto* s = &sample;
-    if (!slot.ring.push(*s)) ++slot.dropped;
+    if (!slot.ring.push(sample)) ++slot.dropped;
     ++slot.samples;
     if (recorder) {
       const std::lock_guard lock(mutex_);
-      slot.recording.samples.push_back(*s);
+      slot.recording.samples.push_back(sample);
     }
-    last_second.push_back(s->time_s);
-    while (!last_second.empty() && last_second.front() < s->time_s - 1.0) last_second.pop_front();
+    last_second.push_back(sample.time_s);
+    while (!last_second.empty() && last_second.front() < sample.time_s - 1.0) last_second.pop_front();
     slot.rate = static_cast<double>(last_second.size());
     if (driver->battery_percent() != battery) {
       battery = driver->battery_percent();
@@ -168,8 +170,10 @@ void DeviceManager::reader(Slot& slot, std::unique_ptr<HidTransport> transport, 
       post({DeviceEvent::Kind::battery, player - 1, slot.identity, fmt::format("{}: battery {} %", name, battery)});
     }
   };
-  while (!slot.stop && !driver->gone())
+  while (!slot.stop && !driver->gone()) {
+    if (const int ms = slot.rumble_ms.exchange(0); ms > 0) driver->rumble_pulse(std::chrono::milliseconds(ms));
     if (const auto s = driver->next(options_.read_timeout)) deliver(*s);
+  }
   // Samples of the last report read that the driver still holds (a Joy-Con's three): the
   // recording has the report, so the samples go too.
   while (const auto s = driver->next(std::chrono::milliseconds(0))) deliver(*s);
@@ -184,6 +188,12 @@ void DeviceManager::reader(Slot& slot, std::unique_ptr<HidTransport> transport, 
 void DeviceManager::assign(const std::string& identity, const std::string& site) {
   const std::lock_guard lock(mutex_);
   sites_[identity] = site;
+}
+
+void DeviceManager::rumble(int device, std::chrono::milliseconds duration) {
+  if (device < 0 || device >= count_.load(std::memory_order_acquire)) return;
+  const auto ms = std::clamp<long long>(duration.count(), 1, 5000);
+  slots_[static_cast<std::size_t>(device)]->rumble_ms = static_cast<int>(ms);
 }
 
 std::size_t DeviceManager::drain(std::vector<DeviceSample>& out) {

@@ -99,6 +99,11 @@ class DeviceManager {
   /// The sensor site of the controller `identity`, kept across replugs.
   void assign(const std::string& identity, const std::string& site);
 
+  /// Asks the controller in slot `device` for a rumble pulse of `duration` (so the performer
+  /// knows which controller is which); its reader starts it before its next read. Controllers
+  /// whose driver drives no motor (ControllerDriver::rumble_pulse) ignore it. At most 5 s.
+  void rumble(int device, std::chrono::milliseconds duration);
+
   /// Consumer side (one thread): appends every waiting sample, per device in arrival order.
   std::size_t drain(std::vector<DeviceSample>& out);
   /// Status changes since the last call.

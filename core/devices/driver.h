@@ -32,6 +32,10 @@ class ControllerDriver {
   virtual int battery_percent() const = 0;
   /// Input reports read that carried no motion data or failed their CRC.
   virtual int reports_ignored() const = 0;
+  /// Runs the rumble motor for `duration` (a pulse that tells the performer which controller is
+  /// which); next() stops it once the time is up. False when this driver does not drive the
+  /// controller's motor (today only the Wii Remote's is driven) or the device is gone.
+  virtual bool rumble_pulse(std::chrono::milliseconds /*duration*/) { return false; }
 };
 
 /// The driver for `kind` over `bus`, talking through `transport` (which must outlive it).

@@ -142,7 +142,7 @@ ReplayBackend::ReplayBackend(const std::vector<std::pair<std::string, HidCapture
   for (const auto& [path, capture] : captures) {
     const auto kind = controller_kind(capture.vendor_id, capture.product_id);
     if (!kind)
-      throw InvalidArgument(fmt::format("{}: vendor {:04x} product {:04x} is no supported controller", path,
+      throw InvalidArgument(fmt::format("{}: vendor {:04x} product {:04x} is not a supported controller", path,
                                         capture.vendor_id, capture.product_id));
     HidDeviceInfo info;
     info.path = path;

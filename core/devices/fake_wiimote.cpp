@@ -24,6 +24,12 @@ std::vector<std::uint8_t> FakeWiimote::status_report() const {
 bool FakeWiimote::write(std::span<const std::uint8_t> r) {
   if (!accept_write(r)) return false;
   if (r.empty()) return true;
+  if (r.size() >= 2) {  // every output report sets the rumble motor from bit 0 of its byte 1
+    const bool on = (r[1] & 0x01) != 0;
+    if (on && !rumbling_) rumble_started_.push_back(now_);
+    if (!on && rumbling_) rumble_stopped_.push_back(now_);
+    rumbling_ = on;
+  }
   const double at = now_ + kReplyDelayS;
   switch (r[0]) {
     case 0x12:

@@ -7,6 +7,7 @@
 #include <array>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "core/devices/scripted_device.h"
 #include "core/devices/wiimote.h"
@@ -29,6 +30,10 @@ class FakeWiimote : public ScriptedDevice {
   std::optional<std::vector<std::uint8_t>> get_feature(std::uint8_t) override { return std::nullopt; }
   std::uint8_t mode() const { return mode_; }
   std::uint8_t leds() const { return leds_; }
+  bool rumbling() const { return rumbling_; }
+  /// When the motor went on and off (virtual seconds), in order.
+  const std::vector<double>& rumble_started() const { return rumble_started_; }
+  const std::vector<double>& rumble_stopped() const { return rumble_stopped_; }
 
   static constexpr double kPeriodS = 0.01;       ///< the stream's report period
   static constexpr double kReplyDelayS = 0.004;  ///< a reply follows its request by this
@@ -42,8 +47,9 @@ class FakeWiimote : public ScriptedDevice {
   std::function<wiimote::Accel10(double)> motion_;
   std::array<std::uint8_t, 0x1700> eeprom_{};
   std::uint8_t mode_ = wiimote::kButtons, leds_ = 0, battery_ = 0xC0;
-  bool continuous_ = false;
+  bool continuous_ = false, rumbling_ = false;
   double next_stream_ = 0;
+  std::vector<double> rumble_started_, rumble_stopped_;
 };
 
 }  // namespace mg

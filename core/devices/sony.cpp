@@ -23,18 +23,17 @@ Eigen::Vector3i vec3(std::span<const std::uint8_t> b, std::size_t at) {
 
 // Where the fields of a motion report start, relative to byte 0.
 struct Layout {
-  std::size_t min_size, buttons, timestamp, gyro, battery;
+  std::size_t buttons, timestamp, gyro, battery;
   bool bluetooth, timestamp32;
 };
 std::optional<Layout> layout_of(Model model, std::span<const std::uint8_t> r) {
   if (r.empty()) return std::nullopt;
   if (model == Model::dualshock4) {
-    if (r[0] == kUsbReport && r.size() >= 31) return Layout{31, 5, 10, 13, 30, false, false};
-    if (r[0] == kDs4BtReport && r.size() >= kBtInputBytes) return Layout{kBtInputBytes, 7, 12, 15, 32, true, false};
+    if (r[0] == kUsbReport && r.size() >= 31) return Layout{5, 10, 13, 30, false, false};
+    if (r[0] == kDs4BtReport && r.size() >= kBtInputBytes) return Layout{7, 12, 15, 32, true, false};
   } else {
-    if (r[0] == kUsbReport && r.size() >= 54) return Layout{54, 8, 28, 16, 53, false, true};
-    if (r[0] == kDualSenseBtReport && r.size() >= kBtInputBytes)
-      return Layout{kBtInputBytes, 9, 29, 17, 54, true, true};
+    if (r[0] == kUsbReport && r.size() >= 54) return Layout{8, 28, 16, 53, false, true};
+    if (r[0] == kDualSenseBtReport && r.size() >= kBtInputBytes) return Layout{9, 29, 17, 54, true, true};
   }
   return std::nullopt;
 }

@@ -1,5 +1,8 @@
 #include "core/devices/wiimote_driver.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mg {
 
 using std::chrono::milliseconds;
@@ -68,11 +71,35 @@ std::string WiimoteDriver::start(int player) {
   return {};
 }
 
+bool WiimoteDriver::rumble_pulse(milliseconds duration) {
+  if (gone_) return false;
+  if (!t_.write(wiimote::rumble(true))) {
+    gone_ = true;
+    return false;
+  }
+  rumble_ = true;
+  rumble_off_s_ = t_.now() + static_cast<double>(duration.count()) / 1000.0;
+  return true;
+}
+
+bool WiimoteDriver::end_rumble_if_due() {
+  if (!rumble_ || t_.now() < rumble_off_s_) return true;
+  rumble_ = false;
+  if (t_.write(wiimote::rumble(false))) return true;
+  gone_ = true;
+  return false;
+}
+
 std::optional<ImuSample> WiimoteDriver::next(milliseconds timeout) {
   const Deadline deadline(t_, timeout);
   while (!gone_) {
+    if (!end_rumble_if_due()) break;
     if (deadline.passed()) return std::nullopt;
-    HidRead r = t_.read(deadline.left());
+    milliseconds budget = deadline.left();
+    if (rumble_)  // wake in time to end the pulse
+      budget = std::min(budget, milliseconds(std::max<long long>(
+                                    1, static_cast<long long>(std::ceil((rumble_off_s_ - t_.now()) * 1000)))));
+    HidRead r = t_.read(budget);
     if (r.status == HidRead::Status::gone) {
       gone_ = true;
       break;

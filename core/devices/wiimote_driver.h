@@ -42,8 +42,14 @@ class WiimoteDriver : public ControllerDriver {
   bool gone() const override { return gone_; }
   int rearms() const { return rearms_; }
   int reports_ignored() const override { return ignored_; }
+  /// Rumble on now (bit 0 of an output report 0x10), off in the first next() after `duration`.
+  /// Every other output report carries the rumble bit too, so a re-arm does not cut it short.
+  bool rumble_pulse(std::chrono::milliseconds duration) override;
+  bool rumbling() const { return rumble_; }
 
  private:
+  /// Turns the motor off when its pulse is over; false when the remote is gone.
+  bool end_rumble_if_due();
   std::optional<std::vector<std::uint8_t>> await(std::uint8_t id, std::optional<std::uint16_t> address,
                                                  std::chrono::milliseconds timeout);
   std::optional<wiimote::Calibration> read_block(std::uint32_t address);
@@ -53,6 +59,7 @@ class WiimoteDriver : public ControllerDriver {
   wiimote::Calibration calibration_{{512, 512, 512}, {612, 612, 612}};  // nominal: ~100 counts per g
   bool calibrated_ = false, extension_ = false, gone_ = false, rumble_ = false, battery_known_ = false;
   std::uint8_t battery_ = 0;
+  double rumble_off_s_ = 0;  // on the transport's clock
   int rearms_ = 0, ignored_ = 0;
 };
 

@@ -262,7 +262,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   if (!calibrated_) calibrate(input);
   if (t_ == 0) use_gyro_ = db_gyro_ && gyro != nullptr;
   history_.put(t_, input, use_gyro_ ? gyro : nullptr, tilt_);
-  distances_.update(history_, t_, use_gyro_, t_ % WindowDistances::kExactEvery == 0 || exact_next_);
+  distances_.update(history_, t_, use_gyro_, t_ == 0 || exact_next_);
   exact_next_ = false;
   ++t_;
   const bool onset = history_.rms(t_) >= params_.onset_g;

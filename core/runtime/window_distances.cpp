@@ -3,32 +3,50 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
 
 #include "core/base/index.h"
 
 namespace mg {
 
 namespace {
-// Sum of squared differences of C floats (an input frame against a database frame).
-inline float term(const float* u, const float* s, int C) {
+// Sum of squared differences of C floats: an input frame `u` against copy frame `k` of the
+// channel-major signal `sig` (channels `n` apart). Channel by channel, in order: the block
+// update below adds in the same order, so both give the same float to the bit.
+inline float term(const float* u, const float* sig, std::size_t n, int k, int C) {
   float d = 0;
   for (int c = 0; c < C; ++c) {
-    const float x = u[c] - s[c];
+    const float x = u[c] - sig[static_cast<std::size_t>(c) * n + static_cast<std::size_t>(k)];
     d += x * x;
   }
   return d;
 }
-// The same with C known when compiling (one site: 3 or 6): the same operations in the same
-// order, so the same result to the bit, unrolled.
-template <int C>
-inline float term_of(const float* u, const float* s) {
-  float d = 0;
-  for (int c = 0; c < C; ++c) {
-    const float x = u[c] - s[c];
-    d += x * x;
+// Frames per block of the running update: its two partial sums stay in L1.
+constexpr int kBlock = 256;
+
+// The running update of m consecutive copy frames whose windows lie inside their take: diag[i]
+// += term(now, frame j0 + i) - term(gone, frame j0 + i - W). One SIMD lane per frame, each
+// summing its channels in term()'s order, hence the same floats to the bit. Where the compiler
+// can, a second copy for AVX2 is chosen when the program starts (GCC's function clones; no FMA,
+// which would round differently).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void update_block(double* diag, const float* sig, std::size_t n, int C, int W, const float* now, const float* gone,
+                  int j0, int m) {
+  float now_t[kBlock], gone_t[kBlock];
+  std::fill_n(now_t, m, 0.f);
+  std::fill_n(gone_t, m, 0.f);
+  for (int ch = 0; ch < C; ++ch) {
+    const float* x = sig + static_cast<std::size_t>(ch) * n + static_cast<std::size_t>(j0);
+    const float* y = x - W;
+    const float u = now[ch], v = gone[ch];
+    for (int i = 0; i < m; ++i) {
+      const float p = u - x[i], q = v - y[i];
+      now_t[i] += p * p;
+      gone_t[i] += q * q;
+    }
   }
-  return d;
+  for (int i = 0; i < m; ++i) diag[i] += static_cast<double>(now_t[i]) - static_cast<double>(gone_t[i]);
 }
 }  // namespace
 
@@ -124,40 +142,48 @@ WindowDistances::WindowDistances(const Database& db, int window, const std::vect
     }
     c.starts.push_back(c.frames);
     c.diag.assign(static_cast<std::size_t>(c.frames), 0.0);
-    for (int k = 0; k < c.frames; ++k)
+    for (int s = 0; s < S_; ++s)
+      for (int x = 0; x < 3; ++x)
+        for (int k = 0; k < c.frames; ++k) c.acc.push_back(acc_v[ix(k * S_ + s)][x]);
+    if (gyro) {
+      c.full = c.acc;
       for (int s = 0; s < S_; ++s)
-        for (int x = 0; x < 3; ++x) c.acc.push_back(acc_v[ix(k * S_ + s)][x]);
-    if (gyro)
-      for (int k = 0; k < c.frames; ++k) {
-        for (int s = 0; s < S_; ++s)
-          for (int x = 0; x < 3; ++x) c.full.push_back(acc_v[ix(k * S_ + s)][x]);
-        for (int s = 0; s < S_; ++s)
-          for (int x = 0; x < 3; ++x) c.full.push_back(wg * gyro_v[ix(k * S_ + s)][x]);
-      }
+        for (int x = 0; x < 3; ++x)
+          for (int k = 0; k < c.frames; ++k) c.full.push_back(wg * gyro_v[ix(k * S_ + s)][x]);
+    }
     tempi_.push_back(std::move(c));
   }
 }
 
-template <int C>
-void WindowDistances::update_take(Tempo& c, const float* sig, const float* now, const float* gone, int b, int e) const {
+void WindowDistances::update_take(Tempo& c, const float* sig, int C, const float* now, const float* gone, int b,
+                                  int e) const {
   // diag slot of copy frame j: (j + base) mod frames, contiguous but for one wrap.
   const int N = c.frames;
-  const auto at = [sig](int j) { return sig + static_cast<std::size_t>(j) * static_cast<std::size_t>(C); };
+  const auto n = static_cast<std::size_t>(N);
   double* diag = c.diag.data();
-  const auto run = [&](int from, int to) {               // copy frames [from, to), all past the take's first
-    const int split = std::clamp(N - c.base, from, to);  // slots wrap at frame `split`
-    for (const auto& [lo, hi, shift] : {std::tuple{from, split, c.base}, std::tuple{split, to, c.base - N}}) {
-      // The window before a take's first W frames reaches back to its first frame.
-      const int edge = std::clamp(b + W_, lo, hi);
-      const float first_gone = term_of<C>(gone, at(b));
-      for (int j = lo; j < edge; ++j)
-        diag[j + shift] += static_cast<double>(term_of<C>(now, at(j))) - static_cast<double>(first_gone);
-      for (int j = edge; j < hi; ++j)
-        diag[j + shift] +=
-            static_cast<double>(term_of<C>(now, at(j))) - static_cast<double>(term_of<C>(gone, at(j - W_)));
-    }
+  const float first_gone = term(gone, sig, n, b, C);
+  // Copy frames [lo, hi), all past the take's first, whose slots are j + shift.
+  const auto run = [&](int lo, int hi, int shift) {
+    // The window before a take's first W frames reaches back to its first frame.
+    const int edge = std::clamp(b + W_, lo, hi);
+    for (int j = lo; j < edge; ++j)
+      diag[j + shift] += static_cast<double>(term(now, sig, n, j, C)) - static_cast<double>(first_gone);
+    for (int j0 = edge; j0 < hi; j0 += kBlock)
+      update_block(diag + j0 + shift, sig, n, C, W_, now, gone, j0, std::min(kBlock, hi - j0));
   };
-  run(b + 1, e);
+  const int split = std::clamp(N - c.base, b + 1, e);  // slots wrap at frame `split`
+  run(b + 1, split, c.base);
+  run(split, e, c.base - N);
+}
+
+void WindowDistances::exact_at(Tempo& c, const InputHistory& history, const float* sig, int C, int t, int j) const {
+  const int first = c.first[ix(j)];
+  int slot = j + c.base;
+  if (slot >= c.frames) slot -= c.frames;
+  double& d = c.diag[ix(slot)];
+  d = 0;
+  for (int i = 0; i < W_; ++i)
+    d += term(history.row(t - i), sig, static_cast<std::size_t>(c.frames), std::max(j - i, first), C);
 }
 
 void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, bool exact) {
@@ -168,32 +194,21 @@ void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, 
     const int N = c.frames;
     c.base = ((0 - t) % N + N) % N;
     const float* sig = use_gyro ? c.full.data() : c.acc.data();
-    auto at = [&](int j) { return sig + static_cast<std::size_t>(j) * static_cast<std::size_t>(C); };
-    const auto exact_at = [&](int j, int first) {
-      int slot = j + c.base;
-      if (slot >= N) slot -= N;
-      double& d = c.diag[ix(slot)];
-      d = 0;
-      for (int i = 0; i < W_; ++i) d += term(history.row(t - i), at(std::max(j - i, first)), C);
-    };
+    if (exact) {
+      for (int j = 0; j < N; ++j) exact_at(c, history, sig, C, t, j);
+      c.refresh = 0;
+      continue;
+    }
     for (std::size_t k = 0; k + 1 < c.starts.size(); ++k) {
       const int b = c.starts[k], e = c.starts[k + 1];
-      if (exact) {
-        for (int j = b; j < e; ++j) exact_at(j, b);
-        continue;
-      }
-      exact_at(b, b);  // a take's first frame: its window is that frame repeated, summed anew
-      if (C == 3)
-        update_take<3>(c, sig, now, gone, b, e);
-      else if (C == 6)
-        update_take<6>(c, sig, now, gone, b, e);
-      else
-        for (int j = b + 1; j < e; ++j) {
-          int slot = j + c.base;
-          if (slot >= N) slot -= N;
-          c.diag[ix(slot)] +=
-              static_cast<double>(term(now, at(j), C)) - static_cast<double>(term(gone, at(std::max(j - W_, b)), C));
-        }
+      exact_at(c, history, sig, C, t, b);  // a take's first frame: its window is that frame repeated
+      update_take(c, sig, C, now, gone, b, e);
+    }
+    // The rolling slice: every diagonal summed anew once every kExactEvery steps.
+    const int slice = (N + kExactEvery - 1) / kExactEvery;
+    for (int i = 0; i < slice; ++i) {
+      exact_at(c, history, sig, C, t, c.refresh);
+      if (++c.refresh == N) c.refresh = 0;
     }
   }
 }

@@ -2,9 +2,10 @@
 // The match search's running window distances: for each input frame, d of the input's last W
 // frames against the window ending at every database frame, at several tempi, kept up to date
 // in O(frames x sites) per input frame. Each diagonal of the (input time, database frame) table
-// is a running sum: one term added and one removed per step, recomputed exactly every
-// kExactEvery steps (and after a calibration changes the stored input) so that rounding cannot
-// drift.
+// is a running sum: one term added and one removed per step. So that rounding cannot drift, a
+// rolling slice of 1/kExactEvery of the diagonals is summed anew at every step (each diagonal
+// once every kExactEvery steps, at a cost per step that does not spike), and all of them when
+// a calibration changes the stored input.
 #include <algorithm>
 #include <limits>
 #include <vector>
@@ -45,14 +46,15 @@ class InputHistory {
 
 class WindowDistances {
  public:
-  /// Steps between exact recomputations of the running sums.
+  /// Steps between two exact recomputations of each running sum.
   static constexpr int kExactEvery = 4096;
 
   /// The database's signals resampled per take at each tempo (copy frame k of a take stands for
   /// its frame k x tempo), with the rates weighted by sqrt(gyro_weight) when the database has
   /// gyroscopes everywhere.
   WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight);
-  /// Adds input frame t (already in `history`) to every running sum; `exact` recomputes them.
+  /// Adds input frame t (already in `history`) to every running sum and sums the next rolling
+  /// slice anew; `exact` sums them all anew (the first frame, a calibration).
   void update(const InputHistory& history, int t, bool use_gyro, bool exact);
   /// Sum over the window of squared differences against the window ending at database `frame`,
   /// least over the tempi (after update for input time t). Not divided by W x sites. Inline: the
@@ -72,17 +74,21 @@ class WindowDistances {
   struct Tempo {
     double rate = 1;
     int frames = 0;
-    std::vector<float> acc;   ///< frames x (3 x sites): accelerations
-    std::vector<float> full;  ///< frames x (6 x sites): accelerations, then sqrt(gyro_weight) x rates (gyro databases)
-    std::vector<int> first;   ///< per copy frame: first copy frame of its take
-    std::vector<int> starts;  ///< the first copy frame of each take, then `frames`
+    /// Channel-major (channel c of copy frame k at [c x frames + k]), so that one step's update
+    /// runs down each channel with consecutive frames in consecutive SIMD lanes:
+    std::vector<float> acc;     ///< 3 x sites channels: accelerations
+    std::vector<float> full;    ///< 6 x sites channels: accelerations, then sqrt(gyro_weight) x rates (gyro databases)
+    std::vector<int> first;     ///< per copy frame: first copy frame of its take
+    std::vector<int> starts;    ///< the first copy frame of each take, then `frames`
     std::vector<int> of_frame;  ///< per database frame: its copy frame
     std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
     int base = 0;               ///< (-t) mod frames for the newest input t
+    int refresh = 0;            ///< the first copy frame of the next rolling slice
   };
-  /// One take's copy frames [b, e) of one tempo: the running update without a branch per frame.
-  template <int C>
-  void update_take(Tempo& c, const float* sig, const float* now, const float* gone, int b, int e) const;
+  /// Sums the diagonal of copy frame j of `c` anew (after update for input time t).
+  void exact_at(Tempo& c, const InputHistory& history, const float* sig, int C, int t, int j) const;
+  /// One take's copy frames [b, e) of one tempo: the running update, in blocks of frames.
+  void update_take(Tempo& c, const float* sig, int C, const float* now, const float* gone, int b, int e) const;
   int W_, S_;
   std::vector<Tempo> tempi_;
 };

@@ -9,6 +9,7 @@
 #include "core/devices/device_manager.h"
 #include "core/devices/driver.h"
 #include "core/devices/fake_backend.h"
+#include "core/devices/fake_wiimote.h"
 #include "core/devices/recording.h"
 #include "core/devices/spsc_ring.h"
 
@@ -129,6 +130,53 @@ TEST(DeviceManager, AHundredUnplugsDuringARecordingLoseNoSampleAndKeepTheSite) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), all[0].samples + 1);
   for (std::size_t i = 1; i < rec[0].samples.size(); ++i)
     ASSERT_GT(rec[0].samples[i].time_s, rec[0].samples[i - 1].time_s) << "one session clock across connections";
+}
+
+// Hands the manager a fake remote the test can still look at once the manager has stopped.
+class SharedRemote : public HidTransport {
+ public:
+  explicit SharedRemote(std::shared_ptr<FakeWiimote> remote) : remote_(std::move(remote)) {}
+  bool write(std::span<const std::uint8_t> report) override { return remote_->write(report); }
+  HidRead read(std::chrono::milliseconds timeout) override { return remote_->read(timeout); }
+  std::optional<std::vector<std::uint8_t>> get_feature(std::uint8_t id) override { return remote_->get_feature(id); }
+  double now() const override { return remote_->now(); }
+
+ private:
+  std::shared_ptr<FakeWiimote> remote_;
+};
+
+TEST(DeviceManager, ARumblePulseReachesTheRemoteAndOtherPadsIgnoreIt) {
+  FakeBackend backend(std::chrono::steady_clock::now(), 1.0);
+  auto remote = std::make_shared<FakeWiimote>();
+  HidDeviceInfo info;
+  info.kind = ControllerKind::wii_remote;
+  info.bus = HidBus::bluetooth;
+  info.serial = "00:19:1d:11:22:33";
+  info.path = "fake:remote";
+  info.vendor_id = 0x057e;
+  info.product_id = 0x0306;
+  backend.plug(info, [remote] { return std::make_unique<SharedRemote>(remote); });
+  backend.plug(ControllerKind::dualshock4, "1c:66:6d:e2:d4:d2");
+  DeviceManager manager(backend, {});
+  manager.discover();
+  std::vector<DeviceSample> drained;
+  const auto streaming = [&] {
+    const auto d = manager.devices();
+    return d.size() == 2 && d[0].samples > 10 && d[1].samples > 10;
+  };
+  ASSERT_TRUE(wait_for(manager, drained, streaming));
+  manager.rumble(0, 100ms);
+  manager.rumble(1, 100ms);   // a DualShock 4: its motor is not driven, nothing happens
+  manager.rumble(7, 100ms);   // no such slot
+  manager.rumble(-1, 100ms);  // nor this
+  const auto samples_before = manager.devices()[0].samples;
+  ASSERT_TRUE(wait_for(manager, drained, [&] { return manager.devices()[0].samples > samples_before + 30; }));
+  manager.stop();
+  ASSERT_EQ(remote->rumble_started().size(), 1u);
+  ASSERT_EQ(remote->rumble_stopped().size(), 1u);
+  const double length = remote->rumble_stopped()[0] - remote->rumble_started()[0];
+  EXPECT_GE(length, 0.1 - 1e-9);
+  EXPECT_LE(length, 0.1 + 2 * FakeWiimote::kPeriodS) << "off within a report or two of its end";
 }
 
 TEST(DeviceManager, RecordingsReplayBitExactThroughTheSameDriver) {

@@ -126,7 +126,7 @@ TEST(MgtoolHid, HostileCapturesGetAOneLineErrorNamingTheFile) {
       {"missing.txt", "missing.txt"},
       {"garbage.txt", "garbage.txt:line 2: expected a report as contiguous hex"},
       {"nodevice.txt", "nodevice.txt: names no controller"},
-      {"unknown.txt", "unknown.txt: vendor 1234 product 5678 is no supported controller"},
+      {"unknown.txt", "unknown.txt: vendor 1234 product 5678 is not a supported controller"},
       {"badlength.hid", "badlength.hid:line 2: the line says 9 bytes and holds 2"},
       {"back.txt", "back.txt:line 3: time 1 s goes back"},
       {"folder", "folder"}};

@@ -165,7 +165,10 @@ TEST(MgtoolLive, AReplayOnTheWallClockGoesThroughTheDeviceManager) {
   EXPECT_EQ(r["devices"][0]["samples"], 172);
   EXPECT_EQ(r["dropped"], 0);
   // On the wall clock a sample's time is its arrival, a few hundred microseconds off the recorded
-  // one, so frames may fall a sample earlier or later: the labels shown agree on most frames.
+  // one, so frames may fall a sample earlier or later. At 50 Hz against 60 Hz frames every fifth
+  // sample lies exactly on a frame time, where that jitter decides which frame holds it, and the
+  // search's choice between boxing and the tennis swing from 0.75 to 1.1 s hinges on it (in
+  // repeated runs 177 or 199 of 199 frames agreed): the labels shown agree on most frames.
   const auto label_at = [](const nlohmann::json& j, double t) {
     std::string label = "-";
     for (const auto& span : j["labels"])
@@ -174,7 +177,7 @@ TEST(MgtoolLive, AReplayOnTheWallClockGoesThroughTheDeviceManager) {
   };
   int same = 0, frames = 0;
   for (double t = 0; t < 3.3; t += 1.0 / 60, ++frames) same += label_at(r, t) == label_at(f, t);
-  EXPECT_GE(same, frames * 9 / 10) << same << " of " << frames << " frames";
+  EXPECT_GE(same, frames * 85 / 100) << same << " of " << frames << " frames";
   EXPECT_NEAR(r["frames"].get<double>(), f["frames"].get<double>(), 3);
   EXPECT_LT(r["latency_ms"]["median"].get<double>(), 50.0) << "arrival to pose";
 }
@@ -214,7 +217,7 @@ TEST(MgtoolLive, HostileArgumentsAndCapturesGetAOneLineError) {
   const std::string pair = "=right_forearm --replay " + d("silent.txt") + "=left_forearm";
   for (const auto& [file, expected] : std::vector<std::pair<std::string, std::string>>{
            {"garbage.txt", "garbage.txt:line 2"},
-           {"unknown.txt", "vendor 1234 product 5678 is no supported controller"},
+           {"unknown.txt", "vendor 1234 product 5678 is not a supported controller"},
            {"missing.txt", "missing.txt"},
            {"silent.txt", "the driver did not start: the remote is gone"}}) {
     const ToolRun r = run("live " + g + "--replay " + d(file.c_str()) + pair);

@@ -114,6 +114,31 @@ TEST(WiimoteDriver, PaddedReadsAndAVanishingRemote) {
   EXPECT_FALSE(driver.next(milliseconds(100)));
 }
 
+TEST(WiimoteDriver, ARumblePulseEndsOnTimeAndSurvivesARearm) {
+  FakeWiimote remote;
+  remote.send_status_at(0.35);  // the re-arm inside the pulse must keep the motor on
+  WiimoteDriver driver(remote);
+  ASSERT_EQ(driver.start(1), "");
+  samples_until(driver, 0.2, remote);
+  ASSERT_TRUE(driver.rumble_pulse(milliseconds(250)));
+  const double on_at = remote.now();
+  EXPECT_TRUE(remote.rumbling());
+  samples_until(driver, 0.4, remote);
+  EXPECT_EQ(driver.rearms(), 1);
+  EXPECT_TRUE(remote.rumbling()) << "the mode sent again carries the rumble bit";
+  const auto samples = samples_until(driver, 1.0, remote);
+  EXPECT_FALSE(remote.rumbling());
+  EXPECT_FALSE(driver.rumbling());
+  ASSERT_EQ(remote.rumble_started().size(), 1u);
+  ASSERT_EQ(remote.rumble_stopped().size(), 1u);
+  EXPECT_NEAR(remote.rumble_started()[0], on_at, 1e-12);
+  // Off within one report period of the end, and the stream carried on through it.
+  EXPECT_GE(remote.rumble_stopped()[0], on_at + 0.25 - 1e-9);
+  EXPECT_LE(remote.rumble_stopped()[0], on_at + 0.25 + FakeWiimote::kPeriodS);
+  EXPECT_GE(samples.size(), 55u);
+  EXPECT_EQ(remote.mode(), wiimote::kButtonsAccel);
+}
+
 // A device that never answers.
 class Silent : public HidTransport {
  public:
