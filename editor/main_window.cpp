@@ -4,18 +4,22 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QCryptographicHash>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
 #include <QStyle>
 #include <QToolButton>
+#include <QUrl>
 #include <QVBoxLayout>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +35,7 @@
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/controllers/graph_controller.h"
 #include "editor/controllers/playback_controller.h"
+#include "editor/controllers/project_controller.h"
 #include "editor/controllers/takes_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/evaluation_job.h"
@@ -125,6 +130,33 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     for (auto* dock : project_docks) dock->show();
   });
 
+  project_ = new ProjectController(doc_, this, [this](const QString& what) { return confirm_discard(what); });
+  connect(project_, &ProjectController::message, this, &MainWindow::status);
+  connect(project_, &ProjectController::created, this, [this](const QString& path) {
+    pending_ = {};
+    current_take_ = -1;
+    setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
+    emit project_opened();
+  });
+  connect(project_, &ProjectController::imported, this, [this](int n) {
+    if (n > 0) select(static_cast<int>(doc_->project().takes.size()) - n, 0);  // the first one imported
+  });
+  setAcceptDrops(true);
+  connect(doc_, &Document::takes_changed, this, [this]() {
+    const int n = static_cast<int>(doc_->project().takes.size());
+    if (pending_.take >= n) pending_ = {};
+    if (current_take_ < n || showing_playback_) return;
+    // The take shown was removed (its import undone): show nothing rather than a take that is gone.
+    set_playing(false);
+    current_take_ = -1;
+    take_.reset();
+    scene_->clear();
+    slider_->setEnabled(false);
+    play_->setEnabled(false);
+    update_frame_label();
+    viewport_->update();
+  });
+
   // What the docks select, the viewport shows.
   connect(takes_, &TakesController::selected, this, &MainWindow::select);
   connect(takes_, &TakesController::message, this, &MainWindow::status);
@@ -165,8 +197,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(project_->new_project_action());
   QAction* open = file->addAction(tr("&Open take or project..."), this, &MainWindow::choose_file);
   open->setShortcut(QKeySequence::Open);
+  file->addAction(project_->import_files_action());
+  file->addAction(project_->import_folder_action());
   QAction* save = file->addAction(tr("&Save project"), this, [this]() {
     QString error;
     if (!doc_->is_open()) return;
@@ -326,6 +361,30 @@ bool MainWindow::confirm_discard(const QString& what) {
   if (doc_->save(&error)) return true;
   report_load_error(tr("Save project"), error);  // not saved: stay, nothing is lost
   return false;
+}
+
+void MainWindow::set_error_dialogs(bool on) {
+  error_dialogs_ = on;
+  project_->set_dialogs(on);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  const auto urls = event->mimeData()->urls();
+  if (std::any_of(urls.begin(), urls.end(), [](const QUrl& u) { return u.isLocalFile(); }))
+    event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& u : event->mimeData()->urls())
+    if (u.isLocalFile()) paths << u.toLocalFile();
+  if (paths.isEmpty()) return;
+  event->acceptProposedAction();
+  const bool project_file = paths.size() == 1 && paths.front().endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive);
+  if (doc_->is_open() && !project_file)
+    project_->import_paths(paths);
+  else
+    open_file(paths.front());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

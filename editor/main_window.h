@@ -31,6 +31,7 @@ class GraphView;
 class LoadTakeJob;
 class PlaybackController;
 class PlaybackPanel;
+class ProjectController;
 class SignalPlot;
 class TakeScene;
 class TakesController;
@@ -58,7 +59,7 @@ class MainWindow : public QMainWindow {
   void set_playing(bool playing);
   bool playing() const { return timer_.isActive(); }
   /// Whether load errors also open a (non-blocking) message box; off for --screenshot runs.
-  void set_error_dialogs(bool on) { error_dialogs_ = on; }
+  void set_error_dialogs(bool on);
   /// What the user answers when the open project has unsaved changes and is about to be closed
   /// or replaced: Save, Discard or Cancel. By default a question box (with dialogs off: Cancel,
   /// so that nothing is ever lost unasked); tests give their own answer.
@@ -88,6 +89,10 @@ class MainWindow : public QMainWindow {
   PlaybackPanel* playback_panel() const;
   EvaluationView* evaluation_view() const;
   EvaluationJob* evaluation_job() const;
+  /// New project, import of takes (files, folders, drops).
+  ProjectController* project_controller() const { return project_; }
+  /// The take browser and signal plot's controller.
+  TakesController* takes_controller() const { return takes_; }
   /// Plays project take `take`'s sensors through the graph with the search the settings name (in
   /// the background; the synthesized motion then plays in the viewport). False with a status
   /// message when there is no graph with its database yet or a playback is running.
@@ -123,6 +128,9 @@ class MainWindow : public QMainWindow {
   void after_scene_changed(const QString& title, const QString& what);
   void open_project(const QString& path);
   void closeEvent(QCloseEvent* event) override;
+  /// Files dropped on the window: imported into the open project, else opened (File > Open).
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
   void show_sensors(const Take& take, const TakeEntry* entry);
   void report_load_error(const QString& title, const QString& message);
   void on_tick();
@@ -153,6 +161,7 @@ class MainWindow : public QMainWindow {
   GraphController* graph_ = nullptr;
   PlaybackController* playback_ = nullptr;
   EvaluationController* evaluation_ = nullptr;
+  ProjectController* project_ = nullptr;
   QDockWidget* graph_dock_ = nullptr;
   BuildDialog* build_dialog_ = nullptr;
   int current_take_ = -1;

@@ -21,6 +21,22 @@ SensorStream virtual_sensor(const Take& take, const std::string& site) {
   throw InvalidArgument("take '" + take.name + "' has no joint or marker named '" + site + "'");
 }
 
+std::vector<std::string> sensor_sites(const Take& take) {
+  std::vector<std::string> out;
+  if (take.skeleton && take.motion)
+    for (const Joint& j : take.skeleton->joints)
+      if (!j.end_site) out.push_back(j.name);
+  if (take.markers)
+    for (int i = 0; i < take.markers->markers(); ++i) {
+      // "UTD:right_wrist" as "right_wrist" when no other subject has a marker of that name.
+      std::string m = take.markers->names[static_cast<std::size_t>(i)];
+      if (const auto colon = m.rfind(':'); colon != std::string::npos && take.markers->find(m.substr(colon + 1)) == i)
+        m = m.substr(colon + 1);
+      if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+    }
+  return out;
+}
+
 std::vector<TakeSyncReport> synchronise_project(Project& project, const SyncOptions& options, bool override_manual,
                                                 unsigned threads,
                                                 const std::function<bool(std::size_t, std::size_t)>& progress) {

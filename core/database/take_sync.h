@@ -13,6 +13,11 @@ namespace mg {
 /// else from the marker of that name. Throws InvalidArgument when the take has neither.
 SensorStream virtual_sensor(const Take& take, const std::string& site);
 
+/// The sites a sensor of `take` can be worn at (what virtual_sensor accepts): the skeleton's
+/// joints that are not end sites, in skeleton order, then markers of other names (without the
+/// subject prefix, "UTD:right_wrist" as "right_wrist", where that names one marker).
+std::vector<std::string> sensor_sites(const Take& take);
+
 /// Below this confidence an automatic estimate is not trusted (see synchronise_project).
 inline constexpr double kMinSyncConfidence = 0.2;
 

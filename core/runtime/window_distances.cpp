@@ -161,8 +161,8 @@ class WindowDistances::Helper {
 };
 
 WindowDistances::~WindowDistances() = default;
-WindowDistances::WindowDistances(WindowDistances&&) noexcept = default;
-WindowDistances& WindowDistances::operator=(WindowDistances&&) noexcept = default;
+WindowDistances::WindowDistances(WindowDistances&& other) noexcept = default;
+WindowDistances& WindowDistances::operator=(WindowDistances&& other) noexcept = default;
 
 WindowDistances::WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight,
                                  int threads)
@@ -217,7 +217,7 @@ WindowDistances::WindowDistances(const Database& db, int window, const std::vect
   for (std::size_t r = 0; r < tempi_.size(); ++r)
     for (std::size_t k = 0; k + 1 < tempi_[r].starts.size(); ++k) {
       const int part = two && frames[1] < frames[0] ? 1 : 0;
-      parts_[part].push_back({static_cast<int>(r), static_cast<int>(k)});
+      parts_[ix(part)].push_back({static_cast<int>(r), static_cast<int>(k)});
       frames[part] += tempi_[r].starts[k + 1] - tempi_[r].starts[k];
     }
   if (two) helper_ = std::make_unique<Helper>();
@@ -258,7 +258,7 @@ void WindowDistances::update_part(int part, const InputHistory& history, int t, 
   const int C = use_gyro ? 6 * S_ : 3 * S_;
   const float* now = history.row(t);
   const float* gone = history.row(t - W_);
-  for (const Unit& u : parts_[part]) {
+  for (const Unit& u : parts_[ix(part)]) {
     Tempo& c = tempi_[ix(u.tempo)];
     const float* sig = use_gyro ? c.full.data() : c.acc.data();
     const int b = c.starts[ix(u.take)], e = c.starts[ix(u.take + 1)];

@@ -7,6 +7,7 @@
 // once every kExactEvery steps, at a cost per step that does not spike), and all of them when
 // a calibration changes the stored input.
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -111,7 +112,7 @@ class WindowDistances {
   class Helper;  ///< the second thread
   int W_, S_;
   std::vector<Tempo> tempi_;
-  std::vector<Unit> parts_[2];  ///< the takes of each thread, about half the copy frames each
+  std::array<std::vector<Unit>, 2> parts_;  ///< the takes of each thread, about half the copy frames each
   std::unique_ptr<Helper> helper_;
 };
 

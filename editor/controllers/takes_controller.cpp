@@ -1,10 +1,12 @@
 #include "editor/controllers/takes_controller.h"
 
 #include <QHeaderView>
+#include <QMenu>
 #include <QSignalBlocker>
 #include <QTreeWidget>
 
 #include "core/base/index.h"
+#include "core/database/take_sync.h"
 #include "editor/document/document.h"
 #include "editor/views/signal_plot.h"
 
@@ -19,6 +21,20 @@ TakesController::TakesController(Document* doc, QWidget* view_parent)
     plot_->clear();
     fill();
   });
+  connect(doc_, &Document::takes_changed, this, [this]() {
+    if (take_ >= static_cast<int>(doc_->project().takes.size())) {  // its import was undone
+      take_ = sensor_ = -1;
+      plot_->clear();
+    }
+    fill();
+  });
+  browser_->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(browser_, &QTreeWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+    const QTreeWidgetItem* item = browser_->itemAt(at);
+    if (!item || item->data(0, Qt::UserRole + 1).toInt() < 0) return;  // a take's own line
+    if (QMenu* menu = site_menu(item->data(0, Qt::UserRole).toInt(), item->data(0, Qt::UserRole + 1).toInt()))
+      menu->popup(browser_->viewport()->mapToGlobal(at));
+  });
   connect(browser_, &QTreeWidget::itemSelectionChanged, this, [this]() {
     const auto items = browser_->selectedItems();
     if (items.isEmpty()) return;
@@ -30,9 +46,44 @@ TakesController::TakesController(Document* doc, QWidget* view_parent)
   });
   connect(doc_, &Document::sync_changed, this, [this](int t, int s) {
     update_sensor_item(t, s);
-    if (t == take_ && s == sensor_) plot_->set_offset(doc_->project().takes[ix(t)].sensors[ix(s)].sync.offset_s);
+    if (t == take_ && s == sensor_) {
+      const SensorEntry& e = doc_->project().takes[ix(t)].sensors[ix(s)];
+      if (e.site != shown_site_) {  // placed elsewhere: another virtual signal
+        show_sensor(t, s);
+        if (!e.site.empty())
+          emit message(
+              tr("Sensor %1 is worn at %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
+      } else {
+        plot_->set_offset(e.sync.offset_s);
+      }
+    }
     emit sync_changed(t, s);
   });
+}
+
+QMenu* TakesController::site_menu(int t, int s) {
+  const Project& p = doc_->project();
+  if (t < 0 || t >= static_cast<int>(p.takes.size()) || s < 0 || s >= static_cast<int>(p.takes[ix(t)].sensors.size()))
+    return nullptr;
+  const auto take = doc_->loaded_take(t);
+  if (!take) {
+    doc_->request_take(t);
+    emit message(tr("Loading %1 to list its joints; right-click again in a moment")
+                     .arg(QString::fromStdString(p.takes[ix(t)].name)));
+    return nullptr;
+  }
+  auto* menu = new QMenu(tr("Site of %1").arg(QString::fromStdString(p.takes[ix(t)].sensors[ix(s)].name)), browser_);
+  menu->setAttribute(Qt::WA_DeleteOnClose);
+  menu->addSection(tr("Worn at"));
+  const std::string current = p.takes[ix(t)].sensors[ix(s)].site;
+  for (const std::string& site : sensor_sites(*take)) {
+    QAction* a = menu->addAction(QString::fromStdString(site));
+    a->setCheckable(true);
+    a->setChecked(site == current);
+    connect(a, &QAction::triggered, this, [this, t, s, site]() { doc_->set_sensor_site(t, s, site); });
+  }
+  if (menu->actions().size() <= 1) menu->addAction(tr("(the take has no joints or markers)"))->setEnabled(false);
+  return menu;
 }
 
 void TakesController::fill() {
@@ -62,7 +113,9 @@ void TakesController::update_sensor_item(int t, int s) {
   if (!take_item || s < 0 || s >= take_item->childCount()) return;
   const SensorEntry& e = doc_->project().takes[ix(t)].sensors[ix(s)];
   QTreeWidgetItem* item = take_item->child(s);
-  item->setText(0, QStringLiteral("%1 @ %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
+  item->setText(0, e.site.empty()
+                       ? tr("%1 (no site: right-click to set)").arg(QString::fromStdString(e.name))
+                       : QStringLiteral("%1 @ %2").arg(QString::fromStdString(e.name), QString::fromStdString(e.site)));
   const char* source = e.sync.source == SensorSync::Source::manual      ? "manual"
                        : e.sync.source == SensorSync::Source::automatic ? "auto"
                                                                         : "not synchronised";
@@ -82,6 +135,13 @@ void TakesController::show_sensor(int t, int s) {
     return;
   }
   const SensorEntry& se = p.takes[ix(t)].sensors[ix(sensor_)];
+  shown_site_ = se.site;
+  if (se.site.empty()) {
+    plot_->clear();
+    emit message(tr("Sensor %1 has no site yet: right-click it in the take list to choose the joint it was worn at")
+                     .arg(QString::fromStdString(se.name)));
+    return;
+  }
   const SensorStream* measured = nullptr;
   for (const auto& stream : take->sensors)
     if (stream.name == se.name) measured = &stream;

@@ -5,7 +5,9 @@
 // reported by signal; dragging the measured curve changes the sensor's offset undoably.
 #include <QObject>
 #include <QString>
+#include <string>
 
+class QMenu;
 class QTreeWidget;
 class QWidget;
 
@@ -26,6 +28,10 @@ class TakesController : public QObject {
   /// in the browser; take -1 or a take without that sensor clears the plot.
   void show_sensor(int take, int sensor);
   int take() const { return take_; }
+  /// The menu a right click on sensor `sensor` of take `take` opens: one action per site the
+  /// take offers (its joints, then its markers), the current one checked; choosing one sets
+  /// the site undoably. Null while the take is not loaded (it is requested then).
+  QMenu* site_menu(int take, int sensor);
   int sensor() const { return sensor_; }
 
  signals:
@@ -43,6 +49,7 @@ class TakesController : public QObject {
   QTreeWidget* browser_;
   SignalPlot* plot_;
   int take_ = -1, sensor_ = -1;
+  std::string shown_site_;  ///< the site of the sensor plotted
 };
 
 }  // namespace mg::editor

@@ -2,6 +2,8 @@
 
 #include <QUndoCommand>
 
+#include <fmt/format.h>
+
 #include "core/base/error.h"
 #include "core/base/index.h"
 #include "core/base/output_guard.h"
@@ -56,6 +58,38 @@ class SetSettingsCommand : public QUndoCommand {
   EvaluationSetup eval_before_, eval_after_;
 };
 
+class SetSiteCommand : public QUndoCommand {
+ public:
+  SetSiteCommand(Document* doc, int take, int sensor, std::string before, std::string after)
+      : doc_(doc), take_(take), sensor_(sensor), before_(std::move(before)), after_(std::move(after)) {
+    setText(QObject::tr("Set sensor site to %1").arg(QString::fromStdString(after_)));
+  }
+  void redo() override { doc_->apply_site(take_, sensor_, after_); }
+  void undo() override { doc_->apply_site(take_, sensor_, before_); }
+
+ private:
+  Document* doc_;
+  int take_, sensor_;
+  std::string before_, after_;
+};
+
+// Imported takes appended at the end of the project: undo removes them (the indices of the
+// takes before them never move), redo appends them again with their imported data.
+class AddTakesCommand : public QUndoCommand {
+ public:
+  AddTakesCommand(Document* doc, std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>> takes)
+      : doc_(doc), takes_(std::move(takes)) {
+    setText(takes_.size() == 1 ? QObject::tr("Import take %1").arg(QString::fromStdString(takes_.front().second.name))
+                               : QObject::tr("Import %1 takes").arg(takes_.size()));
+  }
+  void redo() override { doc_->apply_append_takes(takes_); }
+  void undo() override { doc_->apply_remove_last_takes(takes_.size()); }
+
+ private:
+  Document* doc_;
+  std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>> takes_;
+};
+
 // Graph changes keep both states: undo and redo swap them whole (the graph with the database,
 // engine and scan it belongs to), so an undone edit is the graph as it was, byte for byte, and
 // an undone rebuild brings back what the old graph was built from.
@@ -102,6 +136,19 @@ void Document::prepare_database(const GraphParams& params) {
   prepare_->start(project_, params, false);
 }
 
+void Document::forget_open_project() {
+  open_ = true;
+  ++generation_;  // imports still running for the project before are dropped when they end
+  std::erase_if(abandoned_, [](const QFuture<void>& f) { return f.isFinished(); });
+  for (auto& [index, future] : loading_) abandoned_.push_back(future);
+  loading_.clear();
+  load_serials_.clear();
+  takes_.clear();
+  virtual_.clear();
+  undo_.clear();
+  state_ = std::make_shared<BuiltGraph>();
+}
+
 bool Document::open(const QString& path, QString* error, const ApproveOutside& approve) {
   try {
     Project p = load_project(path.toStdString());
@@ -114,15 +161,7 @@ bool Document::open(const QString& path, QString* error, const ApproveOutside& a
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }
-  open_ = true;
-  ++generation_;  // imports still running for the project before are dropped when they end
-  std::erase_if(abandoned_, [](const QFuture<void>& f) { return f.isFinished(); });
-  for (auto& [index, future] : loading_) abandoned_.push_back(future);
-  loading_.clear();
-  takes_.clear();
-  virtual_.clear();
-  undo_.clear();
-  state_ = std::make_shared<BuiltGraph>();
+  forget_open_project();
   QString graph_error_text;
   if (!project_.graph.empty()) {
     try {
@@ -136,6 +175,25 @@ bool Document::open(const QString& path, QString* error, const ApproveOutside& a
   emit project_opened();
   emit graph_changed(GraphChange::all);
   if (!graph_error_text.isEmpty()) emit graph_error(graph_error_text);
+  return true;
+}
+
+bool Document::create(const QString& path, QString* error) {
+  Project p;
+  try {
+    const std::filesystem::path file = std::filesystem::absolute(path.toStdString());
+    if (const FileKind kind = sniff_file_kind(file); kind != FileKind::missing && kind != FileKind::project)
+      throw InvalidArgument(
+          fmt::format("{}: is {}, not a project: choose another name", file.string(), describe(kind)));
+    save_project(p, file);
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  project_ = std::move(p);
+  forget_open_project();
+  emit project_opened();
+  emit graph_changed(GraphChange::all);
   return true;
 }
 
@@ -169,11 +227,15 @@ void Document::request_take(int index) {
   if (index < 0 || index >= static_cast<int>(project_.takes.size()) || takes_.count(index) || loading_.count(index))
     return;
   const TakeEntry entry = project_.takes[ix(index)];
-  const quint64 generation = generation_;
+  const quint64 generation = generation_, serial = ++load_serial_;
+  load_serials_[index] = serial;
   loading_[index] = run_in_background<Take>(
       this, [entry]() { return std::make_shared<const Take>(load_take(entry)); }, tr("cancelled"),
-      [this, index, generation](std::shared_ptr<const Take> take, const QString& error) {
+      [this, index, generation, serial](std::shared_ptr<const Take> take, const QString& error) {
         if (generation != generation_) return;  // another project was opened meanwhile
+        // The take was removed meanwhile (an import undone), and its index may be another's now.
+        if (const auto it = load_serials_.find(index); it == load_serials_.end() || it->second != serial) return;
+        load_serials_.erase(index);
         loading_.erase(index);
         if (!take) {
           emit take_failed(index, error);
@@ -190,9 +252,38 @@ std::shared_ptr<const SensorStream> Document::virtual_sensor(int take_index, int
     const auto t = loaded_take(take_index);
     const auto& entry = project_.takes[ix(take_index)];
     if (!t || sensor < 0 || sensor >= static_cast<int>(entry.sensors.size())) return nullptr;
+    if (entry.sensors[ix(sensor)].site.empty()) return nullptr;  // not placed yet
     slot = std::make_shared<const SensorStream>(mg::virtual_sensor(*t, entry.sensors[ix(sensor)].site));
   }
   return slot;
+}
+
+void Document::add_takes(const std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>>& takes) {
+  if (takes.empty()) return;
+  undo_.push(new AddTakesCommand(this, takes));
+}
+
+void Document::apply_append_takes(const std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>>& takes) {
+  for (const auto& [take, entry] : takes) {
+    if (take) takes_[static_cast<int>(project_.takes.size())] = take;
+    project_.takes.push_back(entry);
+  }
+  emit takes_changed();
+}
+
+void Document::apply_remove_last_takes(std::size_t count) {
+  for (std::size_t i = 0; i < count && !project_.takes.empty(); ++i) {
+    const int index = static_cast<int>(project_.takes.size()) - 1;
+    takes_.erase(index);
+    std::erase_if(virtual_, [index](const auto& kv) { return kv.first.first == index; });
+    if (const auto it = loading_.find(index); it != loading_.end()) {
+      abandoned_.push_back(it->second);
+      loading_.erase(it);
+    }
+    load_serials_.erase(index);
+    project_.takes.pop_back();
+  }
+  emit takes_changed();
 }
 
 void Document::set_sync_offset(int take_index, int sensor, double offset_s) {
@@ -202,6 +293,19 @@ void Document::set_sync_offset(int take_index, int sensor, double offset_s) {
   after.source = SensorSync::Source::manual;
   after.offset_s = offset_s;
   undo_.push(new SetSyncCommand(this, take_index, sensor, before, after));
+}
+
+void Document::set_sensor_site(int take_index, int sensor, const std::string& site) {
+  const std::string before =
+      project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).site;
+  if (before == site) return;
+  undo_.push(new SetSiteCommand(this, take_index, sensor, before, site));
+}
+
+void Document::apply_site(int take_index, int sensor, const std::string& site) {
+  project_.takes.at(static_cast<std::size_t>(take_index)).sensors.at(static_cast<std::size_t>(sensor)).site = site;
+  virtual_.erase({take_index, sensor});
+  emit sync_changed(take_index, sensor);
 }
 
 void Document::apply_sync(int take_index, int sensor, const SensorSync& sync) {

@@ -38,6 +38,10 @@ class Document : public QObject {
   /// Reads a project file; on failure (or when `approve` declines) returns false with the
   /// reader's message (empty when declined) and keeps the project that was open.
   bool open(const QString& path, QString* error, const ApproveOutside& approve = {});
+  /// Starts a new, empty project at `path` and writes it there at once (atomically), replacing
+  /// the project open (the caller asks about unsaved changes first). Refuses a path that holds
+  /// a file other than a project, and keeps the open project then.
+  bool create(const QString& path, QString* error);
   /// Saves atomically to the file it came from.
   bool save(QString* error);
   bool is_open() const { return open_; }
@@ -51,8 +55,16 @@ class Document : public QObject {
   void request_take(int index);
   bool take_loading(int index) const { return loading_.count(index) != 0; }
   /// The virtual accelerometer at a sensor's site (computed on first use and kept), or null
-  /// while its take is not loaded.
+  /// while its take is not loaded or the sensor has no site yet.
   std::shared_ptr<const SensorStream> virtual_sensor(int take, int sensor);
+
+  /// Adds imported takes (an ImportJob's) at the end of the project as one undoable step
+  /// ("Import 3 takes"); their imported data is kept, so showing one reads nothing again.
+  void add_takes(const std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>>& takes);
+
+  /// Pushes an undoable change of the site a sensor was worn at (a joint or marker of its take);
+  /// its virtual signal is made anew. Emits sync_changed for that sensor.
+  void set_sensor_site(int take, int sensor, const std::string& site);
 
   /// Pushes an undoable change of a sensor's offset (source becomes manual). Consecutive
   /// changes of the same sensor (a drag) merge into one undo step.
@@ -89,6 +101,9 @@ class Document : public QObject {
 
   /// Used by commands only.
   void apply_sync(int take, int sensor, const SensorSync& sync);
+  void apply_site(int take, int sensor, const std::string& site);
+  void apply_append_takes(const std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>>& takes);
+  void apply_remove_last_takes(std::size_t count);
   void apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation);
   void apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what);
 
@@ -96,7 +111,10 @@ class Document : public QObject {
   void project_opened();
   void take_ready(int take);
   void take_failed(int take, const QString& message);
+  /// A sensor's synchronisation or site changed (an edit, undo or redo).
   void sync_changed(int take, int sensor);
+  /// Takes were added or removed (an import, its undo or redo): the take list is to be shown anew.
+  void takes_changed();
   /// The project's search settings or evaluation setup changed (an edit, undo or redo).
   void settings_changed();
   void graph_changed(mg::editor::GraphChange what);
@@ -110,6 +128,8 @@ class Document : public QObject {
   QUndoStack undo_;
   std::map<int, std::shared_ptr<const Take>> takes_;
   std::map<int, QFuture<void>> loading_;  ///< takes being imported, by index
+  std::map<int, quint64> load_serials_;   ///< which request each of them is (a removed take's is dropped)
+  quint64 load_serial_ = 0;
   std::vector<QFuture<void>> abandoned_;  ///< imports for projects open before, waited for at the end
   quint64 generation_ = 0;                ///< counts opened projects: late imports are dropped
   std::map<std::pair<int, int>, std::shared_ptr<const SensorStream>> virtual_;
@@ -118,6 +138,9 @@ class Document : public QObject {
   /// sees the database.
   std::shared_ptr<BuiltGraph> state_ = std::make_shared<BuiltGraph>();
   BuildGraphJob* prepare_ = nullptr;  ///< builds the database for a graph loaded from a file
+  /// What a newly opened or created project (already in project_) starts from: nothing of the
+  /// one before (its imports, caches, undo history, graph).
+  void forget_open_project();
   bool edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error);
   void prepare_database(const GraphParams& params);
 };
