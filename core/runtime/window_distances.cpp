@@ -1,11 +1,8 @@
 #include "core/runtime/window_distances.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdint>
 #include <limits>
-#include <thread>
 
 #include "core/base/index.h"
 
@@ -112,60 +109,7 @@ double InputHistory::rms(int t) const {
   return std::sqrt(worst);
 }
 
-// The second thread of a step: waits for a step number, runs its part, says it is done. Futex
-// waits (std::atomic wait/notify), so neither thread spins between steps.
-class WindowDistances::Helper {
- public:
-  Helper() : thread_([this] { loop(); }) {}
-  ~Helper() {
-    stop_ = true;
-    job_.fetch_add(1, std::memory_order_release);
-    job_.notify_one();
-    thread_.join();
-  }
-  Helper(const Helper&) = delete;
-  Helper& operator=(const Helper&) = delete;
-  /// Starts part 1 of a step of `owner` (which must stay put until wait() returns).
-  void post(WindowDistances* owner, const InputHistory* history, int t, bool use_gyro, bool exact) {
-    owner_ = owner, history_ = history, t_ = t, gyro_ = use_gyro, exact_ = exact;
-    const int job = job_.fetch_add(1, std::memory_order_release) + 1;
-    posted_ = job;
-    job_.notify_one();
-  }
-  void wait() {
-    for (int d = done_.load(std::memory_order_acquire); d != posted_; d = done_.load(std::memory_order_acquire))
-      done_.wait(d, std::memory_order_acquire);
-  }
-
- private:
-  void loop() {
-    int seen = 0;
-    for (;;) {
-      job_.wait(seen, std::memory_order_acquire);
-      seen = job_.load(std::memory_order_acquire);
-      if (stop_) return;
-      owner_->update_part(1, *history_, t_, gyro_, exact_);
-      done_.store(seen, std::memory_order_release);
-      done_.notify_one();
-    }
-  }
-  std::atomic<int> job_{0}, done_{0};
-  std::atomic<bool> stop_{false};
-  int posted_ = 0;  // the caller's only
-  // The step posted; written before job_ is raised, read after it is seen.
-  WindowDistances* owner_ = nullptr;
-  const InputHistory* history_ = nullptr;
-  int t_ = 0;
-  bool gyro_ = false, exact_ = false;
-  std::thread thread_;
-};
-
-WindowDistances::~WindowDistances() = default;
-WindowDistances::WindowDistances(WindowDistances&& other) noexcept = default;
-WindowDistances& WindowDistances::operator=(WindowDistances&& other) noexcept = default;
-
-WindowDistances::WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight,
-                                 int threads)
+WindowDistances::WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight)
     : W_(window), S_(db.sensor_count()) {
   const auto N = static_cast<std::size_t>(db.frames);
   const bool gyro = db.gyro_everywhere();
@@ -209,18 +153,6 @@ WindowDistances::WindowDistances(const Database& db, int window, const std::vect
     }
     tempi_.push_back(std::move(c));
   }
-  // The takes of every tempo dealt to the two parts, each to the one with fewer frames so far.
-  std::int64_t frames[2] = {0, 0}, total = 0;
-  for (const Tempo& c : tempi_) total += c.frames;
-  const bool two = threads == 2 || (threads == 0 && std::thread::hardware_concurrency() >= 2 &&
-                                    total >= static_cast<std::int64_t>(kThreadedFrames));
-  for (std::size_t r = 0; r < tempi_.size(); ++r)
-    for (std::size_t k = 0; k + 1 < tempi_[r].starts.size(); ++k) {
-      const int part = two && frames[1] < frames[0] ? 1 : 0;
-      parts_[ix(part)].push_back({static_cast<int>(r), static_cast<int>(k)});
-      frames[part] += tempi_[r].starts[k + 1] - tempi_[r].starts[k];
-    }
-  if (two) helper_ = std::make_unique<Helper>();
 }
 
 void WindowDistances::update_take(Tempo& c, const float* sig, int C, const float* now, const float* gone, int b,
@@ -254,41 +186,29 @@ void WindowDistances::exact_at(Tempo& c, const InputHistory& history, const floa
     d += term(history.row(t - i), sig, static_cast<std::size_t>(c.frames), std::max(j - i, first), C);
 }
 
-void WindowDistances::update_part(int part, const InputHistory& history, int t, bool use_gyro, bool exact) {
+void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, bool exact) {
   const int C = use_gyro ? 6 * S_ : 3 * S_;
   const float* now = history.row(t);
   const float* gone = history.row(t - W_);
-  for (const Unit& u : parts_[ix(part)]) {
-    Tempo& c = tempi_[ix(u.tempo)];
-    const float* sig = use_gyro ? c.full.data() : c.acc.data();
-    const int b = c.starts[ix(u.take)], e = c.starts[ix(u.take + 1)];
-    if (exact) {
-      for (int j = b; j < e; ++j) exact_at(c, history, sig, C, t, j);
-      continue;
-    }
-    exact_at(c, history, sig, C, t, b);  // a take's first frame: its window is that frame repeated
-    update_take(c, sig, C, now, gone, b, e);
-  }
-}
-
-void WindowDistances::update(const InputHistory& history, int t, bool use_gyro, bool exact) {
-  for (Tempo& c : tempi_) c.base = ((0 - t) % c.frames + c.frames) % c.frames;
-  if (helper_) helper_->post(this, &history, t, use_gyro, exact);
-  update_part(0, history, t, use_gyro, exact);
-  if (helper_) helper_->wait();
-  const int C = use_gyro ? 6 * S_ : 3 * S_;
   for (Tempo& c : tempi_) {
+    const int N = c.frames;
+    c.base = ((0 - t) % N + N) % N;
+    const float* sig = use_gyro ? c.full.data() : c.acc.data();
     if (exact) {
+      for (int j = 0; j < N; ++j) exact_at(c, history, sig, C, t, j);
       c.refresh = 0;
       continue;
     }
-    // The rolling slice, after the running update of the same sums: every diagonal summed anew
-    // once every kExactEvery steps.
-    const float* sig = use_gyro ? c.full.data() : c.acc.data();
-    const int slice = (c.frames + kExactEvery - 1) / kExactEvery;
+    for (std::size_t k = 0; k + 1 < c.starts.size(); ++k) {
+      const int b = c.starts[k], e = c.starts[k + 1];
+      exact_at(c, history, sig, C, t, b);  // a take's first frame: its window is that frame repeated
+      update_take(c, sig, C, now, gone, b, e);
+    }
+    // The rolling slice: every diagonal summed anew once every kExactEvery steps.
+    const int slice = (N + kExactEvery - 1) / kExactEvery;
     for (int i = 0; i < slice; ++i) {
       exact_at(c, history, sig, C, t, c.refresh);
-      if (++c.refresh == c.frames) c.refresh = 0;
+      if (++c.refresh == N) c.refresh = 0;
     }
   }
 }

@@ -7,9 +7,7 @@
 // once every kExactEvery steps, at a cost per step that does not spike), and all of them when
 // a calibration changes the stored input.
 #include <algorithm>
-#include <array>
 #include <limits>
-#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -51,23 +49,10 @@ class WindowDistances {
   /// Steps between two exact recomputations of each running sum.
   static constexpr int kExactEvery = 4096;
 
-  /// Copy frames (over all tempi) from which a second thread shares each step's update.
-  static constexpr int kThreadedFrames = 60000;
-
   /// The database's signals resampled per take at each tempo (copy frame k of a take stands for
   /// its frame k x tempo), with the rates weighted by sqrt(gyro_weight) when the database has
-  /// gyroscopes everywhere. `threads`: 1 or 2 threads per step; 0 chooses 2 when the machine
-  /// has two cores or more and the copies reach kThreadedFrames. Each sum is made by one thread
-  /// in the same order either way, so the sums do not depend on it.
-  WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight,
-                  int threads = 0);
-  ~WindowDistances();
-  WindowDistances(WindowDistances&&) noexcept;
-  WindowDistances& operator=(WindowDistances&&) noexcept;
-  WindowDistances(const WindowDistances&) = delete;
-  WindowDistances& operator=(const WindowDistances&) = delete;
-  /// 1 or 2 (see the constructor).
-  int threads() const { return helper_ ? 2 : 1; }
+  /// gyroscopes everywhere.
+  WindowDistances(const Database& db, int window, const std::vector<double>& tempi, double gyro_weight);
   /// Adds input frame t (already in `history`) to every running sum and sums the next rolling
   /// slice anew; `exact` sums them all anew (the first frame, a calibration).
   void update(const InputHistory& history, int t, bool use_gyro, bool exact);
@@ -104,16 +89,8 @@ class WindowDistances {
   void exact_at(Tempo& c, const InputHistory& history, const float* sig, int C, int t, int j) const;
   /// One take's copy frames [b, e) of one tempo: the running update, in blocks of frames.
   void update_take(Tempo& c, const float* sig, int C, const float* now, const float* gone, int b, int e) const;
-  /// A step's work for thread `part` (0: the caller, 1: the helper): its share of the takes.
-  void update_part(int part, const InputHistory& history, int t, bool use_gyro, bool exact);
-  struct Unit {
-    int tempo, take;  ///< take: index into Tempo::starts
-  };
-  class Helper;  ///< the second thread
   int W_, S_;
   std::vector<Tempo> tempi_;
-  std::array<std::vector<Unit>, 2> parts_;  ///< the takes of each thread, about half the copy frames each
-  std::unique_ptr<Helper> helper_;
 };
 
 }  // namespace mg

@@ -12,7 +12,6 @@
 #include "core/graph/graph_build.h"
 #include "core/runtime/frame_table.h"
 #include "core/runtime/match_search.h"
-#include "core/runtime/window_distances.h"
 #include "core/sensors/accel_csv.h"
 #include "tests/unit/search_support.h"
 #include "tests/unit/utd_support.h"
@@ -269,45 +268,6 @@ TEST(MatchSearch, IncrementalDistancesEqualDirectSums) {
     }
   }
   EXPECT_GT(p.stream.frames, 4096 + 500);  // past an exact recomputation
-}
-
-// The step's update shared by two threads makes the same sums as one thread, to the bit: each
-// sum is made by one thread in the same order. Through the first frame, the running updates, a
-// calibration that turns the stored input (every sum anew) and the rolling exact slices.
-TEST(WindowDistances, TwoThreadsMakeTheSameSumsAsOne) {
-  MG_REQUIRE_SHARED_DATA();
-  const Protocol& p = subject1();
-  const MatchParams mp;
-  const int W = static_cast<int>(std::lround(mp.window_s * p.db.rate_hz));
-  WindowDistances one(p.db, W, mp.tempi, mp.gyro_weight, 1), two(p.db, W, mp.tempi, mp.gyro_weight, 2);
-  EXPECT_EQ(one.threads(), 1);
-  EXPECT_EQ(two.threads(), 2);
-  InputHistory history(W, p.db.sensor_count(), mp.gyro_weight);
-  std::vector<Eigen::Quaternionf> tilt(static_cast<std::size_t>(p.db.sensor_count()), Eigen::Quaternionf::Identity());
-  int compared = 0;
-  for (int t = 0; t < 600; ++t) {
-    history.put(t, p.stream.acc_at(t), p.stream.gyro_at(t), tilt);
-    bool exact = t == 0;
-    if (t == 300) {  // a calibration: the stored frames turned, every sum anew
-      tilt.assign(tilt.size(), Eigen::Quaternionf(Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitX())));
-      history.turn(tilt);
-      exact = true;
-    }
-    one.update(history, t, true, exact);
-    two.update(history, t, true, exact);
-    if (t % 50 != 7) continue;
-    for (int f = 0; f < p.db.frames; ++f) {
-      ASSERT_EQ(one.sum_at(f), two.sum_at(f)) << "t " << t << " frame " << f;
-      ++compared;
-    }
-  }
-  EXPECT_EQ(compared, 12 * p.db.frames);
-  // Moved while idle, the two-thread one still works (its helper does not point at the old place).
-  WindowDistances moved = std::move(two);
-  history.put(600, p.stream.acc_at(600), p.stream.gyro_at(600), tilt);
-  one.update(history, 600, true, false);
-  moved.update(history, 600, true, false);
-  for (int f = 0; f < p.db.frames; f += 11) ASSERT_EQ(one.sum_at(f), moved.sum_at(f)) << "frame " << f;
 }
 
 // A user who stops but does not hold quite still (the wrist trembles above the still level and
