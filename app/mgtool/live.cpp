@@ -83,13 +83,17 @@ struct Report {
   std::vector<std::tuple<std::string, double, double>> spans;  // label, start, end
   std::vector<double> latency_ms;
   int frames = 0, clip = -1, held = 0;
+  int caught_up = 0;  // frames of the rate probe's time, made at once when the search started
   double first_time = NAN, last_time = NAN;
   bool json = false;
 
   void take(const mg::LiveStep& s, const mg::MotionGraph& graph, const mg::Database& db, double latency) {
     ++frames;
     held += s.held;
-    latency_ms.push_back(latency);
+    if (std::isfinite(latency))
+      latency_ms.push_back(latency);
+    else
+      ++caught_up;
     if (std::isnan(first_time)) first_time = s.time_s;
     last_time = s.time_s;
     const std::string label = label_text(s.labels);
@@ -246,10 +250,11 @@ int live(const LiveArgs& a) {
       if (slot_site.count(d.device))
         gyro =
             gyro && d.info.kind != mg::ControllerKind::wii_remote && d.info.kind != mg::ControllerKind::wii_remote_plus;
-    // Each controller's own rate, from its first samples (up to 1 s of them).
+    // Each controller's own rate, from its first samples (up to 0.5 s of them). Their frames
+    // are made at once when the search starts: a backlog, not counted in the latency.
     std::vector<mg::DeviceSample> batch;
     std::vector<std::deque<mg::ImuSample>> probe(db.sensor_sites.size());
-    const auto probe_until = clock::now() + std::chrono::seconds(1);
+    const auto probe_until = clock::now() + std::chrono::milliseconds(500);
     const auto probed = [&] {
       return std::all_of(probe.begin(), probe.end(), [](const auto& p) { return p.size() >= kRateProbeSamples; });
     };
@@ -280,7 +285,8 @@ int live(const LiveArgs& a) {
       // A frame is due once its time has passed by a frame period: a stalled controller holds.
       for (const auto& step : runner.run_until(now_s - 2.0 / db.rate_hz)) {
         const double done = std::chrono::duration<double>(clock::now() - origin).count();
-        report.take(step, graph, db, 1000.0 * std::max(0.0, done - step.completed_s));
+        report.take(step, graph, db,
+                    step.completed_s < started_s ? NAN : 1000.0 * std::max(0.0, done - step.completed_s));
       }
       bool any = false;
       for (const auto& d : manager.devices()) any = any || (slot_site.count(d.device) && d.connected);
@@ -307,6 +313,7 @@ int live(const LiveArgs& a) {
                                  {"rate_hz", db.rate_hz},
                                  {"mode", a.mode},
                                  {"held_frames", report.held},
+                                 {"caught_up_frames", report.caught_up},
                                  {"devices", device_rows},
                                  {"labels", labels},
                                  {"latency_ms",
@@ -330,6 +337,11 @@ int live(const LiveArgs& a) {
   fmt::print("latency per frame: median {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms{}\n", quantile(report.latency_ms, 0.5),
              quantile(report.latency_ms, 0.99), quantile(report.latency_ms, 1.0),
              a.devices.empty() && !a.realtime ? " (processing; replay as fast as it can)" : " (arrival to pose)");
+  if (report.caught_up > 0)
+    fmt::print(
+        "{} frames of the first 0.5 s (while each controller's rate was measured) were made at the start, "
+        "not counted in the latency\n",
+        report.caught_up);
   return 0;
 }
 

@@ -180,6 +180,11 @@ TEST(MgtoolLive, AReplayOnTheWallClockGoesThroughTheDeviceManager) {
   EXPECT_GE(same, frames * 85 / 100) << same << " of " << frames << " frames";
   EXPECT_NEAR(r["frames"].get<double>(), f["frames"].get<double>(), 3);
   EXPECT_LT(r["latency_ms"]["median"].get<double>(), 50.0) << "arrival to pose";
+  // The frames of the first 0.5 s, while the remote's rate was measured, are made at once when
+  // the search starts and kept out of the latency (at 60 Hz about 30 of them).
+  EXPECT_GE(r["caught_up_frames"].get<int>(), 1);
+  EXPECT_LE(r["caught_up_frames"].get<int>(), 40);
+  EXPECT_EQ(f["caught_up_frames"].get<int>(), 0) << "a replay as fast as it can has no backlog";
 }
 
 TEST(MgtoolLive, HostileArgumentsAndCapturesGetAOneLineError) {
