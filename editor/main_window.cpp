@@ -34,6 +34,7 @@
 #include "core/graph/graph_build.h"
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/controllers/graph_controller.h"
+#include "editor/controllers/live_controller.h"
 #include "editor/controllers/playback_controller.h"
 #include "editor/controllers/project_controller.h"
 #include "editor/controllers/takes_controller.h"
@@ -46,6 +47,7 @@
 #include "editor/views/distance_view.h"
 #include "editor/views/evaluation_view.h"
 #include "editor/views/graph_view.h"
+#include "editor/views/live_panel.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/signal_plot.h"
 
@@ -122,9 +124,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   evaluation_ = new EvaluationController(doc_, this);
   auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_->view()),
                                    Qt::RightDockWidgetArea, playback_dock);
+  live_ = new LiveController(doc_, this);
+  live_dock_ = add_dock(this, tr("Live"), "live", scrolled(live_->panel()), Qt::RightDockWidgetArea, evaluation_dock);
+  connect(live_dock_, &QDockWidget::visibilityChanged, live_, &LiveController::set_active);
+  connect(live_, &LiveController::pose_changed, this, &MainWindow::show_live_pose);
+  connect(live_, &LiveController::message, this, &MainWindow::status);
   distance_dock->raise();
   // The graph docks belong to projects: hidden until one is open.
-  const std::vector<QDockWidget*> project_docks{graph_dock_, distance_dock, playback_dock, evaluation_dock};
+  const std::vector<QDockWidget*> project_docks{graph_dock_, distance_dock, playback_dock, evaluation_dock, live_dock_};
   for (auto* dock : project_docks) dock->hide();
   connect(this, &MainWindow::project_opened, this, [project_docks]() {
     for (auto* dock : project_docks) dock->show();
@@ -228,6 +235,9 @@ void MainWindow::build_menus() {
                                       [this](bool on) { graph_->graph_view()->set_show_removed(on); });
   removed->setCheckable(true);
   removed->setChecked(true);
+  QMenu* live = menuBar()->addMenu(tr("&Live"));
+  live->addAction(live_->start_action());
+  live->addAction(live_->replay_action());
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* reset = view->addAction(tr("&Reset camera"), this, [this]() {
     scene_->reset_camera();
@@ -236,7 +246,12 @@ void MainWindow::build_menus() {
   reset->setShortcut(QKeySequence(Qt::Key_Home));
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+  // Closing hides the docks: the Live dock's controller must not talk to a window half gone.
+  disconnect(live_dock_, nullptr, live_, nullptr);
+  disconnect(live_, nullptr, this, nullptr);
+  live_->stop();
+}
 
 QTreeWidget* MainWindow::take_browser() const { return takes_->browser(); }
 SignalPlot* MainWindow::signal_plot() const { return takes_->plot(); }
@@ -246,6 +261,21 @@ PlaybackPanel* MainWindow::playback_panel() const { return playback_->panel(); }
 const Playback* MainWindow::playback() const { return playback_->playback().get(); }
 EvaluationView* MainWindow::evaluation_view() const { return evaluation_->view(); }
 EvaluationJob* MainWindow::evaluation_job() const { return evaluation_->job(); }
+
+void MainWindow::show_live_pose(const Skeleton& skeleton, const WorldPose& pose) {
+  if (!showing_live_) {  // the first pose: the take or playback shown gives way
+    set_playing(false);
+    take_.reset();
+    showing_playback_ = false;
+    current_take_ = -1;
+    slider_->setEnabled(false);
+    play_->setEnabled(false);
+    showing_live_ = true;
+    frame_label_->setText(tr("live"));
+  }
+  scene_->set_pose(skeleton, pose);
+  viewport_->update();
+}
 
 void MainWindow::status(const QString& message) { statusBar()->showMessage(message); }
 
@@ -297,6 +327,7 @@ void MainWindow::show_playback(const std::shared_ptr<const Playback>& playback) 
 
 // The timeline, title and status line for what the scene shows now.
 void MainWindow::after_scene_changed(const QString& title, const QString& what) {
+  showing_live_ = false;  // a take or playback replaced the live avatar
   {
     const QSignalBlocker block(slider_);
     slider_->setRange(0, std::max(0, scene_->frames() - 1));

@@ -28,6 +28,7 @@ class EvaluationJob;
 class EvaluationView;
 class GraphController;
 class GraphView;
+class LiveController;
 class LoadTakeJob;
 class PlaybackController;
 class PlaybackPanel;
@@ -91,6 +92,11 @@ class MainWindow : public QMainWindow {
   EvaluationJob* evaluation_job() const;
   /// New project, import of takes (files, folders, drops).
   ProjectController* project_controller() const { return project_; }
+  /// The Live dock's controller (controllers, live mode, replay).
+  LiveController* live_controller() const { return live_; }
+  QDockWidget* live_dock() const { return live_dock_; }
+  /// The viewport shows live mode's avatar.
+  bool showing_live() const { return showing_live_; }
   /// The take browser and signal plot's controller.
   TakesController* takes_controller() const { return takes_; }
   /// Plays project take `take`'s sensors through the graph with the search the settings name (in
@@ -125,6 +131,7 @@ class MainWindow : public QMainWindow {
   void on_loaded(const std::shared_ptr<const Take>& take, const QString& path);
   void show_take(std::shared_ptr<const Take> take, const QString& title);
   void show_playback(const std::shared_ptr<const Playback>& playback);
+  void show_live_pose(const Skeleton& skeleton, const WorldPose& pose);
   void after_scene_changed(const QString& title, const QString& what);
   void open_project(const QString& path);
   void closeEvent(QCloseEvent* event) override;
@@ -162,6 +169,9 @@ class MainWindow : public QMainWindow {
   PlaybackController* playback_ = nullptr;
   EvaluationController* evaluation_ = nullptr;
   ProjectController* project_ = nullptr;
+  LiveController* live_ = nullptr;
+  QDockWidget* live_dock_ = nullptr;
+  bool showing_live_ = false;
   QDockWidget* graph_dock_ = nullptr;
   BuildDialog* build_dialog_ = nullptr;
   int current_take_ = -1;

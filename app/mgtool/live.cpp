@@ -22,6 +22,7 @@
 #include "core/devices/fake_backend.h"
 #include "core/devices/hidapi_transport.h"
 #include "core/graph/graph_file.h"
+#include "core/live/live_session.h"
 #include "core/runtime/live_runner.h"
 #include "core/runtime/search_settings.h"
 
@@ -52,25 +53,6 @@ std::pair<std::string, int> source_and_site(const std::string& arg, const std::s
                                           site, fmt::join(db.sensor_sites, ", ")));
   return {arg.substr(0, eq), static_cast<int>(it - db.sensor_sites.begin())};
 }
-
-// A source's sample rate: the median period of its first samples (a capture's or a live
-// controller's own, which may differ from the kind's nominal rate: a DualSense over Bluetooth
-// sends about 800 Hz, over USB 250 Hz). `fallback` when there are too few to tell.
-double measured_rate(const std::deque<mg::ImuSample>& samples, double fallback, const std::string& source) {
-  std::vector<double> periods;
-  for (std::size_t i = 1; i < samples.size(); ++i)
-    if (samples[i].time_s > samples[i - 1].time_s) periods.push_back(samples[i].time_s - samples[i - 1].time_s);
-  if (periods.size() < 2) return fallback;
-  std::nth_element(periods.begin(), periods.begin() + static_cast<std::ptrdiff_t>(periods.size() / 2), periods.end());
-  const double rate = 1.0 / periods[periods.size() / 2];
-  if (!(rate >= mg::kMinCaptureRateHz && rate <= mg::kMaxCaptureRateHz))
-    throw mg::InvalidArgument(fmt::format("{}: its samples come at {:.3g} Hz, outside {} to {} Hz", source, rate,
-                                          mg::kMinCaptureRateHz, mg::kMaxCaptureRateHz));
-  return rate;
-}
-
-// How many samples of each source are read before the search starts, to measure its rate.
-constexpr std::size_t kRateProbeSamples = 64;
 
 std::string label_text(const std::vector<std::string>* labels) {
   if (!labels || labels->empty()) return "-";
@@ -168,12 +150,12 @@ int live(const LiveArgs& a) {
       drivers.push_back(mg::make_driver(*kind, capture.bus, *transports.back()));
       const std::string why = drivers.back()->start(static_cast<int>(i) + 1);
       if (!why.empty()) throw mg::InvalidArgument(fmt::format("{}: the driver did not start: {}", file, why));
-      while (pending[i].size() < kRateProbeSamples)
+      while (pending[i].size() < mg::kRateProbeSamples)
         if (auto s = drivers.back()->next(std::chrono::milliseconds(1000)))
           pending[i].push_back(std::move(*s));
         else
           break;
-      rates[mg::ix(sources[i].second)] = measured_rate(pending[i], mg::nominal_rate_hz(*kind), file);
+      rates[mg::ix(sources[i].second)] = mg::measured_rate(pending[i], mg::nominal_rate_hz(*kind), file);
       gyro = gyro && !pending[i].empty() && pending[i].front().gyro_dps.has_value();
     }
     mg::LiveRunner runner(graph, db, settings, rates, {}, gyro && db.gyro_everywhere(), false);
@@ -226,15 +208,12 @@ int live(const LiveArgs& a) {
     manager.start();
     // Which slot feeds which site: wait (up to 5 s) until every source has come up.
     std::map<int, int> slot_site;
-    std::vector<double> rates(db.sensor_sites.size(), 0);
     const auto wait_until = clock::now() + std::chrono::seconds(5);
     while (slot_site.size() < sources.size() && clock::now() < wait_until && !interrupted) {
       for (const auto& d : manager.devices())
         for (const auto& [id, site] : sources)
-          if ((d.identity == id || d.info.path == id) && d.connected && !slot_site.count(d.device)) {
+          if ((d.identity == id || d.info.path == id) && d.connected && !slot_site.count(d.device))
             slot_site[d.device] = site;
-            rates[mg::ix(site)] = mg::nominal_rate_hz(d.info.kind);
-          }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (const auto& e : manager.events())
@@ -245,52 +224,16 @@ int live(const LiveArgs& a) {
           fmt::format("{} of the {} controllers given came up within 5 s (see `mgtool devices` for their ids)",
                       slot_site.size(), sources.size()));
     }
-    bool gyro = true;
-    for (const auto& d : manager.devices())
-      if (slot_site.count(d.device))
-        gyro =
-            gyro && d.info.kind != mg::ControllerKind::wii_remote && d.info.kind != mg::ControllerKind::wii_remote_plus;
-    // Each controller's own rate, from its first samples (up to 0.5 s of them). Their frames
-    // are made at once when the search starts: a backlog, not counted in the latency.
-    std::vector<mg::DeviceSample> batch;
-    std::vector<std::deque<mg::ImuSample>> probe(db.sensor_sites.size());
-    const auto probe_until = clock::now() + std::chrono::milliseconds(500);
-    const auto probed = [&] {
-      return std::all_of(probe.begin(), probe.end(), [](const auto& p) { return p.size() >= kRateProbeSamples; });
-    };
-    while (!probed() && clock::now() < probe_until && !interrupted) {
-      batch.clear();
-      manager.drain(batch);
-      for (auto& s : batch)
-        if (const auto it = slot_site.find(s.device); it != slot_site.end())
-          probe[mg::ix(it->second)].push_back(std::move(s.sample));
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    for (std::size_t site = 0; site < probe.size(); ++site)
-      rates[site] = measured_rate(probe[site], rates[site], db.sensor_sites[site]);
-    mg::LiveRunner runner(graph, db, settings, rates, {}, gyro && db.gyro_everywhere(), false);
-    for (std::size_t site = 0; site < probe.size(); ++site)
-      for (const auto& s : probe[site]) runner.push(static_cast<int>(site), s);
-    const double started_s = std::chrono::duration<double>(clock::now() - origin).count();
+    mg::LiveSession session(graph, db, settings, manager, slot_site, {});
     while (!interrupted) {
       const double now_s = std::chrono::duration<double>(clock::now() - origin).count();
-      if (now_s - started_s > limit_s) break;
-      batch.clear();
-      manager.drain(batch);
-      for (const auto& s : batch) {
-        const auto it = slot_site.find(s.device);
-        if (it == slot_site.end()) continue;
-        runner.push(it->second, s.sample);
-      }
-      // A frame is due once its time has passed by a frame period: a stalled controller holds.
-      for (const auto& step : runner.run_until(now_s - 2.0 / db.rate_hz)) {
+      if (session.started() && now_s - session.started_s() > limit_s) break;
+      for (const auto& step : session.poll(now_s)) {
         const double done = std::chrono::duration<double>(clock::now() - origin).count();
         report.take(step, graph, db,
-                    step.completed_s < started_s ? NAN : 1000.0 * std::max(0.0, done - step.completed_s));
+                    step.completed_s < session.started_s() ? NAN : 1000.0 * std::max(0.0, done - step.completed_s));
       }
-      bool any = false;
-      for (const auto& d : manager.devices()) any = any || (slot_site.count(d.device) && d.connected);
-      if (!any) break;  // every controller (or replay) is gone
+      if (!session.any_connected()) break;  // every controller (or replay) is gone
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     manager.stop();

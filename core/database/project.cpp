@@ -91,6 +91,19 @@ Take load_take(const TakeEntry& e) {
   return t;
 }
 
+TakeEntry entry_of_import(const Take& take, const std::string& name, const std::filesystem::path& motion,
+                          const std::filesystem::path& sensor) {
+  const auto normal = [](const std::filesystem::path& p) { return std::filesystem::absolute(p).lexically_normal(); };
+  TakeEntry e;
+  e.name = name;
+  e.motion = normal(motion);
+  if (!sensor.empty()) e.sensor = normal(sensor);
+  if (!take.skeleton_path.empty()) e.skeleton = normal(take.skeleton_path);
+  e.labels = take.labels;
+  for (const auto& s : take.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+  return e;
+}
+
 std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& manifest, const ManifestRow& row) {
   Take t;
   try {
@@ -99,14 +112,8 @@ std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& ma
     throw ParseError(manifest.string(), FileLocation::at_line(row.line),
                      fmt::format("take '{}': {}", row.take, err.what()));
   }
-  TakeEntry e;
-  e.name = row.take;
-  e.motion = std::filesystem::absolute(row.motion).lexically_normal();
-  if (!row.sensor.empty()) e.sensor = std::filesystem::absolute(row.sensor).lexically_normal();
-  if (!t.skeleton_path.empty()) e.skeleton = std::filesystem::absolute(t.skeleton_path).lexically_normal();
+  TakeEntry e = entry_of_import(t, row.take, row.motion, row.sensor);
   e.metadata = row.metadata;
-  e.labels = t.labels;
-  for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
   return {std::move(t), std::move(e)};
 }
 

@@ -102,6 +102,12 @@ std::vector<std::string> edits_lost(const Project& old_project, const Project& n
 /// One entry per manifest row (metadata, action label over the whole take, sensor site).
 Project project_from_manifest(const std::filesystem::path& manifest);
 
+/// The project entry of a take just imported from `motion` (and `sensor`, may be empty): the
+/// files as absolute paths, the take's skeleton file, labels, and sensor names and sites with
+/// no mounting rotation yet.
+TakeEntry entry_of_import(const Take& take, const std::string& name, const std::filesystem::path& motion,
+                          const std::filesystem::path& sensor);
+
 /// Imports one row of `manifest` and makes its project entry (absolute paths, labels, sensor
 /// names and sites). Throws ParseError naming the manifest, the row's line and the take.
 std::pair<Take, TakeEntry> import_manifest_entry(const std::filesystem::path& manifest, const ManifestRow& row);

@@ -199,13 +199,7 @@ std::pair<Take, TakeEntry> import_item(const ImportItem& item) {
   Take t = import_take(item.motion, o);
   t.name = item.name;
   if (!item.sensor.empty()) attach_sensor_file(t, item.sensor, o);
-  TakeEntry e;
-  e.name = item.name;
-  e.motion = normal(item.motion);
-  if (!item.sensor.empty()) e.sensor = normal(item.sensor);
-  if (!t.skeleton_path.empty()) e.skeleton = normal(t.skeleton_path);
-  e.labels = t.labels;
-  for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+  TakeEntry e = entry_of_import(t, item.name, item.motion, item.sensor);
   return {std::move(t), std::move(e)};
 }
 

@@ -32,3 +32,15 @@ target_compile_definitions(mg_mgstudio_cli_tests PRIVATE MGSTUDIO_PATH="$<TARGET
 add_dependencies(mg_mgstudio_cli_tests mgstudio mgtool)
 gtest_discover_tests(mg_mgstudio_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui RUN_SERIAL TRUE
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
+# The Live dock: replays and scripted fake controllers through the window (mgtool makes the
+# demo graph and gives the reference walk). Its own program: it keeps its QSettings apart.
+add_executable(mg_live_dock_tests test_live.cpp)
+target_link_libraries(mg_live_dock_tests PRIVATE mg_demo mg_editor mg_test_support Qt6::Test GTest::gtest mg_options)
+target_compile_definitions(mg_live_dock_tests PRIVATE MGTOOL_PATH="$<TARGET_FILE:mgtool>"
+  MG_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
+  MG_ACTUAL_DIR="${CMAKE_CURRENT_BINARY_DIR}/actual")
+add_dependencies(mg_live_dock_tests mgtool)
+vtk_module_autoinit(TARGETS mg_live_dock_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(mg_live_dock_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui RUN_SERIAL TRUE
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb")

@@ -1,0 +1,374 @@
+#include "editor/controllers/live_controller.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QSettings>
+#include <QUrl>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/base/error.h"
+#include "core/base/index.h"
+#include "core/devices/fake_backend.h"
+#include "core/devices/hid_capture.h"
+#include "core/devices/hidapi_transport.h"
+#include "editor/document/document.h"
+#include "editor/jobs/live_job.h"
+#include "editor/views/live_panel.h"
+
+namespace mg::editor {
+
+namespace {
+using clock = std::chrono::steady_clock;
+
+// Where a controller's site is kept between runs: one key per identity (percent-encoded, since
+// Bluetooth addresses and device paths hold ':' and '/').
+QString site_key(const QString& identity) {
+  return QStringLiteral("live/sites/") + QString::fromLatin1(QUrl::toPercentEncoding(identity));
+}
+
+// How long a replay's captures have to come up before it is given up.
+constexpr auto kReplayStart = std::chrono::seconds(5);
+}  // namespace
+
+LiveController::LiveController(Document* doc, QWidget* view_parent)
+    : QObject(view_parent), doc_(doc), panel_(new LivePanel(view_parent)) {
+  start_action_ = new QAction(tr("Start / stop &live"), this);
+  start_action_->setShortcut(QKeySequence(Qt::Key_F5));
+  start_action_->setShortcutContext(Qt::ApplicationShortcut);
+  replay_action_ = new QAction(tr("&Replay captures..."), this);
+  connect(start_action_, &QAction::triggered, this, [this]() {
+    if (live()) {
+      stop();
+      return;
+    }
+    QString why;
+    if (!start_live(&why)) {
+      panel_->show_status(why);
+      emit message(why);
+    }
+  });
+  connect(replay_action_, &QAction::triggered, this, &LiveController::choose_replay);
+  connect(panel_, &LivePanel::start_requested, start_action_, &QAction::trigger);
+  connect(panel_, &LivePanel::stop_requested, this, &LiveController::stop);
+  connect(panel_, &LivePanel::replay_requested, this, &LiveController::choose_replay);
+  connect(panel_, &LivePanel::site_chosen, this, &LiveController::set_site);
+  connect(panel_, &LivePanel::identify_requested, this, [this](int device) {
+    if (manager_) manager_->rumble(device, std::chrono::milliseconds(300));
+  });
+  const auto update_sites = [this]() {
+    panel_->set_sites(sites());
+    refresh_devices();
+  };
+  connect(doc_, &Document::graph_changed, this, update_sites);
+  connect(doc_, &Document::database_ready, this, update_sites);
+  connect(doc_, &Document::project_opened, this, [this, update_sites]() {
+    stop();
+    update_sites();
+  });
+  devices_timer_.setInterval(250);
+  connect(&devices_timer_, &QTimer::timeout, this, &LiveController::refresh_devices);
+  frame_timer_.setInterval(15);  // a little faster than a 60 Hz display, so no frame is missed
+  connect(&frame_timer_, &QTimer::timeout, this, &LiveController::tick);
+  panel_->show_status(tr("Wear the controllers, choose each one's site, then Start live."));
+}
+
+LiveController::~LiveController() {
+  job_.reset();
+  manager_.reset();
+}
+
+QStringList LiveController::sites() const {
+  QStringList out;
+  if (const auto& db = doc_->built().database)
+    for (const auto& s : db->sensor_sites) out << QString::fromStdString(s);
+  return out;
+}
+
+void LiveController::make_manager(std::unique_ptr<DeviceBackend> backend, clock::time_point origin, bool replay) {
+  job_.reset();
+  manager_.reset();
+  backend_ = std::move(backend);
+  origin_ = origin;
+  replay_ = replay;
+  manager_ = std::make_shared<DeviceManager>(*backend_, DeviceManager::Options{});
+  if (!replay) {  // the sites the controllers were worn at last time
+    QSettings settings;
+    settings.beginGroup(QStringLiteral("live/sites"));
+    for (const QString& key : settings.childKeys())
+      manager_->assign(QUrl::fromPercentEncoding(key.toLatin1()).toStdString(),
+                       settings.value(key).toString().toStdString());
+  }
+  manager_->start();
+}
+
+void LiveController::set_backend(std::unique_ptr<DeviceBackend> backend, clock::time_point origin) {
+  stop();
+  hidapi_ = false;
+  make_manager(std::move(backend), origin, false);
+  refresh_devices();
+}
+
+void LiveController::set_active(bool active) {
+  active_ = active;
+  if (active && !manager_) make_manager(std::make_unique<HidapiBackend>(), clock::now(), false);
+  if (active || live())
+    devices_timer_.start();
+  else
+    devices_timer_.stop();
+  refresh_devices();
+}
+
+std::vector<DeviceStatus> LiveController::devices() const {
+  return manager_ ? manager_->devices() : std::vector<DeviceStatus>{};
+}
+
+void LiveController::set_site(const QString& identity, const QString& site) {
+  if (!manager_) return;
+  manager_->assign(identity.toStdString(), site.toStdString());
+  if (!replay_) QSettings().setValue(site_key(identity), site);
+  emit message(site.isEmpty() ? tr("%1 is worn nowhere").arg(identity) : tr("%1 is worn at %2").arg(identity, site));
+  refresh_devices();
+}
+
+void LiveController::refresh_devices() {
+  if (!manager_) {
+    panel_->set_devices({});
+    return;
+  }
+  for (const auto& e : manager_->events())
+    if (e.kind != DeviceEvent::Kind::battery) emit message(QString::fromStdString(e.text));
+  panel_->set_devices(manager_->devices());
+}
+
+bool LiveController::launch(bool replay, QString* why) {
+  const auto graph = doc_->graph();
+  const auto db = doc_->built().database;
+  if (!graph || !db) {
+    *why = tr("Build or open a motion graph first: live mode runs the search over it.");
+    return false;
+  }
+  std::map<int, int> slot_site;
+  std::vector<bool> worn(db->sensor_sites.size(), false);
+  for (const auto& d : manager_->devices()) {
+    if (!d.connected || d.site.empty()) continue;
+    const auto it = std::find(db->sensor_sites.begin(), db->sensor_sites.end(), d.site);
+    if (it == db->sensor_sites.end()) continue;
+    const auto site = static_cast<int>(it - db->sensor_sites.begin());
+    if (worn[ix(site)]) {
+      *why = tr("Two controllers are worn at %1: choose another site for one of them.")
+                 .arg(QString::fromStdString(d.site));
+      return false;
+    }
+    worn[ix(site)] = true;
+    slot_site[d.device] = site;
+  }
+  QStringList missing;
+  for (std::size_t s = 0; s < worn.size(); ++s)
+    if (!worn[s]) missing << QString::fromStdString(db->sensor_sites[s]);
+  if (!missing.isEmpty()) {
+    *why = tr("No connected controller is worn at %1: choose each site in the table (the graph's database has %2).")
+               .arg(missing.join(QStringLiteral(", ")), sites().join(QStringLiteral(", ")));
+    return false;
+  }
+  try {
+    job_ = std::make_unique<LiveJob>(graph, db, doc_->project().search, manager_, slot_site, origin_, replay);
+  } catch (const std::exception& e) {
+    *why = QString::fromStdString(e.what());
+    return false;
+  }
+  spans_.clear();
+  latencies_ms_.clear();
+  frames_ = 0;
+  shown_ = nullptr;
+  panel_->set_live(true, replay);
+  panel_->show_status(tr("Measuring each controller's rate (half a second)..."));
+  frame_timer_.start();
+  devices_timer_.start();
+  emit live_changed(true);
+  return true;
+}
+
+bool LiveController::start_live(QString* why) {
+  if (live()) {
+    *why = tr("Live mode is already running.");
+    return false;
+  }
+  if (!manager_ || replay_) {  // after a replay: back to the controllers
+    if (!hidapi_ && !manager_) {
+      *why = tr("No controllers: the device source is gone.");
+      return false;
+    }
+    if (hidapi_) make_manager(std::make_unique<HidapiBackend>(), clock::now(), false);
+    refresh_devices();
+  }
+  return launch(false, why);
+}
+
+bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>& captures, QString* why) {
+  if (live()) {
+    *why = tr("Stop live mode first.");
+    return false;
+  }
+  if (!doc_->graph() || !doc_->built().database) {
+    *why = tr("Build or open a motion graph first: the replay runs the search over it.");
+    return false;
+  }
+  if (captures.empty()) {
+    *why = tr("No capture chosen.");
+    return false;
+  }
+  std::vector<std::pair<std::string, HidCapture>> read;
+  replay_sites_.clear();
+  const QStringList known = sites();
+  try {
+    for (const auto& [file, site] : captures) {
+      if (!known.contains(site))
+        throw InvalidArgument(QStringLiteral("%1: '%2' is not a sensor site of the graph's database (%3)")
+                                  .arg(file, site, known.join(QStringLiteral(", ")))
+                                  .toStdString());
+      read.emplace_back(file.toStdString(), read_hid_capture(file.toStdString()));
+      replay_sites_.emplace_back(file.toStdString(), static_cast<int>(known.indexOf(site)));
+    }
+    const auto origin = clock::now();
+    make_manager(std::make_unique<ReplayBackend>(read, origin), origin, true);
+  } catch (const std::exception& e) {
+    *why = QString::fromStdString(e.what());
+    return false;
+  }
+  for (const auto& [identity, site] : replay_sites_) manager_->assign(identity, known[site].toStdString());
+  waiting_replay_ = true;
+  replay_deadline_ = clock::now() + kReplayStart;
+  spans_.clear();
+  panel_->set_live(true, true);
+  panel_->show_status(tr("Opening %n capture(s)...", nullptr, static_cast<int>(captures.size())));
+  frame_timer_.start();
+  devices_timer_.start();
+  emit live_changed(true);
+  return true;
+}
+
+void LiveController::choose_replay() {
+  if (live()) return;
+  const QStringList files = QFileDialog::getOpenFileNames(panel_, tr("Replay controller captures"), QString(),
+                                                          tr("Controller captures (*.txt *.hid *.rec);;All files (*)"));
+  if (files.isEmpty()) return;
+  const QStringList known = sites();
+  std::vector<std::pair<QString, QString>> chosen;
+  if (known.size() == 1 && files.size() == 1) {
+    chosen.emplace_back(files.front(), known.front());
+  } else {
+    // One site per capture: guessed from the file name where it names one, else asked.
+    QDialog ask(panel_);
+    ask.setWindowTitle(tr("Where each capture's controller was worn"));
+    auto* form = new QFormLayout(&ask);
+    std::vector<QComboBox*> boxes;
+    for (int i = 0; i < files.size(); ++i) {
+      auto* box = new QComboBox(&ask);
+      box->addItems(known);
+      const QString name = QFileInfo(files[i]).fileName();
+      for (int s = 0; s < known.size(); ++s)
+        if (name.contains(known[s])) box->setCurrentIndex(s);
+      if (box->currentIndex() < 0 || !name.contains(box->currentText()))
+        box->setCurrentIndex(i % std::max<int>(1, known.size()));
+      form->addRow(name, box);
+      boxes.push_back(box);
+    }
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &ask);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &ask, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &ask, &QDialog::reject);
+    if (ask.exec() != QDialog::Accepted) return;
+    for (int i = 0; i < files.size(); ++i) chosen.emplace_back(files[i], boxes[ix(i)]->currentText());
+  }
+  QString why;
+  if (!start_replay(chosen, &why)) {
+    panel_->show_status(why);
+    emit message(why);
+  }
+}
+
+void LiveController::stop() {
+  if (!live()) return;
+  finish(replay_ ? tr("Replay stopped") : tr("Live mode stopped"));
+}
+
+void LiveController::finish(const QString& why) {
+  if (job_) {
+    job_->stop();
+    drain_frames();  // the frames made before it stopped
+  }
+  job_.reset();
+  waiting_replay_ = false;
+  frame_timer_.stop();
+  if (!active_) devices_timer_.stop();
+  panel_->set_live(false);
+  const QString text = tr("%1 after %n frame(s).", nullptr, frames_).arg(why);
+  panel_->show_status(text);
+  emit message(text);
+  emit live_changed(false);
+}
+
+void LiveController::drain_frames() {
+  for (const LiveFrame& f : job_->take_frames()) {
+    ++frames_;
+    const QString label = QString::fromStdString(f.label);
+    if (spans_.empty() || spans_.back().label != label) spans_.push_back({label, f.time_s, f.time_s});
+    if (const auto& db = doc_->built().database) spans_.back().end_s = f.time_s + 1.0 / db->rate_hz;
+    if (std::isfinite(f.latency_ms)) latencies_ms_.push_back(f.latency_ms);
+  }
+}
+
+void LiveController::tick() {
+  if (waiting_replay_) {
+    bool up = true;
+    for (const auto& [identity, site] : replay_sites_) {
+      bool found = false;
+      for (const auto& d : manager_->devices()) found = found || (d.identity == identity && d.connected);
+      up = up && found;
+    }
+    if (!up) {
+      if (clock::now() > replay_deadline_) finish(tr("The captures did not start within 5 s"));
+      return;
+    }
+    waiting_replay_ = false;
+    QString why;
+    if (!launch(true, &why)) {
+      waiting_replay_ = true;  // so that finish() ends what was started
+      finish(why);
+    }
+    return;
+  }
+  if (!job_) return;
+  drain_frames();
+  const LiveSnapshot s = job_->snapshot();
+  if (s.pose && s.pose.get() != shown_ && job_->skeleton()) {
+    pose_ = s.pose;  // kept alive while shown
+    shown_ = pose_.get();
+    emit pose_changed(*job_->skeleton(), *pose_);
+  }
+  if (s.started && s.frames > 0) {
+    double median = NAN;
+    if (!latencies_ms_.empty()) {
+      const std::size_t n = std::min<std::size_t>(latencies_ms_.size(), 600);  // the last 10 s
+      std::vector<double> recent(latencies_ms_.end() - static_cast<std::ptrdiff_t>(n), latencies_ms_.end());
+      std::nth_element(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(n / 2), recent.end());
+      median = recent[n / 2];
+    }
+    panel_->show_frame(s.last, s.frames, median);
+    panel_->show_status(
+        s.connected ? (replay_ ? tr("Replaying") : tr("Live"))
+                    : tr("No controller is connected: its last reading is held, still, so the avatar goes back to rest "
+                         "as the search returns there; a controller that comes back carries on."));
+  }
+  if (!s.running)
+    finish(!s.error.empty() ? QString::fromStdString(s.error) : replay_ ? tr("Replay ended") : tr("Live mode ended"));
+}
+
+}  // namespace mg::editor

@@ -1,0 +1,171 @@
+#include "editor/views/live_panel.h"
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "core/base/index.h"
+#include "editor/jobs/live_job.h"
+
+namespace mg::editor {
+
+namespace {
+enum Column { kController, kConnection, kBattery, kRate, kStatus, kSite, kColumns };
+
+QString connection_text(const DeviceStatus& d) {
+  return QString::fromUtf8(d.info.bus == HidBus::bluetooth ? "Bluetooth" : d.info.bus == HidBus::usb ? "USB" : "?");
+}
+
+QString status_text_of(const DeviceStatus& d) {
+  if (!d.connected) return d.connections > 0 ? LivePanel::tr("unplugged") : LivePanel::tr("not started");
+  QString s = d.calibrated ? LivePanel::tr("calibrated") : LivePanel::tr("nominal calibration");
+  if (d.dropped > 0) s += LivePanel::tr(", %1 dropped").arg(d.dropped);
+  return s;
+}
+}  // namespace
+
+LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* heading = new QLabel(tr("<b>Controllers</b> (double-click one to make it rumble)"), this);
+  layout->addWidget(heading);
+  table_ = new QTableWidget(0, kColumns, this);
+  table_->setHorizontalHeaderLabels(
+      {tr("Controller"), tr("Connection"), tr("Battery"), tr("Rate"), tr("Status"), tr("Worn at")});
+  table_->verticalHeader()->hide();
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setMinimumHeight(110);
+  layout->addWidget(table_);
+  empty_ = new QLabel(tr("No controller found. Connect a Wii Remote, Joy-Con, Pro Controller, DualShock 4 or "
+                         "DualSense over Bluetooth or USB (the user guide's Live mode section has the udev rules "
+                         "a desktop user needs), or replay captures."),
+                      this);
+  empty_->setWordWrap(true);
+  layout->addWidget(empty_);
+  auto* buttons = new QHBoxLayout();
+  start_ = new QPushButton(tr("Start live (F5)"), this);
+  start_->setToolTip(tr("Run the online search from the controllers worn at the graph's sensor sites"));
+  replay_ = new QPushButton(tr("Replay captures..."), this);
+  replay_->setToolTip(tr("Play recorded controller captures through the same path in real time, as if live"));
+  buttons->addWidget(start_);
+  buttons->addWidget(replay_);
+  buttons->addStretch(1);
+  layout->addLayout(buttons);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  now_ = new QLabel(this);
+  QFont big = now_->font();
+  big.setPointSizeF(big.pointSizeF() * 1.6);
+  big.setBold(true);
+  now_->setFont(big);
+  layout->addWidget(now_);
+  detail_ = new QLabel(this);
+  detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(detail_);
+  layout->addStretch(1);
+  connect(start_, &QPushButton::clicked, this, [this]() {
+    if (live_)
+      emit stop_requested();
+    else
+      emit start_requested();
+  });
+  connect(replay_, &QPushButton::clicked, this, &LivePanel::replay_requested);
+  connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
+    if (row >= 0 && row < static_cast<int>(row_device_.size())) emit identify_requested(row_device_[ix(row)]);
+  });
+  set_devices({});
+  set_live(false);
+}
+
+void LivePanel::set_sites(const QStringList& sites) {
+  sites_ = sites;
+  row_device_.clear();  // the combos are made anew at the next set_devices
+  table_->setRowCount(0);
+}
+
+void LivePanel::set_devices(const std::vector<DeviceStatus>& devices) {
+  empty_->setVisible(devices.empty());
+  table_->setVisible(!devices.empty());
+  const bool same_rows = [&] {
+    if (devices.size() != row_device_.size()) return false;
+    for (std::size_t i = 0; i < devices.size(); ++i)
+      if (devices[i].device != row_device_[i]) return false;
+    return true;
+  }();
+  if (!same_rows) {
+    table_->setRowCount(static_cast<int>(devices.size()));
+    row_device_.clear();
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      row_device_.push_back(devices[i].device);
+      for (int c = 0; c < kSite; ++c) table_->setItem(static_cast<int>(i), c, new QTableWidgetItem());
+      auto* site = new QComboBox(table_);
+      site->addItem(tr("(not worn)"), QString());
+      for (const auto& s : sites_) site->addItem(s, s);
+      site->setEnabled(!sites_.empty());
+      site->setToolTip(sites_.empty() ? tr("Build or open a motion graph first: its database has the sensor sites")
+                                      : tr("The sensor site this controller is worn at (kept for this controller)"));
+      const QString identity = QString::fromStdString(devices[i].identity);
+      connect(site, &QComboBox::currentIndexChanged, this,
+              [this, site, identity](int) { emit site_chosen(identity, site->currentData().toString()); });
+      table_->setCellWidget(static_cast<int>(i), kSite, site);
+    }
+  }
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const DeviceStatus& d = devices[i];
+    const int row = static_cast<int>(i);
+    const QString name = QString::fromUtf8(std::string(controller_name(d.info.kind)).c_str());
+    table_->item(row, kController)->setText(name);
+    table_->item(row, kController)->setToolTip(QString::fromStdString(d.identity));
+    table_->item(row, kConnection)->setText(connection_text(d));
+    table_->item(row, kBattery)->setText(d.battery_percent >= 0 ? tr("%1 %").arg(d.battery_percent) : tr("-"));
+    table_->item(row, kRate)->setText(d.connected && d.rate_hz > 0 ? tr("%1 Hz").arg(std::lround(d.rate_hz)) : tr("-"));
+    table_->item(row, kStatus)->setText(status_text_of(d));
+    auto* site = qobject_cast<QComboBox*>(table_->cellWidget(row, kSite));
+    const int at = site->findData(QString::fromStdString(d.site));
+    const QSignalBlocker quiet(site);
+    site->setCurrentIndex(at >= 0 ? at : 0);
+  }
+}
+
+void LivePanel::set_live(bool live, bool replay) {
+  live_ = live;
+  start_->setText(live ? (replay ? tr("Stop replay (F5)") : tr("Stop live (F5)")) : tr("Start live (F5)"));
+  replay_->setEnabled(!live);
+  if (!live) {
+    now_->clear();
+    detail_->clear();
+  }
+}
+
+void LivePanel::show_frame(const LiveFrame& f, int frames, double latency_median_ms) {
+  now_->setText(f.label.empty() ? tr("rest") : QString::fromStdString(f.label));
+  const QString d = std::isfinite(f.d_min) ? QString::number(f.d_min, 'f', 4) : tr("-");
+  QString text = tr("clip %1 to node %2, database frame %3\nd_min %4 (threshold %5)%6\n%7 frames at %8 s")
+                     .arg(f.clip)
+                     .arg(f.node)
+                     .arg(f.frame)
+                     .arg(d)
+                     .arg(f.threshold, 0, 'f', 4)
+                     .arg(std::isfinite(f.d_min) && f.d_min < f.threshold ? tr(": below") : QString())
+                     .arg(frames)
+                     .arg(f.time_s, 0, 'f', 1);
+  if (std::isfinite(latency_median_ms)) text += tr(", latency median %1 ms").arg(latency_median_ms, 0, 'f', 2);
+  if (f.held) text += tr("\na controller sent nothing for this frame: held at its last value");
+  detail_->setText(text);
+}
+
+void LivePanel::show_status(const QString& text) { status_->setText(text); }
+
+QString LivePanel::now_text() const { return now_->text(); }
+QString LivePanel::status_text() const { return status_->text(); }
+
+}  // namespace mg::editor

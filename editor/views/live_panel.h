@@ -1,0 +1,63 @@
+#pragma once
+// The Live dock: the controllers attached (kind, connection, battery, report rate, status) with
+// the sensor site each is worn at, Start/Stop live and Replay captures, and while live what the
+// avatar shows now: the label, the clip and node, d_min against the threshold, the frames made
+// and their latency. It only shows and asks; LiveController does the work.
+#include <QStringList>
+#include <QWidget>
+#include <vector>
+
+#include "core/devices/device_manager.h"
+
+class QLabel;
+class QPushButton;
+class QTableWidget;
+
+namespace mg::editor {
+
+struct LiveFrame;
+
+class LivePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit LivePanel(QWidget* parent = nullptr);
+  /// The sensor sites a controller can be worn at (the graph database's; empty: no graph yet).
+  void set_sites(const QStringList& sites);
+  /// The controllers as the device manager sees them (rows keep their order by slot).
+  void set_devices(const std::vector<DeviceStatus>& devices);
+  /// Live mode is on (Start becomes Stop), replaying (`replay`) or off.
+  void set_live(bool live, bool replay = false);
+  /// What the avatar shows now.
+  void show_frame(const LiveFrame& frame, int frames, double latency_median_ms);
+  /// A sentence under the buttons (why live did not start, the probe, the end of a replay).
+  void show_status(const QString& text);
+
+  QTableWidget* table() const { return table_; }
+  QPushButton* start_button() const { return start_; }
+  QPushButton* replay_button() const { return replay_; }
+  QString now_text() const;
+  QString status_text() const;
+
+ signals:
+  void start_requested();
+  void stop_requested();
+  void replay_requested();
+  /// The user chose the site of the controller `identity` ("" : not worn).
+  void site_chosen(const QString& identity, const QString& site);
+  /// A double click on a controller's row: make it rumble, to tell which one it is.
+  void identify_requested(int device);
+
+ private:
+  QTableWidget* table_;
+  QLabel* empty_;
+  QPushButton* start_;
+  QPushButton* replay_;
+  QLabel* status_;
+  QLabel* now_;
+  QLabel* detail_;
+  QStringList sites_;
+  std::vector<int> row_device_;
+  bool live_ = false;
+};
+
+}  // namespace mg::editor

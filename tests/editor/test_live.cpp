@@ -1,0 +1,247 @@
+// The Live dock under Xvfb, with no controller attached: captures of the demo performer's two
+// forearm sensors (one of its takes turned into Wii Remote reports) replayed through the dock
+// on the wall clock, as if live. The avatar's pixels move, the labels shown over time are those
+// of `mgtool live` on the same captures, the GUI thread keeps turning (its longest gaps are
+// reported), and scripted fake controllers get their sites from the table, are unplugged and
+// replugged during live mode and carry on at their site.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTest>
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "core/devices/fake_backend.h"
+#include "editor/controllers/live_controller.h"
+#include "editor/document/document.h"
+#include "editor/jobs/live_job.h"
+#include "editor/main_window.h"
+#include "editor/viewport/gl_setup.h"
+#include "editor/viewport/vtk_viewport.h"
+#include "editor/views/live_panel.h"
+#include "tests/editor/editor_support.h"
+#include "tests/unit/live_support.h"
+
+namespace mg::editor {
+namespace {
+
+using test::run;
+
+struct DemoLive {
+  std::filesystem::path dir, project, graph, left, right;
+};
+
+// The demo project and graph, and the first `seconds` of its first take's two forearm sensors
+// as Wii Remote captures.
+DemoLive make_demo_live(const std::string& name, double seconds) {
+  DemoLive d;
+  d.dir = test::scratch_dir(name);
+  d.project = test::demo_project(d.dir);
+  d.graph = test::demo_graph(d.dir, d.project.string());
+  const auto rows = test::csv_rows(d.dir / "demo" / test::csv_rows(d.dir / "demo" / "manifest.csv")[1][3]);
+  std::vector<test::WiiSample> left, right;  // columns: time, left x y z, right x y z
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double t = std::stod(rows[i][0]) - std::stod(rows[1][0]);
+    if (t > seconds) break;
+    left.push_back({t, std::stod(rows[i][1]), std::stod(rows[i][2]), std::stod(rows[i][3])});
+    right.push_back({t, std::stod(rows[i][4]), std::stod(rows[i][5]), std::stod(rows[i][6])});
+  }
+  d.left = d.dir / "left.txt";
+  d.right = d.dir / "right.txt";
+  std::ofstream(d.left) << test::wii_capture(left);
+  std::ofstream(d.right) << test::wii_capture(right);
+  return d;
+}
+
+struct Window {
+  MainWindow w;
+  explicit Window(const std::filesystem::path& project) {
+    w.set_error_dialogs(false);
+    w.resize(1280, 800);
+    w.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy ready(w.document(), &Document::database_ready);
+    w.open_file(QString::fromStdString(project.string()));
+    EXPECT_TRUE(ready.wait(120000)) << "the graph's database";
+    w.live_dock()->show();
+    w.live_dock()->raise();
+  }
+  LiveController* live() { return w.live_controller(); }
+};
+
+// The label shown at time t of a list of (label, start, end) spans.
+template <typename Spans, typename Get>
+std::string label_at(const Spans& spans, double t, Get get) {
+  std::string label;
+  for (const auto& s : spans)
+    if (std::get<1>(get(s)) <= t) label = std::get<0>(get(s));
+  return label;
+}
+
+TEST(LiveDock, AReplayMovesTheAvatarAndShowsTheLabelsOfMgtoolLive) {
+  const DemoLive d = make_demo_live("live_dock_replay", 6.0);
+  const test::ToolRun ref = run("live " + d.graph.string() + " --replay " + d.left.string() +
+                                "=left_forearm --replay " + d.right.string() + "=right_forearm --json");
+  ASSERT_EQ(ref.status, 0) << ref.out;
+  const auto reference = nlohmann::json::parse(ref.out);
+
+  Window win(d.project);
+  LiveController* live = win.live();
+  QString why;
+  // Sites that are not the database's are refused, naming them.
+  EXPECT_FALSE(live->start_replay({{QString::fromStdString(d.left.string()), QStringLiteral("left_hand")}}, &why));
+  EXPECT_TRUE(why.contains(QStringLiteral("left_hand"))) << why.toStdString();
+  ASSERT_TRUE(live->start_replay({{QString::fromStdString(d.left.string()), QStringLiteral("left_forearm")},
+                                  {QString::fromStdString(d.right.string()), QStringLiteral("right_forearm")}},
+                                 &why))
+      << why.toStdString();
+  EXPECT_TRUE(live->live());
+  EXPECT_TRUE(live->panel()->start_button()->text().contains(QStringLiteral("Stop")));
+
+  // While it runs: the GUI thread's gaps (a 5 ms timer), and the viewport at two moments.
+  QElapsedTimer clock;
+  clock.start();
+  std::vector<double> gaps;
+  qint64 last = clock.elapsed();
+  QTimer probe;
+  QObject::connect(&probe, &QTimer::timeout, [&]() {
+    const qint64 now = clock.elapsed();
+    gaps.push_back(static_cast<double>(now - last));
+    last = now;
+  });
+  probe.start(5);
+  QImage early, later;
+  int paints = 0;
+  QObject::connect(live, &LiveController::pose_changed, [&]() { ++paints; });
+  while (live->live() && clock.elapsed() < 60000) {
+    QTest::qWait(10);
+    if (early.isNull() && win.w.showing_live() && live->frames() > 30) early = win.w.viewport()->grabFramebuffer();
+    if (later.isNull() && live->frames() > 200) later = win.w.viewport()->grabFramebuffer();
+  }
+  probe.stop();
+  ASSERT_FALSE(live->live()) << "the replay ends with its captures";
+  EXPECT_TRUE(live->panel()->status_text().contains(QStringLiteral("Replay ended")))
+      << live->panel()->status_text().toStdString();
+  EXPECT_FALSE(live->panel()->start_button()->text().contains(QStringLiteral("Stop")));
+
+  // The avatar moved: the two frames differ on many pixels.
+  ASSERT_FALSE(early.isNull());
+  ASSERT_FALSE(later.isNull());
+  ASSERT_EQ(early.size(), later.size());
+  int changed = 0;
+  const QImage a = early.convertToFormat(QImage::Format_RGB32), b = later.convertToFormat(QImage::Format_RGB32);
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) changed += a.pixel(x, y) != b.pixel(x, y);
+  EXPECT_GT(changed, 200) << "pixels that changed between frame 30 and frame 200 of live mode";
+  EXPECT_GT(paints, 30) << "poses sent to the viewport";
+  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
+  later.save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_viewport.png"));
+  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_window.png"));
+
+  // The labels over time are mgtool live's on the same captures (as fast as it can: the
+  // dock's samples carry their arrival times, a few hundred microseconds off, which can move a
+  // decision by a frame).
+  const auto& spans = live->spans();
+  ASSERT_FALSE(spans.empty());
+  std::vector<std::tuple<std::string, double, double>> mine, theirs;
+  for (const auto& s : spans) mine.emplace_back(s.label.toStdString(), s.start_s, s.end_s);
+  for (const auto& s : reference["labels"])
+    theirs.emplace_back(s["label"] == "-" ? std::string() : s["label"].get<std::string>(), s["start_s"].get<double>(),
+                        s["end_s"].get<double>());
+  const auto same_tuple = [](const auto& s) { return s; };
+  int same = 0, frames = 0;
+  for (double t = 0; t < 5.5; t += 1.0 / 60, ++frames)
+    same += label_at(mine, t, same_tuple) == label_at(theirs, t, same_tuple);
+  for (const auto& [label, start, end] : mine) std::printf("  dock  %7.3f - %7.3f  %s\n", start, end, label.c_str());
+  for (const auto& [label, start, end] : theirs) std::printf("  tool  %7.3f - %7.3f  %s\n", start, end, label.c_str());
+  EXPECT_GE(same, frames * 85 / 100) << same << " of " << frames << " frames show mgtool live's label";
+  EXPECT_NEAR(live->frames(), reference["frames"].get<double>(), 6);
+  std::sort(gaps.begin(), gaps.end());
+  const double p99 = gaps.empty() ? 0 : gaps[gaps.size() * 99 / 100];
+  std::printf("[ live dock ] %d frames, %zu GUI timer gaps: median %.1f ms, p99 %.1f ms, max %.1f ms; %d poses shown\n",
+              live->frames(), gaps.size(), gaps.empty() ? 0 : gaps[gaps.size() / 2], p99,
+              gaps.empty() ? 0 : gaps.back(), paints);
+  RecordProperty("gui_gap_p99_ms", std::to_string(p99));
+}
+
+TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
+  const DemoLive d = make_demo_live("live_dock_fakes", 1.0);
+  QSettings().remove(QStringLiteral("live/sites"));
+  Window win(d.project);
+  LiveController* live = win.live();
+  auto backend = std::make_unique<FakeBackend>();
+  FakeBackend* fakes = backend.get();
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:01");
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
+  live->set_backend(std::move(backend));
+  QElapsedTimer clock;
+  clock.start();
+  const auto connected = [&]() {
+    int n = 0;
+    for (const auto& s : live->devices()) n += s.connected;
+    return n;
+  };
+  while (connected() < 2 && clock.elapsed() < 10000) QTest::qWait(20);
+  ASSERT_EQ(connected(), 2);
+  QTest::qWait(300);  // the table refreshes
+  QTableWidget* table = live->panel()->table();
+  ASSERT_EQ(table->rowCount(), 2);
+  EXPECT_EQ(table->item(0, 0)->text(), QStringLiteral("Wii Remote"));
+
+  // Without sites live mode does not start, and says which site lacks a controller.
+  QString why;
+  EXPECT_FALSE(live->start_live(&why));
+  EXPECT_TRUE(why.contains(QStringLiteral("left_forearm"))) << why.toStdString();
+  // Sites chosen in the table's combo boxes.
+  for (int row = 0; row < 2; ++row) {
+    auto* box = qobject_cast<QComboBox*>(table->cellWidget(row, 5));
+    ASSERT_NE(box, nullptr);
+    box->setCurrentIndex(box->findData(row == 0 ? QStringLiteral("left_forearm") : QStringLiteral("right_forearm")));
+  }
+  ASSERT_TRUE(live->start_live(&why)) << why.toStdString();
+  while (live->frames() < 60 && clock.elapsed() < 20000) QTest::qWait(10);
+  ASSERT_GE(live->frames(), 60);
+
+  // Unplugged: live mode goes on; replugged: the controller is at its site again.
+  fakes->unplug("00:17:ab:00:00:02");
+  while (connected() > 1 && clock.elapsed() < 30000) QTest::qWait(10);
+  EXPECT_TRUE(live->live());
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
+  while (connected() < 2 && clock.elapsed() < 40000) QTest::qWait(10);
+  ASSERT_EQ(connected(), 2);
+  for (const auto& s : live->devices())
+    EXPECT_EQ(s.site, s.identity == "00:17:ab:00:00:01" ? "left_forearm" : "right_forearm") << s.identity;
+  const int before = live->frames();
+  QTest::qWait(500);
+  EXPECT_GT(live->frames(), before + 10) << "frames keep coming after the replug";
+  live->stop();
+  EXPECT_FALSE(live->live());
+  // The sites are kept for these controllers: a new manager (the next run) has them.
+  auto again = std::make_unique<FakeBackend>();
+  again->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
+  live->set_backend(std::move(again));
+  while (connected() < 1 && clock.elapsed() < 50000) QTest::qWait(20);
+  ASSERT_EQ(live->devices().size(), 1u);
+  EXPECT_EQ(live->devices().front().site, "right_forearm");
+  QSettings().remove(QStringLiteral("live/sites"));
+}
+
+}  // namespace
+}  // namespace mg::editor
+
+int main(int argc, char** argv) {
+  mg::editor::prepare_gl_environment();
+  QApplication app(argc, argv);
+  QCoreApplication::setOrganizationName(QStringLiteral("MotionGraphStudioTests"));
+  QCoreApplication::setApplicationName(QStringLiteral("live_dock"));
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
