@@ -637,6 +637,10 @@ void MainWindow::on_tick() {
 }
 
 void MainWindow::update_frame_label() {
+  if (showing_live_) {
+    frame_label_->setText(tr("live"));
+    return;
+  }
   if (scene_->frames() == 0) {
     frame_label_->setText(tr("no take"));
     return;

@@ -15,3 +15,30 @@ trap 'rm -rf "$out"' EXIT
 xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --frame 420 --size 1500x900 --dock graph \
   --screenshot docs/images/editor.png
 echo "wrote docs/images/editor.png"
+
+# docs/images/live.png, the user guide's Live mode picture: the demo's first take's two forearm
+# sensors turned into Wii Remote captures (WiiBrew's calibration block, counts = zero + g x
+# (one - zero) on the remote's axes x, -z, y, as the tests make them, but for Python's rounding of
+# halves to even), replayed through the Live dock, 2.3 s in (the avatar curls its right arm).
+python3 - "$out/demo" <<'PY'
+import csv, sys, os
+d = sys.argv[1]
+rows = list(csv.reader(open(os.path.join(d, "manifest.csv"))))
+data = list(csv.reader(open(os.path.join(d, rows[1][3]))))[1:]
+zero, one = (521, 521, 521), (627, 626, 632)
+for side, col in (("left", 1), ("right", 4)):
+    lines = ["# hid: 057e 0306 bluetooth", "# section: stream", "0.000000 20000000000078",
+             "0.004000 210000900016828282159c9c9e38403e000000000000"]
+    t0 = float(data[0][0])
+    for r in data:
+        x, y, z = (float(v) for v in r[col:col + 3])
+        g = (x, -z, y)
+        c = [min(1023, max(0, round(zero[a] + g[a] * (one[a] - zero[a])))) for a in range(3)]
+        b = (0x31, (c[0] & 3) << 5, ((c[1] & 2) << 4) | ((c[2] & 2) << 5), c[0] >> 2, c[1] >> 2, c[2] >> 2)
+        lines.append("%.6f %s" % (float(r[0]) - t0 + 0.01, "".join("%02x" % v for v in b)))
+    open(os.path.join(d, side + ".txt"), "w").write("\n".join(lines) + "\n")
+PY
+xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size 1280x800 \
+  --replay "$out/demo/left.txt=left_forearm" --replay "$out/demo/right.txt=right_forearm" --live-seconds 2.3 \
+  --screenshot docs/images/live.png
+echo "wrote docs/images/live.png"

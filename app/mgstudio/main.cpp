@@ -21,6 +21,7 @@
 #include "core/base/text.h"
 #include "core/database/project.h"
 
+#include "editor/controllers/live_controller.h"
 #include "editor/document/document.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
@@ -75,15 +76,53 @@ int main(int argc, char** argv) {
                                 QStringLiteral("WxH"), QStringLiteral("1280x800"));
   const QCommandLineOption dock(
       QStringLiteral("dock"),
-      QStringLiteral("Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation)."),
+      QStringLiteral(
+          "Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation, live)."),
       QStringLiteral("name"));
-  cli.addOptions({shot, frame, size, dock});
+  const QCommandLineOption replay(
+      QStringLiteral("replay"),
+      QStringLiteral("Replay a controller capture worn at SITE through the Live dock once the project's graph is "
+                     "ready, as if live (once per sensor site)."),
+      QStringLiteral("CAPTURE=SITE"));
+  const QCommandLineOption live_seconds(
+      QStringLiteral("live-seconds"),
+      QStringLiteral("With --screenshot and --replay: seconds of the replay before the picture (default 3)."),
+      QStringLiteral("s"), QStringLiteral("3"));
+  cli.addOptions({shot, frame, size, dock, replay, live_seconds});
   cli.process(app);
+
+  // --replay CAPTURE=SITE: the captures and their sites, checked before anything opens.
+  std::vector<std::pair<QString, QString>> replays;
+  for (const QString& r : cli.values(replay)) {
+    const auto eq = r.lastIndexOf(QLatin1Char('='));
+    if (eq <= 0 || eq + 1 == r.size()) {
+      std::fprintf(stderr, "mgstudio: --replay %s: expected CAPTURE=SITE\n", qPrintable(r));
+      return 1;
+    }
+    if (!QFileInfo(r.left(eq)).isFile()) {
+      std::fprintf(stderr, "mgstudio: --replay %s: no such file\n", qPrintable(r.left(eq)));
+      return 1;
+    }
+    replays.emplace_back(r.left(eq), r.mid(eq + 1));
+  }
+  bool seconds_ok = false;
+  const double replay_s = cli.value(live_seconds).toDouble(&seconds_ok);
+  if (!seconds_ok || !(replay_s >= 0.1 && replay_s <= 600)) {
+    std::fprintf(stderr, "mgstudio: --live-seconds %s: expected 0.1 to 600\n", qPrintable(cli.value(live_seconds)));
+    return 1;
+  }
+  if (!replays.empty() &&
+      (cli.positionalArguments().isEmpty() ||
+       !cli.positionalArguments().front().endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive))) {
+    std::fprintf(stderr, "mgstudio: --replay needs a project (.mgproj) with its motion graph\n");
+    return 1;
+  }
 
   // A screenshot never replaces one of the files it shows, nor a file that is no PNG.
   const QString out = cli.value(shot);
   if (!out.isEmpty()) {
     std::vector<std::filesystem::path> inputs;
+    for (const auto& r : replays) inputs.emplace_back(r.first.toStdString());
     for (const QString& f : cli.positionalArguments()) {
       inputs.emplace_back(f.toStdString());
       if (f.endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive)) try {
@@ -140,18 +179,39 @@ int main(int argc, char** argv) {
     QMetaObject::invokeMethod(
         &app, []() { QApplication::exit(1); }, Qt::QueuedConnection);
   });
+  // The replays start once the graph's database is ready; a screenshot is then taken after
+  // --live-seconds of it.
+  auto start_replay = [&]() {
+    QString why;
+    window.live_dock()->show();
+    window.live_dock()->raise();
+    if (!window.live_controller()->start_replay(replays, &why)) {
+      std::fprintf(stderr, "mgstudio: --replay: %s\n", mg::text::sanitize_utf8(why.toStdString()).c_str());
+      if (!out.isEmpty()) failed = true;
+      QMetaObject::invokeMethod(
+          &app, []() { QApplication::exit(1); }, Qt::QueuedConnection);
+      return;
+    }
+    if (!out.isEmpty()) QTimer::singleShot(static_cast<int>(replay_s * 1000), &app, save_and_quit);
+  };
   // A project's graph is shown once its database is ready (the graph and distance views fill
   // then), so a screenshot waits for that too.
   auto when_ready = [&]() {
     for (const QString& name : cli.values(dock))
       if (auto* d = window.findChild<QDockWidget*>(name)) d->raise();
     mg::editor::Document* doc = window.document();
+    const auto then = [&]() {
+      if (!replays.empty())
+        start_replay();
+      else if (!out.isEmpty())
+        save_and_quit();
+    };
     if (doc->graph() && !doc->built().database)
-      QObject::connect(doc, &mg::editor::Document::database_ready, &app, save_and_quit, Qt::SingleShotConnection);
+      QObject::connect(doc, &mg::editor::Document::database_ready, &app, then, Qt::SingleShotConnection);
     else
-      save_and_quit();
+      then();
   };
-  if (!out.isEmpty())
+  if (!out.isEmpty() || !replays.empty())
     QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();

@@ -187,6 +187,8 @@ bool LiveController::launch(bool replay, QString* why) {
   latencies_ms_.clear();
   frames_ = 0;
   shown_ = nullptr;
+  shown_label_.clear();
+  panel_clock_.invalidate();
   panel_->set_live(true, replay);
   panel_->show_status(tr("Measuring each controller's rate (half a second)..."));
   frame_timer_.start();
@@ -227,12 +229,23 @@ bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>
   std::vector<std::pair<std::string, HidCapture>> read;
   replay_sites_.clear();
   const QStringList known = sites();
+  for (const auto& [file, site] : captures)
+    if (!known.contains(site)) {
+      *why = tr("%1: '%2' is not a sensor site of the graph's database (%3)")
+                 .arg(file, site, known.join(QStringLiteral(", ")));
+      return false;
+    }
+  QStringList missing;
+  for (const QString& site : known)
+    if (std::none_of(captures.begin(), captures.end(), [&](const auto& c) { return c.second == site; }))
+      missing << site;
+  if (!missing.isEmpty()) {
+    *why = tr("No capture for %1: the graph's database has the sites %2, one capture each.")
+               .arg(missing.join(QStringLiteral(", ")), known.join(QStringLiteral(", ")));
+    return false;
+  }
   try {
     for (const auto& [file, site] : captures) {
-      if (!known.contains(site))
-        throw InvalidArgument(QStringLiteral("%1: '%2' is not a sensor site of the graph's database (%3)")
-                                  .arg(file, site, known.join(QStringLiteral(", ")))
-                                  .toStdString());
       read.emplace_back(file.toStdString(), read_hid_capture(file.toStdString()));
       replay_sites_.emplace_back(file.toStdString(), static_cast<int>(known.indexOf(site)));
     }
@@ -353,7 +366,13 @@ void LiveController::tick() {
     shown_ = pose_.get();
     emit pose_changed(*job_->skeleton(), *pose_);
   }
-  if (s.started && s.frames > 0) {
+  // The panel's text at most four times a second (the label at once when it changes): each
+  // change of a widget has the whole window composed again, which on a software renderer costs
+  // as much as a frame of the viewport.
+  const bool label_changed = s.frames > 0 && QString::fromStdString(s.last.label) != shown_label_;
+  if (s.started && s.frames > 0 && (label_changed || !panel_clock_.isValid() || panel_clock_.elapsed() >= 250)) {
+    panel_clock_.start();
+    shown_label_ = QString::fromStdString(s.last.label);
     double median = NAN;
     if (!latencies_ms_.empty()) {
       const std::size_t n = std::min<std::size_t>(latencies_ms_.size(), 600);  // the last 10 s
@@ -362,10 +381,12 @@ void LiveController::tick() {
       median = recent[n / 2];
     }
     panel_->show_frame(s.last, s.frames, median);
-    panel_->show_status(
-        s.connected ? (replay_ ? tr("Replaying") : tr("Live"))
-                    : tr("No controller is connected: its last reading is held, still, so the avatar goes back to rest "
-                         "as the search returns there; a controller that comes back carries on."));
+    panel_->show_status(s.connected ? (replay_ ? tr("Replaying %n capture(s) in real time", nullptr,
+                                                    static_cast<int>(replay_sites_.size()))
+                                               : tr("Live: the avatar follows the controllers"))
+                                    : tr("No controller is connected: its last reading is held, still, so the avatar "
+                                         "goes back to rest as the search returns there; a controller that comes back "
+                                         "carries on."));
   }
   if (!s.running)
     finish(!s.error.empty() ? QString::fromStdString(s.error) : replay_ ? tr("Replay ended") : tr("Live mode ended"));

@@ -4,6 +4,7 @@
 // is shown, remembers the site each controller is worn at (per controller identity, between
 // runs), and runs live mode: a LiveJob on the open graph with the project's search settings,
 // whose newest pose goes to the viewport at the display rate and whose step the panel shows.
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -98,6 +99,8 @@ class LiveController : public QObject {
   int frames_ = 0;
   const WorldPose* shown_ = nullptr;
   std::shared_ptr<const WorldPose> pose_;
+  QString shown_label_;
+  QElapsedTimer panel_clock_;
 };
 
 }  // namespace mg::editor

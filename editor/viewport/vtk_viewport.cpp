@@ -126,6 +126,7 @@ void VtkViewport::paintGL() {
     return;
   }
   painting_ = true;
+  ++paints_;
   vtkOpenGLState* st = window_->GetState();
   st->Reset();
   st->Push();

@@ -29,6 +29,8 @@ class VtkViewport : public QOpenGLWidget {
   /// Empty until the GL context was created; then "OpenGL x.y (renderer)" or an error text.
   QString gl_info() const { return gl_info_; }
   bool gl_ok() const { return gl_ok_; }
+  /// Frames rendered so far (for frame-rate figures).
+  long paints() const { return paints_; }
 
  signals:
   void gl_failed(const QString& message);
@@ -54,6 +56,7 @@ class VtkViewport : public QOpenGLWidget {
   bool gl_ok_ = false;
   QString gl_info_;
   int wheel_accumulator_ = 0;
+  long paints_ = 0;
 };
 
 }  // namespace mg::editor

@@ -3,7 +3,7 @@
 // window idle and while the viewport redraws at every turn (the baselines, measured in the same
 // run), and while a project's takes are imported, a graph is built, a take is played through
 // the graph and an evaluation runs, all on the demo performer as a project. Run under Xvfb:
-//   xvfb-run -a -s "-screen 0 1600x1000x24" build/dev/tests/bench/bench_gui_latency [--quick] [--json]
+//   xvfb-run -a -s "-screen 0 2048x1300x24" build/dev/tests/bench/bench_gui_latency [--quick] [--json]
 // --quick measures the idle window, the imports and the redraws only (the test suite's smoke run).
 #include <QApplication>
 #include <QElapsedTimer>
@@ -21,15 +21,19 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <QDockWidget>
 #include "app/mgtool/bench_common.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
+#include "core/devices/fake_backend.h"
+#include "editor/controllers/live_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/build_graph_job.h"
 #include "editor/jobs/evaluation_job.h"
 #include "editor/jobs/playback_job.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
+#include "editor/viewport/vtk_viewport.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/evaluation_view.h"
 
@@ -65,6 +69,15 @@ Figures measure(const std::string& name, const std::function<void()>& start, con
   f.seconds = static_cast<double>(clock.nsecsElapsed()) / 1e9;
   return f;
 }
+
+// Live mode's own figures: the viewport's frame rate and the search frames' latency.
+struct LiveFigures {
+  QSize window, viewport;
+  double fps = 0;
+  std::vector<double> latency;
+  std::int64_t dropped = 0;
+  int frames = 0;
+};
 
 std::filesystem::path demo_project() {
   const auto dir = std::filesystem::temp_directory_path() / ("mg_bench_gui_" + std::to_string(::getpid()));
@@ -106,6 +119,7 @@ int main(int argc, char** argv) {
   mg::editor::Document* doc = w.document();
   std::vector<Figures> runs;
   QString failure;
+  std::vector<LiveFigures> lives;
   QObject::connect(&w, &MainWindow::load_failed, [&](const QString& m) { failure = m; });
 
   const int idle_ms = quick ? 300 : 2000, redraws = quick ? 20 : 120;
@@ -156,6 +170,60 @@ int main(int argc, char** argv) {
     runs.push_back(measure(
         "evaluate (train repetitions 1-2, test 3)", [&]() { emit view->run_requested(); },
         [&]() { return evaluated || !failure.isEmpty(); }));
+
+    // Live mode with four scripted controllers at their full rates through the real drivers and
+    // device manager: two DualShock 4 (250 Hz) worn at the forearms, two Joy-Con (200 Hz) read
+    // but worn nowhere; the avatar follows in the viewport at the display rate. Twice: the
+    // window at 1280 x 800, then the viewport itself at 1280 x 800 (a larger window).
+    auto backend = std::make_unique<mg::FakeBackend>();
+    backend->plug(mg::ControllerKind::dualshock4, "ds4-left");
+    backend->plug(mg::ControllerKind::dualshock4, "ds4-right");
+    backend->plug(mg::ControllerKind::joycon_left, "joycon-l");
+    backend->plug(mg::ControllerKind::joycon_right, "joycon-r");
+    mg::editor::LiveController* live = w.live_controller();
+    live->set_backend(std::move(backend));
+    w.live_dock()->show();
+    w.live_dock()->raise();
+    QElapsedTimer up;
+    up.start();
+    const auto connected = [&]() {
+      int n = 0;
+      for (const auto& d : live->devices()) n += d.connected;
+      return n;
+    };
+    while (connected() < 4 && up.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    live->set_site(QStringLiteral("ds4-left"), QStringLiteral("left_forearm"));
+    live->set_site(QStringLiteral("ds4-right"), QStringLiteral("right_forearm"));
+    for (const bool big : {false, true}) {
+      if (big) {
+        w.resize(2000, 1250);
+        w.viewport()->setFixedSize(1280, 800);
+      } else {
+        w.resize(1280, 800);
+      }
+      for (int i = 0; i < 20; ++i) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+      LiveFigures lv;
+      lv.window = w.size();
+      lv.viewport = w.viewport()->size();
+      QString why;
+      const long paints_before = w.viewport()->paints();
+      Figures lf = measure(
+          fmt::format("live, window {}x{}: 4 fake controllers, 5 s", lv.window.width(), lv.window.height()),
+          [&]() {
+            if (!live->start_live(&why)) failure = why;
+          },
+          [&, t = QElapsedTimer()]() mutable {
+            if (!t.isValid()) t.start();
+            return !failure.isEmpty() || t.elapsed() >= 5000;
+          });
+      live->stop();
+      lv.fps = static_cast<double>(w.viewport()->paints() - paints_before) / lf.seconds;
+      lv.latency = live->latencies_ms();
+      for (const auto& d : live->devices()) lv.dropped += d.dropped;
+      lv.frames = live->frames();
+      lives.push_back(lv);
+      runs.push_back(std::move(lf));
+    }
   }
   std::filesystem::remove_all(project.parent_path());
   if (!failure.isEmpty()) {
@@ -188,6 +256,25 @@ int main(int argc, char** argv) {
     if (!json)
       fmt::print("{:<42} {:>7.2f} {:>8} {:>7.2f} {:>7.2f} {:>7.2f} {:>7.1f}\n", r.scenario, r.seconds, r.gaps_ms.size(),
                  p50, p90, p99, max);
+  }
+  out["live"] = nlohmann::json::array();
+  for (const auto& lv : lives) {
+    out["live"].push_back({{"window", fmt::format("{}x{}", lv.window.width(), lv.window.height())},
+                           {"viewport", fmt::format("{}x{}", lv.viewport.width(), lv.viewport.height())},
+                           {"fps", lv.fps},
+                           {"frames", lv.frames},
+                           {"dropped", lv.dropped},
+                           {"latency_ms",
+                            {{"median", mgtool::quantile(lv.latency, 0.5)},
+                             {"p99", mgtool::quantile(lv.latency, 0.99)},
+                             {"max", mgtool::quantile(lv.latency, 1.0)}}}});
+    if (!json)
+      fmt::print(
+          "live, window {}x{}: viewport {}x{} at {:.1f} frames/s; {} search frames, {} reports dropped; a frame's last "
+          "sample to its pose: median {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
+          lv.window.width(), lv.window.height(), lv.viewport.width(), lv.viewport.height(), lv.fps, lv.frames,
+          lv.dropped, mgtool::quantile(lv.latency, 0.5), mgtool::quantile(lv.latency, 0.99),
+          mgtool::quantile(lv.latency, 1.0));
   }
   if (json) fmt::print("{}\n", out.dump(2));
   return 0;

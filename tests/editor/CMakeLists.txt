@@ -27,7 +27,7 @@ set_tests_properties(mgstudio_screenshot_cli PROPERTIES LABELS gui ENVIRONMENT "
 
 # mgstudio as scripts run it: screenshots of broken projects end, outputs never replace inputs.
 add_executable(mg_mgstudio_cli_tests test_mgstudio_cli.cpp)
-target_link_libraries(mg_mgstudio_cli_tests PRIVATE mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json mg_options)
+target_link_libraries(mg_mgstudio_cli_tests PRIVATE mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt mg_options)
 target_compile_definitions(mg_mgstudio_cli_tests PRIVATE MGSTUDIO_PATH="$<TARGET_FILE:mgstudio>" MGTOOL_PATH="$<TARGET_FILE:mgtool>")
 add_dependencies(mg_mgstudio_cli_tests mgstudio mgtool)
 gtest_discover_tests(mg_mgstudio_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gui RUN_SERIAL TRUE

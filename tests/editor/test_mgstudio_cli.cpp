@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/unit/live_support.h"
 #include "tests/unit/mgtool_support.h"
 #include "tests/unit/support.h"
 
@@ -123,6 +124,49 @@ TEST(MgstudioCli, FilesOutsideTheFolderAreListedAndMessagesAreNeverRaw) {
   }
   EXPECT_NE(run("project info " + (dir / "sub" / "escape.mgproj").string()).out.find("?[2J?]0;owned?x.bvh"),
             std::string::npos);
+}
+
+// --replay CAPTURE=SITE plays captures through the Live dock (a screenshot after --live-seconds):
+// every bad argument or capture ends with status 1 naming it and no image; a capture is never the
+// screenshot's target; a good replay makes the picture.
+TEST(MgstudioCli, AReplayScreenshotRefusesBadCapturesAndSitesAndShowsAGoodOne) {
+  const auto dir = mg::test::scratch_dir("mgstudio_replay");
+  const std::string proj = mg::test::demo_project(dir);
+  mg::test::demo_graph(dir, proj);
+  std::vector<mg::test::WiiSample> still;
+  for (int i = 0; i < 150; ++i) still.push_back({i / 100.0, 0.0, 1.0, 0.0});
+  const std::string left = (dir / "left.txt").string(), right = (dir / "right.txt").string();
+  std::ofstream(left) << mg::test::wii_capture(still);
+  std::ofstream(right) << mg::test::wii_capture(still);
+  std::ofstream(dir / "garbage.txt") << "# hid: 057e 0306 bluetooth\n# section: stream\n0.0 zz31\n";
+  const std::string garbage = (dir / "garbage.txt").string();
+  const auto png = dir / "live.png";
+  const std::string both = " --replay " + left + "=left_forearm --replay " + right + "=right_forearm";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {proj + " --replay " + (dir / "gone.txt").string() + "=left_forearm", "gone.txt: no such file"},
+      {proj + " --replay " + left, "expected CAPTURE=SITE"},
+      {proj + " --replay " + left + "=left_forearm --replay " + garbage + "=right_forearm", "garbage.txt"},
+      {proj + " --replay " + left + "=left_hand --replay " + right + "=right_forearm", "left_hand"},
+      {proj + " --replay " + left + "=left_forearm", "right_forearm"},
+      {proj + both + " --live-seconds abc", "--live-seconds abc"},
+      {(dir / "demo" / "demo_curl_right.bvh").string() + both, "needs a project"},
+  };
+  for (const auto& [args, expected] : cases) {
+    std::filesystem::remove(png);
+    const ToolRun r = studio(args + " --screenshot " + png.string() + " --size 800x600");
+    EXPECT_EQ(r.status, 1) << args << " (124: it hung)\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
+    EXPECT_FALSE(std::filesystem::exists(png)) << args;
+  }
+  const std::string before = slurp(left);
+  const ToolRun onto = studio(proj + both + " --screenshot " + left);
+  EXPECT_EQ(onto.status, 1) << onto.out;
+  EXPECT_NE(onto.out.find("refusing"), std::string::npos) << onto.out;
+  EXPECT_EQ(slurp(left), before);
+
+  const ToolRun good = studio(proj + both + " --live-seconds 1 --screenshot " + png.string() + " --size 800x600");
+  ASSERT_EQ(good.status, 0) << good.out;
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
 }
 
 }  // namespace
