@@ -300,4 +300,30 @@ std::vector<std::string> search_settings_text(const SearchSettings& s) {
 void check_params(const PaperParams& p) { check_fields(p, paper_fields()); }
 void check_params(const MatchParams& p) { check_fields(p, match_fields()); }
 
+std::string_view responsiveness_name(Responsiveness r) {
+  switch (r) {
+    case Responsiveness::quick:
+      return "quick";
+    case Responsiveness::sure:
+      return "sure";
+    default:
+      return "balanced";
+  }
+}
+
+MatchParams with_responsiveness(MatchParams p, Responsiveness r) {
+  const MatchParams d;
+  p.evidence = r == Responsiveness::quick ? 3.0 : d.evidence;
+  p.start_after_s = r == Responsiveness::sure ? 0.6 : d.start_after_s;
+  return p;
+}
+
+int responsiveness_of(const MatchParams& p) {
+  for (const Responsiveness r : {Responsiveness::quick, Responsiveness::balanced, Responsiveness::sure}) {
+    const MatchParams q = with_responsiveness(p, r);
+    if (q.evidence == p.evidence && q.start_after_s == p.start_after_s) return static_cast<int>(r);
+  }
+  return -1;
+}
+
 }  // namespace mg

@@ -71,6 +71,18 @@ struct SearchSettings {
   bool operator==(const SearchSettings& o) const;
 };
 
+/// The match mode's documented points on its trade-off between lag and false starts, from
+/// quick (starts sooner, plays a known motion for more unknown ones) to sure (holds each start
+/// from rest for 0.6 s, fewer false starts, longer lag): the Live dock's Responsiveness control.
+/// Each sets only `evidence` and `start_after_s` (balanced is their defaults); the measured lag
+/// and Type II of each on UTD-MHAD are in docs/evaluation-protocol.md.
+enum class Responsiveness { quick, balanced, sure };
+std::string_view responsiveness_name(Responsiveness r);
+/// `p` with the two parameters of `r`; the others as they were.
+MatchParams with_responsiveness(MatchParams p, Responsiveness r);
+/// Which point `p` is on (its evidence and start_after_s), or -1 when on none (set by hand).
+int responsiveness_of(const MatchParams& p);
+
 /// One key of a mode as users see it.
 struct SettingInfo {
   enum class Kind { real, whole, flag, reals };

@@ -62,6 +62,21 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
   connect(panel_, &LivePanel::identify_requested, this, [this](int device) {
     if (manager_) manager_->rumble(device, std::chrono::milliseconds(300));
   });
+  const auto show_responsiveness = [this]() {
+    const SearchSettings& s = doc_->project().search;
+    panel_->set_responsiveness(responsiveness_of(s.match), s.mode == SearchMode::match);
+  };
+  connect(doc_, &Document::settings_changed, this, show_responsiveness);
+  connect(doc_, &Document::project_opened, this, show_responsiveness);
+  connect(panel_, &LivePanel::responsiveness_chosen, this, [this](int point) {
+    SearchSettings s = doc_->project().search;
+    s.match = with_responsiveness(s.match, static_cast<Responsiveness>(point));
+    if (s == doc_->project().search) return;
+    doc_->set_search_settings(s);
+    const auto name = responsiveness_name(static_cast<Responsiveness>(point));
+    emit message(tr("Responsiveness: %1 (applies from the next start of live mode)")
+                     .arg(QString::fromUtf8(name.data(), static_cast<qsizetype>(name.size()))));
+  });
   const auto update_sites = [this]() {
     panel_->set_sites(sites());
     refresh_devices();

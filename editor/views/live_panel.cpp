@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "core/base/index.h"
+#include "core/runtime/search_settings.h"
 #include "editor/jobs/live_job.h"
 
 namespace mg::editor {
@@ -59,6 +60,33 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(replay_);
   buttons->addStretch(1);
   layout->addLayout(buttons);
+  auto* respond = new QHBoxLayout();
+  respond->addWidget(new QLabel(tr("Responsiveness"), this));
+  responsiveness_ = new QComboBox(this);
+  // Measured on UTD-MHAD (docs/evaluation-protocol.md, "How much the seed moves the figures":
+  // test split, mean of four seeds): the lag, and the share of unknown takes that start a known
+  // motion (Type II) for the arm circle and the jog.
+  responsiveness_->addItem(tr("Quick: starts sooner"), static_cast<int>(Responsiveness::quick));
+  responsiveness_->setItemData(0,
+                               tr("evidence=3. On UTD-MHAD: lag median 0.47 s; Type II 0.81 (arm circle), 0.04 "
+                                  "(jog); accuracy 0.977"),
+                               Qt::ToolTipRole);
+  responsiveness_->addItem(tr("Balanced"), static_cast<int>(Responsiveness::balanced));
+  responsiveness_->setItemData(
+      1, tr("The defaults. On UTD-MHAD: lag median 0.59 s; Type II 0.67 (arm circle), 0 (jog); accuracy 0.977"),
+      Qt::ToolTipRole);
+  responsiveness_->addItem(tr("Sure: fewer false starts"), static_cast<int>(Responsiveness::sure));
+  responsiveness_->setItemData(2,
+                               tr("start_after_s=0.6. On UTD-MHAD: lag median 0.88 s; Type II 0.19 (arm circle), 0 "
+                                  "(jog); accuracy 0.971"),
+                               Qt::ToolTipRole);
+  respond->addWidget(responsiveness_);
+  respond->addStretch(1);
+  layout->addLayout(respond);
+  connect(responsiveness_, &QComboBox::activated, this, [this](int index) {
+    const QVariant v = responsiveness_->itemData(index);
+    if (v.isValid()) emit responsiveness_chosen(v.toInt());
+  });
   status_ = new QLabel(this);
   status_->setWordWrap(true);
   layout->addWidget(status_);
@@ -161,6 +189,23 @@ void LivePanel::show_frame(const LiveFrame& f, int frames, double latency_median
   if (std::isfinite(latency_median_ms)) text += tr(", latency median %1 ms").arg(latency_median_ms, 0, 'f', 2);
   if (f.held) text += tr("\na controller sent nothing for this frame: held at its last value");
   detail_->setText(text);
+}
+
+void LivePanel::set_responsiveness(int point, bool enabled) {
+  const QSignalBlocker quiet(responsiveness_);
+  const int custom = responsiveness_->findData(QVariant());
+  if (point < 0) {
+    if (custom < 0) responsiveness_->addItem(tr("Set by hand (Playback dock)"), QVariant());
+    responsiveness_->setCurrentIndex(responsiveness_->count() - 1);
+  } else {
+    if (custom >= 0) responsiveness_->removeItem(custom);
+    responsiveness_->setCurrentIndex(responsiveness_->findData(point));
+  }
+  responsiveness_->setEnabled(enabled);
+  const QString tip = responsiveness_->itemData(responsiveness_->currentIndex(), Qt::ToolTipRole).toString();
+  responsiveness_->setToolTip(
+      enabled ? tr("Where the match search sits between lag and false starts, saved in the project. %1").arg(tip)
+              : tr("The points are the match search's settings: choose the match mode in the Playback dock"));
 }
 
 void LivePanel::show_status(const QString& text) { status_->setText(text); }

@@ -9,6 +9,7 @@
 
 #include "core/devices/device_manager.h"
 
+class QComboBox;
 class QLabel;
 class QPushButton;
 class QTableWidget;
@@ -29,6 +30,10 @@ class LivePanel : public QWidget {
   void set_live(bool live, bool replay = false);
   /// What the avatar shows now.
   void show_frame(const LiveFrame& frame, int frames, double latency_median_ms);
+  /// The project's Responsiveness point (-1: settings set by hand, on no point); `enabled`
+  /// false when the project's search mode is not `match` (the points are its settings).
+  void set_responsiveness(int point, bool enabled);
+  QComboBox* responsiveness() const { return responsiveness_; }
   /// A sentence under the buttons (why live did not start, the probe, the end of a replay).
   void show_status(const QString& text);
 
@@ -44,6 +49,8 @@ class LivePanel : public QWidget {
   void replay_requested();
   /// The user chose the site of the controller `identity` ("" : not worn).
   void site_chosen(const QString& identity, const QString& site);
+  /// A Responsiveness point chosen (mg::Responsiveness as int).
+  void responsiveness_chosen(int point);
   /// A double click on a controller's row: make it rumble, to tell which one it is.
   void identify_requested(int device);
 
@@ -53,6 +60,7 @@ class LivePanel : public QWidget {
   QPushButton* start_;
   QPushButton* replay_;
   QLabel* status_;
+  QComboBox* responsiveness_;
   QLabel* now_;
   QLabel* detail_;
   QStringList sites_;

@@ -16,6 +16,7 @@
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTest>
+#include <QUndoStack>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
@@ -232,6 +233,37 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
   ASSERT_EQ(live->devices().size(), 1u);
   EXPECT_EQ(live->devices().front().site, "right_forearm");
   QSettings().remove(QStringLiteral("live/sites"));
+}
+
+// The Responsiveness control sets the match mode's documented points in the project, one undo
+// step each, and shows the point of settings changed elsewhere.
+TEST(LiveDock, ResponsivenessIsSavedInTheProjectAndUndone) {
+  const DemoLive d = make_demo_live("live_dock_responsiveness", 0.5);
+  Window win(d.project);
+  QComboBox* box = win.live()->panel()->responsiveness();
+  Document* doc = win.w.document();
+  EXPECT_EQ(box->currentData().toInt(), static_cast<int>(Responsiveness::balanced));
+  EXPECT_TRUE(box->isEnabled());
+  const std::string before = doc->serialised();
+  box->activated(box->findData(static_cast<int>(Responsiveness::sure)));
+  EXPECT_EQ(doc->project().search.match.start_after_s, 0.6);
+  EXPECT_NE(doc->serialised(), before);
+  EXPECT_TRUE(box->toolTip().contains(QStringLiteral("0.88 s"))) << box->toolTip().toStdString();
+  doc->undo_stack()->undo();
+  EXPECT_EQ(doc->serialised(), before);
+  EXPECT_EQ(box->currentData().toInt(), static_cast<int>(Responsiveness::balanced));
+  doc->undo_stack()->redo();
+  EXPECT_EQ(box->currentData().toInt(), static_cast<int>(Responsiveness::sure));
+  // Settings set by hand on no point: the control says so.
+  SearchSettings hand = doc->project().search;
+  hand.match.evidence = 2;
+  doc->set_search_settings(hand);
+  EXPECT_FALSE(box->currentData().isValid());
+  EXPECT_TRUE(box->currentText().contains(QStringLiteral("by hand")));
+  // The paper mode has no points.
+  hand.mode = SearchMode::paper;
+  doc->set_search_settings(hand);
+  EXPECT_FALSE(box->isEnabled());
 }
 
 }  // namespace

@@ -145,3 +145,29 @@ TEST(SearchSettings, PrintedSettingsReadBackTheSame) {
 
 }  // namespace
 }  // namespace mg
+
+namespace mg {
+namespace {
+// The Live dock's Responsiveness points are the settings whose lag and Type II the evaluation
+// protocol reports (evidence=3; the defaults; start_after_s=0.6), and each is told back from them.
+TEST(SearchSettings, ResponsivenessPointsAreTheDocumentedSettings) {
+  MatchParams p;
+  p.margin = 0.7;  // a hand-set value elsewhere is kept
+  const MatchParams quick = with_responsiveness(p, Responsiveness::quick);
+  const MatchParams sure = with_responsiveness(p, Responsiveness::sure);
+  EXPECT_EQ(quick.evidence, 3.0);
+  EXPECT_EQ(quick.start_after_s, 0.0);
+  EXPECT_EQ(sure.evidence, 0.0);
+  EXPECT_EQ(sure.start_after_s, 0.6);
+  EXPECT_EQ(quick.margin, 0.7);
+  EXPECT_EQ(parse_search_settings(SearchMode::match, {"evidence=3"}).match.evidence, quick.evidence);
+  EXPECT_EQ(responsiveness_of(quick), static_cast<int>(Responsiveness::quick));
+  EXPECT_EQ(responsiveness_of(MatchParams{}), static_cast<int>(Responsiveness::balanced));
+  EXPECT_EQ(responsiveness_of(sure), static_cast<int>(Responsiveness::sure));
+  MatchParams both = quick;
+  both.start_after_s = 0.6;
+  EXPECT_EQ(responsiveness_of(both), -1) << "set by hand: on no point";
+  EXPECT_EQ(responsiveness_name(Responsiveness::sure), "sure");
+}
+}  // namespace
+}  // namespace mg
