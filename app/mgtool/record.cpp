@@ -31,14 +31,6 @@ struct RecordArgs {
 
 std::atomic<bool> stopped{false};
 
-// A file name part from an identity (a Bluetooth address, a path): letters, digits, '-'.
-std::string file_part(const std::string& s) {
-  std::string out;
-  for (const char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  while (out.find("--") != std::string::npos) out.replace(out.find("--"), 2, "-");
-  return out.substr(0, 60);
-}
-
 void check_output_folder(const fs::path& dir) {
   std::error_code ec;
   if (fs::is_symlink(fs::symlink_status(dir, ec)))
@@ -99,12 +91,9 @@ int record(const RecordArgs& a) {
   for (std::size_t i = 0; i < recordings.size(); ++i) {
     const auto& r = recordings[i];
     if (!wanted(status[i], a.devices) || r.captures.empty()) continue;
-    const std::string base = fmt::format("{}-{}", mg::controller_id(r.info.kind), file_part(r.identity));
-    for (std::size_t c = 0; c < r.captures.size(); ++c)
-      files.emplace_back(
-          fs::path(a.out) / (r.captures.size() == 1 ? base + ".hid" : fmt::format("{}-{}.hid", base, c + 1)),
-          mg::capture_text(r.captures[c]));
-    files.emplace_back(fs::path(a.out) / (base + ".accel.csv"), mg::samples_csv(r.samples, r.gyro));
+    const auto mine = mg::recording_files(a.out, r);
+    files.insert(files.end(), mine.begin(), mine.end());
+    const std::string base = mine.back().first.stem().stem().string();
     fmt::print("{}: {} samples over {} connection{}\n", base, r.samples.size(), r.captures.size(),
                r.captures.size() == 1 ? "" : "s");
   }

@@ -1,5 +1,7 @@
 #include "core/devices/recording.h"
 
+#include <cctype>
+
 #include <fmt/format.h>
 
 namespace mg {
@@ -79,6 +81,28 @@ std::string samples_csv(const std::vector<ImuSample>& samples, bool gyro) {
     out += '\n';
   }
   return out;
+}
+
+namespace {
+// A file name part from an identity (a Bluetooth address, a path): letters, digits, '-'.
+std::string file_part(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  while (out.find("--") != std::string::npos) out.replace(out.find("--"), 2, "-");
+  return out.substr(0, 60);
+}
+}  // namespace
+
+std::vector<std::pair<std::filesystem::path, std::string>> recording_files(const std::filesystem::path& dir,
+                                                                           const DeviceRecording& r) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  if (r.captures.empty()) return files;
+  const std::string base = fmt::format("{}-{}", controller_id(r.info.kind), file_part(r.identity));
+  for (std::size_t c = 0; c < r.captures.size(); ++c)
+    files.emplace_back(dir / (r.captures.size() == 1 ? base + ".hid" : fmt::format("{}-{}.hid", base, c + 1)),
+                       capture_text(r.captures[c]));
+  files.emplace_back(dir / (base + ".accel.csv"), samples_csv(r.samples, r.gyro));
+  return files;
 }
 
 }  // namespace mg

@@ -7,11 +7,13 @@
 //   read_hid_capture reads back and ReplayTransport plays through the driver;
 // - its decoded samples as an accelerometer CSV (time_s, acc_*_g, gyro_*_dps when it has a gyro),
 //   so that the session imports as a take's sensor.
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/devices/controllers.h"
+#include "core/devices/device_manager.h"
 #include "core/devices/hid_capture.h"
 #include "core/devices/imu_sample.h"
 #include "core/devices/transport.h"
@@ -40,5 +42,12 @@ class RecordingTransport : public HidTransport {
 std::string capture_text(const HidCapture& capture);
 /// Samples as an accelerometer CSV with a header; gyro columns when `gyro`.
 std::string samples_csv(const std::vector<ImuSample>& samples, bool gyro);
+
+/// The files a recorded device becomes in `dir`: its capture per connection (KIND-IDENTITY.hid,
+/// numbered -1, -2... when it reconnected) and every sample it sent as KIND-IDENTITY.accel.csv
+/// (the identity with every character but letters and digits made '-'). None for a device that
+/// never came up.
+std::vector<std::pair<std::filesystem::path, std::string>> recording_files(const std::filesystem::path& dir,
+                                                                           const DeviceRecording& recording);
 
 }  // namespace mg

@@ -54,7 +54,10 @@ LiveStep LiveRunner::run(const AssembledFrame& f) {
     if (!a.empty() && a.front() < f.time_s - 1e-9) a.pop_front();
     if (!a.empty()) out.completed_s = std::max(out.completed_s, a.front());
   }
-  if (synth_) synth_->push(out.search.frame);
+  if (synth_) {
+    synth_->push(out.search.frame);
+    out.pose = synth_->pose();
+  }
   return out;
 }
 

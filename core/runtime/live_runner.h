@@ -28,6 +28,9 @@ struct LiveStep {
   /// sample at or after the frame's time (the frame's time itself for a held site). Latency is
   /// the moment the pose is ready minus this.
   double completed_s = 0;
+  /// The pose made for this frame (one frame: local rotations and root), when the runner
+  /// synthesizes; empty otherwise.
+  Motion pose;
 };
 
 class LiveRunner {

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QDateTime>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QFileDialog>
@@ -13,11 +14,18 @@
 #include <cmath>
 #include <map>
 
+#include <fmt/format.h>
+
 #include "core/base/error.h"
+#include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/database/session_import.h"
 #include "core/devices/fake_backend.h"
 #include "core/devices/hid_capture.h"
 #include "core/devices/hidapi_transport.h"
+#include "core/devices/recording.h"
+#include "core/live/live_recording.h"
+#include "core/mocap/bvh.h"
 #include "editor/document/document.h"
 #include "editor/jobs/live_job.h"
 #include "editor/views/live_panel.h"
@@ -33,8 +41,8 @@ QString site_key(const QString& identity) {
   return QStringLiteral("live/sites/") + QString::fromLatin1(QUrl::toPercentEncoding(identity));
 }
 
-// How long a replay's captures have to come up before it is given up.
-constexpr auto kReplayStart = std::chrono::seconds(5);
+// How long the controllers (or a replay's captures) have to come up before live mode gives up.
+constexpr auto kConnectWait = std::chrono::seconds(5);
 }  // namespace
 
 LiveController::LiveController(Document* doc, QWidget* view_parent)
@@ -59,6 +67,7 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
   connect(panel_, &LivePanel::stop_requested, this, &LiveController::stop);
   connect(panel_, &LivePanel::replay_requested, this, &LiveController::choose_replay);
   connect(panel_, &LivePanel::site_chosen, this, &LiveController::set_site);
+  connect(panel_, &LivePanel::record_toggled, this, &LiveController::set_record);
   connect(panel_, &LivePanel::identify_requested, this, [this](int device) {
     if (manager_) manager_->rumble(device, std::chrono::milliseconds(300));
   });
@@ -106,13 +115,18 @@ QStringList LiveController::sites() const {
   return out;
 }
 
-void LiveController::make_manager(std::unique_ptr<DeviceBackend> backend, clock::time_point origin, bool replay) {
+void LiveController::make_manager(bool replay, bool record) {
   job_.reset();
   manager_.reset();
-  backend_ = std::move(backend);
-  origin_ = origin;
+  if (!replay && !live_backend_) {
+    live_backend_ = std::make_unique<HidapiBackend>();
+    live_origin_ = clock::now();
+  }
   replay_ = replay;
-  manager_ = std::make_shared<DeviceManager>(*backend_, DeviceManager::Options{});
+  recording_ = record;
+  DeviceManager::Options options;
+  options.record = record;
+  manager_ = std::make_shared<DeviceManager>(replay ? *replay_backend_ : *live_backend_, options);
   if (!replay) {  // the sites the controllers were worn at last time
     QSettings settings;
     settings.beginGroup(QStringLiteral("live/sites"));
@@ -125,19 +139,26 @@ void LiveController::make_manager(std::unique_ptr<DeviceBackend> backend, clock:
 
 void LiveController::set_backend(std::unique_ptr<DeviceBackend> backend, clock::time_point origin) {
   stop();
-  hidapi_ = false;
-  make_manager(std::move(backend), origin, false);
+  manager_.reset();
+  live_backend_ = std::move(backend);
+  live_origin_ = origin;
+  make_manager(false, false);
   refresh_devices();
 }
 
 void LiveController::set_active(bool active) {
   active_ = active;
-  if (active && !manager_) make_manager(std::make_unique<HidapiBackend>(), clock::now(), false);
+  if (active && !manager_) make_manager(false, false);
   if (active || live())
     devices_timer_.start();
   else
     devices_timer_.stop();
   refresh_devices();
+}
+
+void LiveController::set_record(bool on) {
+  record_ = on;
+  panel_->set_record(on);
 }
 
 std::vector<DeviceStatus> LiveController::devices() const {
@@ -193,11 +214,13 @@ bool LiveController::launch(bool replay, QString* why) {
     return false;
   }
   try {
-    job_ = std::make_unique<LiveJob>(graph, db, doc_->project().search, manager_, slot_site, origin_, replay);
+    job_ = std::make_unique<LiveJob>(graph, db, doc_->project().search, manager_, slot_site,
+                                     replay ? replay_origin_ : live_origin_, replay, recording_);
   } catch (const std::exception& e) {
     *why = QString::fromStdString(e.what());
     return false;
   }
+  slot_site_ = slot_site;
   spans_.clear();
   latencies_ms_.clear();
   frames_ = 0;
@@ -208,8 +231,20 @@ bool LiveController::launch(bool replay, QString* why) {
   panel_->show_status(tr("Measuring each controller's rate (half a second)..."));
   frame_timer_.start();
   devices_timer_.start();
-  emit live_changed(true);
   return true;
+}
+
+void LiveController::wait_then_launch(std::vector<std::string> identities, bool replay) {
+  waiting_ = true;
+  waiting_replay_ = replay;
+  waiting_for_ = std::move(identities);
+  wait_from_ = clock::now();
+  spans_.clear();
+  frames_ = 0;
+  panel_->set_live(true, replay);
+  frame_timer_.start();
+  devices_timer_.start();
+  emit live_changed(true);
 }
 
 bool LiveController::start_live(QString* why) {
@@ -217,15 +252,23 @@ bool LiveController::start_live(QString* why) {
     *why = tr("Live mode is already running.");
     return false;
   }
-  if (!manager_ || replay_) {  // after a replay: back to the controllers
-    if (!hidapi_ && !manager_) {
-      *why = tr("No controllers: the device source is gone.");
-      return false;
-    }
-    if (hidapi_) make_manager(std::make_unique<HidapiBackend>(), clock::now(), false);
-    refresh_devices();
+  recorded_take_ = -1;
+  if (manager_ && !replay_ && recording_ == record_) {  // the controllers as they are
+    if (!launch(false, why)) return false;
+    emit live_changed(true);
+    return true;
   }
-  return launch(false, why);
+  // A new manager (after a replay, for the first time, or to record from the connection on):
+  // live mode starts once the controllers worn at the sites have come up in it.
+  std::vector<std::string> worn;
+  if (manager_ && !replay_)
+    for (const auto& d : manager_->devices())
+      if (d.connected && !d.site.empty()) worn.push_back(d.identity);
+  make_manager(false, record_);
+  panel_->show_status(record_ ? tr("Connecting the controllers again, to record them from their first report...")
+                              : tr("Connecting the controllers..."));
+  wait_then_launch(std::move(worn), false);
+  return true;
 }
 
 bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>& captures, QString* why) {
@@ -241,8 +284,6 @@ bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>
     *why = tr("No capture chosen.");
     return false;
   }
-  std::vector<std::pair<std::string, HidCapture>> read;
-  replay_sites_.clear();
   const QStringList known = sites();
   for (const auto& [file, site] : captures)
     if (!known.contains(site)) {
@@ -259,26 +300,26 @@ bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>
                .arg(missing.join(QStringLiteral(", ")), known.join(QStringLiteral(", ")));
     return false;
   }
+  std::vector<std::pair<std::string, HidCapture>> read;
+  std::vector<std::string> identities;
   try {
     for (const auto& [file, site] : captures) {
       read.emplace_back(file.toStdString(), read_hid_capture(file.toStdString()));
-      replay_sites_.emplace_back(file.toStdString(), static_cast<int>(known.indexOf(site)));
+      identities.push_back(file.toStdString());
     }
-    const auto origin = clock::now();
-    make_manager(std::make_unique<ReplayBackend>(read, origin), origin, true);
+    replay_origin_ = clock::now();
+    auto backend = std::make_unique<ReplayBackend>(read, replay_origin_);
+    job_.reset();
+    manager_.reset();
+    replay_backend_ = std::move(backend);
+    make_manager(true, false);
   } catch (const std::exception& e) {
     *why = QString::fromStdString(e.what());
     return false;
   }
-  for (const auto& [identity, site] : replay_sites_) manager_->assign(identity, known[site].toStdString());
-  waiting_replay_ = true;
-  replay_deadline_ = clock::now() + kReplayStart;
-  spans_.clear();
-  panel_->set_live(true, true);
+  for (std::size_t i = 0; i < captures.size(); ++i) manager_->assign(identities[i], captures[i].second.toStdString());
   panel_->show_status(tr("Opening %n capture(s)...", nullptr, static_cast<int>(captures.size())));
-  frame_timer_.start();
-  devices_timer_.start();
-  emit live_changed(true);
+  wait_then_launch(std::move(identities), true);
   return true;
 }
 
@@ -301,10 +342,10 @@ void LiveController::choose_replay() {
       auto* box = new QComboBox(&ask);
       box->addItems(known);
       const QString name = QFileInfo(files[i]).fileName();
+      int guess = known.isEmpty() ? -1 : i % static_cast<int>(known.size());
       for (int s = 0; s < known.size(); ++s)
-        if (name.contains(known[s])) box->setCurrentIndex(s);
-      if (box->currentIndex() < 0 || !name.contains(box->currentText()))
-        box->setCurrentIndex(i % std::max<int>(1, known.size()));
+        if (name.contains(known[s])) guess = s;
+      box->setCurrentIndex(guess);
       form->addRow(name, box);
       boxes.push_back(box);
     }
@@ -328,19 +369,90 @@ void LiveController::stop() {
 }
 
 void LiveController::finish(const QString& why) {
+  const bool had_job = job_ != nullptr;
   if (job_) {
     job_->stop();
     drain_frames();  // the frames made before it stopped
   }
+  QString text = tr("%1 after %n frame(s).", nullptr, frames_).arg(why);
+  if (had_job && recording_ && !replay_) {
+    QString problem;
+    if (save_recording(&problem))
+      text +=
+          tr(" Recorded as the take %1.").arg(QString::fromStdString(doc_->project().takes[ix(recorded_take_)].name));
+    else
+      text += tr(" Nothing was recorded: %1").arg(problem);
+  }
   job_.reset();
-  waiting_replay_ = false;
+  waiting_ = false;
   frame_timer_.stop();
   if (!active_) devices_timer_.stop();
   panel_->set_live(false);
-  const QString text = tr("%1 after %n frame(s).", nullptr, frames_).arg(why);
   panel_->show_status(text);
   emit message(text);
   emit live_changed(false);
+}
+
+bool LiveController::save_recording(QString* why) {
+  const auto db = doc_->built().database;
+  if (!db || !job_) {
+    *why = tr("no session");
+    return false;
+  }
+  if (!job_->skeleton() || job_->walk().frames == 0) {
+    *why = tr("the graph's takes are not skeletal, so there is no walk to make a take of");
+    return false;
+  }
+  // Every sample of the session: the manager stops, its recordings are then complete; a new
+  // one finds the controllers again.
+  manager_->stop();
+  const auto recordings = manager_->recordings();
+  const auto status = manager_->devices();
+  std::vector<std::vector<ImuSample>> per_site(db->sensor_sites.size());
+  bool gyro = true;
+  for (std::size_t i = 0; i < status.size() && i < recordings.size(); ++i)
+    if (const auto it = slot_site_.find(status[i].device); it != slot_site_.end()) {
+      per_site[ix(it->second)] = recordings[i].samples;
+      gyro = gyro && recordings[i].gyro;
+    }
+  const std::string stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss")).toStdString();
+  const std::filesystem::path project_dir = doc_->project().path.parent_path();
+  std::filesystem::path dir = project_dir / "live" / ("session-" + stamp);
+  for (int n = 2; std::filesystem::exists(dir); ++n)
+    dir = project_dir / "live" / fmt::format("session-{}-{}", stamp, n);
+  std::string name = "live-" + stamp;
+  for (int n = 2; std::any_of(doc_->project().takes.begin(), doc_->project().takes.end(),
+                              [&](const TakeEntry& t) { return t.name == name; });
+       ++n)
+    name = fmt::format("live-{}-{}", stamp, n);
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  for (const auto& r : recordings) {
+    const auto mine = recording_files(dir, r);
+    files.insert(files.end(), mine.begin(), mine.end());
+  }
+  Motion walk = job_->walk();
+  walk.rate_hz = db->rate_hz;
+  files.emplace_back(dir / (name + ".bvh"), format_bvh(*job_->skeleton(), walk));
+  files.emplace_back(dir / (name + ".accel.csv"), sites_csv(db->sensor_sites, per_site, job_->first_time_s(), gyro));
+  try {
+    std::filesystem::create_directories(dir);
+    for (const auto& [path, text] : files) write_file_atomic(path, text);
+    ImportItem item;
+    item.name = name;
+    item.motion = dir / (name + ".bvh");
+    item.sensor = dir / (name + ".accel.csv");
+    auto [take, entry] = import_item(item);
+    for (auto& s : entry.sensors) s.site = s.name;  // the columns are named after the sites
+    for (auto& s : take.sensors) s.site = s.name;
+    doc_->add_takes({{std::make_shared<const Take>(std::move(take)), std::move(entry)}});
+  } catch (const std::exception& e) {
+    *why = QString::fromStdString(e.what());
+    make_manager(false, record_);
+    return false;
+  }
+  recorded_take_ = static_cast<int>(doc_->project().takes.size()) - 1;
+  make_manager(false, record_);
+  return true;
 }
 
 void LiveController::drain_frames() {
@@ -354,23 +466,22 @@ void LiveController::drain_frames() {
 }
 
 void LiveController::tick() {
-  if (waiting_replay_) {
+  if (waiting_ && !job_) {
     bool up = true;
-    for (const auto& [identity, site] : replay_sites_) {
+    for (const auto& identity : waiting_for_) {
       bool found = false;
       for (const auto& d : manager_->devices()) found = found || (d.identity == identity && d.connected);
       up = up && found;
     }
-    if (!up) {
-      if (clock::now() > replay_deadline_) finish(tr("The captures did not start within 5 s"));
+    const auto waited = clock::now() - wait_from_;
+    if (waiting_for_.empty()) up = waited > std::chrono::milliseconds(1200);  // one discovery and a driver start
+    if (!up && waited < kConnectWait) return;
+    QString why;
+    if (!launch(waiting_replay_, &why)) {
+      finish(up ? why : tr("The controllers did not come up within 5 s"));
       return;
     }
-    waiting_replay_ = false;
-    QString why;
-    if (!launch(true, &why)) {
-      waiting_replay_ = true;  // so that finish() ends what was started
-      finish(why);
-    }
+    waiting_ = false;
     return;
   }
   if (!job_) return;
@@ -397,7 +508,7 @@ void LiveController::tick() {
     }
     panel_->show_frame(s.last, s.frames, median);
     panel_->show_status(s.connected ? (replay_ ? tr("Replaying %n capture(s) in real time", nullptr,
-                                                    static_cast<int>(replay_sites_.size()))
+                                                    static_cast<int>(slot_site_.size()))
                                                : tr("Live: the avatar follows the controllers"))
                                     : tr("No controller is connected: its last reading is held, still, so the avatar "
                                          "goes back to rest as the search returns there; a controller that comes back "

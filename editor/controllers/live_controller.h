@@ -9,7 +9,9 @@
 #include <QString>
 #include <QTimer>
 #include <chrono>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -46,9 +48,15 @@ class LiveController : public QObject {
   /// Replays captures, each worn at a site ((file, site) pairs), through the device manager on
   /// the wall clock, as if live; live mode ends with them. False with the reason.
   bool start_replay(const std::vector<std::pair<QString, QString>>& captures, QString* why);
+  /// Record the next live session (not replays): its captures and CSVs beside the project, and
+  /// a take of the avatar's walk with the controllers' samples added to the project at Stop.
+  void set_record(bool on);
+  bool record() const { return record_; }
+  /// The take the last recording added (-1: none).
+  int recorded_take() const { return recorded_take_; }
   /// Stops live mode or the replay (what it showed stays in spans()).
   void stop();
-  bool live() const { return job_ != nullptr || waiting_replay_; }
+  bool live() const { return job_ != nullptr || waiting_; }
   /// The worn controllers' site: `site` "" to wear it nowhere. Kept for its identity.
   void set_site(const QString& identity, const QString& site);
   std::vector<DeviceStatus> devices() const;
@@ -73,12 +81,20 @@ class LiveController : public QObject {
   void message(const QString& text);
 
  private:
-  void make_manager(std::unique_ptr<DeviceBackend> backend, std::chrono::steady_clock::time_point origin, bool replay);
+  /// A new manager over the live controllers' backend or the replay's (recording or not); the
+  /// live controllers get the sites they were worn at last time.
+  void make_manager(bool replay, bool record);
+  /// Starts live mode once `identities` are connected (at most kConnectWait; with none given,
+  /// after one discovery), or gives up with a reason.
+  void wait_then_launch(std::vector<std::string> identities, bool replay);
   void refresh_devices();
   void tick();
   void drain_frames();
   bool launch(bool replay, QString* why);
   void finish(const QString& why);
+  /// Writes the recorded session beside the project and adds it as a take (one undo step);
+  /// the reason in `why` when it cannot.
+  bool save_recording(QString* why);
   void choose_replay();
   QStringList sites() const;
 
@@ -86,12 +102,15 @@ class LiveController : public QObject {
   LivePanel* panel_;
   QAction* start_action_;
   QAction* replay_action_;
-  std::unique_ptr<DeviceBackend> backend_;
+  std::unique_ptr<DeviceBackend> live_backend_, replay_backend_;
+  std::chrono::steady_clock::time_point live_origin_, replay_origin_;
   std::shared_ptr<DeviceManager> manager_;
-  std::chrono::steady_clock::time_point origin_;
-  bool replay_ = false, active_ = false, waiting_replay_ = false, hidapi_ = true;
-  std::chrono::steady_clock::time_point replay_deadline_;
-  std::vector<std::pair<std::string, int>> replay_sites_;  // capture identity, site
+  bool replay_ = false, recording_ = false, record_ = false, active_ = false;
+  int recorded_take_ = -1;
+  bool waiting_ = false, waiting_replay_ = false;
+  std::chrono::steady_clock::time_point wait_from_;
+  std::vector<std::string> waiting_for_;
+  std::map<int, int> slot_site_;  // of the running session
   std::unique_ptr<LiveJob> job_;
   QTimer devices_timer_, frame_timer_;
   std::vector<Span> spans_;

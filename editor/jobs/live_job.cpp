@@ -19,13 +19,15 @@ std::unique_ptr<Skeleton> skeleton_of(const Database& db) {
 
 LiveJob::LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
                  const SearchSettings& settings, std::shared_ptr<DeviceManager> manager,
-                 const std::map<int, int>& slot_site, std::chrono::steady_clock::time_point origin, bool end_when_gone)
+                 const std::map<int, int>& slot_site, std::chrono::steady_clock::time_point origin, bool end_when_gone,
+                 bool keep_walk)
     : graph_(std::move(graph)),
       db_(std::move(db)),
       manager_(std::move(manager)),
       skeleton_(skeleton_of(*db_)),
       origin_(origin),
       end_when_gone_(end_when_gone),
+      keep_walk_(keep_walk),
       session_(*graph_, *db_, settings, *manager_, slot_site, {.probe_s = 0.5, .synthesize = skeleton_ != nullptr}) {
   snapshot_.rates = session_.rates();
   thread_ = std::thread([this] { loop(); });
@@ -70,6 +72,7 @@ void LiveJob::loop() {
     made.clear();
     for (const LiveStep& s : steps) {
       if (first_time_ < 0) first_time_ = s.time_s;
+      if (keep_walk_ && s.pose.frames > 0) append_pose(walk_, s.pose);
       LiveFrame f;
       f.time_s = s.time_s - first_time_;
       if (s.labels) f.label = fmt::format("{}", fmt::join(*s.labels, "+"));
@@ -83,9 +86,8 @@ void LiveJob::loop() {
       made.push_back(std::move(f));
     }
     std::shared_ptr<const WorldPose> pose;
-    if (!made.empty() && skeleton_ && session_.runner() && session_.runner()->synthesizer())
-      pose = std::make_shared<const WorldPose>(
-          forward_kinematics(*skeleton_, session_.runner()->synthesizer()->pose(), 0));
+    if (!steps.empty() && skeleton_ && steps.back().pose.frames > 0)
+      pose = std::make_shared<const WorldPose>(forward_kinematics(*skeleton_, steps.back().pose, 0));
     const bool connected = session_.any_connected();
     {
       const std::lock_guard lock(mutex_);

@@ -47,7 +47,7 @@ class LiveJob {
   /// live controllers may come back, so live mode runs on without them.
   LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db, const SearchSettings& settings,
           std::shared_ptr<DeviceManager> manager, const std::map<int, int>& slot_site,
-          std::chrono::steady_clock::time_point origin, bool end_when_gone);
+          std::chrono::steady_clock::time_point origin, bool end_when_gone, bool keep_walk = false);
   ~LiveJob();
   LiveJob(const LiveJob&) = delete;
   LiveJob& operator=(const LiveJob&) = delete;
@@ -61,6 +61,11 @@ class LiveJob {
   /// skeletal (then there are no poses, only the walk).
   const Skeleton* skeleton() const { return skeleton_.get(); }
 
+  /// With keep_walk: the synthesized motion of every frame made (read after stop()), empty
+  /// when the database is not skeletal; and the session time of its first frame.
+  const Motion& walk() const { return walk_; }
+  double first_time_s() const { return first_time_; }
+
   static constexpr std::size_t kKeptFrames = 60 * 120;  ///< two minutes at 60 Hz
 
  private:
@@ -70,7 +75,8 @@ class LiveJob {
   std::shared_ptr<DeviceManager> manager_;
   std::unique_ptr<Skeleton> skeleton_;
   std::chrono::steady_clock::time_point origin_;
-  bool end_when_gone_;
+  bool end_when_gone_, keep_walk_;
+  Motion walk_;
   LiveSession session_;
   mutable std::mutex mutex_;
   LiveSnapshot snapshot_;

@@ -1,5 +1,6 @@
 #include "editor/views/live_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -58,6 +59,11 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   replay_->setToolTip(tr("Play recorded controller captures through the same path in real time, as if live"));
   buttons->addWidget(start_);
   buttons->addWidget(replay_);
+  record_ = new QCheckBox(tr("Record"), this);
+  record_->setToolTip(
+      tr("Keep the next live session: each controller's capture and samples in a folder beside the project, and "
+         "a take of the avatar's walk with the controllers' readings added to the project when you stop"));
+  buttons->addWidget(record_);
   buttons->addStretch(1);
   layout->addLayout(buttons);
   auto* respond = new QHBoxLayout();
@@ -107,6 +113,7 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
       emit start_requested();
   });
   connect(replay_, &QPushButton::clicked, this, &LivePanel::replay_requested);
+  connect(record_, &QCheckBox::toggled, this, &LivePanel::record_toggled);
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     if (row >= 0 && row < static_cast<int>(row_device_.size())) emit identify_requested(row_device_[ix(row)]);
   });
@@ -164,8 +171,14 @@ void LivePanel::set_devices(const std::vector<DeviceStatus>& devices) {
   }
 }
 
+void LivePanel::set_record(bool on) {
+  const QSignalBlocker quiet(record_);
+  record_->setChecked(on);
+}
+
 void LivePanel::set_live(bool live, bool replay) {
   live_ = live;
+  record_->setEnabled(!live);
   start_->setText(live ? (replay ? tr("Stop replay (F5)") : tr("Stop live (F5)")) : tr("Start live (F5)"));
   replay_->setEnabled(!live);
   if (!live) {

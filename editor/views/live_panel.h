@@ -9,6 +9,7 @@
 
 #include "core/devices/device_manager.h"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -34,6 +35,8 @@ class LivePanel : public QWidget {
   /// false when the project's search mode is not `match` (the points are its settings).
   void set_responsiveness(int point, bool enabled);
   QComboBox* responsiveness() const { return responsiveness_; }
+  void set_record(bool on);
+  QCheckBox* record_box() const { return record_; }
   /// A sentence under the buttons (why live did not start, the probe, the end of a replay).
   void show_status(const QString& text);
 
@@ -49,6 +52,8 @@ class LivePanel : public QWidget {
   void replay_requested();
   /// The user chose the site of the controller `identity` ("" : not worn).
   void site_chosen(const QString& identity, const QString& site);
+  /// Record (the next live session) switched on or off.
+  void record_toggled(bool on);
   /// A Responsiveness point chosen (mg::Responsiveness as int).
   void responsiveness_chosen(int point);
   /// A double click on a controller's row: make it rumble, to tell which one it is.
@@ -61,6 +66,7 @@ class LivePanel : public QWidget {
   QPushButton* replay_;
   QLabel* status_;
   QComboBox* responsiveness_;
+  QCheckBox* record_;
   QLabel* now_;
   QLabel* detail_;
   QStringList sites_;

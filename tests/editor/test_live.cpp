@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
@@ -21,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/devices/fake_backend.h"
+#include "core/devices/hid_capture.h"
 #include "editor/controllers/live_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/live_job.h"
@@ -232,6 +234,78 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
   while (connected() < 1 && clock.elapsed() < 50000) QTest::qWait(20);
   ASSERT_EQ(live->devices().size(), 1u);
   EXPECT_EQ(live->devices().front().site, "right_forearm");
+  QSettings().remove(QStringLiteral("live/sites"));
+}
+
+// Record: a live session of two fake controllers, one unplugged and replugged halfway, becomes
+// captures and CSVs beside the project and a take of the avatar's walk with both sites' readings,
+// added in one undo step; every sample read is in the device CSVs.
+TEST(LiveDock, ARecordedSessionBecomesATakeAndOneUndoRemovesIt) {
+  const DemoLive d = make_demo_live("live_dock_record", 0.5);
+  QSettings().remove(QStringLiteral("live/sites"));
+  Window win(d.project);
+  LiveController* live = win.live();
+  Document* doc = win.w.document();
+  auto backend = std::make_unique<FakeBackend>();
+  FakeBackend* fakes = backend.get();
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0a");
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0b");
+  live->set_backend(std::move(backend));
+  live->set_site(QStringLiteral("00:17:ab:00:00:0a"), QStringLiteral("left_forearm"));
+  live->set_site(QStringLiteral("00:17:ab:00:00:0b"), QStringLiteral("right_forearm"));
+  QElapsedTimer clock;
+  clock.start();
+  const auto connected = [&]() {
+    int n = 0;
+    for (const auto& s : live->devices()) n += s.connected;
+    return n;
+  };
+  while (connected() < 2 && clock.elapsed() < 10000) QTest::qWait(20);
+  live->panel()->record_box()->setChecked(true);
+  EXPECT_TRUE(live->record());
+  const std::string before = doc->serialised();
+  const auto takes_before = doc->project().takes.size();
+  QString why;
+  ASSERT_TRUE(live->start_live(&why)) << why.toStdString();
+  while (live->frames() < 60 && clock.elapsed() < 30000) QTest::qWait(10);
+  ASSERT_GE(live->frames(), 60) << live->panel()->status_text().toStdString();
+  fakes->unplug("00:17:ab:00:00:0b");
+  while (connected() > 1 && clock.elapsed() < 40000) QTest::qWait(10);
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0b");
+  while (connected() < 2 && clock.elapsed() < 50000) QTest::qWait(10);
+  QTest::qWait(400);
+  live->stop();
+  ASSERT_GE(live->recorded_take(), 0) << live->panel()->status_text().toStdString();
+  ASSERT_EQ(doc->project().takes.size(), takes_before + 1);
+  const TakeEntry& entry = doc->project().takes.back();
+  EXPECT_TRUE(live->panel()->status_text().contains(QString::fromStdString(entry.name)));
+  ASSERT_EQ(entry.sensors.size(), 2u);
+  EXPECT_EQ(entry.sensors[0].site, "left_forearm");
+  EXPECT_EQ(entry.sensors[1].site, "right_forearm");
+  const auto dir = entry.motion.parent_path();
+  EXPECT_EQ(dir.parent_path().filename(), "live");
+  EXPECT_EQ(dir.parent_path().parent_path(), d.project.parent_path());
+  // The replugged remote: a capture per connection, and one CSV with every sample of both.
+  const std::string b = "wii-remote-00-17-ab-00-00-0b";
+  EXPECT_TRUE(std::filesystem::exists(dir / (b + "-1.hid")));
+  EXPECT_TRUE(std::filesystem::exists(dir / (b + "-2.hid")));
+  EXPECT_TRUE(std::filesystem::exists(dir / "wii-remote-00-17-ab-00-00-0a.hid"));
+  const auto rows_of = [](const std::filesystem::path& f) { return test::csv_rows(f).size() - 1; };
+  std::size_t reports = 0;  // one sample per 0x3x report of a Wii Remote
+  for (const char* n : {"-1.hid", "-2.hid"})
+    for (const auto& r : read_hid_capture(dir / (b + n)).input) reports += !r.bytes.empty() && r.bytes[0] == 0x31;
+  EXPECT_GT(reports, 100u);
+  EXPECT_EQ(rows_of(dir / (b + ".accel.csv")), reports) << "every sample the remote sent is in its CSV";
+  // The take's sensor file: the left remote's samples, the right's at their times; its motion
+  // the walk, one frame per frame made.
+  EXPECT_EQ(rows_of(entry.sensor), rows_of(dir / "wii-remote-00-17-ab-00-00-0a.accel.csv"));
+  const auto take = doc->loaded_take(static_cast<int>(takes_before));
+  ASSERT_NE(take, nullptr);
+  ASSERT_TRUE(take->motion.has_value());
+  EXPECT_NEAR(take->motion->frames, live->frames(), 1);
+  doc->undo_stack()->undo();
+  EXPECT_EQ(doc->project().takes.size(), takes_before);
+  EXPECT_EQ(doc->serialised(), before);
   QSettings().remove(QStringLiteral("live/sites"));
 }
 
