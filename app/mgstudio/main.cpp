@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
   const QString out = cli.value(shot);
   if (!out.isEmpty()) {
     std::vector<std::filesystem::path> inputs;
+    inputs.reserve(replays.size() + static_cast<std::size_t>(cli.positionalArguments().size()));
     for (const auto& r : replays) inputs.emplace_back(r.first.toStdString());
     for (const QString& f : cli.positionalArguments()) {
       inputs.emplace_back(f.toStdString());

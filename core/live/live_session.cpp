@@ -57,8 +57,19 @@ LiveSession::LiveSession(const MotionGraph& graph, const Database& db, const Sea
   for (double& r : rates_)
     if (r <= 0) r = 100;  // a slot the manager does not know (yet): measured by the probe
   gyro_ = gyro_ && db_.gyro_everywhere();
+  if (!options_.mounting.empty() && options_.mounting.size() != sites)
+    throw InvalidArgument(
+        fmt::format("{} mountings for the database's {} sensor sites", options_.mounting.size(), sites));
   probe_.resize(sites);
   samples_.assign(sites, 0);
+}
+
+ImuSample LiveSession::mounted(int site, ImuSample s) const {
+  if (options_.mounting.empty()) return s;
+  const Eigen::Quaterniond& q = options_.mounting[ix(site)];
+  s.acc_g = q * s.acc_g;
+  if (s.gyro_dps) s.gyro_dps = q * *s.gyro_dps;
+  return s;
 }
 
 bool LiveSession::any_connected() const {
@@ -74,7 +85,7 @@ std::vector<LiveStep> LiveSession::poll(double now_s) {
     if (probe_until_ < 0) probe_until_ = now_s + options_.probe_s;
     for (auto& s : batch_)
       if (const auto it = slot_site_.find(s.device); it != slot_site_.end())
-        probe_[ix(it->second)].push_back(std::move(s.sample));
+        probe_[ix(it->second)].push_back(mounted(it->second, std::move(s.sample)));
     const bool probed =
         std::all_of(probe_.begin(), probe_.end(), [](const auto& p) { return p.size() >= kRateProbeSamples; });
     if (!probed && now_s < probe_until_) return {};
@@ -92,7 +103,7 @@ std::vector<LiveStep> LiveSession::poll(double now_s) {
   }
   for (const auto& s : batch_)
     if (const auto it = slot_site_.find(s.device); it != slot_site_.end()) {
-      runner_->push(it->second, s.sample);
+      runner_->push(it->second, mounted(it->second, s.sample));
       ++samples_[ix(it->second)];
     }
   // A frame is due once its time has passed by two frame periods: a stalled controller holds.

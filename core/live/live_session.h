@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "core/devices/device_manager.h"
 #include "core/runtime/live_runner.h"
 
@@ -34,6 +36,10 @@ class LiveSession {
   struct Options {
     double probe_s = 0.5;     ///< the longest the rate probe waits for kRateProbeSamples
     bool synthesize = false;  ///< run the synthesizer (the pose shown), not only the search
+    /// Per database site, how its controller is turned on it (its frame in the site's, from
+    /// calibrate_mounting): every sample's acceleration and angular rate are turned by it
+    /// before the search sees them. Empty, or identity for a site: as the controller reads.
+    std::vector<Eigen::Quaterniond> mounting;
   };
 
   /// `slot_site`: the manager slot of the controller worn at each database site, one per site
@@ -74,6 +80,8 @@ class LiveSession {
   std::vector<DeviceSample> batch_;
   double probe_until_ = -1, started_s_ = 0;
   std::unique_ptr<LiveRunner> runner_;
+  /// `s` as the search sees it: turned by its site's mounting.
+  ImuSample mounted(int site, ImuSample s) const;
 };
 
 }  // namespace mg

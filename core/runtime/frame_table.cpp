@@ -26,6 +26,20 @@ double window_variance(const Signal& signal, int first, int j, int W) {
 
 }  // namespace
 
+std::vector<Eigen::Vector3f> rest_gravity(const MotionGraph& g, const Database& db) {
+  // Gravity at the default pose: the database's sensors over the first ring (else all frames).
+  const int S = db.sensor_count();
+  int a = 0, b = db.frames;
+  if (!g.rings.empty()) a = g.rings.front().first, b = a + g.rings.front().length;
+  std::vector<Eigen::Vector3f> out(static_cast<std::size_t>(S), Eigen::Vector3f::Zero());
+  if (b <= a) return out;
+  for (int s = 0; s < S; ++s) {
+    for (int f = a; f < b; ++f) out[ix(s)] += db.sensor(f, s);
+    out[ix(s)] /= static_cast<float>(b - a);
+  }
+  return out;
+}
+
 FrameTable make_frame_table(const MotionGraph& g, const Database& db, const MatchParams& params, int W) {
   FrameTable t;
   const auto N = static_cast<std::size_t>(db.frames);
@@ -59,14 +73,7 @@ FrameTable make_frame_table(const MotionGraph& g, const Database& db, const Matc
   for (const auto& r : g.rings)
     for (int f = r.first; f < r.first + r.length; ++f) t.motion[at(f)] = -1, t.filler[at(f)] = 0;
 
-  // Gravity at the default pose: the database's sensors over the first ring (else all frames).
-  int a = 0, b = db.frames;
-  if (!g.rings.empty()) a = g.rings.front().first, b = a + g.rings.front().length;
-  t.rest_gravity.assign(static_cast<std::size_t>(S), Eigen::Vector3f::Zero());
-  for (int s = 0; s < S; ++s) {
-    for (int f = a; f < b; ++f) t.rest_gravity[ix(s)] += db.sensor(f, s);
-    t.rest_gravity[ix(s)] /= static_cast<float>(b - a);
-  }
+  t.rest_gravity = rest_gravity(g, db);
 
   // Database windows that are still (acceleration RMS deviation under still_g) are rest; each
   // window's variance scales the novelty gate.

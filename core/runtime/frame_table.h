@@ -35,5 +35,8 @@ struct FrameTable {
 /// `window` is the input window in database frames. Throws InvalidArgument for a filler that is
 /// not a label of the database, or when every label is a filler.
 FrameTable make_frame_table(const MotionGraph& graph, const Database& db, const MatchParams& params, int window);
+/// Per sensor site: the database's mean reading over the first default-pose ring (every frame
+/// when the graph has none), g: what a sensor worn there reads in the default pose.
+std::vector<Eigen::Vector3f> rest_gravity(const MotionGraph& graph, const Database& db);
 
 }  // namespace mg

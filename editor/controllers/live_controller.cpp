@@ -8,6 +8,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QPushButton>
 #include <QSettings>
 #include <QUrl>
 #include <algorithm>
@@ -26,6 +27,7 @@
 #include "core/devices/recording.h"
 #include "core/live/live_recording.h"
 #include "core/mocap/bvh.h"
+#include "core/runtime/frame_table.h"
 #include "editor/document/document.h"
 #include "editor/jobs/live_job.h"
 #include "editor/views/live_panel.h"
@@ -68,6 +70,13 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
   connect(panel_, &LivePanel::replay_requested, this, &LiveController::choose_replay);
   connect(panel_, &LivePanel::site_chosen, this, &LiveController::set_site);
   connect(panel_, &LivePanel::record_toggled, this, &LiveController::set_record);
+  connect(panel_, &LivePanel::calibrate_requested, this, [this]() {
+    QString why;
+    if (!calibrate(&why)) {
+      panel_->show_status(why);
+      emit message(why);
+    }
+  });
   connect(panel_, &LivePanel::identify_requested, this, [this](int device) {
     if (manager_) manager_->rumble(device, std::chrono::milliseconds(300));
   });
@@ -101,6 +110,22 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
   frame_timer_.setInterval(15);  // a little faster than a 60 Hz display, so no frame is missed
   connect(&frame_timer_, &QTimer::timeout, this, &LiveController::tick);
   panel_->show_status(tr("Wear the controllers, choose each one's site, then Start live."));
+  // The mountings found last time, per controller.
+  QSettings settings;
+  settings.beginGroup(QStringLiteral("live/mounting"));
+  for (const QString& key : settings.childKeys()) {
+    const QStringList v = settings.value(key).toString().split(QLatin1Char(' '));
+    if (v.size() != 5) continue;
+    MountingCalibration m;
+    m.ok = true;
+    m.calibration.orientation =
+        Eigen::Quaterniond(v[0].toDouble(), v[1].toDouble(), v[2].toDouble(), v[3].toDouble()).normalized();
+    m.calibration.residual_g = v[4].toDouble();
+    calibrations_[QUrl::fromPercentEncoding(key.toLatin1()).toStdString()] = m;
+  }
+  std::map<std::string, QString> text;
+  for (const auto& [id, m] : calibrations_) text[id] = tr("%1 g").arg(m.calibration.residual_g, 0, 'f', 3);
+  panel_->set_mounting(text);
 }
 
 LiveController::~LiveController() {
@@ -215,7 +240,8 @@ bool LiveController::launch(bool replay, QString* why) {
   }
   try {
     job_ = std::make_unique<LiveJob>(graph, db, doc_->project().search, manager_, slot_site,
-                                     replay ? replay_origin_ : live_origin_, replay, recording_);
+                                     replay ? replay_origin_ : live_origin_, replay, recording_,
+                                     replay ? std::vector<Eigen::Quaterniond>{} : mountings(slot_site));
   } catch (const std::exception& e) {
     *why = QString::fromStdString(e.what());
     return false;
@@ -232,6 +258,105 @@ bool LiveController::launch(bool replay, QString* why) {
   frame_timer_.start();
   devices_timer_.start();
   return true;
+}
+
+std::vector<Eigen::Quaterniond> LiveController::mountings(const std::map<int, int>& slot_site) const {
+  std::vector<Eigen::Quaterniond> out;
+  bool any = false;
+  if (!manager_) return out;
+  for (const auto& d : manager_->devices()) {
+    const auto it = slot_site.find(d.device);
+    const auto m = calibrations_.find(d.identity);
+    if (it == slot_site.end() || m == calibrations_.end() || !m->second.ok) continue;
+    if (out.empty()) out.assign(slot_site.size(), Eigen::Quaterniond::Identity());
+    if (static_cast<std::size_t>(it->second) < out.size()) out[ix(it->second)] = m->second.calibration.orientation;
+    any = true;
+  }
+  if (!any) out.clear();
+  return out;
+}
+
+bool LiveController::calibrate(QString* why) {
+  if (live() || calibrating_) {
+    *why = tr("Stop live mode first: Calibrate reads the controllers itself.");
+    return false;
+  }
+  const auto graph = doc_->graph();
+  const auto db = doc_->built().database;
+  if (!graph || !db) {
+    *why = tr("Build or open a motion graph first: the calibration turns each controller onto its site's sensor.");
+    return false;
+  }
+  if (!manager_ || replay_) make_manager(false, record_);
+  bool any = false;
+  for (const auto& d : manager_->devices())
+    any = any || (d.connected &&
+                  std::find(db->sensor_sites.begin(), db->sensor_sites.end(), d.site) != db->sensor_sites.end());
+  if (!any) {
+    *why = tr("No connected controller is worn at a site of the graph's database: choose their sites first.");
+    return false;
+  }
+  calibrating_ = true;
+  calibrate_from_ = clock::now();
+  calibration_samples_.clear();
+  std::vector<DeviceSample> stale;
+  manager_->drain(stale);  // what came before the performer was asked to stand still
+  panel_->set_live(true);
+  panel_->calibrate_button()->setEnabled(false);
+  panel_->start_button()->setEnabled(false);
+  panel_->show_status(tr("Calibrating: stand still in the default pose (2 s)..."));
+  frame_timer_.start();
+  return true;
+}
+
+void LiveController::end_calibration() {
+  calibrating_ = false;
+  frame_timer_.stop();
+  panel_->set_live(false);
+  panel_->start_button()->setEnabled(true);
+  const auto graph = doc_->graph();
+  const auto db = doc_->built().database;
+  QStringList lines;
+  if (graph && db) {
+    const auto expected = rest_gravity(*graph, *db);
+    QSettings settings;
+    for (const auto& d : manager_->devices()) {
+      const auto site = std::find(db->sensor_sites.begin(), db->sensor_sites.end(), d.site);
+      if (!d.connected || site == db->sensor_sites.end()) continue;
+      const auto s = static_cast<std::size_t>(site - db->sensor_sites.begin());
+      const MountingCalibration m = calibrate_mounting(calibration_samples_[d.device], expected[s].cast<double>());
+      const QString name = QString::fromStdString(d.identity);
+      if (m.ok) {
+        calibrations_[d.identity] = m;
+        const auto& q = m.calibration.orientation;
+        settings.setValue(QStringLiteral("live/mounting/") + QString::fromLatin1(QUrl::toPercentEncoding(name)),
+                          QStringLiteral("%1 %2 %3 %4 %5")
+                              .arg(q.w(), 0, 'g', 17)
+                              .arg(q.x(), 0, 'g', 17)
+                              .arg(q.y(), 0, 'g', 17)
+                              .arg(q.z(), 0, 'g', 17)
+                              .arg(m.calibration.residual_g, 0, 'g', 17));
+        lines << tr("%1 at %2: done, residual %3 g")
+                     .arg(name, QString::fromStdString(d.site))
+                     .arg(m.calibration.residual_g, 0, 'f', 3);
+      } else {
+        calibrations_[d.identity] = m;
+        settings.remove(QStringLiteral("live/mounting/") + QString::fromLatin1(QUrl::toPercentEncoding(name)));
+        lines << tr("%1 at %2: failed, %3 (no mounting kept: its readings are used as they come)")
+                     .arg(name, QString::fromStdString(d.site), QString::fromStdString(m.why));
+      }
+    }
+  }
+  std::map<std::string, QString> text;
+  for (const auto& [id, m] : calibrations_)
+    text[id] = m.ok ? tr("%1 g").arg(m.calibration.residual_g, 0, 'f', 3) : tr("failed");
+  panel_->set_mounting(text);
+  const QString result =
+      lines.isEmpty() ? tr("Calibration: no controller was worn at a site") : lines.join(QStringLiteral("\n"));
+  panel_->show_status(result);
+  emit message(lines.isEmpty() ? result
+                               : tr("Calibration done: %n controller(s)", nullptr, static_cast<int>(lines.size())));
+  emit calibrated();
 }
 
 void LiveController::wait_then_launch(std::vector<std::string> identities, bool replay) {
@@ -466,6 +591,13 @@ void LiveController::drain_frames() {
 }
 
 void LiveController::tick() {
+  if (calibrating_) {
+    std::vector<DeviceSample> batch;
+    manager_->drain(batch);
+    for (auto& s : batch) calibration_samples_[s.device].push_back(std::move(s.sample));
+    if (clock::now() - calibrate_from_ >= std::chrono::seconds(2)) end_calibration();
+    return;
+  }
   if (waiting_ && !job_) {
     bool up = true;
     for (const auto& identity : waiting_for_) {

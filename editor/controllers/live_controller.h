@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/devices/device_manager.h"
+#include "core/live/live_calibration.h"
 #include "core/mocap/motion.h"
 
 class QAction;
@@ -54,6 +55,15 @@ class LiveController : public QObject {
   bool record() const { return record_; }
   /// The take the last recording added (-1: none).
   int recorded_take() const { return recorded_take_; }
+  /// Calibrate: for two seconds the performer stands still in the default pose; then each
+  /// worn controller's mounting comes from its still reading (calibrate_mounting), is kept for
+  /// its identity (between runs too) and turns its readings from the next start of live mode.
+  /// Not while live. False with the reason when it cannot start; the result arrives with
+  /// calibrated().
+  bool calibrate(QString* why);
+  bool calibrating() const { return calibrating_; }
+  /// The last calibration's result per controller identity.
+  const std::map<std::string, MountingCalibration>& calibrations() const { return calibrations_; }
   /// Stops live mode or the replay (what it showed stays in spans()).
   void stop();
   bool live() const { return job_ != nullptr || waiting_; }
@@ -78,6 +88,8 @@ class LiveController : public QObject {
   /// The newest pose while live (the window shows it in the viewport).
   void pose_changed(const mg::Skeleton& skeleton, const mg::WorldPose& pose);
   void live_changed(bool live);
+  /// A calibration ended (its results in calibrations()).
+  void calibrated();
   void message(const QString& text);
 
  private:
@@ -96,6 +108,9 @@ class LiveController : public QObject {
   /// the reason in `why` when it cannot.
   bool save_recording(QString* why);
   void choose_replay();
+  void end_calibration();
+  /// The mountings of the controllers in `slot_site`, per database site (empty: none kept).
+  std::vector<Eigen::Quaterniond> mountings(const std::map<int, int>& slot_site) const;
   QStringList sites() const;
 
   Document* doc_;
@@ -111,6 +126,10 @@ class LiveController : public QObject {
   std::chrono::steady_clock::time_point wait_from_;
   std::vector<std::string> waiting_for_;
   std::map<int, int> slot_site_;  // of the running session
+  bool calibrating_ = false;
+  std::chrono::steady_clock::time_point calibrate_from_;
+  std::map<int, std::vector<ImuSample>> calibration_samples_;  // per manager slot
+  std::map<std::string, MountingCalibration> calibrations_;    // per identity, kept
   std::unique_ptr<LiveJob> job_;
   QTimer devices_timer_, frame_timer_;
   std::vector<Span> spans_;

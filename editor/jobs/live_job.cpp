@@ -20,7 +20,7 @@ std::unique_ptr<Skeleton> skeleton_of(const Database& db) {
 LiveJob::LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db,
                  const SearchSettings& settings, std::shared_ptr<DeviceManager> manager,
                  const std::map<int, int>& slot_site, std::chrono::steady_clock::time_point origin, bool end_when_gone,
-                 bool keep_walk)
+                 bool keep_walk, std::vector<Eigen::Quaterniond> mounting)
     : graph_(std::move(graph)),
       db_(std::move(db)),
       manager_(std::move(manager)),
@@ -28,7 +28,8 @@ LiveJob::LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const
       origin_(origin),
       end_when_gone_(end_when_gone),
       keep_walk_(keep_walk),
-      session_(*graph_, *db_, settings, *manager_, slot_site, {.probe_s = 0.5, .synthesize = skeleton_ != nullptr}) {
+      session_(*graph_, *db_, settings, *manager_, slot_site,
+               {.probe_s = 0.5, .synthesize = skeleton_ != nullptr, .mounting = std::move(mounting)}) {
   snapshot_.rates = session_.rates();
   thread_ = std::thread([this] { loop(); });
 }

@@ -47,7 +47,8 @@ class LiveJob {
   /// live controllers may come back, so live mode runs on without them.
   LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const Database> db, const SearchSettings& settings,
           std::shared_ptr<DeviceManager> manager, const std::map<int, int>& slot_site,
-          std::chrono::steady_clock::time_point origin, bool end_when_gone, bool keep_walk = false);
+          std::chrono::steady_clock::time_point origin, bool end_when_gone, bool keep_walk = false,
+          std::vector<Eigen::Quaterniond> mounting = {});
   ~LiveJob();
   LiveJob(const LiveJob&) = delete;
   LiveJob& operator=(const LiveJob&) = delete;

@@ -6,9 +6,11 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSignalBlocker>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "core/base/index.h"
@@ -18,15 +20,15 @@
 namespace mg::editor {
 
 namespace {
-enum Column { kController, kConnection, kBattery, kRate, kStatus, kSite, kColumns };
+enum Column { kController, kBattery, kRate, kStatus, kMounting, kSite, kColumns };
 
 QString connection_text(const DeviceStatus& d) {
-  return QString::fromUtf8(d.info.bus == HidBus::bluetooth ? "Bluetooth" : d.info.bus == HidBus::usb ? "USB" : "?");
+  return QString::fromUtf8(d.info.bus == HidBus::bluetooth ? "BT" : d.info.bus == HidBus::usb ? "USB" : "?");
 }
 
 QString status_text_of(const DeviceStatus& d) {
   if (!d.connected) return d.connections > 0 ? LivePanel::tr("unplugged") : LivePanel::tr("not started");
-  QString s = d.calibrated ? LivePanel::tr("calibrated") : LivePanel::tr("nominal calibration");
+  QString s = d.calibrated ? LivePanel::tr("connected") : LivePanel::tr("connected, nominal");
   if (d.dropped > 0) s += LivePanel::tr(", %1 dropped").arg(d.dropped);
   return s;
 }
@@ -38,13 +40,16 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(heading);
   table_ = new QTableWidget(0, kColumns, this);
   table_->setHorizontalHeaderLabels(
-      {tr("Controller"), tr("Connection"), tr("Battery"), tr("Rate"), tr("Status"), tr("Worn at")});
+      {tr("Controller"), tr("Battery"), tr("Rate"), tr("Status"), tr("Mounting"), tr("Worn at")});
+  table_->horizontalHeaderItem(kMounting)->setToolTip(
+      tr("Calibrate's result: how far the still reading, turned, is from the database's, g"));
+  // As tall as its rows (up to six), so that the text below it keeps its room.
+  table_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
-  table_->setMinimumHeight(110);
   layout->addWidget(table_);
   empty_ = new QLabel(tr("No controller found. Connect a Wii Remote, Joy-Con, Pro Controller, DualShock 4 or "
                          "DualSense over Bluetooth or USB (the user guide's Live mode section has the udev rules "
@@ -59,6 +64,11 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   replay_->setToolTip(tr("Play recorded controller captures through the same path in real time, as if live"));
   buttons->addWidget(start_);
   buttons->addWidget(replay_);
+  calibrate_ = new QPushButton(tr("Calibrate"), this);
+  calibrate_->setToolTip(
+      tr("The performer stands still in the default pose for 2 s: each controller's mounting on its site comes "
+         "from its still reading, and live mode turns its readings by it"));
+  buttons->addWidget(calibrate_);
   record_ = new QCheckBox(tr("Record"), this);
   record_->setToolTip(
       tr("Keep the next live session: each controller's capture and samples in a folder beside the project, and "
@@ -95,6 +105,8 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   });
   status_ = new QLabel(this);
   status_->setWordWrap(true);
+  status_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::MinimumExpanding);
+  status_->setMinimumHeight(3 * status_->fontMetrics().lineSpacing());
   layout->addWidget(status_);
   now_ = new QLabel(this);
   QFont big = now_->font();
@@ -113,6 +125,7 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
       emit start_requested();
   });
   connect(replay_, &QPushButton::clicked, this, &LivePanel::replay_requested);
+  connect(calibrate_, &QPushButton::clicked, this, &LivePanel::calibrate_requested);
   connect(record_, &QCheckBox::toggled, this, &LivePanel::record_toggled);
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     if (row >= 0 && row < static_cast<int>(row_device_.size())) emit identify_requested(row_device_[ix(row)]);
@@ -124,6 +137,7 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
 void LivePanel::set_sites(const QStringList& sites) {
   sites_ = sites;
   row_device_.clear();  // the combos are made anew at the next set_devices
+  row_identity_.clear();
   table_->setRowCount(0);
 }
 
@@ -139,8 +153,10 @@ void LivePanel::set_devices(const std::vector<DeviceStatus>& devices) {
   if (!same_rows) {
     table_->setRowCount(static_cast<int>(devices.size()));
     row_device_.clear();
+    row_identity_.clear();
     for (std::size_t i = 0; i < devices.size(); ++i) {
       row_device_.push_back(devices[i].device);
+      row_identity_.push_back(devices[i].identity);
       for (int c = 0; c < kSite; ++c) table_->setItem(static_cast<int>(i), c, new QTableWidgetItem());
       auto* site = new QComboBox(table_);
       site->addItem(tr("(not worn)"), QString());
@@ -154,20 +170,38 @@ void LivePanel::set_devices(const std::vector<DeviceStatus>& devices) {
       table_->setCellWidget(static_cast<int>(i), kSite, site);
     }
   }
+  const int rows_shown = std::clamp(static_cast<int>(devices.size()), 1, 6);
+  table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() + 2 * table_->frameWidth() +
+                         rows_shown * table_->verticalHeader()->defaultSectionSize() +
+                         (table_->horizontalScrollBar()->isVisible() ? table_->horizontalScrollBar()->height() : 0));
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const DeviceStatus& d = devices[i];
     const int row = static_cast<int>(i);
     const QString name = QString::fromUtf8(std::string(controller_name(d.info.kind)).c_str());
-    table_->item(row, kController)->setText(name);
+    table_->item(row, kController)->setText(tr("%1 (%2)").arg(name, connection_text(d)));
     table_->item(row, kController)->setToolTip(QString::fromStdString(d.identity));
-    table_->item(row, kConnection)->setText(connection_text(d));
+
     table_->item(row, kBattery)->setText(d.battery_percent >= 0 ? tr("%1 %").arg(d.battery_percent) : tr("-"));
     table_->item(row, kRate)->setText(d.connected && d.rate_hz > 0 ? tr("%1 Hz").arg(std::lround(d.rate_hz)) : tr("-"));
     table_->item(row, kStatus)->setText(status_text_of(d));
+    table_->item(row, kStatus)
+        ->setToolTip(d.calibrated ? tr("Read with the controller's own calibration")
+                                  : tr("The controller's calibration could not be read: nominal values are used"));
+    const auto m = mounting_.find(d.identity);
+    table_->item(row, kMounting)->setText(m == mounting_.end() ? tr("-") : m->second);
     auto* site = qobject_cast<QComboBox*>(table_->cellWidget(row, kSite));
     const int at = site->findData(QString::fromStdString(d.site));
     const QSignalBlocker quiet(site);
     site->setCurrentIndex(at >= 0 ? at : 0);
+  }
+}
+
+void LivePanel::set_mounting(const std::map<std::string, QString>& text) {
+  mounting_ = text;
+  for (std::size_t row = 0; row < row_identity_.size(); ++row) {
+    const auto m = mounting_.find(row_identity_[row]);
+    if (auto* item = table_->item(static_cast<int>(row), kMounting))
+      item->setText(m == mounting_.end() ? tr("-") : m->second);
   }
 }
 
@@ -179,6 +213,7 @@ void LivePanel::set_record(bool on) {
 void LivePanel::set_live(bool live, bool replay) {
   live_ = live;
   record_->setEnabled(!live);
+  calibrate_->setEnabled(!live);
   start_->setText(live ? (replay ? tr("Stop replay (F5)") : tr("Stop live (F5)")) : tr("Start live (F5)"));
   replay_->setEnabled(!live);
   if (!live) {

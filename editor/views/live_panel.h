@@ -5,6 +5,8 @@
 // and their latency. It only shows and asks; LiveController does the work.
 #include <QStringList>
 #include <QWidget>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "core/devices/device_manager.h"
@@ -27,6 +29,9 @@ class LivePanel : public QWidget {
   void set_sites(const QStringList& sites);
   /// The controllers as the device manager sees them (rows keep their order by slot).
   void set_devices(const std::vector<DeviceStatus>& devices);
+  /// What each controller's mounting calibration gave, by identity ("0.012 g", "failed: ...").
+  void set_mounting(const std::map<std::string, QString>& text);
+  QPushButton* calibrate_button() const { return calibrate_; }
   /// Live mode is on (Start becomes Stop), replaying (`replay`) or off.
   void set_live(bool live, bool replay = false);
   /// What the avatar shows now.
@@ -50,6 +55,7 @@ class LivePanel : public QWidget {
   void start_requested();
   void stop_requested();
   void replay_requested();
+  void calibrate_requested();
   /// The user chose the site of the controller `identity` ("" : not worn).
   void site_chosen(const QString& identity, const QString& site);
   /// Record (the next live session) switched on or off.
@@ -64,6 +70,9 @@ class LivePanel : public QWidget {
   QLabel* empty_;
   QPushButton* start_;
   QPushButton* replay_;
+  QPushButton* calibrate_;
+  std::map<std::string, QString> mounting_;
+  std::vector<std::string> row_identity_;
   QLabel* status_;
   QComboBox* responsiveness_;
   QCheckBox* record_;

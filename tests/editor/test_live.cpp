@@ -22,7 +22,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/devices/fake_backend.h"
+#include "core/devices/fake_wiimote.h"
 #include "core/devices/hid_capture.h"
+#include "core/runtime/frame_table.h"
 #include "editor/controllers/live_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/live_job.h"
@@ -79,6 +81,24 @@ struct Window {
   }
   LiveController* live() { return w.live_controller(); }
 };
+
+// How many of the dock's controllers are connected now.
+int connected(const LiveController* live) {
+  int n = 0;
+  for (const auto& s : live->devices()) n += s.connected;
+  return n;
+}
+
+// Gives the dock `backend`, wears `left` and `right` at the demo's two forearm sites and waits
+// (at most 10 s) until both are connected.
+void wear_two(LiveController* live, std::unique_ptr<FakeBackend> backend, const char* left, const char* right) {
+  live->set_backend(std::move(backend));
+  live->set_site(QString::fromLatin1(left), QStringLiteral("left_forearm"));
+  live->set_site(QString::fromLatin1(right), QStringLiteral("right_forearm"));
+  QElapsedTimer clock;
+  clock.start();
+  while (connected(live) < 2 && clock.elapsed() < 10000) QTest::qWait(20);
+}
 
 // The label shown at time t of a list of (label, start, end) spans.
 template <typename Spans, typename Get>
@@ -187,17 +207,12 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
   live->set_backend(std::move(backend));
   QElapsedTimer clock;
   clock.start();
-  const auto connected = [&]() {
-    int n = 0;
-    for (const auto& s : live->devices()) n += s.connected;
-    return n;
-  };
-  while (connected() < 2 && clock.elapsed() < 10000) QTest::qWait(20);
-  ASSERT_EQ(connected(), 2);
+  while (connected(live) < 2 && clock.elapsed() < 10000) QTest::qWait(20);
+  ASSERT_EQ(connected(live), 2);
   QTest::qWait(300);  // the table refreshes
   QTableWidget* table = live->panel()->table();
   ASSERT_EQ(table->rowCount(), 2);
-  EXPECT_EQ(table->item(0, 0)->text(), QStringLiteral("Wii Remote"));
+  EXPECT_EQ(table->item(0, 0)->text(), QStringLiteral("Wii Remote (BT)"));
 
   // Without sites live mode does not start, and says which site lacks a controller.
   QString why;
@@ -215,11 +230,11 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
 
   // Unplugged: live mode goes on; replugged: the controller is at its site again.
   fakes->unplug("00:17:ab:00:00:02");
-  while (connected() > 1 && clock.elapsed() < 30000) QTest::qWait(10);
+  while (connected(live) > 1 && clock.elapsed() < 30000) QTest::qWait(10);
   EXPECT_TRUE(live->live());
   fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
-  while (connected() < 2 && clock.elapsed() < 40000) QTest::qWait(10);
-  ASSERT_EQ(connected(), 2);
+  while (connected(live) < 2 && clock.elapsed() < 40000) QTest::qWait(10);
+  ASSERT_EQ(connected(live), 2);
   for (const auto& s : live->devices())
     EXPECT_EQ(s.site, s.identity == "00:17:ab:00:00:01" ? "left_forearm" : "right_forearm") << s.identity;
   const int before = live->frames();
@@ -231,7 +246,7 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
   auto again = std::make_unique<FakeBackend>();
   again->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
   live->set_backend(std::move(again));
-  while (connected() < 1 && clock.elapsed() < 50000) QTest::qWait(20);
+  while (connected(live) < 1 && clock.elapsed() < 50000) QTest::qWait(20);
   ASSERT_EQ(live->devices().size(), 1u);
   EXPECT_EQ(live->devices().front().site, "right_forearm");
   QSettings().remove(QStringLiteral("live/sites"));
@@ -250,17 +265,9 @@ TEST(LiveDock, ARecordedSessionBecomesATakeAndOneUndoRemovesIt) {
   FakeBackend* fakes = backend.get();
   fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0a");
   fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0b");
-  live->set_backend(std::move(backend));
-  live->set_site(QStringLiteral("00:17:ab:00:00:0a"), QStringLiteral("left_forearm"));
-  live->set_site(QStringLiteral("00:17:ab:00:00:0b"), QStringLiteral("right_forearm"));
+  wear_two(live, std::move(backend), "00:17:ab:00:00:0a", "00:17:ab:00:00:0b");
   QElapsedTimer clock;
   clock.start();
-  const auto connected = [&]() {
-    int n = 0;
-    for (const auto& s : live->devices()) n += s.connected;
-    return n;
-  };
-  while (connected() < 2 && clock.elapsed() < 10000) QTest::qWait(20);
   live->panel()->record_box()->setChecked(true);
   EXPECT_TRUE(live->record());
   const std::string before = doc->serialised();
@@ -270,9 +277,9 @@ TEST(LiveDock, ARecordedSessionBecomesATakeAndOneUndoRemovesIt) {
   while (live->frames() < 60 && clock.elapsed() < 30000) QTest::qWait(10);
   ASSERT_GE(live->frames(), 60) << live->panel()->status_text().toStdString();
   fakes->unplug("00:17:ab:00:00:0b");
-  while (connected() > 1 && clock.elapsed() < 40000) QTest::qWait(10);
+  while (connected(live) > 1 && clock.elapsed() < 40000) QTest::qWait(10);
   fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:0b");
-  while (connected() < 2 && clock.elapsed() < 50000) QTest::qWait(10);
+  while (connected(live) < 2 && clock.elapsed() < 50000) QTest::qWait(10);
   QTest::qWait(400);
   live->stop();
   ASSERT_GE(live->recorded_take(), 0) << live->panel()->status_text().toStdString();
@@ -307,6 +314,69 @@ TEST(LiveDock, ARecordedSessionBecomesATakeAndOneUndoRemovesIt) {
   EXPECT_EQ(doc->project().takes.size(), takes_before);
   EXPECT_EQ(doc->serialised(), before);
   QSettings().remove(QStringLiteral("live/sites"));
+}
+
+// Calibrate: two still fake remotes get their mountings (the still reading turned onto the
+// database's default-pose reading at their sites), kept for them; a remote that moves fails and
+// says so.
+TEST(LiveDock, CalibrateFindsEachStillControllersMountingAndRefusesOneThatMoves) {
+  const DemoLive d = make_demo_live("live_dock_calibrate", 0.5);
+  QSettings().remove(QStringLiteral("live/sites"));
+  QSettings().remove(QStringLiteral("live/mounting"));
+  Window win(d.project);
+  LiveController* live = win.live();
+  auto backend = std::make_unique<FakeBackend>();
+  backend->plug(ControllerKind::wii_remote, "00:17:ab:00:00:c1");
+  HidDeviceInfo moving_info;
+  moving_info.kind = ControllerKind::wii_remote;
+  moving_info.bus = HidBus::bluetooth;
+  moving_info.serial = "00:17:ab:00:00:c2";
+  moving_info.vendor_id = 0x057e;
+  moving_info.product_id = 0x0306;
+  moving_info.path = "fake:moving";
+  backend->plug(moving_info, []() -> std::unique_ptr<HidTransport> {
+    auto remote = std::make_unique<FakeWiimote>();
+    // +-0.5 g along x at 2 Hz (the fake's calibration: zero 520 counts, 1 g = 104 counts)
+    remote->set_motion([](double t) {
+      return wiimote::Accel10{static_cast<std::uint16_t>(520 + std::lround(52 * std::sin(12.566 * t))), 520, 624};
+    });
+    return remote;
+  });
+  wear_two(live, std::move(backend), "00:17:ab:00:00:c1", "00:17:ab:00:00:c2");
+  QElapsedTimer clock;
+  clock.start();
+  ASSERT_EQ(connected(live), 2);
+  QSignalSpy done(live, &LiveController::calibrated);
+  QString why;
+  ASSERT_TRUE(live->calibrate(&why)) << why.toStdString();
+  EXPECT_FALSE(live->calibrate(&why)) << "one calibration at a time";
+  ASSERT_TRUE(done.wait(10000));
+  const auto& c = live->calibrations();
+  ASSERT_EQ(c.count("00:17:ab:00:00:c1"), 1u);
+  ASSERT_EQ(c.count("00:17:ab:00:00:c2"), 1u);
+  const MountingCalibration& still = c.at("00:17:ab:00:00:c1");
+  ASSERT_TRUE(still.ok) << still.why;
+  EXPECT_GT(still.calibration.samples, 150) << "2 s of a 100 Hz remote";
+  const auto expected = rest_gravity(*win.w.document()->graph(), *win.w.document()->built().database);
+  // The fake lies face up (+1 g on the device's y, as its decoder reports it): turned, the database's.
+  const Eigen::Vector3d turned = still.calibration.orientation * Eigen::Vector3d(0, 1, 0.0095);
+  EXPECT_GT(turned.normalized().dot(expected[0].cast<double>().normalized()), 0.999);
+  EXPECT_LT(still.calibration.residual_g, std::abs(1.0 - expected[0].norm()) + 0.02);
+  const MountingCalibration& moved = c.at("00:17:ab:00:00:c2");
+  EXPECT_FALSE(moved.ok);
+  EXPECT_NE(moved.why.find("moved"), std::string::npos) << moved.why;
+  EXPECT_TRUE(live->panel()->status_text().contains(QStringLiteral("failed")))
+      << live->panel()->status_text().toStdString();
+  EXPECT_TRUE(live->panel()->status_text().contains(QStringLiteral("done, residual")));
+  QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
+  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_calibrated_window.png"));
+  // Live mode starts afterwards, the still remote's readings turned by its mounting.
+  ASSERT_TRUE(live->start_live(&why)) << why.toStdString();
+  while (live->frames() < 30 && clock.elapsed() < 30000) QTest::qWait(10);
+  EXPECT_GE(live->frames(), 30);
+  live->stop();
+  QSettings().remove(QStringLiteral("live/sites"));
+  QSettings().remove(QStringLiteral("live/mounting"));
 }
 
 // The Responsiveness control sets the match mode's documented points in the project, one undo

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 
+#include <cmath>
 #include <random>
 
+#include "core/live/live_calibration.h"
 #include "core/math/rotation.h"
 #include "core/mocap/bvh.h"
 #include "core/sensors/calibration.h"
@@ -58,5 +60,45 @@ TEST(Calibration, StillPoseFixesTheTiltButNotTheHeading) {
   EXPECT_NEAR(Eigen::AngleAxisd(t.orientation).angle(), tilt, 1e-9);  // the smallest rotation
 }
 
+}  // namespace
+}  // namespace mg
+
+namespace mg {
+namespace {
+// The Live dock's mounting calibration: a controller turned on its site and held still reads the
+// site's default-pose gravity turned; the rotation found turns it back, and readings that moved,
+// or that are not gravity alone, fail with the reason.
+TEST(MountingCalibration, RecoversHowAStillControllerIsTurnedAndRefusesMotion) {
+  const Eigen::Vector3d expected(0.1, -0.97, 0.2);  // a forearm site's reading at rest
+  const Eigen::Quaterniond mount(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 0.2, 0.93).normalized()));
+  std::vector<ImuSample> still;
+  for (int i = 0; i < 200; ++i) {
+    ImuSample s;
+    s.time_s = i * 0.01;
+    const double noise = 0.004 * std::sin(i * 1.7);  // a sensor's few milli-g of noise
+    s.acc_g = mount.inverse() * expected + Eigen::Vector3d(noise, -noise, 0.5 * noise);
+    still.push_back(s);
+  }
+  const MountingCalibration m = calibrate_mounting(still, expected);
+  ASSERT_TRUE(m.ok) << m.why;
+  EXPECT_LT(m.calibration.residual_g, 0.01);
+  EXPECT_LT(m.rms_g, 0.01);
+  EXPECT_NEAR(m.mean_g, expected.norm(), 0.01);
+  // The still reading turned by it is the expected gravity (the turn about gravity is free).
+  EXPECT_LT((m.calibration.orientation * still.front().acc_g - expected).norm(), 0.02);
+
+  std::vector<ImuSample> moving = still;
+  for (std::size_t i = 0; i < moving.size(); ++i) moving[i].acc_g.x() += 0.3 * std::sin(static_cast<double>(i) * 0.2);
+  const MountingCalibration moved = calibrate_mounting(moving, expected);
+  EXPECT_FALSE(moved.ok);
+  EXPECT_NE(moved.why.find("moved"), std::string::npos) << moved.why;
+
+  std::vector<ImuSample> weak = still;
+  for (auto& s : weak) s.acc_g *= 0.5;
+  EXPECT_FALSE(calibrate_mounting(weak, expected).ok);
+  EXPECT_NE(calibrate_mounting(weak, expected).why.find("not about 1 g"), std::string::npos);
+  EXPECT_FALSE(calibrate_mounting(std::vector<ImuSample>(still.begin(), still.begin() + 5), expected).ok);
+  EXPECT_FALSE(calibrate_mounting(still, Eigen::Vector3d::Zero()).ok) << "no gravity to turn onto";
+}
 }  // namespace
 }  // namespace mg
