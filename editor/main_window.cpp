@@ -143,6 +143,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     pending_ = {};
     current_take_ = -1;
     setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
+    remember_project(path);
     emit project_opened();
   });
   connect(project_, &ProjectController::imported, this, [this](int n) {
@@ -207,6 +208,8 @@ void MainWindow::build_menus() {
   file->addAction(project_->new_project_action());
   QAction* open = file->addAction(tr("&Open take or project..."), this, &MainWindow::choose_file);
   open->setShortcut(QKeySequence::Open);
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  connect(recent_menu_, &QMenu::aboutToShow, this, &MainWindow::fill_recent_menu);
   file->addAction(project_->import_files_action());
   file->addAction(project_->import_folder_action());
   QAction* save = file->addAction(tr("&Save project"), this, [this]() {
@@ -419,10 +422,54 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (confirm_discard(tr("closing")))
-    event->accept();
-  else
+  if (!confirm_discard(tr("closing"))) {
     event->ignore();
+    return;
+  }
+  QSettings settings;  // the layout, for the next run (restore_layout)
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  event->accept();
+}
+
+void MainWindow::restore_layout() {
+  const QSettings settings;
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  if (!doc_->is_open())  // the project docks wait for a project, whatever the last layout
+    for (auto* dock : findChildren<QDockWidget*>())
+      if (dock->objectName() != QStringLiteral("takes") && dock->objectName() != QStringLiteral("signal")) dock->hide();
+}
+
+QStringList MainWindow::recent_projects() {
+  return QSettings().value(QStringLiteral("recent/projects")).toStringList();
+}
+
+void MainWindow::remember_project(const QString& path) {
+  QStringList list = recent_projects();
+  const QString full = QFileInfo(path).absoluteFilePath();
+  list.removeAll(full);
+  list.prepend(full);
+  while (list.size() > kRecentProjects) list.removeLast();
+  QSettings().setValue(QStringLiteral("recent/projects"), list);
+}
+
+void MainWindow::fill_recent_menu() {
+  recent_menu_->clear();
+  const QStringList list = recent_projects();
+  for (const QString& path : list) {
+    const QFileInfo info(path);
+    QAction* a =
+        recent_menu_->addAction(info.exists() ? info.fileName() : tr("%1 (moved or deleted)").arg(info.fileName()),
+                                this, [this, path]() { open_file(path); });
+    a->setToolTip(path);
+    a->setStatusTip(path);
+    a->setEnabled(info.exists());
+  }
+  if (list.isEmpty()) recent_menu_->addAction(tr("No project opened yet"))->setEnabled(false);
+  recent_menu_->addSeparator();
+  recent_menu_->addAction(tr("Clear the list"), this, []() { QSettings().remove(QStringLiteral("recent/projects")); })
+      ->setEnabled(!list.isEmpty());
 }
 
 bool MainWindow::approve_outside(const QString& project, const std::vector<ReferencedFile>& outside) {
@@ -477,6 +524,7 @@ void MainWindow::open_project(const QString& path) {
   pending_ = {};
   current_take_ = -1;
   setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
+  remember_project(path);
   emit project_opened();
   if (!doc_->project().takes.empty()) select(0, 0);
 }

@@ -14,6 +14,7 @@
 
 class QDockWidget;
 class QLabel;
+class QMenu;
 class QSlider;
 class QToolButton;
 class QTreeWidget;
@@ -72,6 +73,13 @@ class MainWindow : public QMainWindow {
   /// allowed, the same project with the same outside files opens without asking.
   using OutsidePrompt = std::function<bool(const QString& project, const QStringList& files)>;
   void set_outside_prompt(OutsidePrompt prompt) { outside_prompt_ = std::move(prompt); }
+  /// The window's size and docks as they were when it was last closed (QSettings); the
+  /// program calls it at start (not in screenshot runs, which must not depend on the user's).
+  void restore_layout();
+  /// Projects opened or created, the latest first (at most kRecentProjects; File > Open recent).
+  static QStringList recent_projects();
+  static constexpr int kRecentProjects = 8;
+  QMenu* recent_menu() const { return recent_menu_; }
   /// True when the project may be closed: no unsaved changes, or they were saved or discarded.
   bool confirm_discard(const QString& what);
 
@@ -147,6 +155,9 @@ class MainWindow : public QMainWindow {
   void draw_pair(int i, int j);
   void status(const QString& message);
   void build_menus();
+  void remember_project(const QString& path);
+  void fill_recent_menu();
+  QMenu* recent_menu_ = nullptr;
 
   VtkViewport* viewport_ = nullptr;
   std::unique_ptr<TakeScene> scene_;

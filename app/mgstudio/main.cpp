@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
   mg::editor::MainWindow window;
   const QStringList wh = cli.value(size).split(QLatin1Char('x'));
   window.resize(wh.size() == 2 ? wh[0].toInt() : 1280, wh.size() == 2 ? wh[1].toInt() : 800);
+  if (out.isEmpty() && !cli.isSet(size)) window.restore_layout();
   window.show();
 
   window.set_error_dialogs(out.isEmpty());

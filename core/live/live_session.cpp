@@ -32,7 +32,12 @@ bool has_gyro(ControllerKind kind) {
 
 LiveSession::LiveSession(const MotionGraph& graph, const Database& db, const SearchSettings& settings,
                          DeviceManager& manager, const std::map<int, int>& slot_site, Options options)
-    : graph_(graph), db_(db), settings_(settings), manager_(manager), slot_site_(slot_site), options_(std::move(options)) {
+    : graph_(graph),
+      db_(db),
+      settings_(settings),
+      manager_(manager),
+      slot_site_(slot_site),
+      options_(std::move(options)) {
   const auto sites = db_.sensor_sites.size();
   std::vector<int> worn(sites, 0);
   for (const auto& [slot, site] : slot_site_) {

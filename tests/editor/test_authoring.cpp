@@ -7,10 +7,12 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDockWidget>
 #include <QDropEvent>
 #include <QElapsedTimer>
 #include <QMenu>
 #include <QMimeData>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTest>
 #include <QTreeWidget>
@@ -166,6 +168,48 @@ TEST(Authoring, ACancelledImportAddsNothingAndDroppedFilesAreImported) {
   EXPECT_EQ(win.w.document()->project().takes[0].name, "a01_s1_t2");
   EXPECT_EQ(win.w.document()->project().takes[0].sensor.filename(), "a01_s1_t2.accel.csv");
   EXPECT_EQ(win.w.document()->undo_stack()->undoText(), QStringLiteral("Import take a01_s1_t2"));
+}
+
+// File > Open recent lists the projects made or opened, the latest first, and opens them; the
+// window's layout as it was closed comes back with restore_layout.
+TEST(Authoring, RecentProjectsAndTheLayoutAreKeptBetweenRuns) {
+  const auto dir = test::scratch_dir("authoring_recent");
+  const QString first = QString::fromStdString((dir / "first.mgproj").string());
+  const QString second = QString::fromStdString((dir / "second.mgproj").string());
+  {
+    Window win;
+    ASSERT_TRUE(win.pc()->new_project(first));
+    ASSERT_TRUE(win.pc()->new_project(second));
+    ASSERT_GE(MainWindow::recent_projects().size(), 2);
+    EXPECT_EQ(MainWindow::recent_projects()[0], second);
+    EXPECT_EQ(MainWindow::recent_projects()[1], first);
+    emit win.w.recent_menu()->aboutToShow();
+    QAction* open_first = nullptr;
+    for (QAction* a : win.w.recent_menu()->actions())
+      if (a->text() == QStringLiteral("first.mgproj")) open_first = a;
+    ASSERT_NE(open_first, nullptr);
+    open_first->trigger();
+    EXPECT_EQ(QString::fromStdString(win.w.document()->project().path.string()), first);
+    EXPECT_EQ(MainWindow::recent_projects()[0], first) << "opened again: first in the list";
+    // A layout changed and the window closed: the next window has it back.
+    win.w.resize(1111, 777);
+    auto* live = win.w.live_dock();
+    live->setFloating(true);
+    ASSERT_TRUE(win.w.close());
+  }
+  Window again;
+  again.w.restore_layout();
+  EXPECT_EQ(again.w.size(), QSize(1111, 777));
+  EXPECT_TRUE(again.w.live_dock()->isFloating());
+  EXPECT_FALSE(again.w.live_dock()->isVisible()) << "project docks wait for a project";
+  // A project that has gone is shown as such, not opened.
+  std::filesystem::remove(dir / "second.mgproj");
+  emit again.w.recent_menu()->aboutToShow();
+  bool gone_disabled = false;
+  for (QAction* a : again.w.recent_menu()->actions())
+    if (a->text().startsWith(QStringLiteral("second.mgproj"))) gone_disabled = !a->isEnabled();
+  EXPECT_TRUE(gone_disabled);
+  QSettings().remove(QStringLiteral("window"));
 }
 
 }  // namespace
