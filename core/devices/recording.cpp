@@ -87,9 +87,12 @@ namespace {
 // A file name part from an identity (a Bluetooth address, a path): letters, digits, '-'.
 std::string file_part(const std::string& s) {
   std::string out;
-  for (const char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  while (out.find("--") != std::string::npos) out.replace(out.find("--"), 2, "-");
-  return out.substr(0, 60);
+  for (const char c : s) {
+    const char k = std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+    if (k != '-' || out.empty() || out.back() != '-') out += k;  // one '-' for a run of others
+    if (out.size() == 60) break;
+  }
+  return out;
 }
 }  // namespace
 

@@ -46,6 +46,7 @@ LiveStep LiveRunner::run(const AssembledFrame& f) {
   out.frame = f.index;
   out.time_s = f.time_s;
   out.search = search_->step(f.acc.data(), gyro_ ? f.gyro.data() : nullptr);
+  out.input = f.acc;
   if (out.search.clip >= 0) out.labels = &graph_.edge(out.search.clip).labels;
   for (bool h : f.held) out.held = out.held || h;
   out.completed_s = f.time_s;

@@ -28,6 +28,9 @@ struct LiveStep {
   /// sample at or after the frame's time (the frame's time itself for a held site). Latency is
   /// the moment the pose is ready minus this.
   double completed_s = 0;
+  /// What the search was given for this frame: the acceleration per site (g, after the causal
+  /// low-pass, on the database's clock).
+  std::vector<Eigen::Vector3f> input;
   /// The pose made for this frame (one frame: local rotations and root), when the runner
   /// synthesizes; empty otherwise.
   Motion pose;

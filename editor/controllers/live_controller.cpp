@@ -31,6 +31,7 @@
 #include "editor/document/document.h"
 #include "editor/jobs/live_job.h"
 #include "editor/views/live_panel.h"
+#include "editor/views/live_plot.h"
 
 namespace mg::editor {
 
@@ -253,6 +254,7 @@ bool LiveController::launch(bool replay, QString* why) {
   shown_ = nullptr;
   shown_label_.clear();
   panel_clock_.invalidate();
+  panel_->plot()->clear();
   panel_->set_live(true, replay);
   panel_->show_status(tr("Measuring each controller's rate (half a second)..."));
   frame_timer_.start();
@@ -583,6 +585,7 @@ bool LiveController::save_recording(QString* why) {
 void LiveController::drain_frames() {
   for (const LiveFrame& f : job_->take_frames()) {
     ++frames_;
+    panel_->plot()->add(f);
     const QString label = QString::fromStdString(f.label);
     if (spans_.empty() || spans_.back().label != label) spans_.push_back({label, f.time_s, f.time_s});
     if (const auto& db = doc_->built().database) spans_.back().end_s = f.time_s + 1.0 / db->rate_hz;

@@ -84,6 +84,11 @@ void LiveJob::loop() {
       f.threshold = s.search.threshold;
       f.held = s.held;
       f.latency_ms = s.completed_s < session_.started_s() ? NAN : 1000.0 * std::max(0.0, done - s.completed_s);
+      for (std::size_t site = 0; site < s.input.size(); ++site) {
+        f.input_g.push_back(s.input[site]);
+        const bool played = s.search.frame >= 0 && s.search.frame < db_->frames;
+        f.database_g.push_back(played ? db_->sensor(s.search.frame, static_cast<int>(site)) : Eigen::Vector3f::Zero());
+      }
       made.push_back(std::move(f));
     }
     std::shared_ptr<const WorldPose> pose;

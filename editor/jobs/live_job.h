@@ -27,6 +27,9 @@ struct LiveFrame {
   double d_min = 0, threshold = 0;  ///< d_min is infinite when nothing was compared
   bool held = false;                ///< a controller sent nothing for it
   double latency_ms = 0;            ///< its last sample's arrival to its pose; NaN for the probe's backlog
+  /// Per database site: the acceleration the search was given, and the database's sensor at
+  /// the frame played (zero when none), g, in the database's frame.
+  std::vector<Eigen::Vector3f> input_g, database_g;
 };
 
 struct LiveSnapshot {

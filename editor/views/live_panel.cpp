@@ -16,6 +16,7 @@
 #include "core/base/index.h"
 #include "core/runtime/search_settings.h"
 #include "editor/jobs/live_job.h"
+#include "editor/views/live_plot.h"
 
 namespace mg::editor {
 
@@ -117,7 +118,8 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   detail_ = new QLabel(this);
   detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(detail_);
-  layout->addStretch(1);
+  plot_ = new LivePlot(this);
+  layout->addWidget(plot_, 1);
   connect(start_, &QPushButton::clicked, this, [this]() {
     if (live_)
       emit stop_requested();
@@ -136,6 +138,7 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
 
 void LivePanel::set_sites(const QStringList& sites) {
   sites_ = sites;
+  plot_->set_sites(sites);
   row_device_.clear();  // the combos are made anew at the next set_devices
   row_identity_.clear();
   table_->setRowCount(0);

@@ -20,6 +20,7 @@ class QTableWidget;
 namespace mg::editor {
 
 struct LiveFrame;
+class LivePlot;
 
 class LivePanel : public QWidget {
   Q_OBJECT
@@ -46,6 +47,7 @@ class LivePanel : public QWidget {
   void show_status(const QString& text);
 
   QTableWidget* table() const { return table_; }
+  LivePlot* plot() const { return plot_; }
   QPushButton* start_button() const { return start_; }
   QPushButton* replay_button() const { return replay_; }
   QString now_text() const;
@@ -78,6 +80,7 @@ class LivePanel : public QWidget {
   QCheckBox* record_;
   QLabel* now_;
   QLabel* detail_;
+  LivePlot* plot_;
   QStringList sites_;
   std::vector<int> row_device_;
   bool live_ = false;

@@ -32,6 +32,7 @@
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/vtk_viewport.h"
 #include "editor/views/live_panel.h"
+#include "editor/views/live_plot.h"
 #include "tests/editor/editor_support.h"
 #include "tests/unit/live_support.h"
 
@@ -167,6 +168,25 @@ TEST(LiveDock, AReplayMovesTheAvatarAndShowsTheLabelsOfMgtoolLive) {
   EXPECT_GT(paints, 30) << "poses sent to the viewport";
   QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
   later.save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_viewport.png"));
+  // The plot holds the last 5 s of frames and draws both curves in both sites' bands.
+  LivePlot* plot = live->panel()->plot();
+  EXPECT_GE(plot->points(), 280u);
+  EXPECT_LE(plot->points(), 302u);
+  const QImage drawn = plot->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  plot->grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_plot.png"));
+  const auto near = [](QRgb c, QRgb want) {
+    return std::abs(qRed(c) - qRed(want)) + std::abs(qGreen(c) - qGreen(want)) + std::abs(qBlue(c) - qBlue(want)) < 40;
+  };
+  for (int band = 0; band < 2; ++band) {
+    int blue = 0, orange = 0;
+    for (int y = drawn.height() * band / 2; y < drawn.height() * (band + 1) / 2; ++y)
+      for (int x = 0; x < drawn.width(); ++x) {
+        blue += near(drawn.pixel(x, y), LivePlot::kInput);
+        orange += near(drawn.pixel(x, y), LivePlot::kDatabase);
+      }
+    EXPECT_GT(blue, 100) << "band " << band;
+    EXPECT_GT(orange, 100) << "band " << band;
+  }
   win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_window.png"));
 
   // The labels over time are mgtool live's on the same captures (as fast as it can: the
@@ -240,6 +260,20 @@ TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {
   const int before = live->frames();
   QTest::qWait(500);
   EXPECT_GT(live->frames(), before + 10) << "frames keep coming after the replug";
+  // Both gone: live mode runs on at rest (the sites' last readings held, still), and says so.
+  fakes->unplug("00:17:ab:00:00:01");
+  fakes->unplug("00:17:ab:00:00:02");
+  while (connected(live) > 0 && clock.elapsed() < 45000) QTest::qWait(10);
+  const int alone = live->frames();
+  QTest::qWait(600);
+  EXPECT_TRUE(live->live());
+  EXPECT_GT(live->frames(), alone + 10) << "held frames, at the display rate";
+  EXPECT_TRUE(live->panel()->status_text().contains(QStringLiteral("No controller is connected")))
+      << live->panel()->status_text().toStdString();
+  EXPECT_TRUE(live->spans().back().label.isEmpty()) << "rest, not a motion";
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:01");
+  fakes->plug(ControllerKind::wii_remote, "00:17:ab:00:00:02");
+  while (connected(live) < 2 && clock.elapsed() < 55000) QTest::qWait(10);
   live->stop();
   EXPECT_FALSE(live->live());
   // The sites are kept for these controllers: a new manager (the next run) has them.
