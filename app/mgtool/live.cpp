@@ -230,8 +230,7 @@ int live(const LiveArgs& a) {
       if (session.started() && now_s - session.started_s() > limit_s) break;
       for (const auto& step : session.poll(now_s)) {
         const double done = std::chrono::duration<double>(clock::now() - origin).count();
-        report.take(step, graph, db,
-                    step.completed_s < session.started_s() ? NAN : 1000.0 * std::max(0.0, done - step.completed_s));
+        report.take(step, graph, db, session.latency_ms(step, done));
       }
       if (!session.any_connected()) break;  // every controller (or replay) is gone
       std::this_thread::sleep_for(std::chrono::microseconds(500));

@@ -1,6 +1,7 @@
 #include "core/live/live_session.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include <fmt/format.h>
@@ -76,6 +77,10 @@ ImuSample LiveSession::mounted(int site, ImuSample s) const {
   s.acc_g = q * s.acc_g;
   if (s.gyro_dps) s.gyro_dps = q * *s.gyro_dps;
   return s;
+}
+
+double LiveSession::latency_ms(const LiveStep& step, double done_s) const {
+  return step.completed_s < started_s_ ? NAN : 1000.0 * std::max(0.0, done_s - step.completed_s);
 }
 
 bool LiveSession::any_connected() const {

@@ -58,6 +58,9 @@ class LiveSession {
   /// When the probe ended (the manager's clock; valid once started): frames completed before
   /// it are the probe's backlog.
   double started_s() const { return started_s_; }
+  /// From the arrival of the sample that completed `step` to `done_s` (the manager's clock), ms;
+  /// NaN for a frame of the probe's backlog, made at once when the search started.
+  double latency_ms(const LiveStep& step, double done_s) const;
   /// The rate measured per site (nominal until started).
   const std::vector<double>& rates() const { return rates_; }
   /// Whether any controller of the session is connected now.

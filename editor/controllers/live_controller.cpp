@@ -38,10 +38,11 @@ namespace mg::editor {
 namespace {
 using clock = std::chrono::steady_clock;
 
-// Where a controller's site is kept between runs: one key per identity (percent-encoded, since
-// Bluetooth addresses and device paths hold ':' and '/').
-QString site_key(const QString& identity) {
-  return QStringLiteral("live/sites/") + QString::fromLatin1(QUrl::toPercentEncoding(identity));
+// Where a controller's site or mounting is kept between runs ("live/sites", "live/mounting"):
+// one key per identity, percent-encoded, since Bluetooth addresses and device paths hold ':'
+// and '/'.
+QString identity_key(const QString& group, const QString& identity) {
+  return group + QLatin1Char('/') + QString::fromLatin1(QUrl::toPercentEncoding(identity));
 }
 
 // How long the controllers (or a replay's captures) have to come up before live mode gives up.
@@ -124,8 +125,13 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
     m.calibration.residual_g = v[4].toDouble();
     calibrations_[QUrl::fromPercentEncoding(key.toLatin1()).toStdString()] = m;
   }
+  show_mountings();
+}
+
+void LiveController::show_mountings() {
   std::map<std::string, QString> text;
-  for (const auto& [id, m] : calibrations_) text[id] = tr("%1 g").arg(m.calibration.residual_g, 0, 'f', 3);
+  for (const auto& [id, m] : calibrations_)
+    text[id] = m.ok ? tr("%1 g").arg(m.calibration.residual_g, 0, 'f', 3) : tr("failed");
   panel_->set_mounting(text);
 }
 
@@ -194,7 +200,7 @@ std::vector<DeviceStatus> LiveController::devices() const {
 void LiveController::set_site(const QString& identity, const QString& site) {
   if (!manager_) return;
   manager_->assign(identity.toStdString(), site.toStdString());
-  if (!replay_) QSettings().setValue(site_key(identity), site);
+  if (!replay_) QSettings().setValue(identity_key(QStringLiteral("live/sites"), identity), site);
   emit message(site.isEmpty() ? tr("%1 is worn nowhere").arg(identity) : tr("%1 is worn at %2").arg(identity, site));
   refresh_devices();
 }
@@ -328,31 +334,27 @@ void LiveController::end_calibration() {
       const auto s = static_cast<std::size_t>(site - db->sensor_sites.begin());
       const MountingCalibration m = calibrate_mounting(calibration_samples_[d.device], expected[s].cast<double>());
       const QString name = QString::fromStdString(d.identity);
+      const QString key = identity_key(QStringLiteral("live/mounting"), name);
+      calibrations_[d.identity] = m;
       if (m.ok) {
-        calibrations_[d.identity] = m;
         const auto& q = m.calibration.orientation;
-        settings.setValue(QStringLiteral("live/mounting/") + QString::fromLatin1(QUrl::toPercentEncoding(name)),
-                          QStringLiteral("%1 %2 %3 %4 %5")
-                              .arg(q.w(), 0, 'g', 17)
-                              .arg(q.x(), 0, 'g', 17)
-                              .arg(q.y(), 0, 'g', 17)
-                              .arg(q.z(), 0, 'g', 17)
-                              .arg(m.calibration.residual_g, 0, 'g', 17));
+        settings.setValue(key, QStringLiteral("%1 %2 %3 %4 %5")
+                                   .arg(q.w(), 0, 'g', 17)
+                                   .arg(q.x(), 0, 'g', 17)
+                                   .arg(q.y(), 0, 'g', 17)
+                                   .arg(q.z(), 0, 'g', 17)
+                                   .arg(m.calibration.residual_g, 0, 'g', 17));
         lines << tr("%1 at %2: done, residual %3 g")
                      .arg(name, QString::fromStdString(d.site))
                      .arg(m.calibration.residual_g, 0, 'f', 3);
       } else {
-        calibrations_[d.identity] = m;
-        settings.remove(QStringLiteral("live/mounting/") + QString::fromLatin1(QUrl::toPercentEncoding(name)));
+        settings.remove(key);
         lines << tr("%1 at %2: failed, %3 (no mounting kept: its readings are used as they come)")
                      .arg(name, QString::fromStdString(d.site), QString::fromStdString(m.why));
       }
     }
   }
-  std::map<std::string, QString> text;
-  for (const auto& [id, m] : calibrations_)
-    text[id] = m.ok ? tr("%1 g").arg(m.calibration.residual_g, 0, 'f', 3) : tr("failed");
-  panel_->set_mounting(text);
+  show_mountings();
   const QString result =
       lines.isEmpty() ? tr("Calibration: no controller was worn at a site") : lines.join(QStringLiteral("\n"));
   panel_->show_status(result);

@@ -109,6 +109,8 @@ class LiveController : public QObject {
   bool save_recording(QString* why);
   void choose_replay();
   void end_calibration();
+  /// The panel's Mounting column from calibrations_.
+  void show_mountings();
   /// The mountings of the controllers in `slot_site`, per database site (empty: none kept).
   std::vector<Eigen::Quaterniond> mountings(const std::map<int, int>& slot_site) const;
   QStringList sites() const;

@@ -30,7 +30,6 @@ LiveJob::LiveJob(std::shared_ptr<const MotionGraph> graph, std::shared_ptr<const
       keep_walk_(keep_walk),
       session_(*graph_, *db_, settings, *manager_, slot_site,
                {.probe_s = 0.5, .synthesize = skeleton_ != nullptr, .mounting = std::move(mounting)}) {
-  snapshot_.rates = session_.rates();
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -83,7 +82,7 @@ void LiveJob::loop() {
       f.d_min = s.search.d_min;
       f.threshold = s.search.threshold;
       f.held = s.held;
-      f.latency_ms = s.completed_s < session_.started_s() ? NAN : 1000.0 * std::max(0.0, done - s.completed_s);
+      f.latency_ms = session_.latency_ms(s, done);
       for (std::size_t site = 0; site < s.input.size(); ++site) {
         f.input_g.push_back(s.input[site]);
         const bool played = s.search.frame >= 0 && s.search.frame < db_->frames;
@@ -99,7 +98,6 @@ void LiveJob::loop() {
       const std::lock_guard lock(mutex_);
       snapshot_.started = session_.started();
       snapshot_.connected = connected;
-      snapshot_.rates = session_.rates();
       if (!made.empty()) {
         snapshot_.frames += static_cast<int>(made.size());
         snapshot_.last = made.back();

@@ -39,7 +39,6 @@ struct LiveSnapshot {
   int frames = 0;
   LiveFrame last;
   std::shared_ptr<const WorldPose> pose;  ///< the newest pose (null before the first)
-  std::vector<double> rates;              ///< per database site, as measured
   std::string error;                      ///< why it stopped, when it failed
 };
 
