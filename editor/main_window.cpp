@@ -8,7 +8,8 @@
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QHBoxLayout>
+#include <QGridLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -31,9 +32,11 @@
 
 #include "core/base/index.h"
 #include "core/base/text.h"
+#include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "editor/controllers/evaluation_controller.h"
 #include "editor/controllers/graph_controller.h"
+#include "editor/controllers/labels_controller.h"
 #include "editor/controllers/live_controller.h"
 #include "editor/controllers/playback_controller.h"
 #include "editor/controllers/project_controller.h"
@@ -47,6 +50,7 @@
 #include "editor/views/distance_view.h"
 #include "editor/views/evaluation_view.h"
 #include "editor/views/graph_view.h"
+#include "editor/views/label_track.h"
 #include "editor/views/live_panel.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/signal_plot.h"
@@ -84,8 +88,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewport_ = new VtkViewport(central);
   layout->addWidget(viewport_, 1);
 
-  auto* bar = new QHBoxLayout();
+  doc_ = new Document(this);
+  auto* bar = new QGridLayout();
   bar->setContentsMargins(6, 4, 6, 4);
+  bar->setVerticalSpacing(2);
   play_ = new QToolButton(central);
   play_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
   play_->setToolTip(tr("Play / pause (Space)"));
@@ -95,9 +101,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   slider_->setEnabled(false);
   frame_label_ = new QLabel(central);
   frame_label_->setMinimumWidth(180);
-  bar->addWidget(play_);
-  bar->addWidget(slider_, 1);
-  bar->addWidget(frame_label_);
+  labels_ = new LabelsController(doc_, central);
+  auto* labels_caption = new QLabel(tr("Labels"), central);
+  labels_caption->setToolTip(labels_->track()->toolTip());
+  bar->addWidget(play_, 0, 0);
+  bar->addWidget(slider_, 0, 1);
+  bar->addWidget(frame_label_, 0, 2);
+  bar->addWidget(labels_caption, 1, 0);
+  bar->addWidget(labels_->track(), 1, 1);
+  bar->setColumnStretch(1, 1);
   layout->addLayout(bar);
   setCentralWidget(central);
   scene_ = std::make_unique<TakeScene>(viewport_->renderer());
@@ -107,10 +119,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(&timer_, &QTimer::timeout, this, &MainWindow::on_tick);
   connect(viewport_, &VtkViewport::gl_failed, this, &MainWindow::status);
+  connect(viewport_, &VtkViewport::clicked, this, &MainWindow::on_viewport_click);
+  connect(labels_, &LabelsController::message, this, &MainWindow::status);
+  connect(labels_, &LabelsController::frame_requested, this, [this](int f) {
+    set_playing(false);
+    set_frame(f);
+  });
 
   // The docks, each with its controller: the take browser left, the signal plot and the graph
   // below the timeline, the distance matrix, playback and evaluation right.
-  doc_ = new Document(this);
   takes_ = new TakesController(doc_, this);
   add_dock(this, tr("Takes"), "takes", takes_->browser(), Qt::LeftDockWidgetArea);
   auto* plot_dock = add_dock(this, tr("Sensor signal"), "signal", takes_->plot(), Qt::BottomDockWidgetArea);
@@ -153,7 +170,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &Document::takes_changed, this, [this]() {
     const int n = static_cast<int>(doc_->project().takes.size());
     if (pending_.take >= n) pending_ = {};
-    if (current_take_ < n || showing_playback_) return;
+    if (showing_playback_ || showing_live_) return;
+    if (current_take_ >= 0 && current_take_ < n) {
+      // Its sensors are other ones now (a file attached, or that undone): show it as it is.
+      if (take_ && doc_->loaded_take(current_take_) != take_) select(current_take_, 0);
+      return;
+    }
+    if (current_take_ < 0) return;
     // The take shown was removed (its import undone): show nothing rather than a take that is gone.
     set_playing(false);
     current_take_ = -1;
@@ -168,6 +191,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // What the docks select, the viewport shows.
   connect(takes_, &TakesController::selected, this, &MainWindow::select);
   connect(takes_, &TakesController::message, this, &MainWindow::status);
+  connect(takes_, &TakesController::pick_site_requested, this, &MainWindow::start_site_pick);
   connect(takes_, &TakesController::sync_changed, this, [this](int t, int) {
     if (t == current_take_ && take_) show_sensors(*take_, &doc_->project().takes[ix(t)]);
   });
@@ -231,6 +255,11 @@ void MainWindow::build_menus() {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  QMenu* takes = menuBar()->addMenu(tr("&Takes"));
+  takes->addAction(takes_->sync_all_action());
+  takes->addAction(takes_->sync_selected_action());
+  takes->addSeparator();
+  takes->addAction(takes_->attach_action());
   QMenu* graph = menuBar()->addMenu(tr("&Graph"));
   QAction* build = graph->addAction(tr("&Build motion graph..."), this, [this]() { open_build_dialog(); });
   build->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_B));
@@ -275,6 +304,7 @@ void MainWindow::show_live_pose(const Skeleton& skeleton, const WorldPose& pose)
     play_->setEnabled(false);
     showing_live_ = true;
     frame_label_->setText(tr("live"));
+    labels_->show_take(-1, 0);
   }
   scene_->set_pose(skeleton, pose);
   viewport_->update();
@@ -341,6 +371,8 @@ void MainWindow::after_scene_changed(const QString& title, const QString& what) 
   setWindowTitle(tr("%1 - Motion Graph Studio").arg(title));
   status(tr("%1: %2 frames at %3 Hz, %4").arg(title).arg(scene_->frames()).arg(scene_->rate_hz(), 0, 'g', 4).arg(what));
   update_frame_label();
+  labels_->show_take(-1, showing_playback_ ? 0 : scene_->frames(), take_ ? take_->labels : std::vector<Label>{});
+  labels_->track()->set_cursor(0);
   playback_->show_frame(showing_playback_ ? 0 : -1);
   viewport_->update();
 }
@@ -400,6 +432,69 @@ bool MainWindow::confirm_discard(const QString& what) {
 void MainWindow::set_error_dialogs(bool on) {
   error_dialogs_ = on;
   project_->set_dialogs(on);
+  takes_->set_dialogs(on);
+}
+
+LabelTrack* MainWindow::label_track() const { return labels_->track(); }
+
+void MainWindow::start_site_pick(int take, int sensor) {
+  const Project& p = doc_->project();
+  if (take < 0 || take >= static_cast<int>(p.takes.size()) || sensor < 0 ||
+      sensor >= static_cast<int>(p.takes[ix(take)].sensors.size()))
+    return;
+  if (take != current_take_ || !take_) select(take, sensor);  // its joints must be on screen
+  pick_take_ = take;
+  pick_sensor_ = sensor;
+  viewport_->setCursor(Qt::CrossCursor);
+  status(tr("Click the joint %1 was worn at (Esc cancels)")
+             .arg(QString::fromStdString(p.takes[ix(take)].sensors[ix(sensor)].name)));
+}
+
+std::string MainWindow::joint_at(const QPointF& at, double radius) const {
+  if (!take_ || !take_->skeleton || showing_live_ || showing_playback_) return {};
+  const Skeleton& sk = *take_->skeleton;
+  const std::vector<Eigen::Vector3d> points = scene_->visible_points();
+  const std::vector<std::string> sites = sensor_sites(*take_);
+  std::string best;
+  double best_d = radius;
+  for (int j = 0; j < sk.size() && j < static_cast<int>(points.size()); ++j) {
+    const std::string& name = sk.joints[ix(j)].name;
+    if (std::find(sites.begin(), sites.end(), name) == sites.end()) continue;
+    const Eigen::Vector3d& w = points[ix(j)];
+    const QPointF px = viewport_->project(w.x(), w.y(), w.z());
+    const double d = std::hypot(px.x() - at.x(), px.y() - at.y());
+    if (d <= best_d) {
+      best_d = d;
+      best = name;
+    }
+  }
+  return best;
+}
+
+void MainWindow::on_viewport_click(const QPointF& at) {
+  if (pick_take_ < 0) return;
+  const int t = std::exchange(pick_take_, -1), s = std::exchange(pick_sensor_, -1);
+  viewport_->unsetCursor();
+  if (t != current_take_ || t >= static_cast<int>(doc_->project().takes.size())) {
+    status(tr("Site not set: another take is shown now"));
+    return;
+  }
+  const std::string joint = joint_at(at);
+  if (joint.empty()) {
+    status(tr("Site not set: no joint there (right-click the sensor to pick again, or choose from its list)"));
+    return;
+  }
+  doc_->set_sensor_site(t, s, joint);
+}
+
+void MainWindow::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Escape && pick_take_ >= 0) {
+    pick_take_ = pick_sensor_ = -1;
+    viewport_->unsetCursor();
+    status(tr("Site not changed"));
+    return;
+  }
+  QMainWindow::keyPressEvent(event);
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
@@ -558,6 +653,7 @@ void MainWindow::show_pending(Pending what) {
     show_sensors(*take, &entry);
   }
   current_take_ = t;
+  if (other) labels_->show_take(t, take->frames());
   takes_->show_sensor(t, what.sensor);
   const auto g = doc_->graph();
   if (g && what.frame >= 0) {
@@ -658,6 +754,7 @@ void MainWindow::set_frame(int frame) {
     slider_->setValue(scene_->frame());
   }
   update_frame_label();
+  labels_->track()->set_cursor(take_ ? scene_->frame() : -1);
   viewport_->update();
   if (take_) takes_->plot()->set_cursor(scene_->frame() / scene_->rate_hz());
   graph_->set_cursor(global_frame());

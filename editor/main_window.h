@@ -29,6 +29,8 @@ class EvaluationJob;
 class EvaluationView;
 class GraphController;
 class GraphView;
+class LabelTrack;
+class LabelsController;
 class LiveController;
 class LoadTakeJob;
 class PlaybackController;
@@ -107,6 +109,16 @@ class MainWindow : public QMainWindow {
   bool showing_live() const { return showing_live_; }
   /// The take browser and signal plot's controller.
   TakesController* takes_controller() const { return takes_; }
+  /// The label track under the timeline, and its controller.
+  LabelsController* labels_controller() const { return labels_; }
+  LabelTrack* label_track() const;
+  /// Picking a sensor's site in the viewport: the next click on a joint of the take shown
+  /// places sensor `sensor` of take `take` there (undoably); Escape or a click away cancels.
+  void start_site_pick(int take, int sensor);
+  bool picking_site() const { return pick_take_ >= 0; }
+  /// The joint of the take shown drawn nearest widget point `at` of the viewport that a sensor
+  /// can be worn at, within `radius` pixels; "" when none.
+  std::string joint_at(const QPointF& at, double radius = 14) const;
   /// Plays project take `take`'s sensors through the graph with the search the settings name (in
   /// the background; the synthesized motion then plays in the viewport). False with a status
   /// message when there is no graph with its database yet or a playback is running.
@@ -154,6 +166,8 @@ class MainWindow : public QMainWindow {
   void select_global_frame(int frame, int pair_j = -1);
   void draw_pair(int i, int j);
   void status(const QString& message);
+  void on_viewport_click(const QPointF& at);
+  void keyPressEvent(QKeyEvent* event) override;
   void build_menus();
   void remember_project(const QString& path);
   void fill_recent_menu();
@@ -176,6 +190,8 @@ class MainWindow : public QMainWindow {
   bool approve_outside(const QString& project, const std::vector<ReferencedFile>& outside);
   Document* doc_ = nullptr;
   TakesController* takes_ = nullptr;
+  LabelsController* labels_ = nullptr;
+  int pick_take_ = -1, pick_sensor_ = -1;
   GraphController* graph_ = nullptr;
   PlaybackController* playback_ = nullptr;
   EvaluationController* evaluation_ = nullptr;

@@ -2,12 +2,17 @@
 // The Takes and Sensor signal docks' controller: it owns the project's take browser (each take
 // with its labels, each sensor with its site and synchronisation) and the signal plot (the
 // measured and the virtual accelerometer of the sensor chosen). A selection in the browser is
-// reported by signal; dragging the measured curve changes the sensor's offset undoably.
+// reported by signal; dragging the measured curve changes the sensor's offset undoably. Its
+// actions synchronise the sensors of every take or of the takes selected (on a worker, with
+// progress and cancel, one undo step) and attach an accelerometer file to a take by hand.
 #include <QObject>
 #include <QString>
 #include <string>
+#include <vector>
 
+class QAction;
 class QMenu;
+class QProgressDialog;
 class QTreeWidget;
 class QWidget;
 
@@ -15,6 +20,7 @@ namespace mg::editor {
 
 class Document;
 class SignalPlot;
+class SyncJob;
 
 class TakesController : public QObject {
   Q_OBJECT
@@ -34,7 +40,27 @@ class TakesController : public QObject {
   QMenu* site_menu(int take, int sensor);
   int sensor() const { return sensor_; }
 
+  QAction* sync_all_action() const { return sync_all_; }
+  QAction* sync_selected_action() const { return sync_selected_; }
+  QAction* attach_action() const { return attach_; }
+  /// The takes selected in the browser (a sensor's line counts for its take), in project order.
+  std::vector<int> selected_takes() const;
+  /// Synchronises the sensors of `takes` on the worker; false (with a message) when there is
+  /// nothing to synchronise or a run is going. synchronised() or sync_ended() follows.
+  bool synchronise(std::vector<int> takes);
+  SyncJob* sync_job() const { return sync_job_; }
+  /// Reads `file` as take `take`'s accelerometer CSV (Document::attach_sensor).
+  void attach_sensor(int take, const QString& file);
+  /// Whether progress and failures also open dialogs; off in tests and screenshots.
+  void set_dialogs(bool on) { dialogs_ = on; }
+
  signals:
+  /// A synchronisation was applied (one undo step); `summary` says what it did.
+  void synchronised(const QString& summary);
+  /// A synchronisation ended with nothing applied: cancelled or failed.
+  void sync_ended(const QString& why);
+  /// The user asked to place sensor `sensor` of take `take` by clicking its joint in the viewport.
+  void pick_site_requested(int take, int sensor);
   /// The user chose take `take` (sensor `sensor`, 0 for a take's own line) in the browser.
   void selected(int take, int sensor);
   /// A sensor's synchronisation changed (an edit, undo or redo): the window redraws it.
@@ -44,12 +70,19 @@ class TakesController : public QObject {
  private:
   void fill();
   void update_sensor_item(int take, int sensor);
+  void update_actions();
+  void choose_sensor_file(int take);
+  void end_sync();
 
   Document* doc_;
   QTreeWidget* browser_;
   SignalPlot* plot_;
   int take_ = -1, sensor_ = -1;
   std::string shown_site_;  ///< the site of the sensor plotted
+  QAction *sync_all_, *sync_selected_, *attach_;
+  SyncJob* sync_job_;
+  QProgressDialog* progress_ = nullptr;
+  bool dialogs_ = true;
 };
 
 }  // namespace mg::editor

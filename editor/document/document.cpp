@@ -7,6 +7,7 @@
 #include "core/base/error.h"
 #include "core/base/index.h"
 #include "core/base/output_guard.h"
+#include "core/base/text.h"
 #include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
@@ -90,6 +91,49 @@ class AddTakesCommand : public QUndoCommand {
   std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>> takes_;
 };
 
+// Take entries before and after an edit (labels, a sensor file attached, a synchronisation),
+// with the imported take of each side where the edit read one.
+class EditTakesCommand : public QUndoCommand {
+ public:
+  EditTakesCommand(Document* doc, const QString& text, std::vector<Document::TakeEdit> before,
+                   std::vector<Document::TakeEdit> after)
+      : doc_(doc), before_(std::move(before)), after_(std::move(after)) {
+    setText(text);
+  }
+  void redo() override { doc_->apply_takes(after_); }
+  void undo() override { doc_->apply_takes(before_); }
+
+ private:
+  Document* doc_;
+  std::vector<Document::TakeEdit> before_, after_;
+};
+
+bool same_sensors(const TakeEntry& a, const TakeEntry& b) {
+  if (a.sensor != b.sensor || a.sensors.size() != b.sensors.size()) return false;
+  for (std::size_t i = 0; i < a.sensors.size(); ++i)
+    if (a.sensors[i].name != b.sensors[i].name) return false;
+  return true;
+}
+
+// An entry as the project file stores it: what tells two entries apart.
+std::string entry_json(const TakeEntry& e) {
+  Project p;
+  p.takes.push_back(e);
+  return project_to_json(p, "/");
+}
+
+bool same_sensor(const SensorEntry& a, const SensorEntry& b) {
+  return a.name == b.name && a.site == b.site && a.orientation.coeffs() == b.orientation.coeffs() &&
+         a.sync.source == b.sync.source && a.sync.offset_s == b.sync.offset_s &&
+         a.sync.rate_ratio == b.sync.rate_ratio && a.sync.confidence == b.sync.confidence;
+}
+
+bool same_labels(const std::vector<Label>& a, const std::vector<Label>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Label& x, const Label& y) {
+           return x.name == y.name && x.begin == y.begin && x.end == y.end;
+         });
+}
+
 // Graph changes keep both states: undo and redo swap them whole (the graph with the database,
 // engine and scan it belongs to), so an undone edit is the graph as it was, byte for byte, and
 // an undone rebuild brings back what the old graph was built from.
@@ -116,6 +160,7 @@ Document::Document(QObject* parent) : QObject(parent) {}
 Document::~Document() {
   for (auto& [index, future] : loading_) future.waitForFinished();
   for (auto& future : abandoned_) future.waitForFinished();
+  for (auto& future : attaching_) future.waitForFinished();
 }
 
 void Document::prepare_database(const GraphParams& params) {
@@ -271,19 +316,139 @@ void Document::apply_append_takes(const std::vector<std::pair<std::shared_ptr<co
   emit takes_changed();
 }
 
+void Document::forget_loaded(int index) {
+  takes_.erase(index);
+  std::erase_if(virtual_, [index](const auto& kv) { return kv.first.first == index; });
+  if (const auto it = loading_.find(index); it != loading_.end()) {  // its result is dropped
+    abandoned_.push_back(it->second);
+    loading_.erase(it);
+  }
+  load_serials_.erase(index);
+}
+
 void Document::apply_remove_last_takes(std::size_t count) {
   for (std::size_t i = 0; i < count && !project_.takes.empty(); ++i) {
-    const int index = static_cast<int>(project_.takes.size()) - 1;
-    takes_.erase(index);
-    std::erase_if(virtual_, [index](const auto& kv) { return kv.first.first == index; });
-    if (const auto it = loading_.find(index); it != loading_.end()) {
-      abandoned_.push_back(it->second);
-      loading_.erase(it);
-    }
-    load_serials_.erase(index);
+    forget_loaded(static_cast<int>(project_.takes.size()) - 1);
     project_.takes.pop_back();
   }
   emit takes_changed();
+}
+
+void Document::edit_takes(const QString& text, std::vector<TakeEdit> edits) {
+  std::vector<TakeEdit> before;
+  std::erase_if(edits, [this](const TakeEdit& e) {
+    if (e.take < 0 || e.take >= static_cast<int>(project_.takes.size())) return true;
+    const TakeEntry& now = project_.takes[ix(e.take)];
+    return e.loaded == nullptr && entry_json(now) == entry_json(e.entry);
+  });
+  if (edits.empty()) return;
+  before.reserve(edits.size());
+  for (const TakeEdit& e : edits) before.push_back({e.take, project_.takes[ix(e.take)], loaded_take(e.take)});
+  undo_.push(new EditTakesCommand(this, text, std::move(before), std::move(edits)));
+}
+
+void Document::apply_takes(const std::vector<TakeEdit>& edits) {
+  bool other_sensors = false;
+  for (const TakeEdit& e : edits) {
+    TakeEntry& entry = project_.takes.at(ix(e.take));
+    const TakeEntry old = std::exchange(entry, e.entry);
+    if (e.loaded) takes_[e.take] = e.loaded;
+    if (!same_sensors(old, entry)) {
+      other_sensors = true;
+      if (!e.loaded) forget_loaded(e.take);  // read again, with these sensors, when next shown
+      std::erase_if(virtual_, [&e](const auto& kv) { return kv.first.first == e.take; });
+      continue;
+    }
+    if (!same_labels(old.labels, entry.labels)) emit labels_changed(e.take);
+    for (std::size_t s = 0; s < entry.sensors.size(); ++s) {
+      if (old.sensors[s].site != entry.sensors[s].site) virtual_.erase({e.take, static_cast<int>(s)});
+      if (!same_sensor(old.sensors[s], entry.sensors[s])) emit sync_changed(e.take, static_cast<int>(s));
+    }
+  }
+  if (other_sensors) emit takes_changed();
+}
+
+bool Document::set_labels(int take_index, std::vector<Label> labels, const QString& text, QString* error) {
+  if (take_index < 0 || take_index >= static_cast<int>(project_.takes.size())) return false;
+  const auto loaded = loaded_take(take_index);
+  for (const Label& l : labels) {
+    QString why;
+    if (text::trim(l.name).empty())
+      why = tr("a label needs a name");
+    else if (l.begin < 0 || l.end <= l.begin)
+      why = tr("label %1 must cover at least one frame (it is %2 to %3)")
+                .arg(QString::fromStdString(l.name))
+                .arg(l.begin)
+                .arg(l.end);
+    else if (loaded && l.end > loaded->frames())
+      why = tr("label %1 ends at frame %2; the take has %3")
+                .arg(QString::fromStdString(l.name))
+                .arg(l.end)
+                .arg(loaded->frames());
+    if (!why.isEmpty()) {
+      if (error) *error = why;
+      return false;
+    }
+  }
+  std::stable_sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) { return a.begin < b.begin; });
+  TakeEntry entry = project_.takes[ix(take_index)];
+  if (same_labels(entry.labels, labels)) return true;
+  entry.labels = std::move(labels);
+  edit_takes(text, {{take_index, std::move(entry), nullptr}});
+  return true;
+}
+
+QStringList Document::label_names() const {
+  QStringList names;
+  for (const TakeEntry& t : project_.takes)
+    for (const Label& l : t.labels)
+      if (!names.contains(QString::fromStdString(l.name))) names << QString::fromStdString(l.name);
+  names.sort(Qt::CaseInsensitive);
+  return names;
+}
+
+void Document::attach_sensor(int take_index, const std::filesystem::path& file) {
+  if (take_index < 0 || take_index >= static_cast<int>(project_.takes.size())) return;
+  TakeEntry entry = project_.takes[ix(take_index)];
+  entry.sensor = std::filesystem::absolute(file).lexically_normal();
+  const quint64 generation = generation_;
+  std::erase_if(attaching_, [](const QFuture<void>& f) { return f.isFinished(); });
+  attaching_.push_back(run_in_background<std::pair<Take, TakeEntry>>(
+      this,
+      [entry]() {
+        // The motion as before with the new file's streams (load_take gives a stream of the
+        // same name as one before its site).
+        Take take = load_take(entry);
+        TakeEntry after = entry;
+        std::vector<SensorEntry> sensors;
+        for (const auto& s : take.sensors) {
+          sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
+        }
+        after.sensors = std::move(sensors);
+        return std::make_shared<const std::pair<Take, TakeEntry>>(std::move(take), std::move(after));
+      },
+      tr("cancelled"),
+      [this, take_index, generation, motion = entry.motion, file](
+          const std::shared_ptr<const std::pair<Take, TakeEntry>>& result, const QString& error) {
+        // Another project, or the take gone meanwhile: nothing to attach to.
+        if (generation != generation_ || take_index >= static_cast<int>(project_.takes.size()) ||
+            project_.takes[ix(take_index)].motion != motion)
+          return;
+        if (!result) {
+          emit attach_failed(take_index, error);
+          return;
+        }
+        if (result->first.sensors.empty()) {
+          emit attach_failed(take_index,
+                             tr("%1: no accelerometer stream in it").arg(QString::fromStdString(file.string())));
+          return;
+        }
+        edit_takes(
+            tr("Attach %1 to %2")
+                .arg(QString::fromStdString(file.filename().string()), QString::fromStdString(result->second.name)),
+            {{take_index, result->second, std::make_shared<const Take>(result->first)}});
+        emit sensor_attached(take_index);
+      }));
 }
 
 void Document::set_sync_offset(int take_index, int sensor, double offset_s) {

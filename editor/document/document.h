@@ -4,6 +4,7 @@
 #include <QFuture>
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <QUndoStack>
 #include <functional>
 #include <map>
@@ -66,6 +67,27 @@ class Document : public QObject {
   /// its virtual signal is made anew. Emits sync_changed for that sensor.
   void set_sensor_site(int take, int sensor, const std::string& site);
 
+  /// One take's entry as an edit leaves it, with its imported data when the edit read it anew
+  /// (a sensor file attached); null keeps what is loaded.
+  struct TakeEdit {
+    int take = -1;
+    TakeEntry entry;
+    std::shared_ptr<const Take> loaded;
+  };
+  /// Replaces the entries of the takes listed as one undoable step named `text` (nothing is
+  /// pushed when no entry changes). Emits labels_changed and sync_changed for what moved, and
+  /// takes_changed when a take's sensors are other ones.
+  void edit_takes(const QString& text, std::vector<TakeEdit> edits);
+  /// Replaces the labels of take `take` undoably. Every label needs a name and 0 <= begin < end
+  /// (and end within the take once it is loaded); false with a message otherwise.
+  bool set_labels(int take, std::vector<Label> labels, const QString& text, QString* error);
+  /// The distinct label names of the project, sorted (what naming a label completes from).
+  QStringList label_names() const;
+  /// Reads `file` as the accelerometer CSV of take `take` on a worker (its streams replace the
+  /// take's sensors; their sites are kept where a stream's name is the same), then pushes one
+  /// undoable step. sensor_attached or attach_failed (naming the file and the place) follows.
+  void attach_sensor(int take, const std::filesystem::path& file);
+
   /// Pushes an undoable change of a sensor's offset (source becomes manual). Consecutive
   /// changes of the same sensor (a drag) merge into one undo step.
   void set_sync_offset(int take, int sensor, double offset_s);
@@ -105,6 +127,7 @@ class Document : public QObject {
   void apply_append_takes(const std::vector<std::pair<std::shared_ptr<const Take>, TakeEntry>>& takes);
   void apply_remove_last_takes(std::size_t count);
   void apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation);
+  void apply_takes(const std::vector<TakeEdit>& edits);
   void apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what);
 
  signals:
@@ -115,6 +138,10 @@ class Document : public QObject {
   void sync_changed(int take, int sensor);
   /// Takes were added or removed (an import, its undo or redo): the take list is to be shown anew.
   void takes_changed();
+  /// The labels of take `take` changed (an edit, undo or redo).
+  void labels_changed(int take);
+  void sensor_attached(int take);
+  void attach_failed(int take, const QString& message);
   /// The project's search settings or evaluation setup changed (an edit, undo or redo).
   void settings_changed();
   void graph_changed(mg::editor::GraphChange what);
@@ -131,6 +158,7 @@ class Document : public QObject {
   std::map<int, quint64> load_serials_;   ///< which request each of them is (a removed take's is dropped)
   quint64 load_serial_ = 0;
   std::vector<QFuture<void>> abandoned_;  ///< imports for projects open before, waited for at the end
+  std::vector<QFuture<void>> attaching_;  ///< sensor files being read (attach_sensor), waited for at the end
   quint64 generation_ = 0;                ///< counts opened projects: late imports are dropped
   std::map<std::pair<int, int>, std::shared_ptr<const SensorStream>> virtual_;
   /// The current graph state. Undo commands hold the states before and after them; a loaded
@@ -141,6 +169,8 @@ class Document : public QObject {
   /// What a newly opened or created project (already in project_) starts from: nothing of the
   /// one before (its imports, caches, undo history, graph).
   void forget_open_project();
+  /// Drops take `index`'s imported data, its virtual signals and an import of it under way.
+  void forget_loaded(int index);
   bool edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error);
   void prepare_database(const GraphParams& params);
 };

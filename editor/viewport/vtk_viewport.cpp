@@ -53,7 +53,7 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
   interactor_->AddObserver(vtkCommand::RenderEvent, cb);
 
   setFocusPolicy(Qt::StrongFocus);
-  setMinimumSize(320, 240);
+  setMinimumSize(320, 200);
 }
 
 VtkViewport::~VtkViewport() {
@@ -170,6 +170,7 @@ void VtkViewport::forward_mouse(QMouseEvent* e, unsigned long vtk_event) {
 void VtkViewport::mousePressEvent(QMouseEvent* e) {
   switch (e->button()) {
     case Qt::LeftButton:
+      press_at_ = e->position();
       forward_mouse(e, vtkCommand::LeftButtonPressEvent);
       break;
     case Qt::MiddleButton:
@@ -187,6 +188,7 @@ void VtkViewport::mouseReleaseEvent(QMouseEvent* e) {
   switch (e->button()) {
     case Qt::LeftButton:
       forward_mouse(e, vtkCommand::LeftButtonReleaseEvent);
+      if ((e->position() - press_at_).manhattanLength() < 4) emit clicked(e->position());
       break;
     case Qt::MiddleButton:
       forward_mouse(e, vtkCommand::MiddleButtonReleaseEvent);

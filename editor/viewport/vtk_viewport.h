@@ -34,6 +34,8 @@ class VtkViewport : public QOpenGLWidget {
 
  signals:
   void gl_failed(const QString& message);
+  /// A left click that did not move the camera (pressed and released within a few pixels).
+  void clicked(const QPointF& at);
 
  protected:
   void initializeGL() override;
@@ -56,6 +58,7 @@ class VtkViewport : public QOpenGLWidget {
   bool gl_ok_ = false;
   QString gl_info_;
   int wheel_accumulator_ = 0;
+  QPointF press_at_;
   long paints_ = 0;
 };
 

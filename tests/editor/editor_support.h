@@ -8,10 +8,19 @@
 #include <QElapsedTimer>
 #include <QImage>
 #include <QTest>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "editor/main_window.h"
 
 namespace mg::test {
+
+/// A file's bytes (what byte-for-byte comparisons of saved projects read).
+inline std::string file_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 /// Lets the event loop run until the take `w` is importing is shown (at most `timeout_ms`, a
 /// bound against hanging, not a measurement); false when it is still loading then.

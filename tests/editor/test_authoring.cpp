@@ -33,11 +33,6 @@
 namespace mg::editor {
 namespace {
 
-std::string file_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 struct Window {
   MainWindow w;
   Window() {
@@ -72,7 +67,7 @@ TEST(Authoring, NewProjectAndAnImportOfASessionFolderUndoneAndRedone) {
   ASSERT_TRUE(std::filesystem::exists(project_file)) << "a new project is written at once";
   EXPECT_TRUE(win.w.document()->is_open());
   EXPECT_TRUE(win.pc()->import_files_action()->isEnabled());
-  const std::string empty = file_text(project_file);
+  const std::string empty = test::file_text(project_file);
 
   EXPECT_EQ(win.import({QString::fromStdString(s.dir.string())}), 5);
   Document* doc = win.w.document();
@@ -114,17 +109,17 @@ TEST(Authoring, NewProjectAndAnImportOfASessionFolderUndoneAndRedone) {
 
   QString error;
   ASSERT_TRUE(doc->save(&error)) << error.toStdString();
-  const std::string with_takes = file_text(project_file);
+  const std::string with_takes = test::file_text(project_file);
   EXPECT_EQ(with_takes, doc->serialised());
   doc->undo_stack()->undo();
   EXPECT_TRUE(doc->project().takes.empty());
   EXPECT_EQ(win.w.take_browser()->topLevelItemCount(), 0);
   EXPECT_EQ(win.w.take(), nullptr) << "the take shown went with its import";
   ASSERT_TRUE(doc->save(&error));
-  EXPECT_EQ(file_text(project_file), empty) << "undone: the project as it was, byte for byte";
+  EXPECT_EQ(test::file_text(project_file), empty) << "undone: the project as it was, byte for byte";
   doc->undo_stack()->redo();
   ASSERT_TRUE(doc->save(&error));
-  EXPECT_EQ(file_text(project_file), with_takes) << "redone: byte for byte";
+  EXPECT_EQ(test::file_text(project_file), with_takes) << "redone: byte for byte";
   EXPECT_EQ(win.w.take_browser()->topLevelItemCount(), 5);
 
   // Reopened, the project is the same.
