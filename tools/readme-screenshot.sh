@@ -42,3 +42,30 @@ xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size
   --replay "$out/demo/left.txt=left_forearm" --replay "$out/demo/right.txt=right_forearm" --live-seconds 2.3 \
   --screenshot docs/images/live.png
 echo "wrote docs/images/live.png"
+
+# docs/images/project.png, the user guide's "Making a project" picture: UTD-MHAD's first performer
+# (trial 1 of the eight actions the evaluation uses, copied from ../shared/data), each take labelled
+# with its action over the whole take and its wrist sensor synchronised, the throw shown with its
+# measured and virtual acceleration.
+python3 - "$out/utd" "$(cd ../shared/data/utd-mhad && pwd)" <<'PY'
+import csv, os, shutil, sys
+out, data = sys.argv[1], sys.argv[2]
+os.makedirs(out)
+actions = ["throw", "arm_curl", "tennis_swing", "tennis_serve", "basketball_shoot", "baseball_swing", "bowling",
+           "boxing"]
+rows = [r for r in csv.DictReader(open(os.path.join(data, "manifest.csv")))
+        if r["subject"] == "1" and r["trial"] == "1" and r["action"] in actions]
+rows.sort(key=lambda r: actions.index(r["action"]))
+with open(os.path.join(out, "manifest.csv"), "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+    w.writeheader()
+    for r in rows:
+        for key in ("motion", "sensor"):  # copied into the scratch folder: the project reads only its own
+            shutil.copy(os.path.join(data, r[key]), os.path.join(out, r[key]))
+        w.writerow(r)
+PY
+"$tool" project create "$out/utd/s1.mgproj" --manifest "$out/utd/manifest.csv" > /dev/null
+"$tool" sync "$out/utd/s1.mgproj" > /dev/null
+xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/utd/s1.mgproj" --frame 26 --sensor 0 --dock signal \
+  --size 1280x800 --screenshot docs/images/project.png
+echo "wrote docs/images/project.png"

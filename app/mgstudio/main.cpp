@@ -1,5 +1,5 @@
 // mgstudio: the Motion Graph Studio editor.
-//   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH]
+//   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH] [--sensor S] [--dock NAME]
 #include <QApplication>
 #include <QBuffer>
 #include <QCommandLineParser>
@@ -74,6 +74,10 @@ int main(int argc, char** argv) {
                                  QStringLiteral("n"), QStringLiteral("0"));
   const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size (default 1280x800)."),
                                 QStringLiteral("WxH"), QStringLiteral("1280x800"));
+  const QCommandLineOption sensor(
+      QStringLiteral("sensor"),
+      QStringLiteral("Sensor of the project's first take to plot in the Sensor signal dock (default 0)."),
+      QStringLiteral("s"), QStringLiteral("0"));
   const QCommandLineOption dock(
       QStringLiteral("dock"),
       QStringLiteral(
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
       QStringLiteral("live-seconds"),
       QStringLiteral("With --screenshot and --replay: seconds of the replay before the picture (default 3)."),
       QStringLiteral("s"), QStringLiteral("3"));
-  cli.addOptions({shot, frame, size, dock, replay, live_seconds});
+  cli.addOptions({shot, frame, size, sensor, dock, replay, live_seconds});
   cli.process(app);
 
   // --replay CAPTURE=SITE: the captures and their sites, checked before anything opens.
@@ -199,6 +203,8 @@ int main(int argc, char** argv) {
   // A project's graph is shown once its database is ready (the graph and distance views fill
   // then), so a screenshot waits for that too.
   auto when_ready = [&]() {
+    if (cli.isSet(sensor) && window.document()->is_open() && window.take())
+      window.select(0, cli.value(sensor).toInt());  // the first take is loaded: shown at once
     for (const QString& name : cli.values(dock))
       if (auto* d = window.findChild<QDockWidget*>(name)) d->raise();
     mg::editor::Document* doc = window.document();
@@ -213,7 +219,7 @@ int main(int argc, char** argv) {
     else
       then();
   };
-  if (!out.isEmpty() || !replays.empty())
+  if (!out.isEmpty() || !replays.empty() || cli.isSet(sensor))
     QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();
