@@ -270,6 +270,7 @@ void MainWindow::build_menus() {
   QMenu* live = menuBar()->addMenu(tr("&Live"));
   live->addAction(live_->start_action());
   live->addAction(live_->replay_action());
+  live->addAction(live_->replay_folder_action());
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* reset = view->addAction(tr("&Reset camera"), this, [this]() {
     scene_->reset_camera();

@@ -5,6 +5,7 @@
 #include <QDateTime>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -67,6 +68,9 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
     }
   });
   connect(replay_action_, &QAction::triggered, this, &LiveController::choose_replay);
+  replay_folder_action_ = new QAction(tr("Replay a &folder of captures..."), this);
+  replay_folder_action_->setStatusTip(tr("Replay every capture of a folder, such as a session recorded here"));
+  connect(replay_folder_action_, &QAction::triggered, this, &LiveController::choose_replay_folder);
   connect(panel_, &LivePanel::start_requested, start_action_, &QAction::trigger);
   connect(panel_, &LivePanel::stop_requested, this, &LiveController::stop);
   connect(panel_, &LivePanel::replay_requested, this, &LiveController::choose_replay);
@@ -452,10 +456,45 @@ bool LiveController::start_replay(const std::vector<std::pair<QString, QString>>
   return true;
 }
 
+QStringList captures_in_folder(const QString& folder) {
+  QStringList found;
+  const QDir dir(folder);
+  for (const QFileInfo& f :
+       dir.entryInfoList({QStringLiteral("*.hid"), QStringLiteral("*.txt"), QStringLiteral("*.rec")},
+                         QDir::Files | QDir::Readable, QDir::Name)) {
+    if (f.isSymLink()) continue;  // a link in a shared folder could point anywhere
+    try {
+      (void)read_hid_capture(f.filePath().toStdString());  // one that does not read is no capture
+      found << f.filePath();
+    } catch (const std::exception&) {
+    }
+  }
+  return found;
+}
+
 void LiveController::choose_replay() {
   if (live()) return;
   const QStringList files = QFileDialog::getOpenFileNames(panel_, tr("Replay controller captures"), QString(),
                                                           tr("Controller captures (*.txt *.hid *.rec);;All files (*)"));
+  replay_files(files);
+}
+
+void LiveController::choose_replay_folder() {
+  if (live()) return;
+  const QString folder =
+      QFileDialog::getExistingDirectory(panel_, tr("Replay the captures of a folder (a recorded live session)"));
+  if (folder.isEmpty()) return;
+  const QStringList files = captures_in_folder(folder);
+  if (files.isEmpty()) {
+    const QString why = tr("%1 holds no controller capture (.hid, .txt or .rec files that read as one)").arg(folder);
+    panel_->show_status(why);
+    emit message(why);
+    return;
+  }
+  replay_files(files);
+}
+
+void LiveController::replay_files(const QStringList& files) {
   if (files.isEmpty()) return;
   const QStringList known = sites();
   std::vector<std::pair<QString, QString>> chosen;

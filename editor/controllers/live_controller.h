@@ -7,6 +7,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <QTimer>
 #include <chrono>
 #include <map>
@@ -28,6 +29,11 @@ class Document;
 class LiveJob;
 class LivePanel;
 
+/// The controller captures a folder holds (.hid, .txt and .rec files that read as one; links
+/// passed over), by name:
+/// what Live > Replay a folder of captures plays.
+QStringList captures_in_folder(const QString& folder);
+
 class LiveController : public QObject {
   Q_OBJECT
  public:
@@ -36,6 +42,7 @@ class LiveController : public QObject {
   LivePanel* panel() const { return panel_; }
   QAction* start_action() const { return start_action_; }
   QAction* replay_action() const { return replay_action_; }
+  QAction* replay_folder_action() const { return replay_folder_action_; }
 
   /// Where live controllers come from: hidapi unless a test gives another (fakes), with the
   /// clock their samples count from. Stops live mode and replaces the manager.
@@ -108,6 +115,9 @@ class LiveController : public QObject {
   /// the reason in `why` when it cannot.
   bool save_recording(QString* why);
   void choose_replay();
+  void choose_replay_folder();
+  /// Asks where each capture was worn (guessed from its name) and replays them.
+  void replay_files(const QStringList& files);
   void end_calibration();
   /// The panel's Mounting column from calibrations_.
   void show_mountings();
@@ -119,6 +129,7 @@ class LiveController : public QObject {
   LivePanel* panel_;
   QAction* start_action_;
   QAction* replay_action_;
+  QAction* replay_folder_action_;
   std::unique_ptr<DeviceBackend> live_backend_, replay_backend_;
   std::chrono::steady_clock::time_point live_origin_, replay_origin_;
   std::shared_ptr<DeviceManager> manager_;

@@ -6,6 +6,8 @@
 // replugged during live mode and carry on at their site.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -331,6 +333,15 @@ TEST(LiveDock, ARecordedSessionBecomesATakeAndOneUndoRemovesIt) {
   EXPECT_TRUE(std::filesystem::exists(dir / (b + "-1.hid")));
   EXPECT_TRUE(std::filesystem::exists(dir / (b + "-2.hid")));
   EXPECT_TRUE(std::filesystem::exists(dir / "wii-remote-00-17-ab-00-00-0a.hid"));
+  // What Live > Replay a folder of captures finds there: the three captures, not the CSVs or
+  // the walk, nor a link planted beside them.
+  std::filesystem::create_symlink(dir / "wii-remote-00-17-ab-00-00-0a.hid", dir / "planted.hid");
+  std::ofstream(dir / "notes.txt") << "take 3 was good\n";
+  const QStringList found = captures_in_folder(QString::fromStdString(dir.string()));
+  ASSERT_EQ(found.size(), 3) << found.join(QLatin1Char(' ')).toStdString();
+  EXPECT_TRUE(found[0].endsWith(QStringLiteral("wii-remote-00-17-ab-00-00-0a.hid")));
+  EXPECT_TRUE(found[1].endsWith(QStringLiteral("-0b-1.hid")));
+  EXPECT_TRUE(found[2].endsWith(QStringLiteral("-0b-2.hid")));
   const auto rows_of = [](const std::filesystem::path& f) { return test::csv_rows(f).size() - 1; };
   std::size_t reports = 0;  // one sample per 0x3x report of a Wii Remote
   for (const char* n : {"-1.hid", "-2.hid"})
