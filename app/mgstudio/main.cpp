@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
     window.set_frame(first_frame);
     QTimer::singleShot(50, &window, [&]() {
       if (failed) return;
-      const QImage image = window.grab().toImage();
+      const QImage image = mg::editor::VtkViewport::grab_with_viewport(&window, window.viewport());
       if (!window.viewport()->gl_ok()) {
         std::fprintf(stderr, "mgstudio: OpenGL unavailable: %s\n", qPrintable(window.viewport()->gl_info()));
         QApplication::exit(2);

@@ -10,9 +10,14 @@
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
 
+#include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
+#include <QOpenGLWindow>
+#include <QPainter>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 
 namespace mg::editor {
@@ -29,7 +34,30 @@ vtkStandardNewMacro(QuietTrackballStyle);
 
 }  // namespace
 
-VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
+// The native child window the scene is drawn in; mouse input passes through it to the widget.
+class VtkViewport::Surface : public QOpenGLWindow {
+ public:
+  explicit Surface(VtkViewport* owner) : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate), owner_(owner) {
+    setFlag(Qt::WindowTransparentForInput);
+  }
+
+ protected:
+  void initializeGL() override { owner_->initialize_gl(); }
+  void resizeGL(int, int) override { owner_->resize_gl(); }
+  void paintGL() override { owner_->paint_gl(); }
+
+ private:
+  VtkViewport* owner_;
+};
+
+VtkViewport::VtkViewport(QWidget* parent) : QWidget(parent) {
+  surface_ = new Surface(this);
+  QWidget* container = QWidget::createWindowContainer(surface_, this);
+  container->setFocusPolicy(Qt::NoFocus);  // the keyboard stays with the editor's widgets
+  container->setAttribute(Qt::WA_TransparentForMouseEvents);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(container);
   window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   window_->SetOwnContext(false);
   window_->SetFrameBlitModeToNoBlit();
@@ -57,9 +85,46 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
 }
 
 VtkViewport::~VtkViewport() {
-  makeCurrent();
-  release_graphics();
-  doneCurrent();
+  if (surface_->context()) {
+    surface_->makeCurrent();
+    release_graphics();
+    surface_->doneCurrent();
+  }
+}
+
+QOpenGLContext* VtkViewport::context() const { return surface_->context(); }
+
+void VtkViewport::update() { surface_->update(); }
+
+QImage VtkViewport::grabFramebuffer() {
+  // The first frame comes with the child window's first exposure: wait a moment for it.
+  QElapsedTimer clock;
+  clock.start();
+  while (!initialized_ && clock.elapsed() < 3000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+  if (!initialized_ || !surface_->context()) return {};
+  surface_->makeCurrent();
+  paint_gl();  // into the back buffer, read before any swap
+  const qreal dpr = surface_->devicePixelRatio();
+  const int w = static_cast<int>(surface_->width() * dpr), h = static_cast<int>(surface_->height() * dpr);
+  QImage image(w, h, QImage::Format_RGBA8888);
+  auto* f = context()->extraFunctions();
+  f->glBindFramebuffer(GL_READ_FRAMEBUFFER, surface_->defaultFramebufferObject());
+  f->glReadBuffer(GL_BACK);
+  f->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  f->glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.bits());
+  image = image.mirrored();
+  image.setDevicePixelRatio(dpr);
+  return image;
+}
+
+QImage VtkViewport::grab_with_viewport(QWidget* window, VtkViewport* viewport) {
+  QImage image = window->grab().toImage();
+  if (!viewport || !viewport->isVisible()) return image;
+  const QImage scene = viewport->grabFramebuffer();
+  if (scene.isNull()) return image;
+  QPainter p(&image);
+  p.drawImage(QRectF(viewport->mapTo(window, QPoint(0, 0)), QSizeF(viewport->size())), scene);
+  return image;
 }
 
 vtkRenderer* VtkViewport::renderer() const { return renderer_; }
@@ -72,7 +137,7 @@ void VtkViewport::on_window_event(vtkObject* /*caller*/, unsigned long id, void*
     case vtkCommand::WindowMakeCurrentEvent:
       // Not QOpenGLWidget::makeCurrent(): that rebinds the widget's framebuffer in the middle of
       // VTK building its own, and VTK's attachments would land on Qt's framebuffer.
-      if (ctx && QOpenGLContext::currentContext() != ctx) ctx->makeCurrent(ctx->surface());
+      if (ctx && QOpenGLContext::currentContext() != ctx) ctx->makeCurrent(self->surface_);
       break;
     case vtkCommand::WindowIsCurrentEvent:
       *static_cast<bool*>(call) = ctx && QOpenGLContext::currentContext() == ctx;
@@ -86,8 +151,9 @@ void VtkViewport::on_window_event(vtkObject* /*caller*/, unsigned long id, void*
   }
 }
 
-void VtkViewport::initializeGL() {
+void VtkViewport::initialize_gl() {
   connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VtkViewport::release_graphics, Qt::DirectConnection);
+  initialized_ = true;
   const qreal dpr = devicePixelRatioF();
   const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
   window_->SetMapped(1);
@@ -111,14 +177,14 @@ void VtkViewport::initializeGL() {
   interactor_->Initialize();
 }
 
-void VtkViewport::resizeGL(int, int) {
+void VtkViewport::resize_gl() {
   const qreal dpr = devicePixelRatioF();
   const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
   window_->SetSize(w, h);
   interactor_->UpdateSize(w, h);
 }
 
-void VtkViewport::paintGL() {
+void VtkViewport::paint_gl() {
   if (!gl_ok_) {
     auto* f = context()->functions();
     f->glClearColor(0.3f, 0.1f, 0.1f, 1.f);
@@ -137,8 +203,8 @@ void VtkViewport::paintGL() {
   auto* f = context()->extraFunctions();
   const qreal dpr = devicePixelRatioF();
   const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
-  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  const GLenum buffer = GL_COLOR_ATTACHMENT0;
+  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, surface_->defaultFramebufferObject());
+  const GLenum buffer = GL_BACK_LEFT;  // the window's own back buffer
   f->glDrawBuffers(1, &buffer);
   f->glDisable(GL_SCISSOR_TEST);
   st->vtkglDisable(GL_SCISSOR_TEST);

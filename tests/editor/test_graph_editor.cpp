@@ -196,7 +196,8 @@ TEST(GraphEditor, DistanceMatrixZoomsToFullResolutionAndACandidateShowsBothPoses
   }
   EXPECT_GT(coloured, db.point_count() / 3);
   QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
-  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/graph_editor_candidate.png"));
+  VtkViewport::grab_with_viewport(&win.w, win.w.viewport())
+      .save(QStringLiteral(MG_ACTUAL_DIR "/graph_editor_candidate.png"));
 }
 
 TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {

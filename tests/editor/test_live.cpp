@@ -189,7 +189,8 @@ TEST(LiveDock, AReplayMovesTheAvatarAndShowsTheLabelsOfMgtoolLive) {
     EXPECT_GT(blue, 100) << "band " << band;
     EXPECT_GT(orange, 100) << "band " << band;
   }
-  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_window.png"));
+  VtkViewport::grab_with_viewport(&win.w, win.w.viewport())
+      .save(QStringLiteral(MG_ACTUAL_DIR "/live_replay_window.png"));
 
   // The labels over time are mgtool live's on the same captures (as fast as it can: the
   // dock's samples carry their arrival times, a few hundred microseconds off, which can move a
@@ -414,7 +415,8 @@ TEST(LiveDock, CalibrateFindsEachStillControllersMountingAndRefusesOneThatMoves)
       << live->panel()->status_text().toStdString();
   EXPECT_TRUE(live->panel()->status_text().contains(QStringLiteral("done, residual")));
   QDir().mkpath(QStringLiteral(MG_ACTUAL_DIR));
-  win.w.grab().save(QStringLiteral(MG_ACTUAL_DIR "/live_calibrated_window.png"));
+  VtkViewport::grab_with_viewport(&win.w, win.w.viewport())
+      .save(QStringLiteral(MG_ACTUAL_DIR "/live_calibrated_window.png"));
   // Live mode starts afterwards, the still remote's readings turned by its mounting.
   ASSERT_TRUE(live->start_live(&why)) << why.toStdString();
   while (live->frames() < 30 && clock.elapsed() < 30000) QTest::qWait(10);
