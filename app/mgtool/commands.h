@@ -22,5 +22,6 @@ Action add_devices_command(CLI::App& app);
 Action add_hid_commands(CLI::App& app);
 Action add_live_command(CLI::App& app);
 Action add_record_command(CLI::App& app);
+Action add_review_command(CLI::App& app);
 
 }  // namespace mgtool

@@ -28,6 +28,7 @@ int run(int argc, char** argv) {
   commands.emplace_back("hid", mgtool::add_hid_commands(app));
   commands.emplace_back("live", mgtool::add_live_command(app));
   commands.emplace_back("record", mgtool::add_record_command(app));
+  commands.emplace_back("review", mgtool::add_review_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

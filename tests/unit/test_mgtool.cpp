@@ -1,4 +1,5 @@
 // mgtool as users run it: real files in, JSON or a one-line error out.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -442,6 +443,81 @@ TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
           (dir / "y.bvh").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("--project"), std::string::npos) << r.out;
+}
+
+// mgtool review plays and measures every kept transition of the demo graph: one JSON entry per
+// transition the graph file keeps, the summary's counts those of the file, the worst lists in
+// order; bad graphs are one line and exit 1.
+TEST(Mgtool, ReviewMeasuresEveryKeptTransitionAndSummarises) {
+  const auto dir = mg::test::scratch_dir("mgtool_review");
+  const std::string proj = demo_project(dir);
+  const auto graph = mg::test::demo_graph(dir, proj);
+  // The graph file, read on its own: its kept transitions and removal reasons.
+  const auto file = nlohmann::json::parse(slurp(graph));
+  std::set<int> kept;
+  std::map<std::string, int> transition_reasons;
+  for (const auto& e : file["edges"]) {
+    if (e["kind"] != "transition") continue;
+    const std::string reason = e.contains("removed") ? e["removed"].get<std::string>() : "kept";
+    ++transition_reasons[reason];
+    if (reason == "kept") kept.insert(e["id"].get<int>());
+  }
+  ASSERT_GT(kept.size(), 50u);
+  ToolRun r = run("review " + graph.string() + " --json --worst 4");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["transitions"].size(), kept.size());
+  std::set<int> seen;
+  for (const auto& t : j["transitions"]) {
+    seen.insert(t["edge"].get<int>());
+    for (const char* k : {"from_node", "to_node", "source_take", "source_frame", "destination_take",
+                          "destination_frame", "labels", "distance", "turn_deg", "review"})
+      EXPECT_TRUE(t.contains(k)) << k;
+    EXPECT_GE(t["foot_skate_cm"].get<double>(), 0);
+    EXPECT_GE(t["max_angular_velocity_jump_dps"].get<double>(), 0);
+    EXPECT_GE(t["root_speed_change_mps"].get<double>(), 0);
+    EXPECT_EQ(t["review"], "unreviewed");
+  }
+  EXPECT_EQ(seen, kept) << "the kept transitions of the file, each once";
+  const auto& summary = j["summary"];
+  EXPECT_EQ(summary["transitions"].get<std::size_t>(), kept.size());
+  for (const auto& [reason, n] : transition_reasons)
+    EXPECT_EQ(summary["edges"]["transition"][reason].get<int>(), n) << reason;
+  EXPECT_EQ(summary["feet"], nlohmann::json::array({"left_foot", "right_foot"}));
+  EXPECT_EQ(summary["marks"]["unreviewed"].get<std::size_t>(), kept.size());
+  for (const char* key : {"foot_skate_cm", "max_angular_velocity_jump_dps", "root_speed_change_mps"}) {
+    const auto& worst = summary["worst"][key];
+    ASSERT_EQ(worst.size(), 4u) << key;
+    double top = 0;
+    for (const auto& t : j["transitions"]) top = std::max(top, t[key].get<double>());
+    EXPECT_DOUBLE_EQ(worst[0][key].get<double>(), top) << key;
+    for (std::size_t i = 1; i < worst.size(); ++i)
+      EXPECT_LE(worst[i][key].get<double>(), worst[i - 1][key].get<double>());
+  }
+  // The text form: the table, then the summary.
+  r = run("review " + graph.string() + " --worst 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("skate cm"), std::string::npos);
+  EXPECT_NE(r.out.find(fmt::format("{} transitions kept", kept.size())), std::string::npos) << r.out.substr(0, 400);
+  EXPECT_NE(r.out.find("worst by foot_skate_cm"), std::string::npos);
+
+  // Bad graphs: one line naming the file, exit 1; a graph with no project beside it asks for one.
+  const auto cut = dir / "cut.mggraph";
+  std::ofstream(cut) << slurp(graph).substr(0, 300);
+  r = run("review " + cut.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("cut.mggraph"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  std::filesystem::create_directories(dir / "elsewhere");
+  std::filesystem::copy_file(graph, dir / "elsewhere" / "alone.mggraph");
+  r = run("review " + (dir / "elsewhere" / "alone.mggraph").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--project"), std::string::npos) << r.out;
+  r = run("review " + graph.string() + " --worst -3");
+  EXPECT_NE(r.status, 0);
+  r = run("review " + (dir / "missing.mggraph").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("missing.mggraph"), std::string::npos) << r.out;
 }
 
 // No controller is attached on the test machines: the command says so and succeeds.

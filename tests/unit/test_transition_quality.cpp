@@ -1,0 +1,185 @@
+// Transition quality measures (core/review) on cases with known answers: a foot path, a joint
+// that turns at a speed that changes, a root whose speed changes; a still performer's
+// transition measures nothing, and one whose feet slide by a known speed measures exactly the
+// slide the blend plays. On the demo graph every transition is played and measured.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/base/error.h"
+#include "core/base/index.h"
+#include "core/graph/graph_build.h"
+#include "core/review/transition_quality.h"
+#include "tests/unit/demo_support.h"
+
+namespace mg {
+namespace {
+
+// Root, a leg down to a foot at ground level, and a head: the root at 0.95 m.
+Skeleton little_body() {
+  Skeleton s;
+  s.name = "little";
+  s.joints.push_back({"Hips", -1, Eigen::Vector3d(0, 0.95, 0), {}, false});
+  s.joints.push_back({"LeftUpLeg", 0, Eigen::Vector3d(0.1, -0.05, 0), {}, false});
+  s.joints.push_back({"LeftFoot", 1, Eigen::Vector3d(0, -0.85, 0), {}, false});
+  s.joints.push_back({"LeftToe", 2, Eigen::Vector3d(0, -0.05, 0.1), {}, true});
+  s.joints.push_back({"Head", 0, Eigen::Vector3d(0, 0.6, 0), {}, false});
+  s.joints.push_back({"HeadTop", 4, Eigen::Vector3d(0, 0.1, 0), {}, true});
+  return s;
+}
+
+// A take of the little body at 60 Hz whose root moves along x at `speed` m/s.
+Take sliding_take(const std::string& name, double speed, int frames = 240) {
+  Take t;
+  t.name = name;
+  t.format = "bvh";
+  t.skeleton = little_body();
+  Motion m(frames, t.skeleton->size(), 60);
+  for (int f = 0; f < frames; ++f) m.translation(f, 0) = Eigen::Vector3d(speed * f / 60.0, 0, 0);
+  t.motion = m;
+  return t;
+}
+
+Database database_of(const std::vector<Take>& takes) {
+  std::vector<TakeEntry> entries;
+  for (const auto& t : takes) {
+    TakeEntry e;
+    e.name = t.name;
+    entries.push_back(e);
+  }
+  DatabaseParams p;
+  p.rate_hz = 60;
+  return build_database(takes, entries, p);
+}
+
+// One transition by hand: from the cut at global frame s to the cut at t (both in take 0).
+MotionGraph one_transition(const Database& db, int s, int t) {
+  MotionGraph g;
+  g.rate_hz = db.rate_hz;
+  g.takes.push_back({db.takes[0].name, 0, db.takes[0].frames});
+  const int a = g.add_node(0, s), b = g.add_node(0, t);
+  GraphEdge e;
+  e.kind = EdgeKind::transition;
+  e.from = a;
+  e.to = b;
+  e.source = s;
+  e.target = t;
+  g.add_edge(e);
+  return g;
+}
+
+TEST(TransitionQuality, FootSkateIsTheHorizontalPathWhilePlanted) {
+  std::vector<Eigen::Vector3d> foot;
+  for (int f = 0; f <= 10; ++f) foot.emplace_back(0.01 * f, 0.02 * (f % 2), 0);  // 1 cm a frame, bobbing
+  std::vector<bool> planted(11, true);
+  EXPECT_NEAR(foot_skate_cm(foot, planted, 0, 11), 10.0, 1e-9) << "vertical motion is no skate";
+  planted[5] = false;  // the steps 4->5 and 5->6 are not in contact
+  EXPECT_NEAR(foot_skate_cm(foot, planted, 0, 11), 8.0, 1e-9);
+  EXPECT_NEAR(foot_skate_cm(foot, planted, 7, 11), 4.0, 1e-9) << "only the steps into frames 7..10";
+  EXPECT_EQ(foot_skate_cm(foot, std::vector<bool>(11, false), 0, 11), 0.0);
+}
+
+TEST(TransitionQuality, AngularVelocityJumpAndRootSpeedChangeOfKnownMotions) {
+  const Skeleton s = little_body();
+  Motion m(40, s.size(), 60);
+  // The head turns about y at 90 deg/s from frame 20 on, still before; the root moves at 1 m/s
+  // along x, then 2 m/s along z from frame 30.
+  double angle = 0;
+  Eigen::Vector3d root = Eigen::Vector3d::Zero();
+  for (int f = 0; f < 40; ++f) {
+    if (f > 20) angle += M_PI / 2 / 60;
+    m.rotation(f, 4) = Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()));
+    if (f > 0) root += f > 30 ? Eigen::Vector3d(0, 0.5, 2.0 / 60) : Eigen::Vector3d(1.0 / 60, 0, 0);
+    m.translation(f, 0) = root;
+  }
+  EXPECT_NEAR(max_angular_velocity_jump_dps(s, m, 0, 40), 90.0, 1e-6);
+  EXPECT_LT(max_angular_velocity_jump_dps(s, m, 23, 40), 1e-6) << "a steady turn has no jump";
+  // From (1, 0) to (0, 2) m/s on the floor; the vertical part is not counted.
+  EXPECT_NEAR(root_speed_change_mps(m, 0, 40), std::sqrt(5.0), 1e-9);
+  EXPECT_LT(root_speed_change_mps(m, 0, 30), 1e-9);
+}
+
+TEST(TransitionQuality, AStillPerformerMeasuresNothing) {
+  const Database db = database_of({sliding_take("still", 0.0)});
+  const MotionGraph g = one_transition(db, 60, 150);
+  const PlayedTransition played = play_transition(db, g, 0);
+  EXPECT_EQ(played.jump, 60) << "a second of the source before the cut";
+  EXPECT_EQ(played.frames[ix(played.jump - 1)], 59);
+  EXPECT_EQ(played.frames[ix(played.jump)], 150);
+  EXPECT_GE(played.blend, 1);
+  EXPECT_EQ(played.motion.frames, played.jump + played.blend + 60);
+  const TransitionMeter meter(db);
+  ASSERT_EQ(meter.feet(), std::vector<int>{2});
+  EXPECT_TRUE(meter.planted(100, 0));
+  const TransitionQuality q = meter.measure(played);
+  EXPECT_LT(q.foot_skate_cm, 1e-9);
+  EXPECT_LT(q.max_angular_velocity_jump_dps, 1e-6);
+  EXPECT_LT(q.root_speed_change_mps, 1e-9);
+}
+
+TEST(TransitionQuality, AFootSlidingAtAKnownSpeedSkatesThatFar) {
+  // 0.2 m/s: slow enough to count as planted. The avatar slides on at that speed through the
+  // blend, so each of its blend frames moves the foot 0.2 / 60 m.
+  const Database db = database_of({sliding_take("slide", 0.2)});
+  const MotionGraph g = one_transition(db, 60, 150);
+  const PlayedTransition played = play_transition(db, g, 0);
+  const TransitionMeter meter(db);
+  const TransitionQuality q = meter.measure(played);
+  EXPECT_NEAR(q.foot_skate_cm, played.blend * 0.2 / 60 * 100, 1e-6);
+  EXPECT_LT(q.root_speed_change_mps, 1e-6) << "the slide goes on at the same velocity";
+  // Fast enough to be a step, not a planted foot: no skate counted.
+  const Database fast = database_of({sliding_take("walk", 1.0)});
+  const TransitionMeter fast_meter(fast);
+  EXPECT_FALSE(fast_meter.planted(100, 0));
+  EXPECT_EQ(fast_meter.measure(play_transition(fast, one_transition(fast, 60, 150), 0)).foot_skate_cm, 0.0);
+}
+
+TEST(TransitionQuality, EveryTransitionOfTheDemoGraphIsPlayedAndMeasured) {
+  const Database& db = test::demo_database();
+  const MotionGraph g = build_motion_graph(db, GraphParams{}).graph;
+  int transitions = 0;
+  for (const auto& e : g.edges) transitions += e.alive() && e.kind == EdgeKind::transition;
+  ASSERT_GT(transitions, 100);
+  std::size_t calls = 0;
+  const auto measured = measure_transitions(db, g, 2, [&](std::size_t done, std::size_t total) {
+    ++calls;
+    EXPECT_LE(done, total);
+    return true;
+  });
+  ASSERT_EQ(measured.size(), static_cast<std::size_t>(transitions));
+  EXPECT_EQ(calls, measured.size());
+  double worst_jump = 0;
+  int skating = 0;
+  for (const auto& m : measured) {
+    EXPECT_EQ(g.edge(m.edge).kind, EdgeKind::transition);
+    EXPECT_TRUE(std::isfinite(m.quality.foot_skate_cm) && m.quality.foot_skate_cm >= 0);
+    EXPECT_TRUE(std::isfinite(m.quality.max_angular_velocity_jump_dps));
+    EXPECT_TRUE(std::isfinite(m.quality.root_speed_change_mps));
+    worst_jump = std::max(worst_jump, m.quality.max_angular_velocity_jump_dps);
+    skating += m.quality.foot_skate_cm > 0.5;
+  }
+  EXPECT_GT(worst_jump, 0) << "some blend changes how a joint turns";
+  // The same transition measured alone gives the same figures (threads share nothing).
+  const TransitionMeter meter(db);
+  const TransitionQuality alone = meter.measure(play_transition(db, g, measured[7].edge));
+  EXPECT_DOUBLE_EQ(alone.foot_skate_cm, measured[7].quality.foot_skate_cm);
+  EXPECT_DOUBLE_EQ(alone.max_angular_velocity_jump_dps, measured[7].quality.max_angular_velocity_jump_dps);
+  // A stop asked for is honoured.
+  EXPECT_THROW(measure_transitions(db, g, 1, [](std::size_t, std::size_t) { return false; }), Cancelled);
+  RecordProperty("skating_transitions", skating);
+}
+
+TEST(TransitionQuality, OnlyTransitionsArePlayed) {
+  const Database db = database_of({sliding_take("still", 0.0)});
+  MotionGraph g = one_transition(db, 60, 150);
+  GraphEdge clip;
+  clip.kind = EdgeKind::clip;
+  clip.first = 0;
+  clip.last = 60;
+  g.add_edge(clip);
+  EXPECT_THROW(play_transition(db, g, 1), InvalidArgument);
+  EXPECT_THROW(play_transition(db, g, 5), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace mg
