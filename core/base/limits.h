@@ -22,6 +22,8 @@ inline constexpr double kMaxSensorGapSeconds = 10.0;
 
 /// Most takes a manifest or a project may list (an hour of mocap is a few hundred takes).
 inline constexpr std::size_t kMaxTakes = 20000;
+/// Transition reviews one project may hold (a graph of an hour of capture has some 10^5 transitions).
+inline constexpr std::size_t kMaxReviews = 2000000;
 /// Largest frame a label may name (a take of six hours at 4.6 kHz).
 inline constexpr int kMaxLabelFrame = 100'000'000;
 

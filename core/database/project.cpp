@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
 
 #include "core/base/error.h"
 #include "core/base/file.h"
@@ -272,7 +274,22 @@ std::string project_to_json(const Project& p, const std::filesystem::path& base)
     takes.push_back(std::move(e));
   }
   j["takes"] = std::move(takes);
+  if (!p.reviews.empty()) {  // written once there are any: projects without reviews stay as they were
+    json reviews = json::array();
+    for (const TransitionReview& r : p.reviews)
+      reviews.push_back({{"from_take", r.from_take},
+                         {"from_frame", r.from_frame},
+                         {"to_take", r.to_take},
+                         {"to_frame", r.to_frame},
+                         {"mark", to_string(r.mark)},
+                         {"note", r.note}});
+    j["reviews"] = std::move(reviews);
+  }
   return j.dump(2) + "\n";
+}
+
+const char* to_string(TransitionReview::Mark m) {
+  return m == TransitionReview::Mark::rejected ? "rejected" : "accepted";
 }
 
 Project project_from_json(const std::string& text, const std::string& file, const std::filesystem::path& base) {
@@ -318,6 +335,31 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       p.evaluation.rest_s = ev.value("rest_s", 3.0);
       if (!(p.evaluation.rest_s >= 0.5 && p.evaluation.rest_s <= 60))
         throw std::invalid_argument("evaluation rest_s must lie in [0.5, 60]");
+    }
+    if (j.contains("reviews")) {
+      const json& reviews = j.at("reviews");
+      if (!reviews.is_array()) throw std::invalid_argument("reviews must be a list");
+      std::set<std::tuple<std::string, int, std::string, int>> seen;
+      if (reviews.size() > kMaxReviews)
+        throw std::invalid_argument(
+            fmt::format("{} transition reviews, more than a project may have ({})", reviews.size(), kMaxReviews));
+      for (const json& r : reviews) {
+        TransitionReview t;
+        t.from_take = r.at("from_take").get<std::string>();
+        t.from_frame = r.at("from_frame").get<int>();
+        t.to_take = r.at("to_take").get<std::string>();
+        t.to_frame = r.at("to_frame").get<int>();
+        const std::string mark = r.at("mark").get<std::string>();
+        if (mark != "accepted" && mark != "rejected")
+          throw std::invalid_argument("review mark '" + mark + "' is neither accepted nor rejected");
+        t.mark = mark == "rejected" ? TransitionReview::Mark::rejected : TransitionReview::Mark::accepted;
+        t.note = r.value("note", std::string());
+        if (t.from_frame < 0 || t.to_frame < 0) throw std::invalid_argument("a review of a negative frame");
+        if (!seen.emplace(t.from_take, t.from_frame, t.to_take, t.to_frame).second)
+          throw std::invalid_argument(fmt::format("transition {}:{} -> {}:{} is reviewed twice", t.from_take,
+                                                  t.from_frame, t.to_take, t.to_frame));
+        p.reviews.push_back(std::move(t));
+      }
     }
     if (j.at("takes").size() > kMaxTakes)
       throw std::invalid_argument(
@@ -454,6 +496,7 @@ std::vector<std::string> edits_lost(const Project& old_project, const Project& n
   if (a.at("database") != b.at("database")) lost.push_back("the database settings (rate, points, weights)");
   if (a.at("search") != b.at("search")) lost.push_back("the search settings");
   if (a.at("evaluation") != b.at("evaluation")) lost.push_back("the evaluation setup");
+  if (a.value("reviews", json::array()) != b.value("reviews", json::array())) lost.push_back("the transition reviews");
   return lost;
 }
 

@@ -68,6 +68,22 @@ struct EvaluationSetup {
   bool operator==(const EvaluationSetup&) const = default;
 };
 
+/// A supervisor's verdict on one transition. The transition is named by its two cuts (take and
+/// frame at the database rate), so the mark outlives a rebuild that numbers the graph anew.
+struct TransitionReview {
+  enum class Mark : std::uint8_t { accepted, rejected };
+  std::string from_take;
+  int from_frame = 0;
+  std::string to_take;
+  int to_frame = 0;
+  Mark mark = Mark::accepted;
+  std::string note;
+  bool same_transition(const TransitionReview& o) const {
+    return from_take == o.from_take && from_frame == o.from_frame && to_take == o.to_take && to_frame == o.to_frame;
+  }
+};
+const char* to_string(TransitionReview::Mark m);
+
 struct Project {
   std::filesystem::path path;  ///< where it was loaded from or saved to
   std::vector<TakeEntry> takes;
@@ -75,6 +91,7 @@ struct Project {
   std::filesystem::path graph;  ///< the motion graph file, if built
   SearchSettings search;        ///< the search mode and its settings (playback, evaluation, live)
   EvaluationSetup evaluation;
+  std::vector<TransitionReview> reviews;  ///< the transitions reviewed, in the order first marked
 
   const TakeEntry* find(const std::string& take) const;
   TakeEntry* find(const std::string& take);

@@ -492,12 +492,26 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
   return rep;
 }
 
-void delete_transition(MotionGraph& g, int edge) {
+namespace {
+GraphEdge& alive_transition(MotionGraph& g, int edge) {
   if (edge < 0 || edge >= static_cast<int>(g.edges.size())) throw InvalidArgument("no edge " + std::to_string(edge));
   auto& e = g.edge(edge);
   if (e.kind != EdgeKind::transition || !e.alive())
     throw InvalidArgument("edge " + std::to_string(edge) + " is not a transition in the graph");
-  e.removed = Removal::user;
+  return e;
+}
+}  // namespace
+
+void delete_transition(MotionGraph& g, int edge) { alive_transition(g, edge).removed = Removal::user; }
+
+void reject_transition(MotionGraph& g, int edge) { alive_transition(g, edge).removed = Removal::rejected; }
+
+void restore_transition(MotionGraph& g, int edge) {
+  if (edge < 0 || edge >= static_cast<int>(g.edges.size())) throw InvalidArgument("no edge " + std::to_string(edge));
+  auto& e = g.edge(edge);
+  if (e.removed != Removal::rejected)
+    throw InvalidArgument("edge " + std::to_string(edge) + " was not rejected by review");
+  e.removed = Removal::none;
 }
 
 double pose_tolerance(const Database& db, double rms_m) {

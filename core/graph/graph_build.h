@@ -66,6 +66,10 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
 
 /// Marks an alive transition removed by the user. Throws InvalidArgument for other edges.
 void delete_transition(MotionGraph& g, int edge);
+/// Marks an alive transition removed as rejected by review; restore_transition puts a rejected
+/// one back. Both throw InvalidArgument for an edge they do not apply to.
+void reject_transition(MotionGraph& g, int edge);
+void restore_transition(MotionGraph& g, int edge);
 
 /// Single-frame pose distance (k = 1), the measure of "close to the default pose".
 class PoseDistance {

@@ -36,6 +36,8 @@ const char* to_string(Removal r) {
       return "user";
     case Removal::replaced:
       return "replaced";
+    case Removal::rejected:
+      return "rejected";
   }
   return "";
 }
@@ -48,7 +50,7 @@ EdgeKind edge_kind_from_string(const std::string& s) {
 
 Removal removal_from_string(const std::string& s) {
   for (Removal r : {Removal::none, Removal::above_threshold, Removal::dead_end, Removal::outside_scc, Removal::merged,
-                    Removal::user, Removal::replaced})
+                    Removal::user, Removal::replaced, Removal::rejected})
     if (s == to_string(r)) return r;
   throw InvalidArgument("unknown removal reason '" + s + "'");
 }

@@ -36,6 +36,7 @@ enum class Removal : std::uint8_t {
   merged,           ///< node folded into a neighbour, or clip / transition made redundant by that
   user,             ///< deleted in the editor
   replaced,         ///< part of a default ring that was rebuilt
+  rejected,         ///< transition rejected by a supervisor's review
 };
 
 const char* to_string(EdgeKind k);

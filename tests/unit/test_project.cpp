@@ -97,6 +97,47 @@ TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
   EXPECT_EQ(refusal(R"({"match": {"window_s": 100000}})").rfind("bad.mgproj", 0), 0u);
 }
 
+// Review marks are the project's: saved only once there are any (older projects stay byte for
+// byte), reopened identically, and a bad mark, a negative frame or a transition reviewed twice
+// is refused naming the file.
+TEST(Project, TransitionReviewsAreStoredAndChecked) {
+  const auto dir = test::scratch_dir("project_reviews");
+  Project p;
+  save_project(p, dir / "none.mgproj");
+  EXPECT_EQ(read_file(dir / "none.mgproj").find("reviews"), std::string::npos);
+  p.reviews.push_back({"walk", 120, "run", 30, TransitionReview::Mark::accepted, ""});
+  p.reviews.push_back({"run", 10, "walk", 0, TransitionReview::Mark::rejected, "the left foot slides"});
+  save_project(p, dir / "p.mgproj");
+  const Project q = load_project(dir / "p.mgproj");
+  ASSERT_EQ(q.reviews.size(), 2u);
+  EXPECT_EQ(q.reviews[1].mark, TransitionReview::Mark::rejected);
+  EXPECT_EQ(q.reviews[1].note, "the left foot slides");
+  EXPECT_TRUE(q.reviews[0].same_transition(p.reviews[0]));
+  EXPECT_FALSE(q.reviews[0].same_transition(p.reviews[1]));
+  EXPECT_EQ(project_to_json(q, dir), project_to_json(p, dir));
+  EXPECT_EQ(edits_lost(p, Project{}), std::vector<std::string>{"the transition reviews"});
+  auto refusal = [&](const std::string& reviews) {
+    try {
+      project_from_json(
+          R"({"format_version": 1, "database": {"rate_hz": 60}, "takes": [], "reviews": )" + reviews + "}",
+          "bad.mgproj", dir);
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string one = R"({"from_take": "a", "from_frame": 1, "to_take": "b", "to_frame": 2, "mark": "accepted"})";
+  EXPECT_EQ(refusal("[" + one + "]"), "(accepted)");
+  EXPECT_NE(refusal("[" + one + ", " + one + "]").find("reviewed twice"), std::string::npos);
+  EXPECT_NE(refusal(R"([{"from_take": "a", "from_frame": 1, "to_take": "b", "to_frame": 2, "mark": "maybe"}])")
+                .find("neither accepted nor rejected"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"([{"from_take": "a", "from_frame": -1, "to_take": "b", "to_frame": 2, "mark": "accepted"}])")
+                .find("negative frame"),
+            std::string::npos);
+  EXPECT_EQ(refusal(R"({"a": 1})").rfind("bad.mgproj", 0), 0u);
+}
+
 TEST(Project, MovingTheFolderKeepsItWorking) {
   MG_REQUIRE_SHARED_DATA();
   const auto dir = test::scratch_dir("project_move");

@@ -9,6 +9,7 @@
 #include "core/base/error.h"
 #include "core/base/index.h"
 #include "core/graph/graph_build.h"
+#include "core/graph/graph_file.h"
 #include "core/review/transition_quality.h"
 #include "tests/unit/demo_support.h"
 
@@ -64,6 +65,7 @@ MotionGraph one_transition(const Database& db, int s, int t) {
   e.to = b;
   e.source = s;
   e.target = t;
+  e.blend = 10;
   g.add_edge(e);
   return g;
 }
@@ -167,6 +169,24 @@ TEST(TransitionQuality, EveryTransitionOfTheDemoGraphIsPlayedAndMeasured) {
   // A stop asked for is honoured.
   EXPECT_THROW(measure_transitions(db, g, 1, [](std::size_t, std::size_t) { return false; }), Cancelled);
   RecordProperty("skating_transitions", skating);
+}
+
+// A transition rejected by review is removed with its own reason, kept so through the graph
+// file, and put back by restore; neither applies to other edges.
+TEST(TransitionQuality, ARejectedTransitionIsRemovedAndRestoredByReview) {
+  const Database db = database_of({sliding_take("still", 0.0)});
+  MotionGraph g = one_transition(db, 60, 150);
+  reject_transition(g, 0);
+  EXPECT_EQ(g.edge(0).removed, Removal::rejected);
+  EXPECT_THROW(reject_transition(g, 0), InvalidArgument) << "no longer in the graph";
+  const MotionGraph reread = graph_from_json(graph_to_json(g), "g.mggraph");
+  EXPECT_EQ(reread.edge(0).removed, Removal::rejected);
+  EXPECT_NE(graph_to_json(g).find("\"rejected\""), std::string::npos);
+  restore_transition(g, 0);
+  EXPECT_TRUE(g.edge(0).alive());
+  EXPECT_THROW(restore_transition(g, 0), InvalidArgument) << "not rejected";
+  delete_transition(g, 0);
+  EXPECT_THROW(restore_transition(g, 0), InvalidArgument) << "deleted by hand, not by review";
 }
 
 TEST(TransitionQuality, OnlyTransitionsArePlayed) {
