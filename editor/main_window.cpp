@@ -40,6 +40,7 @@
 #include "editor/controllers/live_controller.h"
 #include "editor/controllers/playback_controller.h"
 #include "editor/controllers/project_controller.h"
+#include "editor/controllers/review_controller.h"
 #include "editor/controllers/takes_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/evaluation_job.h"
@@ -54,6 +55,7 @@
 #include "editor/views/live_panel.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/signal_plot.h"
+#include "editor/views/transition_inspector.h"
 
 namespace mg::editor {
 
@@ -133,6 +135,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* plot_dock = add_dock(this, tr("Sensor signal"), "signal", takes_->plot(), Qt::BottomDockWidgetArea);
   graph_ = new GraphController(doc_, this);
   graph_dock_ = add_dock(this, tr("Motion graph"), "graph", graph_->graph_view(), Qt::BottomDockWidgetArea, plot_dock);
+  review_ = new ReviewController(doc_, this);
+  transitions_dock_ = add_dock(this, tr("Transitions"), "transitions", scrolled(review_->inspector()),
+                               Qt::BottomDockWidgetArea, graph_dock_);
+  connect(review_, &ReviewController::play_requested, this, &MainWindow::show_transition);
+  connect(review_, &ReviewController::speed_changed, this, &MainWindow::set_speed);
+  connect(review_, &ReviewController::message, this, &MainWindow::status);
   auto* distance_dock =
       add_dock(this, tr("Distance matrix"), "distance", graph_->distance_view(), Qt::RightDockWidgetArea);
   playback_ = new PlaybackController(doc_, graph_->graph_view(), this);
@@ -148,7 +156,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(live_, &LiveController::message, this, &MainWindow::status);
   distance_dock->raise();
   // The graph docks belong to projects: hidden until one is open.
-  const std::vector<QDockWidget*> project_docks{graph_dock_, distance_dock, playback_dock, evaluation_dock, live_dock_};
+  const std::vector<QDockWidget*> project_docks{graph_dock_,   transitions_dock_, distance_dock,
+                                                playback_dock, evaluation_dock,   live_dock_};
   for (auto* dock : project_docks) dock->hide();
   connect(this, &MainWindow::project_opened, this, [project_docks]() {
     for (auto* dock : project_docks) dock->show();
@@ -304,6 +313,8 @@ void MainWindow::show_live_pose(const Skeleton& skeleton, const WorldPose& pose)
     slider_->setEnabled(false);
     play_->setEnabled(false);
     showing_live_ = true;
+    showing_transition_ = false;
+    speed_ = 1.0;
     frame_label_->setText(tr("live"));
     labels_->show_take(-1, 0);
   }
@@ -359,9 +370,42 @@ void MainWindow::show_playback(const std::shared_ptr<const Playback>& playback) 
   set_playing(true);
 }
 
+void MainWindow::show_transition(int edge, const std::shared_ptr<const PlayedTransition>& played, double speed) {
+  const Skeleton* skeleton = review_->skeleton();
+  if (!played || !skeleton) return;
+  set_playing(false);
+  take_.reset();
+  showing_playback_ = false;
+  current_take_ = -1;
+  scene_->set_motion(*skeleton, played->motion);
+  const int frames = played->motion.frames, blend_end = std::min(frames, played->jump + played->blend);
+  after_scene_changed(tr("Transition %1").arg(edge),
+                      tr("the source's last %1 frames, a blend of %2, then the destination; looping at speed %3")
+                          .arg(played->jump)
+                          .arg(played->blend)
+                          .arg(speed));
+  showing_transition_ = true;
+  labels_->show_take(-1, frames,
+                     {{tr("source").toStdString(), 0, played->jump},
+                      {tr("blend").toStdString(), played->jump, blend_end},
+                      {tr("destination").toStdString(), blend_end, frames}});
+  speed_ = speed;
+  set_playing(true);
+}
+
+void MainWindow::set_speed(double speed) {
+  if (!showing_transition_) return;
+  const bool was = playing();
+  set_playing(false);
+  speed_ = speed;
+  if (was) set_playing(true);
+}
+
 // The timeline, title and status line for what the scene shows now.
 void MainWindow::after_scene_changed(const QString& title, const QString& what) {
   showing_live_ = false;  // a take or playback replaced the live avatar
+  showing_transition_ = false;
+  speed_ = 1.0;
   {
     const QSignalBlocker block(slider_);
     slider_->setRange(0, std::max(0, scene_->frames() - 1));
@@ -777,7 +821,7 @@ void MainWindow::set_playing(bool on) {
 }
 
 void MainWindow::on_tick() {
-  const auto advanced = static_cast<long long>(clock_.elapsed() * scene_->rate_hz() / 1000.0);
+  const auto advanced = static_cast<long long>(clock_.elapsed() * scene_->rate_hz() * speed_ / 1000.0);
   const int n = scene_->frames();
   set_frame(static_cast<int>((play_start_frame_ + advanced) % n));  // loops
 }

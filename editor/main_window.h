@@ -9,6 +9,7 @@
 
 #include "core/database/project.h"
 #include "core/database/take.h"
+#include "core/review/transition_quality.h"
 #include "core/runtime/playback.h"
 #include "editor/document/document.h"
 
@@ -30,6 +31,7 @@ class EvaluationView;
 class GraphController;
 class GraphView;
 class LabelTrack;
+class ReviewController;
 class LabelsController;
 class LiveController;
 class LoadTakeJob;
@@ -109,6 +111,12 @@ class MainWindow : public QMainWindow {
   bool showing_live() const { return showing_live_; }
   /// The take browser and signal plot's controller.
   TakesController* takes_controller() const { return takes_; }
+  /// The transition inspector's controller.
+  ReviewController* review_controller() const { return review_; }
+  QDockWidget* transitions_dock() const { return transitions_dock_; }
+  /// Showing a transition of the inspector, looping; the speed it plays at (1: the take's).
+  bool showing_transition() const { return showing_transition_; }
+  double play_speed() const { return speed_; }
   /// The label track under the timeline, and its controller.
   LabelsController* labels_controller() const { return labels_; }
   LabelTrack* label_track() const;
@@ -152,6 +160,8 @@ class MainWindow : public QMainWindow {
   void show_take(std::shared_ptr<const Take> take, const QString& title);
   void show_playback(const std::shared_ptr<const Playback>& playback);
   void show_live_pose(const Skeleton& skeleton, const WorldPose& pose);
+  void show_transition(int edge, const std::shared_ptr<const PlayedTransition>& played, double speed);
+  void set_speed(double speed);
   void after_scene_changed(const QString& title, const QString& what);
   void open_project(const QString& path);
   void closeEvent(QCloseEvent* event) override;
@@ -191,6 +201,10 @@ class MainWindow : public QMainWindow {
   Document* doc_ = nullptr;
   TakesController* takes_ = nullptr;
   LabelsController* labels_ = nullptr;
+  ReviewController* review_ = nullptr;
+  QDockWidget* transitions_dock_ = nullptr;
+  bool showing_transition_ = false;
+  double speed_ = 1.0;
   int pick_take_ = -1, pick_sensor_ = -1;
   GraphController* graph_ = nullptr;
   PlaybackController* playback_ = nullptr;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/images/editor.png, the README's picture: the built-in demo performer as a
-# synchronised project with its motion graph, opened in mgstudio under Xvfb.
+# synchronised project with its motion graph, opened in mgstudio under Xvfb; then the user
+# guide's pictures (review.png, live.png, project.png).
 #   tools/readme-screenshot.sh            (after ./build.sh build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,17 @@ trap 'rm -rf "$out"' EXIT
 xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --frame 420 --size 1500x900 --dock graph \
   --screenshot docs/images/editor.png
 echo "wrote docs/images/editor.png"
+
+# docs/images/review.png, the user guide's "Reviewing transitions" picture: the demo graph's
+# transition with the most foot skate (from hands on hips into the golf swing) selected in the
+# Transitions dock, paused in the middle of its blend.
+edge=$("$tool" review "$out/demo/demo.mggraph" --json | python3 -c '
+import json, sys
+rows = json.load(sys.stdin)["transitions"]
+print(max(rows, key=lambda r: (r["foot_skate_cm"], -r["edge"]))["edge"])')
+xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size 1500x900 --transition "$edge" \
+  --screenshot docs/images/review.png
+echo "wrote docs/images/review.png (transition $edge)"
 
 # docs/images/live.png, the user guide's Live mode picture: the demo's first take's two forearm
 # sensors turned into Wii Remote captures (WiiBrew's calibration block, counts = zero + g x

@@ -22,10 +22,13 @@
 #include "core/database/project.h"
 
 #include "editor/controllers/live_controller.h"
+#include "editor/controllers/review_controller.h"
 #include "editor/document/document.h"
+#include "editor/jobs/measure_job.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/vtk_viewport.h"
+#include "editor/views/transition_inspector.h"
 
 namespace {
 
@@ -78,6 +81,11 @@ int main(int argc, char** argv) {
       QStringLiteral("sensor"),
       QStringLiteral("Sensor of the project's first take to plot in the Sensor signal dock (default 0)."),
       QStringLiteral("s"), QStringLiteral("0"));
+  const QCommandLineOption transition(
+      QStringLiteral("transition"),
+      QStringLiteral("Select transition EDGE of the project's graph in the Transitions dock once every transition is "
+                     "measured (with --screenshot: shown paused in the middle of its blend, unless --frame)."),
+      QStringLiteral("edge"));
   const QCommandLineOption dock(
       QStringLiteral("dock"),
       QStringLiteral(
@@ -92,7 +100,7 @@ int main(int argc, char** argv) {
       QStringLiteral("live-seconds"),
       QStringLiteral("With --screenshot and --replay: seconds of the replay before the picture (default 3)."),
       QStringLiteral("s"), QStringLiteral("3"));
-  cli.addOptions({shot, frame, size, sensor, dock, replay, live_seconds});
+  cli.addOptions({shot, frame, size, sensor, transition, dock, replay, live_seconds});
   cli.process(app);
 
   // --replay CAPTURE=SITE: the captures and their sites, checked before anything opens.
@@ -152,7 +160,7 @@ int main(int argc, char** argv) {
   window.show();
 
   window.set_error_dialogs(out.isEmpty());
-  const int first_frame = cli.value(frame).toInt();
+  int first_frame = cli.value(frame).toInt();
   bool failed = false;  // screenshot mode: something did not load, so no image is saved
   auto save_and_quit = [&]() {
     if (failed) return;
@@ -208,8 +216,30 @@ int main(int argc, char** argv) {
     for (const QString& name : cli.values(dock))
       if (auto* d = window.findChild<QDockWidget*>(name)) d->raise();
     mg::editor::Document* doc = window.document();
-    const auto then = [&]() {
-      if (!replays.empty())
+    const auto show_transition = [&]() {
+      mg::editor::ReviewController* rc = window.review_controller();
+      const int edge = cli.value(transition).toInt();
+      window.transitions_dock()->raise();
+      if (!rc->inspector()->select_edge(edge) || !rc->played()) {
+        std::fprintf(stderr, "mgstudio: the graph has no transition %d\n", edge);
+        failed = true;
+        QApplication::exit(1);
+        return;
+      }
+      if (out.isEmpty()) return;
+      window.set_playing(false);
+      if (!cli.isSet(frame)) first_frame = rc->played()->jump + rc->played()->blend / 2;
+      save_and_quit();
+    };
+    const auto then = [&, show_transition]() {
+      if (cli.isSet(transition)) {
+        const auto* model = window.review_controller()->inspector()->model();
+        if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
+          QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, show_transition,
+                           Qt::SingleShotConnection);
+        else
+          show_transition();
+      } else if (!replays.empty())
         start_replay();
       else if (!out.isEmpty())
         save_and_quit();
@@ -219,7 +249,7 @@ int main(int argc, char** argv) {
     else
       then();
   };
-  if (!out.isEmpty() || !replays.empty() || cli.isSet(sensor))
+  if (!out.isEmpty() || !replays.empty() || cli.isSet(sensor) || cli.isSet(transition))
     QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();

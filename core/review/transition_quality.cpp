@@ -181,10 +181,11 @@ TransitionQuality TransitionMeter::measure(const PlayedTransition& played) const
 }
 
 std::vector<MeasuredTransition> measure_transitions(const Database& db, const MotionGraph& graph, unsigned threads,
-                                                    const std::function<bool(std::size_t, std::size_t)>& progress) {
+                                                    const std::function<bool(std::size_t, std::size_t)>& progress,
+                                                    bool removed_too) {
   std::vector<MeasuredTransition> out;
   for (int e = 0; e < static_cast<int>(graph.edges.size()); ++e)
-    if (graph.edge(e).alive() && graph.edge(e).kind == EdgeKind::transition) out.push_back({e, {}});
+    if ((removed_too || graph.edge(e).alive()) && graph.edge(e).kind == EdgeKind::transition) out.push_back({e, {}});
   const TransitionMeter meter(db);
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> stop{false};

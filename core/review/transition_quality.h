@@ -92,9 +92,11 @@ struct MeasuredTransition {
   TransitionQuality quality;
 };
 
-/// Every alive transition of `graph` played and measured, in edge order (threads: 0 for the
-/// machine's cores). `progress(done, total)` may return false to stop (Cancelled is thrown).
+/// Every alive transition of `graph` (with `removed_too`, every transition) played and
+/// measured, in edge order (threads: 0 for the machine's cores). `progress(done, total)` may
+/// return false to stop (Cancelled is thrown).
 std::vector<MeasuredTransition> measure_transitions(const Database& db, const MotionGraph& graph, unsigned threads = 0,
-                                                    const std::function<bool(std::size_t, std::size_t)>& progress = {});
+                                                    const std::function<bool(std::size_t, std::size_t)>& progress = {},
+                                                    bool removed_too = false);
 
 }  // namespace mg

@@ -134,14 +134,28 @@ bool same_labels(const std::vector<Label>& a, const std::vector<Label>& b) {
          });
 }
 
+// The project's transition reviews before and after.
+class SetReviewsCommand : public QUndoCommand {
+ public:
+  SetReviewsCommand(Document* doc, std::vector<TransitionReview> before, std::vector<TransitionReview> after,
+                    QUndoCommand* parent)
+      : QUndoCommand(parent), doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
+  void redo() override { doc_->apply_reviews(after_); }
+  void undo() override { doc_->apply_reviews(before_); }
+
+ private:
+  Document* doc_;
+  std::vector<TransitionReview> before_, after_;
+};
+
 // Graph changes keep both states: undo and redo swap them whole (the graph with the database,
 // engine and scan it belongs to), so an undone edit is the graph as it was, byte for byte, and
 // an undone rebuild brings back what the old graph was built from.
 class GraphCommand : public QUndoCommand {
  public:
   GraphCommand(Document* doc, const QString& text, std::shared_ptr<BuiltGraph> before,
-               std::shared_ptr<BuiltGraph> after, GraphChange what)
-      : doc_(doc), before_(std::move(before)), after_(std::move(after)), what_(what) {
+               std::shared_ptr<BuiltGraph> after, GraphChange what, QUndoCommand* parent = nullptr)
+      : QUndoCommand(parent), doc_(doc), before_(std::move(before)), after_(std::move(after)), what_(what) {
     setText(text);
   }
   void redo() override { doc_->apply_state(after_, what_); }
@@ -557,6 +571,82 @@ bool Document::set_default_poses(const std::vector<int>& poses, QString* error) 
         rebuild_default_rings(g, *state_->database, pose, poses);
       },
       error);
+}
+
+TransitionReview Document::review_key(int edge) const {
+  TransitionReview key;
+  const auto g = state_->graph;
+  if (!g || edge < 0 || edge >= static_cast<int>(g->edges.size())) return key;
+  const auto cut = [&g](int node, std::string& take, int& frame) {
+    const GraphNode& n = g->node(node);
+    take = g->takes[ix(n.take)].name;
+    frame = n.frame - g->takes[ix(n.take)].first;
+  };
+  cut(g->edge(edge).from, key.from_take, key.from_frame);
+  cut(g->edge(edge).to, key.to_take, key.to_frame);
+  return key;
+}
+
+const TransitionReview* Document::review_of(int edge) const {
+  if (!state_->graph) return nullptr;
+  const TransitionReview key = review_key(edge);
+  for (const TransitionReview& r : project_.reviews)
+    if (r.same_transition(key)) return &r;
+  return nullptr;
+}
+
+bool Document::set_review(int edge, std::optional<TransitionReview::Mark> mark, const std::string& note,
+                          QString* error) {
+  const auto g = state_->graph;
+  if (!g || edge < 0 || edge >= static_cast<int>(g->edges.size()) || g->edge(edge).kind != EdgeKind::transition) {
+    if (error) *error = tr("No such transition in the graph.");
+    return false;
+  }
+  TransitionReview key = review_key(edge);
+  std::vector<TransitionReview> after = project_.reviews;
+  const auto it =
+      std::find_if(after.begin(), after.end(), [&key](const TransitionReview& r) { return r.same_transition(key); });
+  const bool was_rejected = it != after.end() && it->mark == TransitionReview::Mark::rejected;
+  if (!mark) {
+    if (it != after.end()) after.erase(it);
+  } else {
+    key.mark = *mark;
+    key.note = note;
+    if (it != after.end())
+      *it = key;
+    else
+      after.push_back(key);
+  }
+  const bool reject = mark == TransitionReview::Mark::rejected && g->edge(edge).alive();
+  const bool restore =
+      !reject && was_rejected && mark != TransitionReview::Mark::rejected && g->edge(edge).removed == Removal::rejected;
+  if ((reject || restore) && (!state_->database || !state_->engine)) {
+    if (error) *error = tr("The takes of the graph are still loading; try again in a moment.");
+    return false;
+  }
+  const QString text = reject    ? tr("Reject transition %1").arg(edge)
+                       : restore ? tr("Restore transition %1").arg(edge)
+                       : mark    ? tr("Accept transition %1").arg(edge)
+                                 : tr("Clear the review of transition %1").arg(edge);
+  auto* step = new QUndoCommand(text);
+  new SetReviewsCommand(this, project_.reviews, std::move(after), step);
+  if (reject || restore) {
+    auto next = std::make_shared<MotionGraph>(*g);
+    if (reject)
+      reject_transition(*next, edge);
+    else
+      restore_transition(*next, edge);
+    auto state = std::make_shared<BuiltGraph>(*state_);
+    state->graph = std::move(next);
+    new GraphCommand(this, text, state_, std::move(state), GraphChange::graph, step);
+  }
+  undo_.push(step);
+  return true;
+}
+
+void Document::apply_reviews(const std::vector<TransitionReview>& reviews) {
+  project_.reviews = reviews;
+  emit reviews_changed();
 }
 
 std::string Document::serialised() const {

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "core/database/project.h"
 #include "core/graph/motion_graph.h"
@@ -116,6 +117,15 @@ class Document : public QObject {
   /// Undoable graph edits; false with a message when the edit does not apply (nothing changes).
   bool delete_transition(int edge, QString* error);
   bool merge_nodes(const std::vector<int>& nodes, QString* error);
+  /// The review of transition `edge` of the graph (null: not reviewed), and where a review of
+  /// it is or would be kept: its two cuts as take and frame.
+  const TransitionReview* review_of(int edge) const;
+  TransitionReview review_key(int edge) const;
+  /// Marks transition `edge` accepted or rejected with `note` (nullopt: not reviewed, the note
+  /// dropped too), one undo
+  /// step: a rejected transition is removed from the graph ("rejected" by review), and one no
+  /// longer rejected is put back. False with a message when the graph cannot be edited yet.
+  bool set_review(int edge, std::optional<TransitionReview::Mark> mark, const std::string& note, QString* error);
   /// Sets the default poses (global frames) and rebuilds the default rings.
   bool set_default_poses(const std::vector<int>& poses, QString* error);
   /// Where the graph is saved: the project's graph file, or PROJECT.mggraph beside the project.
@@ -128,6 +138,7 @@ class Document : public QObject {
   void apply_remove_last_takes(std::size_t count);
   void apply_settings(const SearchSettings& search, const EvaluationSetup& evaluation);
   void apply_takes(const std::vector<TakeEdit>& edits);
+  void apply_reviews(const std::vector<TransitionReview>& reviews);
   void apply_state(std::shared_ptr<BuiltGraph> state, GraphChange what);
 
  signals:
@@ -138,6 +149,8 @@ class Document : public QObject {
   void sync_changed(int take, int sensor);
   /// Takes were added or removed (an import, its undo or redo): the take list is to be shown anew.
   void takes_changed();
+  /// The project's transition reviews changed (an edit, undo or redo).
+  void reviews_changed();
   /// The labels of take `take` changed (an edit, undo or redo).
   void labels_changed(int take);
   void sensor_attached(int take);

@@ -1,0 +1,156 @@
+// The transition inspector under Xvfb on the demo performer: every transition of the graph is
+// listed and measured on a worker; selecting one plays, looping in the viewport, exactly what a
+// Synthesizer makes of its frames (poses to 1e-6), with the source, blend and destination on the
+// label track; accepting and rejecting (which removes the transition, "rejected by review") are
+// one undo step each, and the saved project and graph come back byte for byte on undo and redo
+// and reopen the same.
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QTest>
+#include <QUndoStack>
+
+#include "core/database/project.h"
+#include "core/demo/demo.h"
+#include "core/graph/graph_file.h"
+#include "core/runtime/synthesizer.h"
+#include "editor/controllers/review_controller.h"
+#include "editor/document/document.h"
+#include "editor/jobs/measure_job.h"
+#include "editor/main_window.h"
+#include "editor/viewport/take_scene.h"
+#include "editor/viewport/vtk_viewport.h"
+#include "editor/views/build_dialog.h"
+#include "editor/views/label_track.h"
+#include "editor/views/transition_inspector.h"
+#include "tests/editor/editor_support.h"
+#include "tests/unit/support.h"
+
+namespace mg::editor {
+namespace {
+
+TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
+  const auto dir = test::scratch_dir("review_inspector");
+  demo::DemoOptions o;
+  o.repetitions = 2;
+  Project p = project_from_manifest(demo::write_demo(dir, o));
+  save_project(p, dir / "demo.mgproj");
+  MainWindow w;
+  w.set_error_dialogs(false);
+  w.set_unsaved_prompt([](const QString&) { return QMessageBox::Discard; });
+  w.resize(1300, 860);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.open_file(QString::fromStdString((dir / "demo.mgproj").string()));
+  ReviewController* rc = w.review_controller();
+  QSignalSpy measured(rc, &ReviewController::measured);
+  BuildDialog* dlg = w.open_build_dialog();
+  ASSERT_NE(dlg, nullptr);
+  QSignalSpy built(dlg->job(), &BuildGraphJob::finished);
+  dlg->start();
+  ASSERT_TRUE(built.wait(120000));
+  ASSERT_TRUE(measured.wait(120000));
+  Document* doc = w.document();
+  const auto g = doc->graph();
+  ASSERT_NE(g, nullptr);
+
+  // Every transition is a row, each measured.
+  TransitionInspector* inspector = rc->inspector();
+  TransitionTableModel* model = inspector->model();
+  int transitions = 0, kept = 0, chosen = -1;
+  for (std::size_t e = 0; e < g->edges.size(); ++e) {
+    if (g->edges[e].kind != EdgeKind::transition) continue;
+    ++transitions;
+    if (!g->edges[e].alive()) continue;
+    ++kept;
+    if (chosen < 0 && !g->edges[e].ring && g->node(g->edges[e].from).take != g->node(g->edges[e].to).take)
+      chosen = static_cast<int>(e);
+  }
+  ASSERT_EQ(model->rowCount(), transitions);
+  for (int r = 0; r < model->rowCount(); ++r) ASSERT_TRUE(model->measured(r)) << r;
+  ASSERT_GE(chosen, 0);
+  EXPECT_EQ(inspector->progress_text(), QStringLiteral("0 of %1 transitions reviewed, 0 rejected").arg(kept));
+
+  // Selected: played in the viewport, looping at the inspector's speed.
+  ASSERT_TRUE(inspector->select_edge(chosen));
+  const auto played = rc->played();
+  ASSERT_NE(played, nullptr);
+  EXPECT_TRUE(w.showing_transition());
+  EXPECT_TRUE(w.playing());
+  EXPECT_DOUBLE_EQ(w.play_speed(), 0.5);
+  EXPECT_EQ(w.scene()->frames(), played->motion.frames);
+  const GraphEdge& e = g->edge(chosen);
+  EXPECT_EQ(played->frames[ix(played->jump - 1)], g->node(e.from).frame - 1) << "the source clip up to the cut";
+  EXPECT_EQ(played->frames[ix(played->jump)], g->node(e.to).frame) << "then the destination from its cut";
+  EXPECT_GE(played->blend, 1);
+  // The same frames pushed into a Synthesizer of our own give the same poses.
+  Synthesizer synth(*doc->built().database);
+  for (std::size_t i = 0; i < played->frames.size(); ++i) {
+    synth.push(played->frames[i]);
+    for (int j = 0; j < played->motion.joints; ++j) {
+      ASSERT_LT(synth.pose().rotation(0, j).angularDistance(played->motion.rotation(static_cast<int>(i), j)), 1e-6);
+      ASSERT_LT((synth.pose().translation(0, j) - played->motion.translation(static_cast<int>(i), j)).norm(), 1e-6);
+    }
+  }
+  const auto& labels = w.label_track()->labels();
+  ASSERT_EQ(labels.size(), 3u);
+  EXPECT_EQ(labels[1].name, "blend");
+  EXPECT_EQ(labels[1].begin, played->jump);
+  EXPECT_EQ(labels[1].end, played->jump + played->blend);
+  EXPECT_FALSE(w.label_track()->editable());
+  inspector->speed_box()->setCurrentIndex(0);
+  EXPECT_DOUBLE_EQ(w.play_speed(), 0.25);
+
+  QString error;
+  ASSERT_TRUE(doc->save(&error)) << error.toStdString();
+  const std::string project0 = test::file_text(dir / "demo.mgproj"), graph0 = doc->serialised_graph();
+
+  // Accepted: one step, and the selection moves on.
+  ASSERT_TRUE(rc->accept(chosen));
+  ASSERT_NE(doc->review_of(chosen), nullptr);
+  EXPECT_EQ(doc->review_of(chosen)->mark, TransitionReview::Mark::accepted);
+  EXPECT_NE(inspector->selected_edge(), chosen);
+  EXPECT_EQ(inspector->progress_text(), QStringLiteral("1 of %1 transitions reviewed, 0 rejected").arg(kept));
+  doc->undo_stack()->undo();
+  EXPECT_EQ(doc->review_of(chosen), nullptr);
+
+  // Rejected with a note: removed from the graph by review, in one step.
+  ASSERT_TRUE(rc->set_note(chosen, QStringLiteral("the feet slide")));
+  ASSERT_TRUE(rc->reject(chosen));
+  EXPECT_EQ(doc->graph()->edge(chosen).removed, Removal::rejected);
+  EXPECT_EQ(doc->review_of(chosen)->mark, TransitionReview::Mark::rejected);
+  EXPECT_EQ(doc->review_of(chosen)->note, "the feet slide");
+  EXPECT_EQ(model->data(model->index(model->row_of(chosen), TransitionTableModel::kStatus), Qt::DisplayRole).toString(),
+            QStringLiteral("rejected by review"));
+  EXPECT_EQ(inspector->progress_text(), QStringLiteral("1 of %1 transitions reviewed, 1 rejected").arg(kept));
+  ASSERT_TRUE(doc->save(&error));
+  const std::string project1 = test::file_text(dir / "demo.mgproj"), graph1 = doc->serialised_graph();
+  EXPECT_EQ(test::file_text(doc->graph_path()), graph1);
+
+  doc->undo_stack()->undo();  // the rejection: the transition is back, the note-only accept stays
+  EXPECT_TRUE(doc->graph()->edge(chosen).alive());
+  EXPECT_EQ(doc->review_of(chosen)->mark, TransitionReview::Mark::accepted);
+  doc->undo_stack()->undo();  // the note
+  ASSERT_TRUE(doc->save(&error));
+  EXPECT_EQ(test::file_text(dir / "demo.mgproj"), project0) << "undone: byte for byte";
+  EXPECT_EQ(doc->serialised_graph(), graph0);
+  doc->undo_stack()->redo();
+  doc->undo_stack()->redo();
+  ASSERT_TRUE(doc->save(&error));
+  EXPECT_EQ(test::file_text(dir / "demo.mgproj"), project1) << "redone: byte for byte";
+  EXPECT_EQ(doc->serialised_graph(), graph1);
+
+  // Reopened: the marks and the rejected transition are there.
+  Document reopened;
+  ASSERT_TRUE(reopened.open(QString::fromStdString((dir / "demo.mgproj").string()), &error)) << error.toStdString();
+  EXPECT_EQ(reopened.serialised(), doc->serialised());
+  EXPECT_EQ(reopened.serialised_graph(), graph1);
+  ASSERT_NE(reopened.review_of(chosen), nullptr);
+  EXPECT_EQ(reopened.review_of(chosen)->note, "the feet slide");
+}
+
+}  // namespace
+}  // namespace mg::editor
