@@ -4,7 +4,7 @@
 
 namespace mg::editor {
 
-void MeasureJob::start(std::shared_ptr<const Database> db, std::shared_ptr<const MotionGraph> graph) {
+void MeasureJob::start(std::shared_ptr<const Database> db, const std::shared_ptr<const MotionGraph>& graph) {
   launch<TransitionMeasures>(
       [this, db = std::move(db), graph]() {
         auto out = std::make_shared<TransitionMeasures>();

@@ -22,7 +22,7 @@ class MeasureJob : public BackgroundJob {
  public:
   using BackgroundJob::BackgroundJob;
   /// Starts on `graph` built from `db` (both kept alive by the caller's shared pointers).
-  void start(std::shared_ptr<const Database> db, std::shared_ptr<const MotionGraph> graph);
+  void start(std::shared_ptr<const Database> db, const std::shared_ptr<const MotionGraph>& graph);
 
  signals:
   void progress(int done, int total);
