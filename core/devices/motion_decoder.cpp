@@ -1,5 +1,8 @@
 #include "core/devices/motion_decoder.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "core/devices/sony.h"
@@ -135,7 +138,11 @@ class SwitchDecoder : public MotionDecoder {
     for (int i = 0; i < n; ++i) {
       const nx::ImuRaw& r = f->imu[static_cast<std::size_t>(i)];
       ImuSample s;
-      s.time_s = time_s - 0.005 * (n - 1 - i);  // oldest first, 5 ms apart, the last one now
+      // Oldest first, 5 ms apart, the last one now; a report read soon after the one before
+      // (both held up, then read at once) must not put its older samples before the last
+      // sample already given: times only go forward.
+      s.time_s = std::max(time_s - 0.005 * (n - 1 - i), last_time_ + kMinStepS);
+      last_time_ = s.time_s;
       s.acc_raw = r.accel;
       s.gyro_raw = r.gyro;
       s.acc_g = to_device(calibration_.acc_g(r.accel));
@@ -150,6 +157,8 @@ class SwitchDecoder : public MotionDecoder {
   bool has_gyro() const override { return true; }
 
  private:
+  static constexpr double kMinStepS = 1e-6;  ///< between two samples' times, at least
+  double last_time_ = -std::numeric_limits<double>::infinity();
   Eigen::Vector3d to_device(const Eigen::Vector3d& v) const {
     const Eigen::Vector3d d(-v.y(), v.z(), -v.x());
     return right_ ? Eigen::Vector3d(-d.x(), -d.y(), d.z()) : d;

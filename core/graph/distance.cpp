@@ -466,6 +466,18 @@ double DistanceHistogram::quantile(double q) const {
   return bin_low(counts.size() - 1);
 }
 
+double DistanceHistogram::fraction_below(double d) const {
+  if (total == 0 || !(d > 0)) return 0;
+  const std::size_t at = bin_of(static_cast<float>(std::min(d, 3.0e38)));
+  double below = 0;
+  for (std::size_t b = 0; b < std::min(at, counts.size()); ++b) below += static_cast<double>(counts[b]);
+  if (at < counts.size()) {  // the part of d's own bin below it
+    const double lo = bin_low(at), hi = bin_low(at + 1);
+    below += static_cast<double>(counts[at]) * std::clamp((d - lo) / (hi - lo), 0.0, 1.0);
+  }
+  return below / static_cast<double>(total);
+}
+
 // ---- the scan ----
 
 DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& params,

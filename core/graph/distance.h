@@ -127,6 +127,9 @@ struct DistanceHistogram {
   void merge(const DistanceHistogram& o);
   /// The distance below which a fraction q of the counted pairs lie (to within 1/32 octave).
   double quantile(double q) const;
+  /// The fraction of the counted pairs below distance d (the inverse of quantile, to within the
+  /// same bins).
+  double fraction_below(double d) const;
 };
 
 struct ScanParams {

@@ -70,6 +70,9 @@ void GraphController::on_graph_changed(GraphChange what) {
     if (b.scan && b.database) {
       std::vector<int> starts;
       for (const auto& t : b.database->takes) starts.push_back(t.first);
+      std::vector<std::string> names;
+      for (const auto& t : b.database->takes) names.push_back(t.name);
+      distance_view_->set_takes(std::move(names), b.database->rate_hz);
       distance_view_->set_data(b.scan, b.engine, starts);
     } else {
       distance_view_->clear();

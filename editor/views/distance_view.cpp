@@ -1,5 +1,6 @@
 #include "editor/views/distance_view.h"
 
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
@@ -14,17 +15,9 @@
 namespace mg::editor {
 namespace {
 
-// Dark (similar) to light (different): deep blue, violet, orange, pale yellow.
-QRgb ramp(double t) {
-  static const double stops[][3] = {{10, 20, 60}, {90, 40, 140}, {220, 90, 60}, {250, 200, 80}, {255, 250, 220}};
-  t = std::clamp(t, 0.0, 1.0) * 4;
-  const int a = std::min(3, static_cast<int>(t));
-  const double u = t - a;
-  auto mix = [&](int c) { return static_cast<int>(stops[a][c] + u * (stops[a + 1][c] - stops[a][c])); };
-  return qRgb(mix(0), mix(1), mix(2));
-}
-
 constexpr QRgb kNoWindow = 0xff2a2b30;
+// Candidates and the threshold: a red that no colour of the map comes near.
+constexpr QRgb kCandidate = 0xffff4060;
 
 // Quantile slider: 0..1000 maps to 0.1 % .. 20 % of pairs, logarithmically.
 double slider_to_quantile(int v) { return 0.001 * std::pow(200.0, v / 1000.0); }
@@ -34,8 +27,22 @@ int quantile_to_slider(double q) {
 
 }  // namespace
 
+QRgb DistanceCanvas::ramp(double t) {
+  // Viridis at eleven even steps (matplotlib's colour map, as published by van der Walt and
+  // Smith), linearly between them.
+  static const int stops[][3] = {{68, 1, 84},    {72, 36, 117},  {65, 68, 135},  {53, 95, 141},
+                                 {42, 120, 142}, {33, 145, 140}, {34, 168, 132}, {68, 191, 112},
+                                 {122, 209, 81}, {189, 223, 38}, {253, 231, 37}};
+  constexpr int last = 10;
+  t = std::clamp(t, 0.0, 1.0) * last;
+  const int a = std::min(last - 1, static_cast<int>(t));
+  const double u = t - a;
+  auto mix = [&](int c) { return static_cast<int>(std::lround(stops[a][c] + u * (stops[a + 1][c] - stops[a][c]))); };
+  return qRgb(mix(0), mix(1), mix(2));
+}
+
 DistanceCanvas::DistanceCanvas(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(120, 120);
+  setMinimumSize(100, 100);
   setMouseTracking(false);
 }
 
@@ -95,6 +102,56 @@ QRgb DistanceCanvas::colour(float d) const {
   return ramp((l - log_lo_) / (log_hi_ - log_lo_));
 }
 
+void DistanceCanvas::set_takes(std::vector<std::string> names, double rate_hz) {
+  names_ = std::move(names);
+  rate_hz_ = rate_hz;
+  update();
+}
+
+void DistanceCanvas::draw_axes(QPainter& p) const {
+  if (names_.size() != take_starts_.size() || !scan_) return;
+  // A band along the top (takes across, j) and one down the left (takes down, i).
+  const int band = p.fontMetrics().height() + 4;
+  p.fillRect(QRectF(0, 0, width(), band), QColor(20, 20, 24, 170));
+  p.fillRect(QRectF(0, band, band, height() - band), QColor(20, 20, 24, 170));
+  p.setPen(QColor(235, 235, 235));
+  const int n = scan_->frames;
+  for (std::size_t t = 0; t < take_starts_.size(); ++t) {
+    const int b = take_starts_[t], e = t + 1 < take_starts_.size() ? take_starts_[t + 1] : n;
+    const double x0 = std::max(0.0, to_widget(0, b).x()), x1 = std::min<double>(width(), to_widget(0, e).x());
+    const double y0 = std::max<double>(band, to_widget(b, 0).y()), y1 = std::min<double>(height(), to_widget(e, 0).y());
+    const QString name = QString::fromStdString(names_[t]);
+    if (x1 - x0 > 24) {
+      const QRectF r(x0 + 3, 0, x1 - x0 - 6, band);
+      p.drawText(r, Qt::AlignLeft | Qt::AlignVCenter,
+                 p.fontMetrics().elidedText(name, Qt::ElideMiddle, static_cast<int>(r.width())));
+    }
+    if (y1 - y0 > 24) {
+      p.save();
+      p.translate(0, y1);
+      p.rotate(-90);
+      const QRectF r(3, 0, y1 - y0 - 6, band);
+      p.drawText(r, Qt::AlignLeft | Qt::AlignVCenter,
+                 p.fontMetrics().elidedText(name, Qt::ElideMiddle, static_cast<int>(r.width())));
+      p.restore();
+    }
+  }
+  // Seconds into the take, once a take spans most of the view across: ticks under the band.
+  if (rate_hz_ <= 0) return;
+  const double seconds = view_.width() / rate_hz_;
+  const double step = seconds > 60 ? 10 : seconds > 20 ? 5 : seconds > 8 ? 2 : seconds > 3 ? 1 : 0.5;
+  for (std::size_t t = 0; t < take_starts_.size(); ++t) {
+    const int b = take_starts_[t], e = t + 1 < take_starts_.size() ? take_starts_[t + 1] : n;
+    if ((e - b) < view_.width() * 0.3 || e < view_.left() || b > view_.right()) continue;
+    for (double s = 0; b + s * rate_hz_ < e; s += step) {
+      const double x = to_widget(0, b + s * rate_hz_).x();
+      if (x < 0 || x > width()) continue;
+      p.drawLine(QPointF(x, band), QPointF(x, band + 4));
+      p.drawText(QPointF(x + 2, band + 4 + p.fontMetrics().ascent()), QStringLiteral("%1 s").arg(s, 0, 'g', 3));
+    }
+  }
+}
+
 void DistanceCanvas::rebuild_image() {
   if (!scan_) return;
   const int n = scan_->frames;
@@ -148,17 +205,22 @@ void DistanceCanvas::paintEvent(QPaintEvent*) {
   }
   // Candidates at and below the threshold, both halves of the symmetric matrix.
   p.setRenderHint(QPainter::Antialiasing);
-  p.setPen(QPen(QColor(80, 255, 160), 1.5));
+  // Rings where frames are a few pixels wide; zoomed out, dots that leave the matrix readable.
+  const double per_frame = width() / std::max(1.0, view_.width());
+  const double radius = std::clamp(per_frame * 2, 1.0, 3.5);
+  p.setPen(QPen(QColor(kCandidate), radius < 2 ? 1.0 : 1.5));
   p.setBrush(Qt::NoBrush);
   int drawn = 0;
   for (const auto& m : scan_->minima) {
     if (m.distance > threshold_) continue;
     for (const auto& [i, j] : {std::pair{m.i, m.j}, std::pair{m.j, m.i}}) {
       if (!view_.contains(QPointF(j, i))) continue;
-      p.drawEllipse(to_widget(i, j), 3.5, 3.5);
-      if (++drawn > 20000) return;  // enough to see; zoom in for the rest
+      p.drawEllipse(to_widget(i, j), radius, radius);
+      if (++drawn > 20000) break;  // enough to see; zoom in for the rest
     }
+    if (drawn > 20000) break;
   }
+  draw_axes(p);
 }
 
 void DistanceCanvas::wheelEvent(QWheelEvent* e) {
@@ -205,15 +267,23 @@ DistanceView::DistanceView(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   canvas_ = new DistanceCanvas(this);
+  legend_ = new DistanceLegend(canvas_, this);
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, 1000);
   slider_->setValue(quantile_to_slider(0.05));
   slider_->setToolTip(tr("Candidate threshold, as the fraction of all frame pairs below it"));
   text_ = new QLabel(this);
-  layout->addWidget(canvas_, 1);
+  auto* row = new QHBoxLayout();
+  row->setContentsMargins(0, 0, 0, 0);
+  row->addWidget(canvas_, 1);
+  row->addWidget(legend_);
+  layout->addLayout(row, 1);
   layout->addWidget(slider_);
   layout->addWidget(text_);
-  connect(slider_, &QSlider::valueChanged, this, [this]() { update_text(); });
+  connect(slider_, &QSlider::valueChanged, this, [this]() {
+    update_text();
+    legend_->update();
+  });
   update_text();
 }
 
@@ -226,12 +296,73 @@ void DistanceView::set_data(std::shared_ptr<const DistanceScan> scan, std::share
   scan_ = scan;
   canvas_->set_data(std::move(scan), std::move(engine), std::move(take_starts));
   update_text();
+  legend_->update();
 }
 
 void DistanceView::clear() {
   scan_.reset();
   canvas_->clear();
   update_text();
+  legend_->update();
+}
+
+DistanceLegend::DistanceLegend(const DistanceCanvas* canvas, QWidget* parent) : QWidget(parent), canvas_(canvas) {
+  setToolTip(
+      tr("Distance D of the windows at each pair of frames: the colour bar (log scale), the number of frame "
+         "pairs at each distance (grey bars), and the candidate threshold (red, as the candidates)"));
+}
+
+double DistanceLegend::y_of(double d) const {
+  const double l = std::log10(std::max(1e-12, d));
+  const double t = std::clamp((l - canvas_->log_lo()) / (canvas_->log_hi() - canvas_->log_lo()), 0.0, 1.0);
+  return bottom() - t * (bottom() - top());  // similar at the bottom
+}
+
+void DistanceLegend::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), palette().window());
+  const DistanceScan* scan = canvas_->scan();
+  if (!scan) return;
+  p.setPen(palette().windowText().color());
+  p.drawText(QRectF(0, 0, width(), top()), Qt::AlignLeft | Qt::AlignVCenter, tr("D (log)"));
+  // The bar: one line of colour per pixel row.
+  for (int y = top(); y <= bottom(); ++y) {
+    const double t = static_cast<double>(bottom() - y) / std::max(1, bottom() - top());
+    p.setPen(QColor(DistanceCanvas::ramp(t)));
+    p.drawLine(bar_left(), y, bar_left() + bar_width() - 1, y);
+  }
+  // The histogram: pairs per band of rows, as grey bars right of the ticks.
+  const int h0 = bar_left() + bar_width() + 52, hw = width() - h0 - 2;
+  const int bands = std::max(1, (bottom() - top()) / 3);
+  std::vector<double> share(static_cast<std::size_t>(bands));
+  double most = 0;
+  const double span = canvas_->log_hi() - canvas_->log_lo();
+  for (int b = 0; b < bands; ++b) {
+    const double lo = std::pow(10.0, canvas_->log_lo() + span * b / bands);
+    const double hi = std::pow(10.0, canvas_->log_lo() + span * (b + 1) / bands);
+    share[ix(b)] = scan->histogram.fraction_below(hi) - scan->histogram.fraction_below(lo);
+    most = std::max(most, share[ix(b)]);
+  }
+  if (most > 0 && hw > 4)
+    for (int b = 0; b < bands; ++b) {
+      const double y1 = bottom() - static_cast<double>(b) / bands * (bottom() - top());
+      const double y0 = bottom() - static_cast<double>(b + 1) / bands * (bottom() - top());
+      p.fillRect(QRectF(h0, y0, hw * share[ix(b)] / most, std::max(1.0, y1 - y0 - 0.5)), QColor(150, 150, 150));
+    }
+  // Ticks at the decades (and halves of them when few fit), in distance units.
+  p.setPen(palette().windowText().color());
+  const int first = static_cast<int>(std::ceil(canvas_->log_lo())),
+            last = static_cast<int>(std::floor(canvas_->log_hi()));
+  for (int e = first; e <= last; ++e) {
+    const double y = y_of(std::pow(10.0, e));
+    p.drawLine(QPointF(bar_left() + bar_width(), y), QPointF(bar_left() + bar_width() + 4, y));
+    p.drawText(QRectF(bar_left() + bar_width() + 6, y - 8, 46, 16), Qt::AlignLeft | Qt::AlignVCenter,
+               QStringLiteral("1e%1").arg(e));
+  }
+  // The threshold across the bar and the histogram.
+  const double y = y_of(canvas_->threshold());
+  p.setPen(QPen(QColor(kCandidate), 2));
+  p.drawLine(QPointF(bar_left() - 2, y), QPointF(width() - 1, y));
 }
 
 void DistanceView::update_text() {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <cmath>
 #include <memory>
 
 #include "core/graph/graph_build.h"
@@ -59,12 +60,65 @@ TEST(ViewBaseline, DistanceMatrixOfTheDemoPerformer) {
   DistanceView view;
   view.resize(520, 560);
   view.set_data(b.scan, b.engine, b.starts);
+  std::vector<std::string> names;
+  for (const auto& t : test::demo_database().takes) names.push_back(t.name);
+  view.set_takes(names, test::demo_database().rate_hz);
   view.set_quantile(0.02);
   expect_matches_baseline(view.grab().toImage(), QStringLiteral("distance_view_demo"));
   // Zoomed onto the first takes at full resolution.
   view.canvas()->set_view(QRectF(0, 0, 400, 400));
   ASSERT_TRUE(view.canvas()->full_resolution());
   expect_matches_baseline(view.grab().toImage(), QStringLiteral("distance_view_demo_zoomed"));
+}
+
+// The legend says what the matrix shows: at sampled pairs of a full-resolution view, the
+// matrix's pixel is the colour the legend's bar has at that pair's distance (computed anew by
+// the engine), and the threshold line lies where the threshold's distance is on the bar.
+TEST(DistanceLegend, ItsColoursAreTheMatrixsAtTheDistancesShown) {
+  const auto& b = demo_build();
+  DistanceView view;
+  view.resize(520, 560);
+  view.set_data(b.scan, b.engine, b.starts);
+  view.set_quantile(0.05);
+  view.canvas()->set_view(QRectF(100, 100, 300, 300));
+  ASSERT_TRUE(view.canvas()->full_resolution());
+  const QImage matrix = view.canvas()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const QImage legend = view.legend()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const auto close = [](QRgb a, QRgb c, int tolerance) {
+    return std::abs(qRed(a) - qRed(c)) + std::abs(qGreen(a) - qGreen(c)) + std::abs(qBlue(a) - qBlue(c)) <= tolerance;
+  };
+  int checked = 0;
+  for (int k = 0; k < 40; ++k) {
+    // Pairs in the view's lower half (below the take-name band), away from the candidates.
+    const int i = 260 + (k * 37) % 130, j = 150 + (k * 53) % 240;  // clear of the name bands
+    const double d = b.engine->pair(i, j).distance;
+    if (!std::isfinite(d)) continue;
+    bool near_candidate = false;
+    for (const auto& m : b.scan->minima)
+      near_candidate =
+          near_candidate || (std::abs(m.i - i) + std::abs(m.j - j) < 4) || (std::abs(m.j - i) + std::abs(m.i - j) < 4);
+    if (near_candidate) continue;
+    const QPointF at = view.canvas()->to_widget(i + 0.5, j + 0.5);
+    const QRgb shown = matrix.pixel(at.toPoint());
+    // The view is scaled to the widget: the pixel shows this pair or a neighbour.
+    bool matches = false;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        matches = matches ||
+                  close(shown, view.canvas()->colour(static_cast<float>(b.engine->pair(i + di, j + dj).distance)), 6);
+    EXPECT_TRUE(matches) << i << "," << j << std::hex << " shown " << shown;
+    const int y = static_cast<int>(std::lround(view.legend()->y_of(d)));
+    const QRgb bar = legend.pixel(view.legend()->bar_left() + view.legend()->bar_width() / 2, y);
+    EXPECT_TRUE(close(bar, shown, 24)) << "pair " << i << "," << j << " D=" << d << ": bar " << std::hex << bar
+                                       << " matrix " << shown;
+    ++checked;
+  }
+  EXPECT_GE(checked, 20);
+  // The threshold line, in the candidates' red, at the threshold's place on the bar.
+  const int ty = static_cast<int>(std::lround(view.legend()->y_of(view.canvas()->threshold())));
+  const QRgb line = legend.pixel(legend.width() - 3, ty);
+  EXPECT_GT(qRed(line), 200);
+  EXPECT_LT(qGreen(line), 120);
 }
 
 }  // namespace

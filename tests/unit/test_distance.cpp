@@ -218,6 +218,21 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
       }
   EXPECT_EQ(scan.histogram.total, pairs);
   EXPECT_LE(scan.histogram.quantile(0.0), lowest * 1.03);
+  // The fraction of pairs below a distance, against the pairs counted here (the legend's histogram).
+  for (const double q : {0.01, 0.05, 0.5}) {
+    const double d = scan.histogram.quantile(q);
+    std::uint64_t below = 0;
+    for (int i = 0; i < db.frames; ++i)
+      for (int j = i; j < db.frames; ++j)
+        if (engine.valid(i) && engine.valid(j) && !(engine.take_of(i) == engine.take_of(j) && j - i < 30))
+          below += full[ix(i) * db.frames + j] < d;
+    EXPECT_NEAR(scan.histogram.fraction_below(d), static_cast<double>(below) / static_cast<double>(pairs),
+                0.01 + q * 0.03)
+        << q;
+    EXPECT_NEAR(scan.histogram.fraction_below(d), q, 1e-4) << "the inverse of quantile";
+  }
+  EXPECT_EQ(scan.histogram.fraction_below(0), 0.0);
+  EXPECT_DOUBLE_EQ(scan.histogram.fraction_below(1e30), 1.0);
   // The image is symmetric and its minimum is the matrix minimum over valid pairs (diagonal 0).
   ASSERT_EQ(scan.image.size(), 2500u);
   EXPECT_EQ(*std::min_element(scan.image.begin(), scan.image.end()), 0.f);

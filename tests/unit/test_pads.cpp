@@ -254,6 +254,28 @@ TEST(SwitchCaptures, TheProControllerDecodesToItsReadmeValuesInTheDeviceFrame) {
   EXPECT_EQ(decoder->battery_percent(), 100);
 }
 
+// Three samples a report are dated back from its arrival, 5 ms apart; two reports held up and
+// read 2 ms apart (a busy machine) must still give times that only go forward, or the recorded
+// sensor CSV would not read back.
+TEST(SwitchCaptures, ReportsReadCloseTogetherStillGiveSampleTimesThatOnlyGoForward) {
+  SKIP_WITHOUT_CAPTURES();
+  const HidCapture cap = capture("switch-pro-bt-E8DA20-steam.txt");
+  auto decoder = make_decoder(ControllerKind::pro_controller, cap.bus);
+  std::vector<ImuSample> all;
+  double t = 10.0;
+  int reports = 0;
+  for (const HidReport& r : cap.input) {
+    const auto samples = decoder->decode(r.bytes, t);
+    if (samples.empty()) continue;
+    all.insert(all.end(), samples.begin(), samples.end());
+    t += ++reports % 2 ? 0.002 : 0.028;  // pairs read together, 15 ms a report on average
+    if (reports == 20) break;
+  }
+  ASSERT_EQ(all.size(), 60u);
+  for (std::size_t i = 1; i < all.size(); ++i) ASSERT_GT(all[i].time_s, all[i - 1].time_s) << i;
+  EXPECT_NEAR(all[2].time_s - all[0].time_s, 0.010, 1e-12) << "spaced as before where the reports allow";
+}
+
 TEST(SwitchCaptures, JoyConCapturesHaveTheirImuOffAndTheirSpiRepliesRead) {
   SKIP_WITHOUT_CAPTURES();
   for (const char* file : {"joycon-l-bt-blueretro.txt", "joycon-r-bt-blueretro.txt"}) {
