@@ -191,6 +191,14 @@ int main(int argc, char** argv) {
          [&](const std::string& b) { mg::parse_amc(b, "seed.amc", fuzz_asf); });
     seed("fuzz_project", "t_pose.mgproj", file(fixtures / "t_pose.mgproj"),
          [&](const std::string& b) { mg::project_from_json(b, "seed.mgproj", fixtures); });
+    {  // the same project with a transition reviewed in it
+      std::string reviewed = file(fixtures / "t_pose.mgproj");
+      reviewed.insert(reviewed.rfind('}'),
+                      R"(, "reviews": [{"from_take": "t_pose", "from_frame": 3, "to_take": "t_pose", "to_frame": 9, )"
+                      R"("mark": "rejected", "note": "the feet slide"}])");
+      seed("fuzz_project", "reviewed.mgproj", reviewed,
+           [&](const std::string& b) { mg::project_from_json(b, "seed.mgproj", fixtures); });
+    }
     seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"),
          [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
     const auto hid = [](const std::string& b) { mg::parse_hid_capture(b, "seed.txt"); };
