@@ -346,15 +346,14 @@ Project project_from_json(const std::string& text, const std::string& file, cons
       for (const json& r : reviews) {
         TransitionReview t;
         t.from_take = r.at("from_take").get<std::string>();
-        t.from_frame = r.at("from_frame").get<int>();
+        t.from_frame = static_cast<int>(whole_in(r.at("from_frame"), "review from_frame", 0, kMaxLabelFrame));
         t.to_take = r.at("to_take").get<std::string>();
-        t.to_frame = r.at("to_frame").get<int>();
+        t.to_frame = static_cast<int>(whole_in(r.at("to_frame"), "review to_frame", 0, kMaxLabelFrame));
         const std::string mark = r.at("mark").get<std::string>();
         if (mark != "accepted" && mark != "rejected")
           throw std::invalid_argument("review mark '" + mark + "' is neither accepted nor rejected");
         t.mark = mark == "rejected" ? TransitionReview::Mark::rejected : TransitionReview::Mark::accepted;
         t.note = r.value("note", std::string());
-        if (t.from_frame < 0 || t.to_frame < 0) throw std::invalid_argument("a review of a negative frame");
         if (!seen.emplace(t.from_take, t.from_frame, t.to_take, t.to_frame).second)
           throw std::invalid_argument(fmt::format("transition {}:{} -> {}:{} is reviewed twice", t.from_take,
                                                   t.from_frame, t.to_take, t.to_frame));

@@ -98,8 +98,8 @@ TEST(Project, SearchSettingsAndEvaluationSetupAreStoredAndChecked) {
 }
 
 // Review marks are the project's: saved only once there are any (older projects stay byte for
-// byte), reopened identically, and a bad mark, a negative frame or a transition reviewed twice
-// is refused naming the file.
+// byte), reopened identically, and a bad mark, a frame that is negative, no whole number or
+// absurd, or a transition reviewed twice is refused naming the file.
 TEST(Project, TransitionReviewsAreStoredAndChecked) {
   const auto dir = test::scratch_dir("project_reviews");
   Project p;
@@ -133,8 +133,15 @@ TEST(Project, TransitionReviewsAreStoredAndChecked) {
                 .find("neither accepted nor rejected"),
             std::string::npos);
   EXPECT_NE(refusal(R"([{"from_take": "a", "from_frame": -1, "to_take": "b", "to_frame": 2, "mark": "accepted"}])")
-                .find("negative frame"),
+                .find("review from_frame is -1, expected 0 to"),
             std::string::npos);
+  EXPECT_NE(refusal(R"([{"from_take": "a", "from_frame": 1e300, "to_take": "b", "to_frame": 2, "mark": "accepted"}])")
+                .find("review from_frame must be a whole number"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal(R"([{"from_take": "a", "from_frame": 1, "to_take": "b", "to_frame": 99999999999, "mark": "accepted"}])")
+          .find("review to_frame is 99999999999"),
+      std::string::npos);
   EXPECT_EQ(refusal(R"({"a": 1})").rfind("bad.mgproj", 0), 0u);
 }
 
