@@ -28,16 +28,6 @@ struct ReviewArgs {
   bool json = false;
 };
 
-// The labels of the clips leaving `node` (what the transition leads into).
-std::vector<std::string> labels_after(const mg::MotionGraph& g, int node) {
-  std::vector<std::string> out;
-  for (const auto& e : g.edges)
-    if (e.alive() && e.kind == mg::EdgeKind::clip && e.from == node)
-      for (const auto& l : e.labels)
-        if (std::find(out.begin(), out.end(), l) == out.end()) out.push_back(l);
-  return out;
-}
-
 int review(const ReviewArgs& a) {
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(project_of_graph(a.graph, a.project));
@@ -48,28 +38,26 @@ int review(const ReviewArgs& a) {
     return true;
   });
   if (tty) fmt::print(stderr, "\n");
-  const mg::TransitionMeter meter(db);
+  // The feet the measures used: the skeleton's (every take of the database shares it).
   std::vector<std::string> feet;
-  for (const int j : meter.feet()) feet.push_back(db.takes.front().skeleton->joints[ix(j)].name);
-
-  const auto where = [&graph](int node) {
-    const mg::GraphNode& n = graph.node(node);
-    const mg::GraphTake& t = graph.takes[ix(n.take)];
-    return std::pair<std::string, int>(t.name, n.frame - t.first);
-  };
+  for (const auto& t : db.takes)
+    if (t.skeleton) {
+      for (const int j : mg::foot_joints(*t.skeleton)) feet.push_back(t.skeleton->joints[ix(j)].name);
+      break;
+    }
+  const auto labels = mg::labels_into(graph);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const auto& m : measured) {
     const mg::GraphEdge& e = graph.edge(m.edge);
-    const auto [from_take, from_frame] = where(e.from);
-    const auto [to_take, to_frame] = where(e.to);
+    const mg::TransitionReview cuts = mg::review_key(graph, m.edge);
     rows.push_back({{"edge", m.edge},
                     {"from_node", e.from},
                     {"to_node", e.to},
-                    {"source_take", from_take},
-                    {"source_frame", from_frame},
-                    {"destination_take", to_take},
-                    {"destination_frame", to_frame},
-                    {"labels", labels_after(graph, e.to)},
+                    {"source_take", cuts.from_take},
+                    {"source_frame", cuts.from_frame},
+                    {"destination_take", cuts.to_take},
+                    {"destination_frame", cuts.to_frame},
+                    {"labels", labels[ix(e.to)]},
                     {"distance", e.distance},
                     {"turn_deg", e.alignment.theta * 180 / M_PI},
                     {"foot_skate_cm", m.quality.foot_skate_cm},

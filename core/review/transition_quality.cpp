@@ -37,6 +37,29 @@ const DatabaseTake& skeletal_take(const Database& db) {
 
 }  // namespace
 
+TransitionReview review_key(const MotionGraph& graph, int edge) {
+  TransitionReview key;
+  const auto cut = [&graph](int node, std::string& take, int& frame) {
+    const GraphNode& n = graph.node(node);
+    take = graph.takes[ix(n.take)].name;
+    frame = n.frame - graph.takes[ix(n.take)].first;
+  };
+  cut(graph.edge(edge).from, key.from_take, key.from_frame);
+  cut(graph.edge(edge).to, key.to_take, key.to_frame);
+  return key;
+}
+
+std::vector<std::vector<std::string>> labels_into(const MotionGraph& graph) {
+  std::vector<std::vector<std::string>> out(graph.nodes.size());
+  for (const auto& e : graph.edges)
+    if (e.alive() && e.kind == EdgeKind::clip)
+      for (const auto& l : e.labels) {
+        auto& labels = out[ix(e.from)];
+        if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
+      }
+  return out;
+}
+
 std::vector<int> foot_joints(const Skeleton& skeleton) {
   std::vector<int> feet;
   for (int j = 0; j < skeleton.size(); ++j) {

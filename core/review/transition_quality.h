@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 
 #include "core/database/database.h"
+#include "core/database/project.h"
 #include "core/graph/motion_graph.h"
 #include "core/mocap/motion.h"
 #include "core/runtime/synthesizer.h"
@@ -30,6 +31,13 @@ namespace mg {
 
 inline constexpr double kPlantedHeight = 0.05;  ///< m above the foot's lowest in its take
 inline constexpr double kPlantedSpeed = 0.3;    ///< m/s, horizontal
+
+/// Transition `edge`'s two cuts as a review names them (take and frame of the take at the
+/// database rate; the mark and note left empty). The edge must be in the graph.
+TransitionReview review_key(const MotionGraph& graph, int edge);
+/// Per node, the labels of the alive clips leaving it (what a transition into it leads into),
+/// each once, in edge order.
+std::vector<std::vector<std::string>> labels_into(const MotionGraph& graph);
 
 /// A transition as the Synthesizer plays it.
 struct PlayedTransition {

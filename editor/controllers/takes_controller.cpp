@@ -19,6 +19,16 @@
 
 namespace mg::editor {
 
+namespace {
+// A take's label names, each once, for the take list's second column.
+QString label_names(const TakeEntry& take) {
+  QStringList names;
+  for (const auto& l : take.labels)
+    if (!names.contains(QString::fromStdString(l.name))) names << QString::fromStdString(l.name);
+  return names.join(QStringLiteral(", "));
+}
+}  // namespace
+
 TakesController::TakesController(Document* doc, QWidget* view_parent)
     : QObject(view_parent),
       doc_(doc),
@@ -107,12 +117,7 @@ TakesController::TakesController(Document* doc, QWidget* view_parent)
                      .arg(e.sensors.size()));
   });
   connect(doc_, &Document::labels_changed, this, [this](int t) {
-    if (QTreeWidgetItem* item = browser_->topLevelItem(t)) {
-      QStringList labels;
-      for (const auto& l : doc_->project().takes[ix(t)].labels)
-        if (!labels.contains(QString::fromStdString(l.name))) labels << QString::fromStdString(l.name);
-      item->setText(1, labels.join(QStringLiteral(", ")));
-    }
+    if (QTreeWidgetItem* item = browser_->topLevelItem(t)) item->setText(1, label_names(doc_->project().takes[ix(t)]));
   });
   update_actions();
   connect(doc_, &Document::project_opened, this, [this]() {
@@ -269,10 +274,7 @@ void TakesController::fill() {
   const Project& p = doc_->project();
   for (std::size_t t = 0; t < p.takes.size(); ++t) {
     auto* item = new QTreeWidgetItem(browser_, {QString::fromStdString(p.takes[t].name)});
-    QStringList labels;
-    for (const auto& l : p.takes[t].labels)
-      if (!labels.contains(QString::fromStdString(l.name))) labels << QString::fromStdString(l.name);
-    item->setText(1, labels.join(QStringLiteral(", ")));
+    item->setText(1, label_names(p.takes[t]));
     item->setData(0, Qt::UserRole, static_cast<int>(t));
     item->setData(0, Qt::UserRole + 1, -1);
     for (std::size_t s = 0; s < p.takes[t].sensors.size(); ++s) {

@@ -11,6 +11,7 @@
 #include "core/database/take_sync.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
+#include "core/review/transition_quality.h"
 #include "editor/jobs/background.h"
 
 namespace mg::editor {
@@ -369,8 +370,10 @@ void Document::apply_takes(const std::vector<TakeEdit>& edits) {
     if (e.loaded) takes_[e.take] = e.loaded;
     if (!same_sensors(old, entry)) {
       other_sensors = true;
-      if (!e.loaded) forget_loaded(e.take);  // read again, with these sensors, when next shown
-      std::erase_if(virtual_, [&e](const auto& kv) { return kv.first.first == e.take; });
+      if (!e.loaded)
+        forget_loaded(e.take);  // read again, with these sensors, when next shown
+      else
+        std::erase_if(virtual_, [&e](const auto& kv) { return kv.first.first == e.take; });
       continue;
     }
     if (!same_labels(old.labels, entry.labels)) emit labels_changed(e.take);
@@ -573,23 +576,10 @@ bool Document::set_default_poses(const std::vector<int>& poses, QString* error) 
       error);
 }
 
-TransitionReview Document::review_key(int edge) const {
-  TransitionReview key;
-  const auto g = state_->graph;
-  if (!g || edge < 0 || edge >= static_cast<int>(g->edges.size())) return key;
-  const auto cut = [&g](int node, std::string& take, int& frame) {
-    const GraphNode& n = g->node(node);
-    take = g->takes[ix(n.take)].name;
-    frame = n.frame - g->takes[ix(n.take)].first;
-  };
-  cut(g->edge(edge).from, key.from_take, key.from_frame);
-  cut(g->edge(edge).to, key.to_take, key.to_frame);
-  return key;
-}
-
 const TransitionReview* Document::review_of(int edge) const {
-  if (!state_->graph) return nullptr;
-  const TransitionReview key = review_key(edge);
+  const auto g = state_->graph;
+  if (!g || edge < 0 || edge >= static_cast<int>(g->edges.size())) return nullptr;
+  const TransitionReview key = review_key(*g, edge);
   for (const TransitionReview& r : project_.reviews)
     if (r.same_transition(key)) return &r;
   return nullptr;
@@ -602,7 +592,7 @@ bool Document::set_review(int edge, std::optional<TransitionReview::Mark> mark, 
     if (error) *error = tr("No such transition in the graph.");
     return false;
   }
-  TransitionReview key = review_key(edge);
+  TransitionReview key = review_key(*g, edge);
   std::vector<TransitionReview> after = project_.reviews;
   const auto it =
       std::find_if(after.begin(), after.end(), [&key](const TransitionReview& r) { return r.same_transition(key); });

@@ -117,10 +117,8 @@ class Document : public QObject {
   /// Undoable graph edits; false with a message when the edit does not apply (nothing changes).
   bool delete_transition(int edge, QString* error);
   bool merge_nodes(const std::vector<int>& nodes, QString* error);
-  /// The review of transition `edge` of the graph (null: not reviewed), and where a review of
-  /// it is or would be kept: its two cuts as take and frame.
+  /// The review of transition `edge` of the graph (null: not reviewed).
   const TransitionReview* review_of(int edge) const;
-  TransitionReview review_key(int edge) const;
   /// Marks transition `edge` accepted or rejected with `note` (nullopt: not reviewed, the note
   /// dropped too), one undo
   /// step: a rejected transition is removed from the graph ("rejected" by review), and one no

@@ -24,17 +24,6 @@ namespace mg::editor {
 
 // ---- the model ----
 
-TransitionReview TransitionTableModel::key(int edge) const {
-  TransitionReview k;
-  const GraphEdge& e = graph_->edge(edge);
-  const GraphNode &a = graph_->node(e.from), &b = graph_->node(e.to);
-  k.from_take = graph_->takes[ix(a.take)].name;
-  k.from_frame = a.frame - graph_->takes[ix(a.take)].first;
-  k.to_take = graph_->takes[ix(b.take)].name;
-  k.to_frame = b.frame - graph_->takes[ix(b.take)].first;
-  return k;
-}
-
 void TransitionTableModel::set_graph(std::shared_ptr<const MotionGraph> graph, std::vector<TransitionQuality> quality,
                                      std::vector<bool> measured, const std::vector<TransitionReview>& reviews) {
   beginResetModel();
@@ -44,18 +33,13 @@ void TransitionTableModel::set_graph(std::shared_ptr<const MotionGraph> graph, s
   quality_ = std::move(quality);
   measured_ = std::move(measured);
   if (graph_) {
-    // The labels of the clips each node leads into, once per node.
-    std::vector<std::string> after(graph_->nodes.size());
-    for (const auto& e : graph_->edges)
-      if (e.kind == EdgeKind::clip && e.alive())
-        for (const auto& l : e.labels) {
-          std::string& s = after[ix(e.from)];
-          if (s.find(l) == std::string::npos) s += (s.empty() ? "" : ", ") + l;
-        }
+    const auto after = labels_into(*graph_);
     for (int e = 0; e < static_cast<int>(graph_->edges.size()); ++e)
       if (graph_->edge(e).kind == EdgeKind::transition) {
         edges_.push_back(e);
-        labels_.push_back(after[ix(graph_->edge(e).to)]);
+        std::string joined;
+        for (const auto& l : after[ix(graph_->edge(e).to)]) joined += (joined.empty() ? "" : ", ") + l;
+        labels_.push_back(std::move(joined));
       }
   }
   reviews_ = reviews;
@@ -77,7 +61,7 @@ void TransitionTableModel::match_reviews() {
       by_cuts[{reviews_[i].from_take, reviews_[i].from_frame, reviews_[i].to_take, reviews_[i].to_frame}] =
           static_cast<int>(i);
     for (std::size_t r = 0; r < edges_.size(); ++r) {
-      const TransitionReview k = key(edges_[r]);
+      const TransitionReview k = review_key(*graph_, edges_[r]);
       const auto it = by_cuts.find({k.from_take, k.from_frame, k.to_take, k.to_frame});
       if (it != by_cuts.end()) review_[r] = it->second;
     }
@@ -376,7 +360,10 @@ void TransitionInspector::refresh() {
     take_->setCurrentIndex(at > 0 ? at : 0);
     filter_->set_take(at > 0 ? keep : QString());
   }
-  if (model_->rowCount() > 0) table_->resizeColumnsToContents();
+  if (model_->graph() != sized_for_ && model_->rowCount() > 0) {  // once per graph, not per mark
+    table_->resizeColumnsToContents();
+    sized_for_ = model_->graph();
+  }
   const auto p = model_->progress();
   const QLocale c = QLocale::c();
   progress_->setText(model_->graph() ? tr("%1 of %2 transitions reviewed, %3 rejected")

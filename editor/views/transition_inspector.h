@@ -59,7 +59,6 @@ class TransitionTableModel : public QAbstractTableModel {
   QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
 
  private:
-  TransitionReview key(int edge) const;
   void match_reviews();  ///< review_ from reviews_
   std::shared_ptr<const MotionGraph> graph_;
   std::vector<int> edges_;
@@ -132,6 +131,7 @@ class TransitionInspector : public QWidget {
   QDoubleSpinBox *lo_, *hi_;
   QCheckBox* unreviewed_;
   QLabel *progress_, *status_line_;
+  const MotionGraph* sized_for_ = nullptr;  ///< the graph the columns were last sized to
   QPushButton *accept_, *reject_, *previous_, *next_;
 };
 
