@@ -50,6 +50,7 @@
 #include "editor/views/build_dialog.h"
 #include "editor/views/distance_view.h"
 #include "editor/views/evaluation_view.h"
+#include "editor/views/graph_panel.h"
 #include "editor/views/graph_view.h"
 #include "editor/views/label_track.h"
 #include "editor/views/live_panel.h"
@@ -134,13 +135,24 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   add_dock(this, tr("Takes"), "takes", takes_->browser(), Qt::LeftDockWidgetArea);
   auto* plot_dock = add_dock(this, tr("Sensor signal"), "signal", takes_->plot(), Qt::BottomDockWidgetArea);
   graph_ = new GraphController(doc_, this);
-  graph_dock_ = add_dock(this, tr("Motion graph"), "graph", graph_->graph_view(), Qt::BottomDockWidgetArea, plot_dock);
+  graph_dock_ = add_dock(this, tr("Motion graph"), "graph", graph_->graph_panel(), Qt::BottomDockWidgetArea, plot_dock);
   review_ = new ReviewController(doc_, this);
   transitions_dock_ = add_dock(this, tr("Transitions"), "transitions", scrolled(review_->inspector()),
                                Qt::BottomDockWidgetArea, graph_dock_);
   connect(review_, &ReviewController::play_requested, this, &MainWindow::show_transition);
   connect(review_, &ReviewController::speed_changed, this, &MainWindow::set_speed);
   connect(review_, &ReviewController::message, this, &MainWindow::status);
+  // The graph view colours transitions by the inspector's measures once they are known.
+  auto measures_to_graph = [this]() {
+    std::vector<TransitionQuality> quality;
+    std::vector<bool> measured;
+    if (review_->current_measures(&quality, &measured))
+      graph_->graph_panel()->set_measures(std::move(quality), std::move(measured));
+    else
+      graph_->graph_panel()->set_measures({}, {});
+  };
+  connect(review_, &ReviewController::measured, this, measures_to_graph);
+  connect(doc_, &Document::graph_changed, this, measures_to_graph);
   auto* distance_dock =
       add_dock(this, tr("Distance matrix"), "distance", graph_->distance_view(), Qt::RightDockWidgetArea);
   playback_ = new PlaybackController(doc_, graph_->graph_view(), this);

@@ -1,5 +1,5 @@
 // mgtool play: drive a motion graph with a recorded sensor stream, write the synthesized motion
-// as BVH and the walk as JSON.
+// as BVH, the walk as JSON and, on request, the search trace (why each frame went as it did).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +20,7 @@
 #include "core/mocap/bvh.h"
 #include "core/runtime/playback.h"
 #include "core/runtime/search_settings.h"
+#include "core/runtime/search_trace.h"
 #include "core/sensors/accel_csv.h"
 #include "core/sensors/live_input.h"
 
@@ -31,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PlayArgs {
-  std::string graph, project, sensor, site, out, walk;
+  std::string graph, project, sensor, site, out, walk, trace;
   std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   std::vector<std::string> settings;
   bool json = false;
@@ -43,11 +44,13 @@ int play(const PlayArgs& a) {
   const mg::Project project = mg::load_project(project_of_graph(a.graph, a.project));
   std::vector<std::filesystem::path> inputs = mg::input_files(project);
   inputs.insert(inputs.end(), {a.graph, a.sensor});
-  if (a.out.empty() && a.walk.empty())
-    throw mg::InvalidArgument("nothing to write: give -o for the motion (BVH), --walk for the walk, or both");
+  if (a.out.empty() && a.walk.empty() && a.trace.empty())
+    throw mg::InvalidArgument(
+        "nothing to write: give -o for the motion (BVH), --walk for the walk, --trace for the search trace");
   std::vector<mg::PlannedOutput> outputs;
   if (!a.out.empty()) outputs.push_back({a.out, "-o", mg::FileKind::bvh});
   if (!a.walk.empty()) outputs.push_back({a.walk, "--walk", mg::FileKind::walk});
+  if (!a.trace.empty()) outputs.push_back({a.trace, "--trace", mg::FileKind::trace});
   mg::check_outputs(outputs, inputs);
   const mg::Database db = mg::build_database(project);
 
@@ -103,10 +106,17 @@ int play(const PlayArgs& a) {
     mg::write_file_atomic(a.walk, w.dump(1) + "\n");
     summary["walk"] = a.walk;
   }
+  if (!a.trace.empty()) {
+    mg::write_file_atomic(a.trace, mg::search_trace_json(graph, db, played, {a.graph, a.sensor, a.mode}));
+    summary["trace"] = a.trace;
+  }
   if (a.json)
     fmt::print("{}\n", summary.dump(2));
   else
-    fmt::print("{}: {} frames at {} Hz through {} clips ({} transitions), mode {}\n", a.out.empty() ? a.walk : a.out,
+    fmt::print("{}: {} frames at {} Hz through {} clips ({} transitions), mode {}\n",
+               !a.out.empty()    ? a.out
+               : !a.walk.empty() ? a.walk
+                                 : a.trace,
                input.frames, db.rate_hz, steps.size(), transitions, a.mode);
   return 0;
 }
@@ -124,6 +134,8 @@ Action add_play_command(CLI::App& app) {
   p->add_option("--site", a->site, "database site the file's single sensor is worn at (when its name does not say)");
   p->add_option("-o,--output", a->out, "BVH file to write (takes with skeletons); without it only the walk is written");
   p->add_option("--walk", a->walk, "JSON file for the walk: each clip entered with its time, d_min and threshold");
+  p->add_option("--trace", a->trace,
+                "JSON file for the search trace: per frame the rule that decided and the best candidates");
   p->add_option("--project", a->project,
                 "the project the graph was built from (default: the one beside the graph that records it)")
       ->check(CLI::ExistingFile);

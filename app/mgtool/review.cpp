@@ -14,6 +14,7 @@
 #include "core/database/database.h"
 #include "core/database/project.h"
 #include "core/graph/graph_file.h"
+#include "core/review/pruning_summary.h"
 #include "core/review/transition_quality.h"
 
 namespace mgtool {
@@ -77,6 +78,11 @@ int review(const ReviewArgs& a) {
     auto& slot = nodes[n.alive() ? "kept" : mg::to_string(n.removed)];
     slot = (slot.is_null() ? 0 : slot.get<int>()) + 1;
   }
+  // The labels whose clips pruning (or an edit) took out, with how many of how many.
+  nlohmann::ordered_json lost = nlohmann::ordered_json::array();
+  const mg::PruningSummary pruning = mg::pruning_summary(graph);
+  for (const mg::LabelLoss* l : pruning.labels_that_lost_clips())
+    lost.push_back({{"label", l->label}, {"clips", l->clips}, {"removed_clips", l->removed_clips.size()}});
   nlohmann::ordered_json worst = nlohmann::ordered_json::object();
   for (const char* key : {"foot_skate_cm", "max_angular_velocity_jump_dps", "root_speed_change_mps"}) {
     std::vector<std::size_t> order(rows.size());
@@ -89,11 +95,14 @@ int review(const ReviewArgs& a) {
       list.push_back({{"edge", rows[order[i]]["edge"]}, {key, rows[order[i]][key]}});
     worst[key] = list;
   }
-  const nlohmann::ordered_json summary{
-      {"graph", a.graph}, {"transitions", rows.size()},
-      {"feet", feet},     {"edges", removed},
-      {"nodes", nodes},   {"marks", {{"unreviewed", rows.size()}, {"accepted", 0}, {"rejected", 0}}},
-      {"worst", worst}};
+  const nlohmann::ordered_json summary{{"graph", a.graph},
+                                       {"transitions", rows.size()},
+                                       {"feet", feet},
+                                       {"edges", removed},
+                                       {"nodes", nodes},
+                                       {"labels_that_lost_clips", lost},
+                                       {"marks", {{"unreviewed", rows.size()}, {"accepted", 0}, {"rejected", 0}}},
+                                       {"worst", worst}};
   if (a.json) {
     fmt::print("{}\n", nlohmann::ordered_json{{"transitions", rows}, {"summary", summary}}.dump(2));
     return 0;
@@ -112,6 +121,12 @@ int review(const ReviewArgs& a) {
     for (const auto& [reason, n] : reasons.items()) parts.push_back(fmt::format("{} {}", n.get<int>(), reason));
     fmt::print("  {:<11} {}\n", kind, parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", ")));
   }
+  std::vector<std::string> losses;
+  for (const auto& l : lost)
+    losses.push_back(fmt::format("{} {} of {}", l["label"].get<std::string>(), l["removed_clips"].get<std::size_t>(),
+                                 l["clips"].get<int>()));
+  fmt::print("  clips lost  {}\n",
+             losses.empty() ? std::string("no label lost a clip") : fmt::format("{}", fmt::join(losses, ", ")));
   fmt::print("  marks       {} unreviewed, 0 accepted, 0 rejected\n", rows.size());
   for (const auto& [key, list] : worst.items()) {
     std::vector<std::string> parts;

@@ -71,6 +71,7 @@ FileKind sniff_json(const std::string& head) {
   nlohmann::json::sax_parse(head, &k, nlohmann::json::input_format_t::json, false);
   if (k.format == "motion-graph-studio.graph") return FileKind::graph;
   if (k.format == "motion-graph-studio.walk") return FileKind::walk;
+  if (k.format == "motion-graph-studio.search-trace") return FileKind::trace;
   if (k.format.empty() && k.keys.count("format_version") && k.keys.count("takes")) return FileKind::project;
   return FileKind::json;
 }
@@ -98,6 +99,8 @@ std::string_view describe(FileKind kind) {
       return "a project (.mgproj)";
     case FileKind::walk:
       return "a walk (JSON of mgtool play --walk)";
+    case FileKind::trace:
+      return "a search trace (JSON of mgtool play --trace)";
     case FileKind::bvh:
       return "a BVH motion";
     case FileKind::c3d:

@@ -21,6 +21,7 @@ enum class FileKind {
   graph,      ///< .mggraph
   project,    ///< .mgproj
   walk,       ///< the walk JSON of `mgtool play --walk`
+  trace,      ///< the search trace JSON of `mgtool play --trace`
   bvh,
   c3d,
   asf,

@@ -9,6 +9,61 @@
 
 namespace mg {
 
+const char* to_string(SearchRule rule) {
+  switch (rule) {
+    case SearchRule::warming_up:
+      return "warming_up";
+    case SearchRule::play_on:
+      return "play_on";
+    case SearchRule::still:
+      return "still";
+    case SearchRule::playing:
+      return "playing";
+    case SearchRule::above_threshold:
+      return "above_threshold";
+    case SearchRule::no_margin:
+      return "no_margin";
+    case SearchRule::novel:
+      return "novel";
+    case SearchRule::unstable:
+      return "unstable";
+    case SearchRule::off_time:
+      return "off_time";
+    case SearchRule::holding:
+      return "holding";
+    case SearchRule::early:
+      return "early";
+    case SearchRule::started:
+      return "started";
+    case SearchRule::continued:
+      return "continued";
+    case SearchRule::to_rest:
+      return "to_rest";
+    case SearchRule::to_closest:
+      return "to_closest";
+    case SearchRule::restarted:
+      return "restarted";
+    case SearchRule::searching:
+      return "searching";
+    case SearchRule::chose:
+      return "chose";
+    case SearchRule::fell_back:
+      return "fell_back";
+  }
+  return "?";
+}
+
+void SearchWhy::offer(const TraceCandidate& c) {
+  if (!(c.d < std::numeric_limits<double>::infinity())) return;
+  int at = count;
+  while (at > 0 && c.d < top[static_cast<std::size_t>(at - 1)].d) --at;
+  if (at >= kTraceCandidates) return;
+  for (int k = std::min(count, kTraceCandidates - 1); k > at; --k)
+    top[static_cast<std::size_t>(k)] = top[static_cast<std::size_t>(k - 1)];
+  top[static_cast<std::size_t>(at)] = c;
+  count = std::min(count + 1, kTraceCandidates);
+}
+
 GraphWays search_ways(const MotionGraph& g, const Database& db) {
   if (db.sensor_count() < 1) throw InvalidArgument("the database has no sensor frames to search with");
   int frames = 0;

@@ -282,9 +282,17 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   // Look for the user's motion: at rest inside the chains the ways out of this clip's end lead
   // to; during an action (interrupt) inside the chains the default ring leads to.
   const int from = playing < 0 ? c.to : params_.interrupt ? ring_node_ : -1;
+  SearchWhy& why = out.why;
+  why.margin = params_.margin;
+  why.rule = !calibrated_ || t_ < W_ ? SearchRule::warming_up : SearchRule::play_on;
   if (from >= 0 && calibrated_ && t_ >= W_) {
     const Ranking r = rank(from);
     const int c1 = r.first;
+    why.rest = r.rest;
+    for (int k = 0; k < table_.classes; ++k) {
+      const Best& cand = r.best[ix(k)];
+      if (cand.way >= 0) why.offer({cand.way, clip_at(g_.edge(cand.way).to, cand.frame), cand.frame, k, cand.d});
+    }
     if (c1 >= 0 && onset && std::isfinite(r.best[ix(c1)].d)) ++best_since_onset_[ix(c1)];
     if (c1 >= 0) {
       const Best& b = r.best[ix(c1)];
@@ -296,9 +304,23 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       const bool explained = params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame);  // the novelty gate
       bool early = false;
       const bool on_time = timely(b, playing, &early);
+      const bool is_stable = stable(c1, playing);
       const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival &&
-                             explained && stable(c1, playing) && on_time;
-      if (start_.push(confident, c1, b.d, rival, playing >= 0) && !early) {
+                             explained && is_stable && on_time;
+      why.rival = rival;
+      // The first gate that failed (the order of `confident`), for the trace.
+      why.rule = c1 == playing                     ? SearchRule::playing
+                 : !onset                          ? SearchRule::still
+                 : !(b.d < params_.threshold)      ? SearchRule::above_threshold
+                 : !(b.d < params_.margin * rival) ? SearchRule::no_margin
+                 : !explained                      ? SearchRule::novel
+                 : !is_stable                      ? SearchRule::unstable
+                 : !on_time                        ? SearchRule::off_time
+                                                   : SearchRule::holding;
+      const bool sure = start_.push(confident, c1, b.d, rival, playing >= 0);
+      why.streak = start_.streak();
+      if (sure && early) why.rule = SearchRule::early;
+      if (sure && !early) {
         const int to = g_.edge(b.way).to;
         // The user is at b.frame: show its successor next.
         int f = b.frame + 1;
@@ -306,6 +328,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         if (k < 0) f = b.frame, k = clip_at(to, f);
         if (k >= 0) {
           start_.clear();
+          why.rule = SearchRule::started;
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;
@@ -323,19 +346,21 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
 void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   const int node = c.to;
   const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0;
-  auto take = [&](int e) {
+  auto take = [&](int e, SearchRule rule) {
     out.decided = true, out.chosen = e, out.transition = true;
+    out.why.rule = rule;
     const int k = clip_leaving(g_.edge(e).to);
     enter(k, g_.edge(k).first);
   };
   if (!c.ring && action_over) {
     const int e = way_to_rest(node);
-    if (e >= 0) return take(e);
+    if (e >= 0) return take(e, SearchRule::to_rest);
   }
   const int on = continue_way(node);
   if (on >= 0 && !shows_filler(on)) {
     const auto& k = g_.edge(on);
     out.transition = k.first != c.last;
+    out.why.rule = SearchRule::continued;
     return enter(on, k.first);
   }
   // The take ends here (or goes on into a filler). Still input: into the ring if there is a way,
@@ -343,6 +368,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   // stretch), else back to the default ring (the published search's fallback). Moving input: the
   // destination that starts closest to it. Never into a filler.
   int chosen = action_over ? way_to_rest(node) : -1;
+  SearchRule rule = chosen >= 0 ? SearchRule::to_rest : SearchRule::to_closest;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_.ways[ix(node)]) {
     if (chosen >= 0 && action_over) break;
@@ -358,12 +384,13 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
     const double d = distance_at(clip.first);
     if (d < best) best = d, chosen = e;
   }
-  if (chosen < 0) chosen = way_to_rest(node);
+  if (chosen < 0) chosen = way_to_rest(node), rule = SearchRule::to_rest;
   if (chosen < 0) {
     const int start = ways_.start_clip(g_);
+    out.why.rule = SearchRule::restarted;
     return enter(start, g_.edge(start).first);
   }
-  take(chosen);
+  take(chosen, rule);
 }
 
 }  // namespace mg

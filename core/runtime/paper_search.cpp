@@ -1,5 +1,7 @@
 #include "core/runtime/paper_search.h"
 
+#include <algorithm>
+
 #include "core/base/error.h"
 #include "core/base/index.h"
 
@@ -9,6 +11,9 @@ PaperSearch::PaperSearch(const MotionGraph& graph, const Database& db, PaperPara
     : g_(graph), db_(db), params_(params) {
   check_params(params_);
   ways_ = search_ways(g_, db_);
+  std::size_t most_ways = 0;
+  for (const auto& w : ways_.ways) most_ways = std::max(most_ways, w.size());
+  way_min_.assign(most_ways, std::numeric_limits<double>::infinity());
   window_.assign(static_cast<std::size_t>(params_.csw) * static_cast<std::size_t>(db_.sensor_count()),
                  Eigen::Vector3f::Zero());
   reset();
@@ -31,6 +36,7 @@ void PaperSearch::enter(int clip) {
   chosen_ = best_ = -1;
   d_min_ = std::numeric_limits<double>::infinity();
   decided_ = false;
+  std::fill(way_min_.begin(), way_min_.end(), std::numeric_limits<double>::infinity());
 }
 
 double PaperSearch::distance_to(int node) const {
@@ -61,11 +67,19 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   const int node = c.to;
   const int middle = c.first + (c.last - c.first - 1) / 2;
   // Search while the first half plays.
+  SearchWhy& why = out.why;
+  why.rule = SearchRule::play_on;
   if (!decided_ && frame_ <= middle) {
-    for (int e : ways_.ways[ix(node)]) {
+    why.rule = SearchRule::searching;
+    const auto& ways = ways_.ways[ix(node)];
+    for (std::size_t i = 0; i < ways.size(); ++i) {
+      const int e = ways[i];
       const int dest = destination_clip(e);
       if (dest < 0) continue;
       const double d = distance_to(g_.edge(dest).from);
+      // Each way with its least d so far: the best of them is what the middle will choose.
+      way_min_[i] = std::min(way_min_[i], d);
+      why.offer({e, dest, g_.edge(dest).first, -1, way_min_[i]});
       if (d < d_min_) d_min_ = d, best_ = e;
     }
     if (frame_ == middle) {
@@ -73,7 +87,9 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       out.decided = true;
       if (best_ >= 0 && d_min_ < params_.threshold) {
         chosen_ = best_;
+        why.rule = recognised_ = SearchRule::chose;
       } else {
+        why.rule = recognised_ = SearchRule::fell_back;
         // Not recognised: into a default ring if this node has a way there, else play on.
         for (int e : ways_.ways[ix(node)]) {
           const auto& to = g_.node(g_.edge(e).to);
@@ -101,6 +117,11 @@ SearchStep PaperSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     else
       reset(-1);
     out.transition = jump;
+    // The way the middle chose is taken: a recognised start, a fall back to a ring, on.
+    why.rule = next < 0                           ? SearchRule::restarted
+               : !jump                            ? SearchRule::continued
+               : recognised_ == SearchRule::chose ? SearchRule::started
+                                                  : SearchRule::to_rest;
   }
   return out;
 }

@@ -48,11 +48,13 @@ class PaperSearch final : public LocalSearch {
   PaperParams params_;
   GraphWays ways_;
   std::vector<Eigen::Vector3f> window_;  ///< ring buffer, csw x sensor_count
+  std::vector<double> way_min_;          ///< per way out of the current node: its least d so far (the trace's)
   int filled_ = 0, head_ = 0;
   int clip_ = -1, frame_ = -1;
   int chosen_ = -1, best_ = -1;
   double d_min_ = std::numeric_limits<double>::infinity();
   bool decided_ = false;
+  SearchRule recognised_ = SearchRule::fell_back;  ///< the rule of the decision at the middle
 };
 
 }  // namespace mg

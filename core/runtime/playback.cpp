@@ -20,7 +20,7 @@ Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFra
   for (int t = 0; t < input.frames; ++t) {
     if (progress && t % 256 == 0 && !progress(t, input.frames)) throw Cancelled();
     const SearchStep s = search->step(input.acc_at(t), input.gyro_at(t));
-    out.walk.push_back({s.clip, s.node, s.frame, s.d_min, s.threshold, s.transition ? s.chosen : -1});
+    out.walk.push_back({s.clip, s.node, s.frame, s.d_min, s.threshold, s.transition ? s.chosen : -1, s.why});
     if (synth) {
       synth->push(s.frame);
       append_pose(*out.motion, synth->pose());

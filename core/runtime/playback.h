@@ -16,6 +16,7 @@ struct PlayedFrame {
   int clip = -1, node = -1, frame = -1;  ///< clip playing, the node it ends at, database frame shown
   double d_min = 0, threshold = 0;
   int left_by = -1;  ///< the clip is left through this edge after this frame (-1: it plays on)
+  SearchWhy why;     ///< why the search did what it did (the trace)
 };
 
 struct Playback {

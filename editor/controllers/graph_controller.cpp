@@ -2,6 +2,7 @@
 
 #include "editor/document/document.h"
 #include "editor/views/distance_view.h"
+#include "editor/views/graph_panel.h"
 #include "editor/views/graph_view.h"
 
 namespace mg::editor {
@@ -9,11 +10,13 @@ namespace mg::editor {
 GraphController::GraphController(Document* doc, QWidget* view_parent)
     : QObject(view_parent),
       doc_(doc),
-      graph_view_(new GraphView(view_parent)),
+      graph_panel_(new GraphPanel(view_parent)),
+      graph_view_(graph_panel_->view()),
       distance_view_(new DistanceView(view_parent)) {
   connect(doc_, &Document::graph_changed, this, &GraphController::on_graph_changed);
   connect(doc_, &Document::graph_error, graph_view_, &GraphView::set_problem);
   connect(distance_view_->canvas(), &DistanceCanvas::candidate_activated, this, &GraphController::pair_requested);
+  connect(graph_panel_, &GraphPanel::message, this, &GraphController::message);
   connect(graph_view_, &GraphView::node_selected, this, [this](int v) {
     const auto g = doc_->graph();
     if (!g || v < 0) return;
@@ -64,7 +67,7 @@ void GraphController::fail_unless(bool applied, const QString& error) {
 
 void GraphController::on_graph_changed(GraphChange what) {
   graph_view_->set_problem({});  // a new graph, or a new project whose graph error follows
-  graph_view_->set_graph(doc_->graph());
+  graph_panel_->set_graph(doc_->graph());
   const auto& b = doc_->built();
   if (has(what, GraphChange::distances)) {
     if (b.scan && b.database) {

@@ -1,5 +1,5 @@
 #pragma once
-// The graph docks' controller: it owns the motion-graph view and the distance matrix, shows the
+// The graph docks' controller: it owns the motion-graph panel and the distance matrix, shows the
 // document's graph and distances in them, turns the views' edit requests (delete a transition,
 // merge nodes, add a default pose, rebuild the rings) into the document's undoable edits, and
 // asks the window, by signal, to show what a click selects.
@@ -12,6 +12,7 @@ namespace mg::editor {
 
 class DistanceView;
 class Document;
+class GraphPanel;
 class GraphView;
 enum class GraphChange : unsigned;
 
@@ -20,6 +21,8 @@ class GraphController : public QObject {
  public:
   /// The views are made with `view_parent` as their parent (the main window, which docks them).
   GraphController(Document* doc, QWidget* view_parent);
+  /// The graph dock's contents: the view with its bar and pruning summary.
+  GraphPanel* graph_panel() const { return graph_panel_; }
   GraphView* graph_view() const { return graph_view_; }
   DistanceView* distance_view() const { return distance_view_; }
   /// The global frame on screen (-1: none), marked in the graph view; a default pose asked for
@@ -40,6 +43,7 @@ class GraphController : public QObject {
   void fail_unless(bool applied, const QString& error);
 
   Document* doc_;
+  GraphPanel* graph_panel_;
   GraphView* graph_view_;
   DistanceView* distance_view_;
   int cursor_ = -1;

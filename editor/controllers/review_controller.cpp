@@ -64,15 +64,20 @@ ReviewController::ReviewController(Document* doc, QWidget* view_parent)
   connect(inspector_, &TransitionInspector::speed_changed, this, &ReviewController::speed_changed);
 }
 
+bool ReviewController::current_measures(std::vector<TransitionQuality>* quality, std::vector<bool>* measured) const {
+  const auto g = doc_->graph();
+  if (!g || !measures_ || !same_transitions(*measures_->graph, *g)) return false;
+  *quality = measures_->quality;
+  *measured = measures_->measured;
+  return true;
+}
+
 void ReviewController::refill() {
   const int keep = inspector_->selected_edge();
   const auto g = doc_->graph();
   std::vector<TransitionQuality> quality;
   std::vector<bool> measured;
-  if (g && measures_ && same_transitions(*measures_->graph, *g)) {
-    quality = measures_->quality;
-    measured = measures_->measured;
-  }
+  current_measures(&quality, &measured);
   {
     const QSignalBlocker block(inspector_);  // the selection comes back without playing again
     inspector_->model()->set_graph(g, std::move(quality), std::move(measured), doc_->project().reviews);

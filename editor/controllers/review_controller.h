@@ -29,6 +29,9 @@ class ReviewController : public QObject {
   std::shared_ptr<const PlayedTransition> played() const { return played_; }
   /// The skeleton the transitions are played on (null before the first is).
   const Skeleton* skeleton() const { return synth_ ? &synth_->skeleton() : nullptr; }
+  /// The measures of the document's graph as they are known (false: none yet, or of another
+  /// graph's transitions), per edge.
+  bool current_measures(std::vector<TransitionQuality>* quality, std::vector<bool>* measured) const;
   /// Plays transition `edge` (emits play); false with a message when there is no database yet.
   bool play(int edge);
   /// The review edits; false with a message when they do not apply.

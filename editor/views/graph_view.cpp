@@ -3,6 +3,7 @@
 #include <QContextMenuEvent>
 #include <QHelpEvent>
 #include <QKeyEvent>
+#include <QLocale>
 #include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
@@ -13,6 +14,7 @@
 #include <cmath>
 
 #include "core/base/index.h"
+#include "editor/views/distance_view.h"
 
 namespace mg::editor {
 namespace {
@@ -25,8 +27,8 @@ double distance_to_segment(const QPointF& p, const QPointF& a, const QPointF& b)
   return std::hypot(q.x(), q.y());
 }
 
-const QColor kClip(120, 180, 255), kTransition(255, 170, 60, 70), kRing(90, 230, 140), kRemoved(130, 130, 130, 120),
-    kSelected(255, 255, 255);
+const QColor kClip(120, 180, 255), kRing(90, 230, 140), kRemoved(130, 130, 130, 120), kSelected(255, 255, 255),
+    kFaint(200, 200, 210, 22), kUnknown(170, 150, 130);
 
 }  // namespace
 
@@ -58,12 +60,109 @@ void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
   if (!graph_ || selected_edge_ >= static_cast<int>(graph_->edges.size()) ||
       (selected_edge_ >= 0 && !graph_->edge(selected_edge_).alive()))
     selected_edge_ = -1;
+  std::set<int> keep_edges;
+  for (int e : selected_edges_)
+    if (graph_ && e < static_cast<int>(graph_->edges.size())) keep_edges.insert(e);
+  selected_edges_ = keep_edges;
+  if (graph_ && values_.size() != graph_->edges.size()) values_.clear();  // of another graph
+  update_colour_range();
   update();
 }
 
 void GraphView::set_show_removed(bool on) {
+  if (on == show_removed_) return;
   show_removed_ = on;
   update();
+  emit show_removed_changed(on);
+}
+
+void GraphView::set_scope(Scope scope) {
+  scope_ = scope;
+  update();
+}
+
+void GraphView::set_colours(const QString& caption, std::vector<double> values) {
+  values_ = std::move(values);
+  colour_caption_ = values_.empty() ? QString() : caption;
+  update_colour_range();
+  update();
+}
+
+double GraphView::value_of(int edge) const {
+  if (values_.empty()) return graph_->edge(edge).distance;
+  return edge < static_cast<int>(values_.size()) ? values_[ix(edge)] : std::nan("");
+}
+
+void GraphView::update_colour_range() {
+  std::vector<double> v;
+  if (graph_)
+    for (int i = 0; i < static_cast<int>(graph_->edges.size()); ++i) {
+      const auto& e = graph_->edge(i);
+      // Jumps into and out of default rings are measured against the pose, not as D: left out.
+      const bool ring_jump = graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0;
+      if (e.kind == EdgeKind::transition && e.alive() && !e.ring && !ring_jump && std::isfinite(value_of(i)))
+        v.push_back(value_of(i));
+    }
+  if (v.empty()) {
+    colour_lo_ = 0, colour_hi_ = 1;
+    return;
+  }
+  std::sort(v.begin(), v.end());
+  colour_lo_ = v.front();
+  colour_hi_ = v[static_cast<std::size_t>(std::floor(0.98 * static_cast<double>(v.size() - 1)))];
+  if (!(colour_hi_ > colour_lo_)) colour_hi_ = colour_lo_ + (colour_lo_ != 0 ? std::abs(colour_lo_) : 1.0);
+}
+
+QColor GraphView::value_colour(double t) {
+  // Viridis without its darkest part, which vanishes on the view's dark background.
+  return QColor(DistanceCanvas::ramp(0.3 + 0.7 * std::clamp(t, 0.0, 1.0)));
+}
+
+QColor GraphView::colour_of(double value) const {
+  if (!std::isfinite(value)) return kUnknown;
+  return value_colour((value - colour_lo_) / (colour_hi_ - colour_lo_));
+}
+
+bool GraphView::in_selection(int edge) const {
+  const auto& e = graph_->edge(edge);
+  if (edge == selected_edge_ || selected_edges_.count(edge) || selected_nodes_.count(e.from) ||
+      selected_nodes_.count(e.to))
+    return true;
+  if (!selected_nodes_.empty() || selected_edge_ >= 0 || !selected_edges_.empty() || cursor_ < 0) return false;
+  // Nothing selected: the transitions into or out of the take shown.
+  const int take = graph_->take_of(cursor_);
+  return e.kind == EdgeKind::transition && (graph_->node(e.from).take == take || graph_->node(e.to).take == take);
+}
+
+int GraphView::transitions_in_scope() const {
+  int n = 0;
+  if (graph_)
+    for (int i = 0; i < static_cast<int>(graph_->edges.size()); ++i) {
+      const auto& e = graph_->edge(i);
+      n += e.kind == EdgeKind::transition && !e.ring && e.alive() && drawn(i) &&
+           (scope_ == Scope::all || in_selection(i));
+    }
+  return n;
+}
+
+QString GraphView::scope_caption() const {
+  if (!graph_) return {};
+  const int n = transitions_in_scope();
+  const QString count = QLocale().toString(n);
+  if (scope_ == Scope::all) return tr("All %1 transitions drawn").arg(count);
+  if (selected_edge_ >= 0 && graph_->edge(selected_edge_).kind == EdgeKind::transition && selected_nodes_.empty() &&
+      selected_edges_.empty())
+    return tr("Transition %1 drawn").arg(selected_edge_);
+  if (!selected_edges_.empty() || selected_nodes_.size() > 1)
+    return tr("%1 transitions of the selection drawn").arg(count);
+  if (!selected_nodes_.empty()) return tr("%1 transitions of node %2 drawn").arg(count).arg(*selected_nodes_.begin());
+  if (selected_edge_ >= 0) return tr("%1 transitions of the selection drawn").arg(count);
+  const int take = cursor_ >= 0 ? graph_->take_of(cursor_) : -1;
+  if (take >= 0)
+    return tr("%1 transitions into or out of %2 drawn: click a node or an arc for its own")
+        .arg(count)
+        .arg(QString::fromStdString(graph_->takes[ix(take)].name));
+  return tr("Click a node or show a take to draw its transitions");
 }
 
 void GraphView::set_cursor(int frame) {
@@ -74,6 +173,7 @@ void GraphView::set_cursor(int frame) {
 void GraphView::select_node(int node, bool add) {
   if (!add) selected_nodes_.clear();
   selected_edge_ = -1;
+  selected_edges_.clear();
   if (node >= 0) selected_nodes_.insert(node);
   update();
   emit node_selected(node);
@@ -81,9 +181,27 @@ void GraphView::select_node(int node, bool add) {
 
 void GraphView::select_edge(int edge) {
   selected_nodes_.clear();
+  selected_edges_.clear();
   selected_edge_ = edge;
   update();
   emit edge_selected(edge);
+}
+
+void GraphView::select_elements(const std::vector<int>& nodes, const std::vector<int>& edges) {
+  selected_nodes_.clear();
+  selected_edges_.clear();
+  selected_edge_ = -1;
+  bool removed = false;
+  if (graph_) {
+    for (int v : nodes)
+      if (v >= 0 && v < static_cast<int>(graph_->nodes.size()))
+        selected_nodes_.insert(v), removed = removed || !graph_->node(v).alive();
+    for (int e : edges)
+      if (e >= 0 && e < static_cast<int>(graph_->edges.size()))
+        selected_edges_.insert(e), removed = removed || !graph_->edge(e).alive();
+  }
+  if (removed) set_show_removed(true);
+  update();
 }
 
 double GraphView::left() const { return std::clamp(names_width_ + 14, kMinLeft, std::max(kMinLeft, width() / 3.0)); }
@@ -167,6 +285,8 @@ std::pair<int, int> GraphView::hit(const QPointF& pos) const {
   for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
     const auto& e = graph_->edges[i];
     if (!visible(e.alive()) || graph_->node(e.from).ring < -1 || !drawn(static_cast<int>(i))) continue;
+    const bool arc = e.kind == EdgeKind::transition && !e.ring;
+    if (arc && scope_ == Scope::selection && !in_selection(static_cast<int>(i))) continue;
     const auto pts = edge_polyline(static_cast<int>(i));
     for (std::size_t s = 1; s < pts.size(); ++s) {
       const double d = distance_to_segment(pos, pts[s - 1], pts[s]);
@@ -242,27 +362,59 @@ void GraphView::paintEvent(QPaintEvent*) {
     p.drawLine(QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first), y),
                QPointF(frame_x(static_cast<int>(t), graph_->takes[t].first + graph_->takes[t].frames), y));
   }
-  // Edges: removed first (underneath), then transitions, clips and loops.
-  auto draw_edge = [&](std::size_t i) {
-    const auto& e = graph_->edges[i];
-    const bool selected =
-        static_cast<int>(i) == selected_edge_ || selected_nodes_.count(e.from) || selected_nodes_.count(e.to);
-    QColor c = !e.alive() ? kRemoved : e.ring ? kRing : e.kind == EdgeKind::clip ? kClip : kTransition;
-    if (selected && e.alive()) c = kSelected;
-    QPen pen(c, e.kind == EdgeKind::clip ? 3.0 : (static_cast<int>(i) == selected_edge_ ? 2.5 : 1.0));
-    if (!e.alive()) pen.setStyle(Qt::DashLine);
+  // Edges, bottom to top: transitions outside the selection (faint), removed elements, the
+  // selection's transitions (the highest values last, on top), clips, loops and rings, and the
+  // selected elements over everything.
+  auto draw = [&](int i, const QPen& pen) {
     p.setPen(pen);
-    const auto pts = edge_polyline(static_cast<int>(i));
+    const auto pts = edge_polyline(i);
     p.drawPolyline(pts.data(), static_cast<int>(pts.size()));
   };
-  for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t i = 0; i < graph_->edges.size(); ++i) {
-      const auto& e = graph_->edges[i];
-      if (graph_->node(e.from).ring < -1 || graph_->node(e.to).ring < -1) continue;
-      if ((pass == 0) == e.alive() || !visible(e.alive())) continue;
-      if (!drawn(static_cast<int>(i))) continue;
-      draw_edge(i);
+  std::vector<int> faint, removed, shown, structure;
+  for (int i = 0; i < static_cast<int>(graph_->edges.size()); ++i) {
+    const auto& e = graph_->edge(i);
+    if (graph_->node(e.from).ring < -1 || graph_->node(e.to).ring < -1) continue;
+    if (!visible(e.alive()) || !drawn(i)) continue;
+    const bool arc = e.kind == EdgeKind::transition && !e.ring;
+    const bool full = !arc || scope_ == Scope::all || in_selection(i);
+    if (!full) {
+      if (scope_ == Scope::selection_faint && e.alive()) faint.push_back(i);
+    } else if (!e.alive()) {
+      removed.push_back(i);
+    } else {
+      (arc ? shown : structure).push_back(i);
     }
+  }
+  for (int i : faint) draw(i, QPen(kFaint, 1.0));
+  for (int i : removed) {
+    QPen pen(kRemoved, graph_->edge(i).kind == EdgeKind::clip ? 3.0 : 1.0);
+    pen.setStyle(Qt::DashLine);
+    draw(i, pen);
+  }
+  std::stable_sort(shown.begin(), shown.end(), [&](int x, int y) {
+    const double vx = value_of(x), vy = value_of(y);
+    return (std::isfinite(vx) ? vx : -1e300) < (std::isfinite(vy) ? vy : -1e300);
+  });
+  const double arc_width = shown.size() > 400 ? 1.0 : 1.6;
+  for (int i : shown) {
+    // Jumps into and out of a ring join a pose, not a window of D: drawn in the ring's colour.
+    const auto& e = graph_->edge(i);
+    const bool ring_jump = graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0;
+    draw(i,
+         QPen(ring_jump ? QColor(kRing.red(), kRing.green(), kRing.blue(), 110) : colour_of(value_of(i)), arc_width));
+  }
+  for (int i : structure) {
+    const auto& e = graph_->edge(i);
+    draw(i, QPen(e.ring ? kRing : kClip, e.kind == EdgeKind::clip ? 3.0 : 1.0));
+  }
+  for (int i : selected_edges_)
+    if (visible(graph_->edge(i).alive())) {
+      QPen pen(kSelected, graph_->edge(i).kind == EdgeKind::clip ? 3.0 : 1.5);
+      if (!graph_->edge(i).alive()) pen.setStyle(Qt::DashLine);
+      draw(i, pen);
+    }
+  if (selected_edge_ >= 0 && visible(graph_->edge(selected_edge_).alive()))
+    draw(selected_edge_, QPen(kSelected, graph_->edge(selected_edge_).kind == EdgeKind::clip ? 4.0 : 2.5));
   // A playback's walk, over the edges.
   for (int w : walk_) {
     if (w < 0 || w >= static_cast<int>(graph_->edges.size())) continue;
@@ -291,6 +443,14 @@ void GraphView::paintEvent(QPaintEvent*) {
     }
   }
   draw_lane_names(p);
+  // What is drawn, along the top.
+  const QString caption =
+      fontMetrics().elidedText(scope_caption(), Qt::ElideRight, static_cast<int>(width() - left() - kRingSpace));
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(32, 34, 40, 200));
+  p.drawRect(QRectF(left() - 2, 0, fontMetrics().horizontalAdvance(caption) + 8, kTop));
+  p.setPen(QColor(200, 200, 205));
+  p.drawText(QRectF(left() + 2, 0, width() - left() - kRingSpace, kTop), Qt::AlignVCenter | Qt::AlignLeft, caption);
   draw_legend(p);
 }
 
@@ -309,7 +469,8 @@ void GraphView::draw_lane_names(QPainter& p) const {
   }
 }
 
-// What the colours mean, along the bottom edge.
+// What the colours mean, along the bottom edge: the elements' key, then the transitions'
+// colour bar.
 void GraphView::draw_legend(QPainter& p) const {
   const QRectF strip(0, height() - kLegend, width(), kLegend);
   p.setPen(Qt::NoPen);
@@ -321,15 +482,21 @@ void GraphView::draw_legend(QPainter& p) const {
     QString text;
   };
   const Item items[] = {{kClip, true, false, tr("clip")},
-                        {QColor(255, 170, 60), true, false, tr("transition")},
+                        {QColor(), true, false, tr("transition")},
                         {kRing, true, false, tr("default-pose ring")},
                         {QColor(255, 230, 90), false, false, tr("gateway node")},
-                        {kRemoved, true, true, tr("removed (pruned, merged or deleted)")},
+                        {kRemoved, true, true, tr("removed")},
+                        {kSelected, true, false, tr("selected")},
                         {QColor(255, 80, 80), true, false, tr("frame shown")}};
   double x = 8;
-  const double y = strip.center().y();
+  const double y = strip.top() + kLegendRow / 2;
   for (const auto& item : items) {
-    if (item.line) {
+    if (!item.colour.isValid()) {  // a transition: a few of the colour bar's colours
+      for (int k = 0; k < 6; ++k) {
+        p.setPen(QPen(value_colour(k / 5.0), 3, Qt::SolidLine, Qt::FlatCap));
+        p.drawLine(QPointF(x + 3 * k, y), QPointF(x + 3 * k + 3, y));
+      }
+    } else if (item.line) {
       QPen pen(item.colour, 3);
       if (item.dashed) pen.setStyle(Qt::DashLine);
       p.setPen(pen);
@@ -342,8 +509,56 @@ void GraphView::draw_legend(QPainter& p) const {
     x += 24;
     p.setPen(Qt::lightGray);
     const double tw = fontMetrics().horizontalAdvance(item.text);
-    p.drawText(QRectF(x, strip.top(), tw + 2, kLegend), Qt::AlignVCenter | Qt::AlignLeft, item.text);
+    p.drawText(QRectF(x, strip.top(), tw + 2, kLegendRow), Qt::AlignVCenter | Qt::AlignLeft, item.text);
     x += tw + 16;
+  }
+  draw_colour_bar(p, QRectF(0, strip.top() + kLegendRow, width(), kLegendRow));
+}
+
+// "transitions coloured by <what>: lo [bar] hi", and the neutral colour of unknown values.
+void GraphView::draw_colour_bar(QPainter& p, const QRectF& row) const {
+  const QLocale locale;
+  auto number = [&](double v) { return locale.toString(v, 'g', 3); };
+  const QString caption =
+      tr("transitions coloured by %1:").arg(colour_caption_.isEmpty() ? tr("distance D") : colour_caption_);
+  p.setPen(Qt::lightGray);
+  double x = 8;
+  const double tw = fontMetrics().horizontalAdvance(caption);
+  p.drawText(QRectF(x, row.top(), tw + 2, row.height()), Qt::AlignVCenter | Qt::AlignLeft, caption);
+  x += tw + 8;
+  const QString lo = number(colour_lo_), hi = number(colour_hi_);
+  const double lw = fontMetrics().horizontalAdvance(lo);
+  p.drawText(QRectF(x, row.top(), lw + 2, row.height()), Qt::AlignVCenter | Qt::AlignLeft, lo);
+  x += lw + 6;
+  const double bar = std::clamp(width() * 0.25, 80.0, 260.0);
+  const QRectF bar_rect(x, row.top() + 6, bar, row.height() - 12);
+  for (int k = 0; k < static_cast<int>(bar); ++k) {
+    p.setPen(value_colour(k / (bar - 1)));
+    p.drawLine(QPointF(x + k + 0.5, bar_rect.top()), QPointF(x + k + 0.5, bar_rect.bottom()));
+  }
+  x += bar + 6;
+  const QString top = tr("%1 and above").arg(hi);
+  const double hw = fontMetrics().horizontalAdvance(top);
+  p.setPen(Qt::lightGray);
+  p.drawText(QRectF(x, row.top(), hw + 2, row.height()), Qt::AlignVCenter | Qt::AlignLeft, top);
+  x += hw + 20;
+  if (!values_.empty()) {
+    p.setPen(QPen(kUnknown, 3));
+    p.drawLine(QPointF(x, row.center().y()), QPointF(x + 18, row.center().y()));
+    x += 24;
+    p.setPen(Qt::lightGray);
+    const QString unknown = tr("not measured yet");
+    p.drawText(QRectF(x, row.top(), fontMetrics().horizontalAdvance(unknown) + 2, row.height()),
+               Qt::AlignVCenter | Qt::AlignLeft, unknown);
+    x += fontMetrics().horizontalAdvance(unknown) + 20;
+  }
+  if (scope_ == Scope::selection_faint) {
+    p.setPen(QPen(QColor(200, 200, 210, 90), 3));
+    p.drawLine(QPointF(x, row.center().y()), QPointF(x + 18, row.center().y()));
+    x += 24;
+    p.setPen(Qt::lightGray);
+    p.drawText(QRectF(x, row.top(), width() - x, row.height()), Qt::AlignVCenter | Qt::AlignLeft,
+               tr("faint: outside the selection"));
   }
 }
 

@@ -84,6 +84,7 @@ TEST(FileKind, EachSharedRecordingIsToldFromItsFirstBytes) {
   write_file_atomic(dir / "p.mgproj",
                     "{\n  \"database\": {\"points\": [1, 2]},\n  \"format_version\": 1,\n  \"takes\": [");
   write_file_atomic(dir / "w.json", R"({"format": "motion-graph-studio.walk", "frames": 3})");
+  write_file_atomic(dir / "t.json", R"({"format": "motion-graph-studio.search-trace", "version": 1, "records": [)");
   write_file_atomic(dir / "other.json", R"([{"format_version": 1, "takes": []}])");
   write_file_atomic(dir / "m.csv", "take,action,motion\nx,y,z.bvh\n");
   write_file_atomic(dir / "empty", "");
@@ -92,6 +93,7 @@ TEST(FileKind, EachSharedRecordingIsToldFromItsFirstBytes) {
        std::vector<std::pair<std::string, FileKind>>{{"g.mggraph", FileKind::graph},
                                                      {"p.mgproj", FileKind::project},  // a prefix is enough
                                                      {"w.json", FileKind::walk},
+                                                     {"t.json", FileKind::trace},
                                                      {"other.json", FileKind::json},
                                                      {"m.csv", FileKind::manifest},
                                                      {"empty", FileKind::empty},

@@ -396,6 +396,71 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
 
 namespace {
 
+// The search trace of a playback, in both modes: one record per input frame, in order, whose
+// clip and frame are the walk's; candidates best first, at most five; and where the search
+// started a motion, the top candidate is what it went on to play.
+TEST(Mgtool, PlayTraceHasARecordPerFrameAndTheTopCandidateIsTheClipPlayed) {
+  const auto dir = mg::test::scratch_dir("mgtool_trace");
+  const std::string proj = demo_project(dir);
+  const auto graph = mg::test::demo_graph(dir, proj);
+  const auto sensor = dir / "demo" / "demo_curl_right.accel.csv";
+  for (const std::string mode : {"match", "paper"}) {
+    SCOPED_TRACE(mode);
+    const auto trace = dir / (mode + ".trace.json"), walk = dir / (mode + ".walk.json");
+    const ToolRun r = run("play " + graph.string() + " --sensor " + sensor.string() + " --mode " + mode + " --trace " +
+                          trace.string() + " --walk " + walk.string() + " --json");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto summary = nlohmann::json::parse(r.out);
+    EXPECT_EQ(summary["trace"], trace.string());
+    const auto t = nlohmann::json::parse(slurp(trace));
+    EXPECT_EQ(t["format"], "motion-graph-studio.search-trace");
+    EXPECT_EQ(t["mode"], mode);
+    const auto& records = t["records"];
+    ASSERT_EQ(records.size(), summary["frames"].get<std::size_t>());
+    EXPECT_EQ(t["frames"], summary["frames"]);
+    // The walk's clips, each where the records enter it.
+    const auto w = nlohmann::json::parse(slurp(walk));
+    const double rate = t["rate_hz"].get<double>();
+    for (const auto& step : w["walk"]) {
+      const auto at = static_cast<std::size_t>(std::lround(step["time_s"].get<double>() * rate));
+      ASSERT_LT(at, records.size());
+      EXPECT_EQ(records[at]["clip"], step["clip"]);
+      EXPECT_EQ(records[at]["frame"], step["frame"]);
+    }
+    int started = 0;
+    nlohmann::json chosen;  // paper: the candidate the middle of the clip chose
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const auto& rec = records[i];
+      EXPECT_EQ(rec["t"].get<std::size_t>(), i);
+      const auto& cands = rec["candidates"];
+      EXPECT_LE(cands.size(), 5u);
+      for (std::size_t k = 1; k < cands.size(); ++k)
+        EXPECT_LE(cands[k - 1]["d"].get<double>(), cands[k]["d"].get<double>());
+      const std::string rule = rec["rule"];
+      // (A clip short enough has its middle at its last frame: decided and taken in one record.)
+      if (rule == "chose" || (mode == "paper" && rule == "started" && !cands.empty())) chosen = cands.at(0);
+      if (rule != "started" || i + 1 == records.size()) continue;
+      ++started;
+      const auto& next = records[i + 1];
+      if (mode == "match") {
+        // Started at the matched frame: the next frame shown is the candidate's (or the one after).
+        ASSERT_FALSE(cands.empty());
+        EXPECT_EQ(rec["left_by"], cands[0]["way"]);
+        const int f = next["frame"].get<int>(), matched = cands[0]["frame"].get<int>();
+        EXPECT_TRUE(f == matched || f == matched + 1) << f << " vs " << matched;
+        EXPECT_EQ(next["take"], cands[0]["take"]);
+      } else {
+        // Decided at the middle, taken at the clip's end: into the chosen candidate's clip.
+        ASSERT_FALSE(chosen.is_null());
+        EXPECT_EQ(rec["left_by"], chosen["way"]);
+        EXPECT_EQ(next["clip"], chosen["clip"]);
+        EXPECT_EQ(next["frame"], chosen["frame"]);
+      }
+    }
+    EXPECT_GT(started, 0) << "the performer's curls start something";
+  }
+}
+
 TEST(Mgtool, PlayWritesTheSynthesizedMotionAndTheWalk) {
   const auto dir = mg::test::scratch_dir("mgtool_play");
   const std::string proj = demo_project(dir);
@@ -484,6 +549,26 @@ TEST(Mgtool, ReviewMeasuresEveryKeptTransitionAndSummarises) {
   for (const auto& [reason, n] : transition_reasons)
     EXPECT_EQ(summary["edges"]["transition"][reason].get<int>(), n) << reason;
   EXPECT_EQ(summary["feet"], nlohmann::json::array({"left_foot", "right_foot"}));
+  // The labels that lost clips, counted from the file's clips (those folded by a merge lost no
+  // frames).
+  std::map<std::string, std::pair<int, int>> label_clips;  // label: {clips, removed}
+  for (const auto& e : file["edges"])
+    if (e["kind"] == "clip" && e.contains("labels") && e.value("removed", "") != "merged" &&
+        e.value("removed", "") != "replaced")
+      for (const auto& l : e["labels"]) {
+        auto& [clips, removed] = label_clips[l.get<std::string>()];
+        ++clips;
+        removed += e.contains("removed");
+      }
+  std::map<std::string, std::pair<int, int>> reported;
+  for (const auto& l : summary["labels_that_lost_clips"])
+    reported[l["label"].get<std::string>()] = {l["clips"].get<int>(), l["removed_clips"].get<int>()};
+  for (const auto& [label, counts] : label_clips)
+    if (counts.second > 0) {
+      EXPECT_EQ(reported[label], counts) << label;
+    } else {
+      EXPECT_EQ(reported.count(label), 0u) << label << " lost nothing";
+    }
   EXPECT_EQ(summary["marks"]["unreviewed"].get<std::size_t>(), kept.size());
   for (const char* key : {"foot_skate_cm", "max_angular_velocity_jump_dps", "root_speed_change_mps"}) {
     const auto& worst = summary["worst"][key];

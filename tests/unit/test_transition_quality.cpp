@@ -10,6 +10,7 @@
 #include "core/base/index.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
+#include "core/review/pruning_summary.h"
 #include "core/review/transition_quality.h"
 #include "tests/unit/demo_support.h"
 
@@ -199,6 +200,91 @@ TEST(TransitionQuality, OnlyTransitionsArePlayed) {
   g.add_edge(clip);
   EXPECT_THROW(play_transition(db, g, 1), InvalidArgument);
   EXPECT_THROW(play_transition(db, g, 5), InvalidArgument);
+}
+
+// The pruning summary of a graph whose removals are known: each reason's elements, the kept
+// counts, and the labels that lost clips (a label kept whole is listed but lost nothing).
+TEST(PruningSummary, ListsWhatEachReasonRemovedAndTheLabelsThatLostClips) {
+  MotionGraph g;
+  g.takes.push_back({"a", 0, 300});
+  for (int f : {0, 100, 200, 300}) g.add_node(0, f);
+  g.node(3).removed = Removal::dead_end;
+  auto clip = [&](int from, int to, std::vector<std::string> labels, Removal removed) {
+    GraphEdge e;
+    e.kind = EdgeKind::clip;
+    e.from = from, e.to = to, e.first = g.node(from).frame, e.last = g.node(to).frame;
+    e.labels = std::move(labels);
+    e.removed = removed;
+    return g.add_edge(e);
+  };
+  auto transition = [&](int from, int to, Removal removed) {
+    GraphEdge e;
+    e.kind = EdgeKind::transition;
+    e.from = from, e.to = to;
+    e.removed = removed;
+    return g.add_edge(e);
+  };
+  clip(0, 1, {"walk"}, Removal::none);                          // 0
+  clip(1, 2, {"walk", "wave"}, Removal::none);                  // 1
+  const int lost = clip(2, 3, {"wave"}, Removal::dead_end);     // 2
+  clip(0, 1, {"walk"}, Removal::merged);                        // 3: folded, lost nothing
+  transition(2, 0, Removal::none);                              // 4
+  const int far = transition(1, 0, Removal::above_threshold);   // 5
+  const int far2 = transition(2, 1, Removal::above_threshold);  // 6
+  const int into_dead = transition(0, 3, Removal::dead_end);    // 7
+  const int rejected = transition(1, 2, Removal::rejected);     // 8
+
+  const PruningSummary s = pruning_summary(g);
+  EXPECT_EQ(s.kept_nodes, 3);
+  EXPECT_EQ(s.kept_clips, 2);
+  EXPECT_EQ(s.kept_transitions, 1);
+  ASSERT_EQ(s.reasons.size(), 4u) << "above threshold, dead end, merged, rejected: in the enum's order";
+  EXPECT_EQ(s.reasons[0].reason, Removal::above_threshold);
+  EXPECT_EQ(s.reasons[0].transitions, (std::vector<int>{far, far2}));
+  EXPECT_TRUE(s.reasons[0].nodes.empty() && s.reasons[0].clips.empty());
+  EXPECT_EQ(s.reasons[1].reason, Removal::dead_end);
+  EXPECT_EQ(s.reasons[1].nodes, (std::vector<int>{3}));
+  EXPECT_EQ(s.reasons[1].clips, (std::vector<int>{lost}));
+  EXPECT_EQ(s.reasons[1].transitions, (std::vector<int>{into_dead}));
+  EXPECT_EQ(s.reasons[1].total(), 3u);
+  EXPECT_EQ(s.reasons[2].reason, Removal::merged);
+  EXPECT_EQ(s.reasons[2].clips, (std::vector<int>{3}));
+  EXPECT_EQ(s.reasons[3].reason, Removal::rejected);
+  EXPECT_EQ(s.reasons[3].transitions, (std::vector<int>{rejected}));
+  ASSERT_EQ(s.labels.size(), 2u);
+  EXPECT_EQ(s.labels[0].label, "walk");
+  EXPECT_EQ(s.labels[0].clips, 2) << "the merged clip not counted";
+  EXPECT_TRUE(s.labels[0].removed_clips.empty());
+  EXPECT_EQ(s.labels[1].label, "wave");
+  EXPECT_EQ(s.labels[1].clips, 2);
+  EXPECT_EQ(s.labels[1].removed_clips, (std::vector<int>{lost}));
+  const auto lost_labels = s.labels_that_lost_clips();
+  ASSERT_EQ(lost_labels.size(), 1u);
+  EXPECT_EQ(lost_labels[0]->label, "wave");
+}
+
+// On the demo graph the summary accounts for every element exactly once.
+TEST(PruningSummary, AccountsForEveryElementOfTheDemoGraphOnce) {
+  const MotionGraph g = build_motion_graph(test::demo_database(), GraphParams{}).graph;
+  const PruningSummary s = pruning_summary(g);
+  std::vector<int> node_seen(g.nodes.size()), edge_seen(g.edges.size());
+  for (const auto& r : s.reasons) {
+    for (int v : r.nodes) {
+      EXPECT_EQ(g.node(v).removed, r.reason);
+      ++node_seen[ix(v)];
+    }
+    for (const auto* list : {&r.clips, &r.transitions, &r.self_loops})
+      for (int e : *list) {
+        EXPECT_EQ(g.edge(e).removed, r.reason);
+        ++edge_seen[ix(e)];
+      }
+  }
+  for (std::size_t v = 0; v < g.nodes.size(); ++v) EXPECT_EQ(node_seen[v], g.nodes[v].alive() ? 0 : 1);
+  for (std::size_t e = 0; e < g.edges.size(); ++e) EXPECT_EQ(edge_seen[e], g.edges[e].alive() ? 0 : 1);
+  EXPECT_EQ(s.kept_nodes, g.alive_nodes());
+  EXPECT_EQ(s.kept_transitions, g.alive_edges(EdgeKind::transition));
+  EXPECT_EQ(s.kept_clips, g.alive_edges(EdgeKind::clip));
+  EXPECT_FALSE(s.reasons.empty()) << "the demo's build prunes something";
 }
 
 }  // namespace
