@@ -5,7 +5,7 @@ set(CMAKE_AUTOMOC ON)
 
 add_library(mg_editor STATIC
   viewport/vtk_viewport.cpp viewport/vtk_viewport.h viewport/gl_setup.cpp viewport/gl_setup.h
-  viewport/take_scene.cpp viewport/take_scene.h
+  viewport/take_scene.cpp viewport/take_scene.h viewport/still_renderer.cpp viewport/still_renderer.h
   jobs/load_take_job.cpp jobs/load_take_job.h
   document/document.cpp document/document.h
   jobs/import_job.cpp jobs/import_job.h jobs/live_job.cpp jobs/live_job.h

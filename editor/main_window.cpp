@@ -14,6 +14,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressDialog>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSlider>
@@ -267,6 +268,22 @@ void MainWindow::build_menus() {
   });
   save->setShortcut(QKeySequence::Save);
   file->addSeparator();
+  export_review_ = file->addAction(tr("&Export review..."), this, [this]() {
+    const QString suggested =
+        doc_->is_open() ? QString::fromStdString(doc_->project().path.stem().string() + ".review.html") : QString();
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export the transition review"), suggested, tr("HTML report (*.html)"));
+    if (path.isEmpty()) return;
+    QString error;
+    if (!export_review(path, &error)) QMessageBox::warning(this, tr("Export review"), error);
+  });
+  export_review_->setToolTip(
+      tr("A self-contained HTML report of the review (the worst transitions with stills of "
+         "their blends, the pruning summary) and every transition as CSV beside it"));
+  export_review_->setEnabled(false);
+  connect(doc_, &Document::graph_changed, export_review_,
+          [this]() { export_review_->setEnabled(doc_->graph() != nullptr); });
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), qApp, &QApplication::quit);
   quit->setShortcut(QKeySequence::Quit);
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
@@ -288,6 +305,7 @@ void MainWindow::build_menus() {
                                       [this](bool on) { graph_->graph_view()->set_show_removed(on); });
   removed->setCheckable(true);
   removed->setChecked(true);
+  connect(graph_->graph_view(), &GraphView::show_removed_changed, removed, &QAction::setChecked);
   QMenu* live = menuBar()->addMenu(tr("&Live"));
   live->addAction(live_->start_action());
   live->addAction(live_->replay_action());
@@ -851,6 +869,22 @@ void MainWindow::update_frame_label() {
                             .arg(scene_->frame() + 1)
                             .arg(scene_->frames())
                             .arg(scene_->frame() / scene_->rate_hz(), 0, 'f', 2));
+}
+
+bool MainWindow::export_review(const QString& path, QString* error) {
+  // Stills are rendered on this thread (OpenGL), a transition at a time between events: the
+  // window stays live and Cancel is honoured.
+  QProgressDialog dialog(tr("Rendering the worst transitions' stills..."), tr("Cancel"), 0, 1, this);
+  dialog.setWindowModality(Qt::WindowModal);
+  dialog.setMinimumDuration(300);
+  const bool ok = review_->export_review(path, error, [&](int done, int total) {
+    dialog.setMaximum(total);
+    dialog.setValue(done);
+    QCoreApplication::processEvents();
+    return !dialog.wasCanceled();
+  });
+  if (ok) status(tr("Review exported to %1").arg(path));
+  return ok;
 }
 
 }  // namespace mg::editor

@@ -13,6 +13,7 @@
 #include "core/runtime/playback.h"
 #include "editor/document/document.h"
 
+class QAction;
 class QDockWidget;
 class QLabel;
 class QMenu;
@@ -86,6 +87,10 @@ class MainWindow : public QMainWindow {
   QMenu* recent_menu() const { return recent_menu_; }
   /// True when the project may be closed: no unsaved changes, or they were saved or discarded.
   bool confirm_discard(const QString& what);
+  /// File > Export review without its file dialog: the report to `path` (and the CSV beside
+  /// it), with a progress dialog; false with `error` when nothing was written.
+  bool export_review(const QString& path, QString* error);
+  QAction* export_review_action() const { return export_review_; }
 
   VtkViewport* viewport() const { return viewport_; }
   TakeScene* scene() const { return scene_.get(); }
@@ -113,6 +118,7 @@ class MainWindow : public QMainWindow {
   TakesController* takes_controller() const { return takes_; }
   /// The transition inspector's controller.
   ReviewController* review_controller() const { return review_; }
+  GraphController* graph_controller() const { return graph_; }
   QDockWidget* transitions_dock() const { return transitions_dock_; }
   /// Showing a transition of the inspector, looping; the speed it plays at (1: the take's).
   bool showing_transition() const { return showing_transition_; }
@@ -181,6 +187,7 @@ class MainWindow : public QMainWindow {
   void build_menus();
   void remember_project(const QString& path);
   void fill_recent_menu();
+  QAction* export_review_ = nullptr;
   QMenu* recent_menu_ = nullptr;
 
   VtkViewport* viewport_ = nullptr;

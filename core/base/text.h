@@ -30,6 +30,14 @@ std::vector<std::string> split_list(std::string_view s, char sep = ',', bool ski
 /// trimmed of blanks and CR.
 std::vector<std::string> split_csv(std::string_view line);
 
+/// One CSV field: as it is, or in double quotes (quotes doubled) when it holds a comma, a quote,
+/// a line break or leading or trailing blanks.
+std::string csv_field(std::string_view s);
+/// Text safe inside HTML elements and quoted attributes (& < > " ' escaped).
+std::string html_escape(std::string_view s);
+/// Standard base64 (RFC 4648, padded), for data: URIs.
+std::string base64(std::string_view bytes);
+
 /// Replaces bytes that are not valid UTF-8, and control characters (but tab), by '?', so names
 /// and messages from hostile files can be printed to a terminal and stored in JSON safely.
 std::string sanitize_utf8(std::string_view s);

@@ -1,11 +1,19 @@
 #include "editor/controllers/review_controller.h"
 
+#include <QBuffer>
 #include <QComboBox>
+#include <QDateTime>
 #include <QLineEdit>
+#include <filesystem>
+#include <map>
 
+#include "core/base/file.h"
 #include "core/base/index.h"
+#include "core/base/output_guard.h"
+#include "core/review/review_report.h"
 #include "editor/document/document.h"
 #include "editor/jobs/measure_job.h"
+#include "editor/viewport/still_renderer.h"
 #include "editor/views/transition_inspector.h"
 
 namespace mg::editor {
@@ -138,6 +146,68 @@ bool ReviewController::reject(int edge) {
 }
 
 bool ReviewController::clear(int edge) { return mark(edge, std::nullopt, {}); }
+
+bool ReviewController::export_review(const QString& html_path, QString* error,
+                                     const std::function<bool(int, int)>& progress) {
+  const auto g = doc_->graph();
+  const auto db = doc_->built().database;
+  ReviewData data;
+  if (!g) return *error = tr("There is no motion graph to review: Graph > Build motion graph"), false;
+  if (!db || !current_measures(&data.quality, &data.measured))
+    return *error =
+               tr("The transitions are still being measured (see the Transitions dock); export again when "
+                  "that is done"),
+           false;
+  const Project& project = doc_->project();
+  data.graph = g.get();
+  data.reviews = project.reviews;
+  data.title = project.path.stem().string();
+  data.graph_path = project.graph.filename().string();
+  const std::filesystem::path html = html_path.toStdString();
+  std::filesystem::path csv = html;
+  csv.replace_extension(".csv");
+  try {
+    std::vector<std::filesystem::path> inputs = input_files(project);
+    inputs.push_back(project.path);
+    check_outputs({{html, "report", FileKind::text}, {csv, "table", FileKind::csv}}, inputs);
+    const auto worst = worst_transitions(data, 8);
+    const auto pictured = edges_to_picture(worst);
+    if (!synth_ || synth_db_ != db) {
+      synth_ = std::make_unique<Synthesizer>(*db);
+      synth_db_ = db;
+    }
+    StillRenderer renderer;
+    std::map<int, std::string> strips;
+    for (std::size_t i = 0; i < pictured.size(); ++i) {
+      const PlayedTransition played = play_transition(*synth_, *db, *g, pictured[i]);
+      std::vector<int> frames;
+      std::vector<QString> captions;
+      for (const Still& still : blend_stills(played, db->rate_hz)) {
+        frames.push_back(still.frame);
+        captions.push_back(QString::fromStdString(still.caption));
+      }
+      const QImage strip = renderer.strip(synth_->skeleton(), played.motion, frames, captions);
+      if (renderer.ok()) {
+        QByteArray png;
+        QBuffer buffer(&png);
+        buffer.open(QIODevice::WriteOnly);
+        strip.save(&buffer, "PNG");
+        strips[pictured[i]] = png.toStdString();
+      }
+      if (progress && !progress(static_cast<int>(i) + 1, static_cast<int>(pictured.size())))
+        return *error = tr("Export cancelled: nothing was written"), false;
+    }
+    const std::string stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")).toStdString();
+    write_file_atomic(csv, review_csv(data));
+    write_file_atomic(html, review_html(data, worst, strips, csv.filename().string(), stamp));
+  } catch (const std::exception& e) {
+    *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  emit message(tr("Review report written: %1 (and the table, %2)")
+                   .arg(QString::fromStdString(html.string()), QString::fromStdString(csv.filename().string())));
+  return true;
+}
 
 bool ReviewController::set_note(int edge, const QString& note) {
   const TransitionReview* r = doc_->review_of(edge);

@@ -5,6 +5,7 @@
 // plays it (handed to the window to loop in the viewport), and turns accept, reject, clear and
 // notes into the document's undoable reviews.
 #include <QObject>
+#include <functional>
 #include <memory>
 
 #include "core/review/transition_quality.h"
@@ -39,6 +40,12 @@ class ReviewController : public QObject {
   bool reject(int edge);
   bool clear(int edge);
   bool set_note(int edge, const QString& note);
+  /// Writes the review report (core review_html: the worst transitions with strips of stills
+  /// rendered off screen) to `html_path` and the table beside it (same name, .csv). Needs the
+  /// measures; refuses to write over the project, the graph or a take. `progress(done, total)`,
+  /// called per transition pictured, may return false to cancel (nothing is written). False
+  /// with `error` set when nothing was written.
+  bool export_review(const QString& html_path, QString* error, const std::function<bool(int, int)>& progress = {});
 
  signals:
   /// Transition `edge` played: the window loops `played` at `speed` (a skeleton of the database).

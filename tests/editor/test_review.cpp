@@ -7,16 +7,22 @@
 #include <gtest/gtest.h>
 
 #include <QComboBox>
+#include <QFileInfo>
+#include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTest>
 #include <QUndoStack>
+#include <QUrl>
+
+#include <fmt/format.h>
 
 #include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_file.h"
 #include "core/runtime/synthesizer.h"
+#include "editor/controllers/graph_controller.h"
 #include "editor/controllers/review_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/measure_job.h"
@@ -24,6 +30,8 @@
 #include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
 #include "editor/views/build_dialog.h"
+#include "editor/views/graph_panel.h"
+#include "editor/views/graph_view.h"
 #include "editor/views/label_track.h"
 #include "editor/views/transition_inspector.h"
 #include "tests/editor/editor_support.h"
@@ -32,27 +40,37 @@
 namespace mg::editor {
 namespace {
 
-TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
-  const auto dir = test::scratch_dir("review_inspector");
+// The demo performer (two repetitions) as a project in `dir`, opened in `w`.
+void open_demo(MainWindow& w, const std::filesystem::path& dir) {
   demo::DemoOptions o;
   o.repetitions = 2;
   Project p = project_from_manifest(demo::write_demo(dir, o));
   save_project(p, dir / "demo.mgproj");
-  MainWindow w;
   w.set_error_dialogs(false);
   w.set_unsaved_prompt([](const QString&) { return QMessageBox::Discard; });
   w.resize(1300, 860);
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   w.open_file(QString::fromStdString((dir / "demo.mgproj").string()));
-  ReviewController* rc = w.review_controller();
-  QSignalSpy measured(rc, &ReviewController::measured);
+}
+
+// Builds the open project's graph and waits until every transition is measured.
+void build_and_measure(MainWindow& w) {
+  QSignalSpy measured(w.review_controller(), &ReviewController::measured);
   BuildDialog* dlg = w.open_build_dialog();
   ASSERT_NE(dlg, nullptr);
   QSignalSpy built(dlg->job(), &BuildGraphJob::finished);
   dlg->start();
   ASSERT_TRUE(built.wait(120000));
   ASSERT_TRUE(measured.wait(120000));
+}
+
+TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
+  const auto dir = test::scratch_dir("review_inspector");
+  MainWindow w;
+  ASSERT_NO_FATAL_FAILURE(open_demo(w, dir));
+  ASSERT_NO_FATAL_FAILURE(build_and_measure(w));
+  ReviewController* rc = w.review_controller();
   Document* doc = w.document();
   const auto g = doc->graph();
   ASSERT_NE(g, nullptr);
@@ -150,6 +168,115 @@ TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
   EXPECT_EQ(reopened.serialised_graph(), graph1);
   ASSERT_NE(reopened.review_of(chosen), nullptr);
   EXPECT_EQ(reopened.review_of(chosen)->note, "the feet slide");
+}
+
+// Runs Debian's Chromium headless on `url` with `args`; its standard output.
+QString chromium(const QStringList& args, const QString& url, const QString& profile) {
+  QProcess p;
+  QStringList all{QStringLiteral("--headless"),
+                  QStringLiteral("--no-sandbox"),
+                  QStringLiteral("--disable-gpu"),
+                  QStringLiteral("--disable-quic"),
+                  QStringLiteral("--no-first-run"),
+                  QStringLiteral("--disable-background-networking"),
+                  QStringLiteral("--disable-component-update"),
+                  QStringLiteral("--disable-sync"),
+                  QStringLiteral("--user-data-dir=") + profile,
+                  QStringLiteral("--virtual-time-budget=5000")};
+  all << args << url;
+  p.start(QStringLiteral("/usr/bin/chromium"), all);
+  EXPECT_TRUE(p.waitForFinished(120000)) << "chromium did not finish";
+  return QString::fromUtf8(p.readAllStandardOutput());
+}
+
+// File > Export review on the demo performer once measured: the graph view colours by a measure
+// then, the report is written with the table beside it (never over the project), opens in a
+// headless Chromium whose script finds every strip of stills loaded, and a screenshot of the
+// page shows each strip (a band of the viewport's background colour per strip).
+TEST(Review, TheReviewReportOpensInChromiumAndShowsEveryStrip) {
+  if (!QFileInfo::exists(QStringLiteral("/usr/bin/chromium"))) {
+    if (qEnvironmentVariable("CI") == QStringLiteral("true"))
+      FAIL() << "CI installs chromium (packaging/debian-packages.txt)";
+    GTEST_SKIP() << "no /usr/bin/chromium (packaging/install-deps.sh installs it)";
+  }
+  const auto dir = test::scratch_dir("review_report");
+  MainWindow w;
+  ASSERT_NO_FATAL_FAILURE(open_demo(w, dir));
+  QString error;
+  EXPECT_FALSE(w.export_review(QString::fromStdString((dir / "early.html").string()), &error)) << "no graph yet";
+  EXPECT_FALSE(w.export_review_action()->isEnabled());
+  ASSERT_NO_FATAL_FAILURE(build_and_measure(w));
+  ReviewController* rc = w.review_controller();
+  EXPECT_TRUE(w.export_review_action()->isEnabled());
+
+  // The graph view colours by foot skate now that it is measured.
+  GraphPanel* panel = w.graph_controller()->graph_panel();
+  panel->set_colouring(GraphPanel::Colouring::foot_skate);
+  EXPECT_EQ(panel->view()->colour_caption(), QStringLiteral("foot skate (cm)"));
+  EXPECT_GT(panel->view()->colour_hi(), panel->view()->colour_lo());
+
+  const auto g = w.document()->graph();
+  int transitions = 0, first = -1;
+  for (std::size_t e = 0; e < g->edges.size(); ++e)
+    if (g->edges[e].kind == EdgeKind::transition) {
+      ++transitions;
+      if (first < 0 && g->edges[e].alive()) first = static_cast<int>(e);
+    }
+  ASSERT_TRUE(rc->accept(first));
+  ASSERT_TRUE(w.document()->save(&error)) << error.toStdString();
+  const std::string project = test::file_text(dir / "demo.mgproj");
+
+  // Never over the project (nor anything it reads).
+  EXPECT_FALSE(w.export_review(QString::fromStdString((dir / "demo.mgproj").string()), &error));
+  EXPECT_NE(error.indexOf(QStringLiteral("input")), -1) << error.toStdString();
+  EXPECT_EQ(test::file_text(dir / "demo.mgproj"), project);
+
+  const auto html = dir / "demo.review.html", csv = dir / "demo.review.csv";
+  ASSERT_TRUE(w.export_review(QString::fromStdString(html.string()), &error)) << error.toStdString();
+  const std::string table = test::file_text(csv);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), transitions + 1);
+  EXPECT_NE(table.find(fmt::format("\n{},", first)), std::string::npos);
+  const std::string page = test::file_text(html);
+  std::size_t strips = 0;
+  for (std::size_t at = page.find("<img class=\"strip\""); at != std::string::npos;
+       at = page.find("<img class=\"strip\"", at + 1))
+    ++strips;
+  EXPECT_GE(strips, 8u);
+  EXPECT_EQ(page.find("No stills"), std::string::npos) << "every worst transition has its strip";
+
+  // Opened in Chromium: its script finds every strip decoded.
+  const QString url = QUrl::fromLocalFile(QString::fromStdString(html.string())).toString();
+  const QString profile = QString::fromStdString((dir / "chromium").string());
+  const QString dom = chromium({QStringLiteral("--dump-dom")}, url, profile);
+  EXPECT_NE(dom.indexOf(QStringLiteral("data-shown=\"%1\" data-total=\"%1\"").arg(strips)), -1)
+      << dom.right(600).toStdString();
+  // A screenshot of the whole page: a band of the stills' background per strip shown.
+  const QString shot = QString::fromStdString((dir / "report.png").string());
+  chromium({QStringLiteral("--screenshot=") + shot, QStringLiteral("--window-size=1200,%1").arg(400 + 330 * strips),
+            QStringLiteral("--hide-scrollbars")},
+           url, profile);
+  const QImage image(shot);
+  ASSERT_FALSE(image.isNull()) << shot.toStdString();
+  const QColor bg =
+      QColor::fromRgbF(static_cast<float>(TakeScene::kBackground[0]), static_cast<float>(TakeScene::kBackground[1]),
+                       static_cast<float>(TakeScene::kBackground[2]));
+  std::size_t bands = 0;
+  bool in_band = false;
+  for (int y = 0; y < image.height(); ++y) {
+    int run = 0, best = 0;
+    for (int x = 0; x < image.width(); ++x) {
+      const QColor c = image.pixelColor(x, y);
+      run = std::abs(c.red() - bg.red()) + std::abs(c.green() - bg.green()) + std::abs(c.blue() - bg.blue()) < 12
+                ? run + 1
+                : 0;
+      best = std::max(best, run);
+    }
+    const bool row = best >= 60;
+    bands += row && !in_band;
+    in_band = row;
+  }
+  EXPECT_EQ(bands, strips) << "a band of stills per strip in " << shot.toStdString();
+  image.save(QStringLiteral(MG_ACTUAL_DIR "/review_report.png"));  // for a look
 }
 
 }  // namespace

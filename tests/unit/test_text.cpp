@@ -64,4 +64,28 @@ TEST(Errors, ParseErrorNamesFileAndPlace) {
   EXPECT_STREQ(ParseError("z", {}, "file not found").what(), "z: file not found");
 }
 
+// RFC 4648's test vectors; CSV fields that read back through split_csv; HTML escaping.
+TEST(Text, Base64CsvFieldsAndHtmlEscaping) {
+  using mg::text::base64;
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\x00\x80", 3)), "/wCA");
+  const std::vector<std::string> fields{"plain", "a,b", "say \"hi\"", "", "x;y", "last"};
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + mg::text::csv_field(fields[i]);
+  EXPECT_EQ(mg::text::csv_field("plain"), "plain");
+  EXPECT_EQ(mg::text::csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(mg::text::csv_field("two\nlines"), "\"two\nlines\"");
+  const auto back = mg::text::split_csv(line);
+  ASSERT_EQ(back.size(), fields.size());
+  for (std::size_t i = 0; i < back.size(); ++i) EXPECT_EQ(back[i], fields[i]);
+  EXPECT_EQ(mg::text::html_escape("<a href=\"x\">Tom & 'Jerry'</a>"),
+            "&lt;a href=&quot;x&quot;&gt;Tom &amp; &#39;Jerry&#39;&lt;/a&gt;");
+}
+
 }  // namespace mg::text

@@ -5,12 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+
+#include <fmt/format.h>
 
 #include "core/base/error.h"
 #include "core/base/index.h"
+#include "core/base/text.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
 #include "core/review/pruning_summary.h"
+#include "core/review/review_report.h"
 #include "core/review/transition_quality.h"
 #include "tests/unit/demo_support.h"
 
@@ -285,6 +290,135 @@ TEST(PruningSummary, AccountsForEveryElementOfTheDemoGraphOnce) {
   EXPECT_EQ(s.kept_transitions, g.alive_edges(EdgeKind::transition));
   EXPECT_EQ(s.kept_clips, g.alive_edges(EdgeKind::clip));
   EXPECT_FALSE(s.reasons.empty()) << "the demo's build prunes something";
+}
+
+// The review report of the demo graph with two reviews and a strip for all but one worst
+// transition: the CSV holds every transition with its measures and review (read back field by
+// field), the page the progress, each worst list in order, every strip given and a line for the
+// one missing.
+TEST(ReviewReport, TheCsvHoldsEveryTransitionAndThePageEveryStrip) {
+  const Database& db = test::demo_database();
+  const MotionGraph g = build_motion_graph(db, GraphParams{}).graph;
+  ReviewData data;
+  data.title = "demo";
+  data.graph_path = "demo.mggraph";
+  data.graph = &g;
+  data.quality.assign(g.edges.size(), {});
+  data.measured.assign(g.edges.size(), false);
+  for (const auto& m : measure_transitions(db, g, 2)) {
+    data.quality[ix(m.edge)] = m.quality;
+    data.measured[ix(m.edge)] = true;
+  }
+  std::vector<int> kept;
+  for (int e = 0; e < static_cast<int>(g.edges.size()); ++e)
+    if (g.edge(e).alive() && g.edge(e).kind == EdgeKind::transition) kept.push_back(e);
+  ASSERT_GT(kept.size(), 20u);
+  TransitionReview accepted = review_key(g, kept[3]), rejected = review_key(g, kept[5]);
+  accepted.mark = TransitionReview::Mark::accepted;
+  accepted.note = "fine, \"clean\" feet";
+  rejected.mark = TransitionReview::Mark::rejected;
+  data.reviews = {accepted, rejected};
+
+  const std::string csv = review_csv(data);
+  text::LineReader lines(csv);
+  std::string_view line;
+  ASSERT_TRUE(lines.next(line));
+  const auto header = text::split_csv(line);
+  ASSERT_EQ(header.size(), 16u);
+  int rows = 0, transitions = 0;
+  for (const auto& e : g.edges) transitions += e.kind == EdgeKind::transition;
+  while (lines.next(line)) {
+    const auto f = text::split_csv(line);
+    ASSERT_EQ(f.size(), 16u) << line;
+    const int e = static_cast<int>(*text::to_int(f[0]));
+    ASSERT_EQ(g.edge(e).kind, EdgeKind::transition);
+    EXPECT_NEAR(*text::to_double(f[8]), g.edge(e).distance, 1e-8 * (1 + g.edge(e).distance));
+    if (data.measured[ix(e)])
+      EXPECT_NEAR(*text::to_double(f[10]), data.quality[ix(e)].foot_skate_cm,
+                  1e-5 * (1 + data.quality[ix(e)].foot_skate_cm));
+    else
+      EXPECT_EQ(f[10], "");
+    EXPECT_EQ(f[13], g.edge(e).alive() ? "kept" : to_string(g.edge(e).removed));
+    EXPECT_EQ(f[14], e == kept[3] ? "accepted" : e == kept[5] ? "rejected" : "unreviewed");
+    if (e == kept[3]) EXPECT_EQ(f[15], accepted.note);
+    ++rows;
+  }
+  EXPECT_EQ(rows, transitions);
+
+  const auto worst = worst_transitions(data, 6);
+  ASSERT_EQ(worst.size(), report_measures().size());
+  for (std::size_t k = 0; k < worst.size(); ++k) {
+    // The demo performer's root never moves across the floor: no root speed change to list.
+    if (report_measures()[k].key == std::string("root_speed_change_mps")) {
+      EXPECT_TRUE(worst[k].empty());
+      continue;
+    }
+    ASSERT_EQ(worst[k].size(), 6u);
+    for (std::size_t i = 1; i < worst[k].size(); ++i) {
+      EXPECT_GE(report_measures()[k].value(data.quality[ix(worst[k][i - 1])]),
+                report_measures()[k].value(data.quality[ix(worst[k][i])]));
+      for (std::size_t j = 0; j < i; ++j) {  // no near-copies
+        const auto &a = g.edge(worst[k][i]), &b = g.edge(worst[k][j]);
+        EXPECT_TRUE(std::abs(g.node(a.from).frame - g.node(b.from).frame) > g.params.window ||
+                    std::abs(g.node(a.to).frame - g.node(b.to).frame) > g.params.window);
+      }
+    }
+    // The worst of all is listed first.
+    double top = 0;
+    for (int e : kept) top = std::max(top, report_measures()[k].value(data.quality[ix(e)]));
+    EXPECT_DOUBLE_EQ(report_measures()[k].value(data.quality[ix(worst[k][0])]), top);
+  }
+  const auto pictured = edges_to_picture(worst);
+  std::map<int, std::string> strips;
+  for (std::size_t i = 1; i < pictured.size(); ++i) strips[pictured[i]] = "PNG bytes of " + std::to_string(pictured[i]);
+  const std::string html = review_html(data, worst, strips, "demo.review.csv", "2026-12-23 12:00");
+  EXPECT_NE(html.find(fmt::format("{} reviewed</b>, 1 accepted, 1 rejected", 2)), std::string::npos);
+  EXPECT_NE(html.find("href=\"demo.review.csv\""), std::string::npos);
+  std::size_t images = 0;
+  for (std::size_t at = html.find("<img class=\"strip\""); at != std::string::npos;
+       at = html.find("<img class=\"strip\"", at + 1))
+    ++images;
+  // A transition worst by two measures is pictured in both lists.
+  std::size_t expected = 0;
+  for (const auto& list : worst)
+    for (int e : list) expected += strips.count(e);
+  EXPECT_EQ(images, expected);
+  for (const auto& [e, bytes] : strips) EXPECT_NE(html.find(text::base64(bytes)), std::string::npos) << e;
+  EXPECT_NE(html.find("No stills"), std::string::npos) << "the transition without a strip says so";
+  // The cards of each list in its order.
+  for (std::size_t k = 0; k < worst.size(); ++k) {
+    std::size_t last = 0;
+    for (int e : worst[k]) {
+      const std::size_t at = html.find(fmt::format("id=\"t{}-{}\"", k, e));
+      ASSERT_NE(at, std::string::npos);
+      EXPECT_GT(at, last);
+      last = at;
+    }
+  }
+  EXPECT_NE(html.find("No measured transition has any root speed change"), std::string::npos);
+  EXPECT_NE(html.find("Pruning summary"), std::string::npos);
+}
+
+// The stills of a strip: before the cut, through the blend, after it, in order, inside the
+// motion; a transition at the very start of its motion keeps only the stills that differ.
+TEST(ReviewReport, BlendStillsRunFromBeforeTheCutToAfterTheBlend) {
+  PlayedTransition p;
+  p.motion = Motion(200, 3, 60);
+  p.jump = 60;
+  p.blend = 12;
+  const auto s = blend_stills(p, 60);
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_EQ(s[0].frame, 30);
+  EXPECT_EQ(s[1].frame, 59);
+  EXPECT_EQ(s[2].frame, 64);
+  EXPECT_EQ(s[3].frame, 68);
+  EXPECT_EQ(s[4].frame, 72);
+  EXPECT_EQ(s[5].frame, 102);
+  p.jump = 0;
+  p.motion = Motion(20, 3, 60);
+  const auto short_one = blend_stills(p, 60);
+  for (std::size_t i = 1; i < short_one.size(); ++i) EXPECT_LT(short_one[i - 1].frame, short_one[i].frame);
+  for (const auto& still : short_one) EXPECT_TRUE(still.frame >= 0 && still.frame < 20);
 }
 
 }  // namespace
