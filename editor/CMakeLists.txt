@@ -13,7 +13,7 @@ add_library(mg_editor STATIC
   jobs/sync_job.cpp jobs/sync_job.h jobs/measure_job.cpp jobs/measure_job.h
   views/signal_plot.cpp views/signal_plot.h views/distance_view.cpp views/distance_view.h
   views/graph_view.cpp views/graph_view.h views/graph_panel.cpp views/graph_panel.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h views/evaluation_view.cpp views/evaluation_view.h views/search_settings_edit.cpp views/search_settings_edit.h views/live_panel.cpp views/live_panel.h views/live_plot.cpp views/live_plot.h
-  views/label_track.cpp views/label_track.h views/transition_inspector.cpp views/transition_inspector.h
+  views/label_track.cpp views/label_track.h views/trace_view.cpp views/trace_view.h views/transition_inspector.cpp views/transition_inspector.h
   controllers/evaluation_controller.cpp controllers/evaluation_controller.h
   controllers/graph_controller.cpp controllers/graph_controller.h
   controllers/labels_controller.cpp controllers/labels_controller.h

@@ -57,6 +57,7 @@
 #include "editor/views/live_panel.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/signal_plot.h"
+#include "editor/views/trace_view.h"
 #include "editor/views/transition_inspector.h"
 
 namespace mg::editor {
@@ -159,6 +160,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   playback_ = new PlaybackController(doc_, graph_->graph_view(), this);
   auto* playback_dock =
       add_dock(this, tr("Playback"), "playback", scrolled(playback_->panel()), Qt::RightDockWidgetArea, distance_dock);
+  auto* trace_dock =
+      add_dock(this, tr("Search trace"), "trace", playback_->trace_view(), Qt::BottomDockWidgetArea, transitions_dock_);
+  connect(playback_->trace_view(), &SearchTraceView::candidate_activated, this, &MainWindow::show_candidate);
   evaluation_ = new EvaluationController(doc_, this);
   auto* evaluation_dock = add_dock(this, tr("Evaluation"), "evaluation", scrolled(evaluation_->view()),
                                    Qt::RightDockWidgetArea, playback_dock);
@@ -169,7 +173,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(live_, &LiveController::message, this, &MainWindow::status);
   distance_dock->raise();
   // The graph docks belong to projects: hidden until one is open.
-  const std::vector<QDockWidget*> project_docks{graph_dock_,   transitions_dock_, distance_dock,
+  const std::vector<QDockWidget*> project_docks{graph_dock_,   transitions_dock_, trace_dock, distance_dock,
                                                 playback_dock, evaluation_dock,   live_dock_};
   for (auto* dock : project_docks) dock->hide();
   connect(this, &MainWindow::project_opened, this, [project_docks]() {
@@ -821,8 +825,20 @@ void MainWindow::draw_pair(int i, int j) {
              .arg(t.theta * 180 / M_PI, 0, 'f', 1));
 }
 
+void MainWindow::show_candidate(int shown, int candidate) {
+  if (!showing_playback_) return;
+  set_playing(false);
+  const auto& b = doc_->built();
+  if (!b.engine || !b.engine->valid(shown) || !b.engine->valid(candidate)) {
+    status(tr("Frame %1 has no full window to align with").arg(candidate));
+    return;
+  }
+  draw_pair(shown, candidate);  // the frame the clip shows in cyan, the candidate in magenta
+}
+
 void MainWindow::set_frame(int frame) {
   if (scene_->frames() == 0) return;
+  if (showing_playback_ && scene_->has_overlay()) scene_->clear_overlay();  // a candidate's pose, left behind
   scene_->set_frame(frame);
   if (slider_->value() != scene_->frame()) {
     const QSignalBlocker block(slider_);

@@ -90,6 +90,9 @@ class MainWindow : public QMainWindow {
   /// File > Export review without its file dialog: the report to `path` (and the CSV beside
   /// it), with a progress dialog; false with `error` when nothing was written.
   bool export_review(const QString& path, QString* error);
+  /// While a playback is shown: the pose of database frame `candidate` beside `shown` (the
+  /// frame the clip on screen shows), aligned, in place of the avatar until the timeline moves.
+  void show_candidate(int shown, int candidate);
   QAction* export_review_action() const { return export_review_; }
 
   VtkViewport* viewport() const { return viewport_; }

@@ -17,6 +17,7 @@ Playback play_stream(const MotionGraph& graph, const Database& db, const LiveFra
     out.motion.emplace();
   }
   out.walk.reserve(static_cast<std::size_t>(input.frames));
+  out.input = input;
   for (int t = 0; t < input.frames; ++t) {
     if (progress && t % 256 == 0 && !progress(t, input.frames)) throw Cancelled();
     const SearchStep s = search->step(input.acc_at(t), input.gyro_at(t));

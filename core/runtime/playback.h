@@ -23,6 +23,7 @@ struct Playback {
   std::vector<PlayedFrame> walk;  ///< one per input frame
   std::optional<Skeleton> skeleton;
   std::optional<Motion> motion;  ///< one frame per input frame; empty when not synthesized
+  LiveFrames input;              ///< the stream played (the trace shows it against the clips')
 };
 
 /// Runs the search the settings name over every frame of `input` and, when `synthesize`, the

@@ -9,6 +9,7 @@
 #include "editor/jobs/playback_job.h"
 #include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
+#include "editor/views/trace_view.h"
 
 namespace mg::editor {
 
@@ -17,6 +18,7 @@ PlaybackController::PlaybackController(Document* doc, GraphView* graph_view, QWi
       doc_(doc),
       graph_view_(graph_view),
       panel_(new PlaybackPanel(view_parent)),
+      trace_view_(new SearchTraceView(view_parent)),
       job_(new PlaybackJob(this)) {
   connect(panel_, &PlaybackPanel::play_requested, this, [this](int take, const SearchSettings& settings) {
     doc_->set_search_settings(settings);  // what is played with is what the project stores
@@ -40,6 +42,7 @@ PlaybackController::PlaybackController(Document* doc, GraphView* graph_view, QWi
   connect(job_, &PlaybackJob::finished, this, [this](std::shared_ptr<const Playback> p) {
     panel_->set_busy(false);
     playback_ = std::move(p);
+    trace_view_->set_trace(playback_, doc_->graph(), doc_->built().database, source_);
     edges_.clear();
     for (const auto& f : playback_->walk)
       if (edges_.empty() || edges_.back() != f.clip) edges_.push_back(f.clip);
@@ -76,6 +79,8 @@ bool PlaybackController::start(int take, const SearchSettings& settings, QString
   }
   panel_->set_busy(true, 0);
   panel_->show_step(tr("Searching and synthesizing..."));
+  source_ = {doc_->project().graph.string(), doc_->project().takes[ix(take)].name,
+             std::string(search_mode_name(settings.mode))};
   job_->start(doc_->project().takes[ix(take)], graph, db, settings);
   return true;
 }
@@ -87,6 +92,7 @@ void PlaybackController::show_frame(int frame) {
   }
   const auto g = doc_->graph();
   const PlayedFrame& f = playback_->walk[ix(std::clamp(frame, 0, static_cast<int>(playback_->walk.size()) - 1))];
+  trace_view_->show_frame(frame);
   graph_view_->set_walk(edges_, f.clip);
   graph_view_->set_cursor(f.frame);
   QString labels;

@@ -2,12 +2,13 @@
 // The Playback dock's controller: it owns the panel and the playback job, plays a project
 // take's sensors through the graph with the project's search settings (stored in the project
 // when Play is pressed), and for the frame of the playback on screen shows its step in the
-// panel and its walk in the graph view.
+// panel, its walk in the graph view and why the search did what it did in the trace view.
 #include <QObject>
 #include <memory>
 #include <vector>
 
 #include "core/runtime/playback.h"
+#include "core/runtime/search_trace.h"
 
 class QWidget;
 
@@ -17,6 +18,7 @@ class Document;
 class GraphView;
 class PlaybackJob;
 class PlaybackPanel;
+class SearchTraceView;
 
 class PlaybackController : public QObject {
   Q_OBJECT
@@ -24,6 +26,8 @@ class PlaybackController : public QObject {
   /// The panel is made with `view_parent` as its parent; `graph_view` shows the walk.
   PlaybackController(Document* doc, GraphView* graph_view, QWidget* view_parent);
   PlaybackPanel* panel() const { return panel_; }
+  /// The rewind view of the last playback's search.
+  SearchTraceView* trace_view() const { return trace_view_; }
   PlaybackJob* job() const { return job_; }
   /// The last playback, or null.
   const std::shared_ptr<const Playback>& playback() const { return playback_; }
@@ -46,7 +50,9 @@ class PlaybackController : public QObject {
   Document* doc_;
   GraphView* graph_view_;
   PlaybackPanel* panel_;
+  SearchTraceView* trace_view_;
   PlaybackJob* job_;
+  TraceSource source_;  ///< what the playback running is of
   std::shared_ptr<const Playback> playback_;
   std::vector<int> edges_;  ///< clips of the walk in order
 };

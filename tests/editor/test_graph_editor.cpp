@@ -25,6 +25,8 @@
 #include <QUndoStack>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "core/base/index.h"
 #include "core/database/project.h"
 #include "core/demo/demo.h"
@@ -41,6 +43,7 @@
 #include "editor/views/graph_view.h"
 #include "editor/views/playback_panel.h"
 #include "editor/views/search_settings_edit.h"
+#include "editor/views/trace_view.h"
 #include "tests/editor/editor_support.h"
 #include "tests/unit/support.h"
 
@@ -470,6 +473,74 @@ TEST(GraphEditor, PlaybackDrivesTheGraphWithARecordedTakeAndShowsTheWalk) {
   ASSERT_TRUE(settled(win.w));
   EXPECT_FALSE(win.w.showing_playback());
   EXPECT_TRUE(win.w.graph_view()->walk().empty());
+}
+
+// The rewind view of a playback: for every frame, the trace view shows that frame's record (the
+// rule in words, the candidates best first with their distances, each row coloured by its
+// cost); where the search started a motion its top candidate is what the avatar shows next; a
+// click on a candidate shows its pose beside the frame shown until the timeline moves; Export
+// trace writes the same records as mgtool play --trace.
+TEST(GraphEditor, TheSearchTraceRewindsEveryFrameOfAPlayback) {
+  Window win(graph_demo_project("ge_trace"));
+  win.build();
+  PlaybackPanel* panel = win.w.playback_panel();
+  panel->takes()->setCurrentIndex(panel->takes()->findText(QStringLiteral("demo_curl_right")));
+  QSignalSpy done(win.w.findChild<PlaybackJob*>(), &PlaybackJob::finished);
+  QTest::mouseClick(panel->play(), Qt::LeftButton);
+  ASSERT_TRUE(done.wait(60000));
+  win.w.set_playing(false);
+  const Playback* p = win.w.playback();
+  ASSERT_NE(p, nullptr);
+  auto* trace = win.w.findChild<SearchTraceView*>();
+  ASSERT_NE(trace, nullptr);
+  QTableWidget* table = trace->candidates();
+  int started = -1;
+  for (int k = 0; k < static_cast<int>(p->walk.size()); ++k) {
+    const PlayedFrame& f = p->walk[ix(k)];
+    if (started < 0 && f.why.rule == SearchRule::started) started = k;
+    if (k % 23 != 0 && f.why.rule != SearchRule::started) continue;
+    win.w.set_frame(k);
+    ASSERT_EQ(trace->frame(), k);
+    EXPECT_TRUE(trace->header_text().contains(SearchTraceView::explain(f.why.rule).toHtmlEscaped()))
+        << k << ": " << trace->header_text().toStdString();
+    ASSERT_EQ(table->rowCount(), f.why.count) << k;
+    for (int r = 0; r < f.why.count; ++r) {
+      const TraceCandidate& c = f.why.top[ix(r)];
+      EXPECT_EQ(table->item(r, 0)->data(Qt::UserRole).toInt(), c.frame);
+      EXPECT_EQ(table->item(r, 4)->text(), QString::number(c.d, 'g', 3));
+      EXPECT_EQ(table->item(r, 1)->background().color(), SearchTraceView::cost_colour(c.d, f.threshold));
+      if (r > 0) EXPECT_LE(f.why.top[ix(r - 1)].d, c.d);
+    }
+  }
+  ASSERT_GE(started, 0) << "the right curls start something";
+  const PlayedFrame& s = p->walk[ix(started)];
+  ASSERT_GT(s.why.count, 0);
+  EXPECT_EQ(s.left_by, s.why.top[0].way) << "the top candidate is the way taken";
+  const int next = p->walk[ix(started + 1)].frame;
+  EXPECT_TRUE(next == s.why.top[0].frame || next == s.why.top[0].frame + 1) << next;
+
+  // A candidate clicked: its pose beside the frame shown, until the timeline moves.
+  win.w.set_frame(started);
+  EXPECT_FALSE(win.w.scene()->has_overlay());
+  const QRect cell = table->visualItemRect(table->item(0, 2));
+  QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, cell.center());
+  EXPECT_TRUE(win.w.scene()->has_overlay());
+  win.w.set_frame(started + 1);
+  EXPECT_FALSE(win.w.scene()->has_overlay());
+
+  // Exported: mgtool play --trace's records.
+  const QString out = QDir::temp().filePath(QStringLiteral("mg_ge_trace.json"));
+  QString error;
+  ASSERT_TRUE(trace->export_trace(out, &error)) << error.toStdString();
+  const auto j = nlohmann::json::parse(test::file_text(out.toStdString()));
+  EXPECT_EQ(j["format"], "motion-graph-studio.search-trace");
+  ASSERT_EQ(j["records"].size(), p->walk.size());
+  EXPECT_EQ(j["records"][ix(started)]["rule"], "started");
+  EXPECT_EQ(j["records"][ix(started)]["candidates"][0]["frame"], s.why.top[0].frame);
+  EXPECT_EQ(j["records"][ix(started)]["left_by"], s.left_by);
+  win.w.set_frame(started);
+  trace->resize(1100, 260);
+  trace->grab().save(QStringLiteral(MG_ACTUAL_DIR "/search_trace.png"));
 }
 
 }  // namespace
