@@ -348,6 +348,7 @@ void MainWindow::show_live_pose(const Skeleton& skeleton, const WorldPose& pose)
     play_->setEnabled(false);
     showing_live_ = true;
     showing_transition_ = false;
+    scene_->clear_ghosts();
     speed_ = 1.0;
     frame_label_->setText(tr("live"));
     labels_->show_take(-1, 0);
@@ -412,9 +413,23 @@ void MainWindow::show_transition(int edge, const std::shared_ptr<const PlayedTra
   showing_playback_ = false;
   current_take_ = -1;
   scene_->set_motion(*skeleton, played->motion);
+  // The two windows the transition joins, as ghosts: the source's (cyan) where the avatar plays
+  // it, the destination's (magenta) aligned onto it, as the distance D compared them.
+  const auto g = doc_->graph();
+  const auto db = doc_->built().database;
+  if (g && db && edge >= 0 && edge < static_cast<int>(g->edges.size())) {
+    const GraphEdge& e = g->edge(edge);
+    std::vector<Eigen::Vector3d> source, destination;
+    for (int p = 0; p < db->point_count(); ++p) {
+      source.push_back(db->point(e.source, p).cast<double>());
+      destination.push_back(apply_alignment(e.alignment, db->point(e.target, p).cast<double>()));
+    }
+    scene_->set_ghosts(source, destination, db->point_bones(db->take_of(e.source)));
+  }
   const int frames = played->motion.frames, blend_end = std::min(frames, played->jump + played->blend);
   after_scene_changed(tr("Transition %1").arg(edge),
-                      tr("the source's last %1 frames, a blend of %2, then the destination; looping at speed %3")
+                      tr("the source's last %1 frames, a blend of %2, then the destination; looping at speed %3; "
+                         "ghosts: the windows compared, the source's (cyan) and the destination's aligned (magenta)")
                           .arg(played->jump)
                           .arg(played->blend)
                           .arg(speed));

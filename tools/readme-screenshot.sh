@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/images/editor.png, the README's picture: the built-in demo performer as a
 # synchronised project with its motion graph, opened in mgstudio under Xvfb; then the user
-# guide's pictures (review.png, live.png, project.png).
+# guide's pictures (review.png, trace.png, report.png, live.png, project.png).
 #   tools/readme-screenshot.sh            (after ./build.sh build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +27,20 @@ print(max(rows, key=lambda r: (r["foot_skate_cm"], -r["edge"]))["edge"])')
 xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size 1500x900 --transition "$edge" \
   --screenshot docs/images/review.png
 echo "wrote docs/images/review.png (transition $edge)"
+
+# docs/images/trace.png, the user guide's rewind picture: the demo's right curls played through
+# the graph, paused where the search starts the first curl, the Search trace dock in front.
+xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size 1500x900 --play demo_curl_right \
+  --screenshot docs/images/trace.png
+echo "wrote docs/images/trace.png"
+
+# docs/images/report.png: the top of the review report (File > Export review) as Chromium shows it.
+xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$out/demo/demo.mgproj" --size 1500x900 \
+  --export-review "$out/demo/demo.review.html"
+chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking \
+  --disable-component-update --disable-sync --user-data-dir="$out/chromium" --hide-scrollbars \
+  --window-size=1200,1300 --screenshot="$PWD/docs/images/report.png" "file://$out/demo/demo.review.html" 2> /dev/null
+echo "wrote docs/images/report.png"
 
 # docs/images/live.png, the user guide's Live mode picture: the demo's first take's two forearm
 # sensors turned into Wii Remote captures (WiiBrew's calibration block, counts = zero + g x

@@ -1,5 +1,6 @@
 // mgstudio: the Motion Graph Studio editor.
 //   mgstudio [FILE] [--screenshot OUT.png] [--frame N] [--size WxH] [--sensor S] [--dock NAME]
+//            [--transition EDGE] [--replay CAPTURE=SITE] [--play TAKE] [--export-review OUT.html]
 #include <QApplication>
 #include <QBuffer>
 #include <QCommandLineParser>
@@ -25,6 +26,7 @@
 #include "editor/controllers/review_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/measure_job.h"
+#include "editor/jobs/playback_job.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
 #include "editor/viewport/vtk_viewport.h"
@@ -89,7 +91,8 @@ int main(int argc, char** argv) {
   const QCommandLineOption dock(
       QStringLiteral("dock"),
       QStringLiteral(
-          "Dock to bring to the front, by name (takes, signal, graph, distance, playback, evaluation, live)."),
+          "Dock to bring to the front, by name (takes, signal, graph, transitions, trace, distance, playback, "
+          "evaluation, live)."),
       QStringLiteral("name"));
   const QCommandLineOption replay(
       QStringLiteral("replay"),
@@ -100,7 +103,18 @@ int main(int argc, char** argv) {
       QStringLiteral("live-seconds"),
       QStringLiteral("With --screenshot and --replay: seconds of the replay before the picture (default 3)."),
       QStringLiteral("s"), QStringLiteral("3"));
-  cli.addOptions({shot, frame, size, sensor, transition, dock, replay, live_seconds});
+  const QCommandLineOption play(
+      QStringLiteral("play"),
+      QStringLiteral("Play the project take TAKE's sensors through its graph once ready, with the project's search "
+                     "settings, the Search trace dock in front (with --screenshot: paused at --frame, else at the "
+                     "first frame where the search started a motion)."),
+      QStringLiteral("take"));
+  const QCommandLineOption export_review(
+      QStringLiteral("export-review"),
+      QStringLiteral("Once every transition of the project's graph is measured, write the review report (HTML, "
+                     "and the table as CSV beside it) and exit (with --screenshot, take it then)."),
+      QStringLiteral("out.html"));
+  cli.addOptions({shot, frame, size, sensor, transition, dock, replay, live_seconds, play, export_review});
   cli.process(app);
 
   // --replay CAPTURE=SITE: the captures and their sites, checked before anything opens.
@@ -130,9 +144,17 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  // A screenshot never replaces one of the files it shows, nor a file that is no PNG.
+  const QString report = cli.value(export_review);
+  if ((!report.isEmpty() || cli.isSet(play)) &&
+      (cli.positionalArguments().isEmpty() ||
+       !cli.positionalArguments().front().endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive))) {
+    std::fprintf(stderr, "mgstudio: --%s needs a project (.mgproj) with its motion graph\n",
+                 report.isEmpty() ? "play" : "export-review");
+    return 1;
+  }
+  // A screenshot or report never replaces one of the files it shows, nor a file of another kind.
   const QString out = cli.value(shot);
-  if (!out.isEmpty()) {
+  if (!out.isEmpty() || !report.isEmpty()) {
     std::vector<std::filesystem::path> inputs;
     inputs.reserve(replays.size() + static_cast<std::size_t>(cli.positionalArguments().size()));
     for (const auto& r : replays) inputs.emplace_back(r.first.toStdString());
@@ -145,8 +167,16 @@ int main(int argc, char** argv) {
           // the window reports it when it opens the project
         }
     }
+    std::vector<mg::PlannedOutput> outputs;
+    if (!out.isEmpty()) outputs.push_back({out.toStdString(), "--screenshot", mg::FileKind::png});
+    if (!report.isEmpty()) {
+      std::filesystem::path table = report.toStdString();
+      table.replace_extension(".csv");
+      outputs.push_back({report.toStdString(), "--export-review", mg::FileKind::text});
+      outputs.push_back({table, "--export-review (its table)", mg::FileKind::csv});
+    }
     try {
-      mg::check_outputs({{out.toStdString(), "--screenshot", mg::FileKind::png}}, inputs);
+      mg::check_outputs(outputs, inputs);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "mgstudio: %s\n", mg::text::sanitize_utf8(e.what()).c_str());
       return 1;
@@ -231,8 +261,69 @@ int main(int argc, char** argv) {
       if (!cli.isSet(frame)) first_frame = rc->played()->jump + rc->played()->blend / 2;
       save_and_quit();
     };
-    const auto then = [&, show_transition]() {
-      if (cli.isSet(transition)) {
+    // --export-review: once measured, the report; then the screenshot, or the end.
+    const auto write_report = [&]() {
+      QString error;
+      if (!window.export_review(report, &error)) {
+        std::fprintf(stderr, "mgstudio: --export-review: %s\n", mg::text::sanitize_utf8(error.toStdString()).c_str());
+        failed = true;
+        QApplication::exit(1);
+        return;
+      }
+      if (out.isEmpty())
+        QApplication::exit(0);
+      else
+        save_and_quit();
+    };
+    // --play: a playback of the take named, the trace in front.
+    const auto start_play = [&]() {
+      mg::editor::Document* document = window.document();  // (`doc` is gone when this runs later)
+      const auto& takes = document->project().takes;
+      int take = -1;
+      for (std::size_t t = 0; t < takes.size(); ++t)
+        if (QString::fromStdString(takes[t].name) == cli.value(play)) take = static_cast<int>(t);
+      auto* job = window.findChild<mg::editor::PlaybackJob*>();
+      if (take < 0 || !job || !window.start_playback(take, document->project().search)) {
+        std::fprintf(stderr, "mgstudio: --play %s: %s\n", qPrintable(cli.value(play)),
+                     take < 0 ? "the project has no take of that name" : "the playback could not start");
+        failed = true;
+        QApplication::exit(1);
+        return;
+      }
+      QObject::connect(job, &mg::editor::PlaybackJob::failed, &app, [&](const QString& why) {
+        std::fprintf(stderr, "mgstudio: --play: %s\n", mg::text::sanitize_utf8(why.toStdString()).c_str());
+        failed = true;
+        QApplication::exit(1);
+      });
+      QObject::connect(
+          job, &mg::editor::PlaybackJob::finished, &app,
+          [&]() {
+            if (auto* d = window.findChild<QDockWidget*>(QStringLiteral("trace"))) d->raise();
+            if (out.isEmpty()) return;
+            window.set_playing(false);
+            if (!cli.isSet(frame) && window.playback()) {
+              const auto& walk = window.playback()->walk;
+              for (std::size_t t = 0; t < walk.size(); ++t)
+                if (walk[t].why.rule == mg::SearchRule::started) {
+                  first_frame = static_cast<int>(t);
+                  break;
+                }
+            }
+            save_and_quit();
+          },
+          Qt::SingleShotConnection);
+    };
+    const auto then = [&, show_transition, write_report, start_play]() {
+      if (!report.isEmpty()) {
+        const auto* model = window.review_controller()->inspector()->model();
+        if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
+          QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, write_report,
+                           Qt::SingleShotConnection);
+        else
+          write_report();
+      } else if (cli.isSet(play)) {
+        start_play();
+      } else if (cli.isSet(transition)) {
         const auto* model = window.review_controller()->inspector()->model();
         if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
           QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, show_transition,
@@ -249,7 +340,8 @@ int main(int argc, char** argv) {
     else
       then();
   };
-  if (!out.isEmpty() || !replays.empty() || cli.isSet(sensor) || cli.isSet(transition))
+  if (!out.isEmpty() || !replays.empty() || cli.isSet(sensor) || cli.isSet(transition) || !report.isEmpty() ||
+      cli.isSet(play))
     QObject::connect(&window, &mg::editor::MainWindow::take_loaded, &app, when_ready, Qt::SingleShotConnection);
 
   const QStringList files = cli.positionalArguments();

@@ -76,8 +76,9 @@ std::vector<std::vector<int>> worst_transitions(const ReviewData& data, int n) {
     for (int e : edges) {
       if (static_cast<int>(listed.size()) >= n || !(m.value(data.quality[ix(e)]) > 0)) break;
       const bool copy = std::any_of(listed.begin(), listed.end(), [&](int o) {
-        return std::abs(g.node(g.edge(e).from).frame - g.node(g.edge(o).from).frame) <= g.params.window &&
-               std::abs(g.node(g.edge(e).to).frame - g.node(g.edge(o).to).frame) <= g.params.window;
+        const GraphNode &a = g.node(g.edge(e).from), &b = g.node(g.edge(o).from);
+        const bool same_source = std::abs(a.frame - b.frame) <= g.params.window || (a.ring >= 0 && a.ring == b.ring);
+        return same_source && std::abs(g.node(g.edge(e).to).frame - g.node(g.edge(o).to).frame) <= g.params.window;
       });
       if (!copy) listed.push_back(e);
     }

@@ -38,8 +38,9 @@ struct ReportMeasure {
 const std::vector<ReportMeasure>& report_measures();
 
 /// Per measure of report_measures(), the `n` kept and measured transitions with the highest
-/// values (above zero), highest first; of near-copies (both cuts within the graph's window of a transition
-/// listed) only the first is listed.
+/// values (above zero), highest first; of near-copies (both cuts within the graph's window of a
+/// transition listed, or from the same default ring to within the window) only the first is
+/// listed.
 std::vector<std::vector<int>> worst_transitions(const ReviewData& data, int n);
 /// The edges of `worst`, each once, in the order they first appear: the transitions that need
 /// a strip of stills.

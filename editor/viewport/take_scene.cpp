@@ -78,33 +78,53 @@ void TakeScene::build_grid() {
   renderer_->AddActor(grid_);
 }
 
+// Tubes along `bones` and spheres at the points, in colour c, into `out`.
+void TakeScene::add_figure(const std::vector<Eigen::Vector3d>& pts, const std::vector<std::pair<int, int>>& bones,
+                           const double* c, double opacity, std::vector<vtkSmartPointer<vtkActor>>& out) {
+  vtkNew<vtkPoints> points;
+  for (const auto& p : pts) points->InsertNextPoint(p.x(), p.y(), p.z());
+  vtkNew<vtkCellArray> lines;
+  for (const auto& [u, v] : bones) {
+    if (u < 0 || v < 0 || u >= static_cast<int>(pts.size()) || v >= static_cast<int>(pts.size())) continue;
+    const vtkIdType ids[2] = {u, v};
+    lines->InsertNextCell(2, ids);
+  }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(points);
+  poly->SetLines(lines);
+  vtkNew<vtkTubeFilter> tubes;
+  tubes->SetInputData(poly);
+  tubes->SetRadius(0.012);
+  tubes->SetNumberOfSides(8);
+  out.push_back(make_actor(tubes->GetOutputPort(), c[0], c[1], c[2]));
+  out.push_back(spheres_at(poly, 0.022, c[0], c[1], c[2]));
+  for (auto& a : {out[out.size() - 2], out.back()}) a->GetProperty()->SetOpacity(opacity);
+  for (auto& a : {out[out.size() - 2], out.back()}) renderer_->AddActor(a);
+}
+
 void TakeScene::set_overlay(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                             const std::vector<std::pair<int, int>>& bones) {
   clear_overlay();
-  for (int side = 0; side < 2; ++side) {
-    const auto& pts = side == 0 ? a : b;
-    const double* c = side == 0 ? kOverlayA : kOverlayB;
-    vtkNew<vtkPoints> points;
-    for (const auto& p : pts) points->InsertNextPoint(p.x(), p.y(), p.z());
-    vtkNew<vtkCellArray> lines;
-    for (const auto& [u, v] : bones) {
-      if (u < 0 || v < 0 || u >= static_cast<int>(pts.size()) || v >= static_cast<int>(pts.size())) continue;
-      const vtkIdType ids[2] = {u, v};
-      lines->InsertNextCell(2, ids);
-    }
-    auto poly = vtkSmartPointer<vtkPolyData>::New();
-    poly->SetPoints(points);
-    poly->SetLines(lines);
-    vtkNew<vtkTubeFilter> tubes;
-    tubes->SetInputData(poly);
-    tubes->SetRadius(0.012);
-    tubes->SetNumberOfSides(8);
-    overlay_actors_.push_back(make_actor(tubes->GetOutputPort(), c[0], c[1], c[2]));
-    overlay_actors_.push_back(spheres_at(poly, 0.022, c[0], c[1], c[2]));
-  }
+  add_figure(a, bones, kOverlayA, 1.0, overlay_actors_);
+  add_figure(b, bones, kOverlayB, 1.0, overlay_actors_);
   for (auto& act : actors_) act->SetVisibility(false);
   for (auto& act : sensor_actors_) act->SetVisibility(false);
-  for (auto& act : overlay_actors_) renderer_->AddActor(act);
+}
+
+void TakeScene::set_ghosts(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                           const std::vector<std::pair<int, int>>& bones) {
+  clear_ghosts();
+  ghost_points_[0] = a;
+  ghost_points_[1] = b;
+  add_figure(a, bones, kOverlayA, kGhostOpacity, ghost_actors_);
+  add_figure(b, bones, kOverlayB, kGhostOpacity, ghost_actors_);
+}
+
+void TakeScene::clear_ghosts() {
+  for (auto& a : ghost_actors_) renderer_->RemoveActor(a);
+  ghost_actors_.clear();
+  ghost_points_[0].clear();
+  ghost_points_[1].clear();
 }
 
 void TakeScene::clear_overlay() {
@@ -116,6 +136,7 @@ void TakeScene::clear_overlay() {
 
 void TakeScene::clear() {
   clear_overlay();
+  clear_ghosts();
   for (auto& a : actors_) renderer_->RemoveActor(a);
   actors_.clear();
   for (auto& a : sensor_actors_) renderer_->RemoveActor(a);

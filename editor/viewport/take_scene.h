@@ -60,6 +60,16 @@ class TakeScene {
                    const std::vector<std::pair<int, int>>& bones);
   void clear_overlay();
   bool has_overlay() const { return !overlay_actors_.empty(); }
+  /// The same two figures as ghosts (translucent) over whatever is shown, which stays: the two
+  /// aligned windows of a transition while it plays. Replaced by the next call; cleared by
+  /// clear_ghosts(), clear() and every set_take / set_motion.
+  void set_ghosts(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                  const std::vector<std::pair<int, int>>& bones);
+  void clear_ghosts();
+  bool has_ghosts() const { return !ghost_actors_.empty(); }
+  /// The points of ghost a (0) or b (1).
+  const std::vector<Eigen::Vector3d>& ghost(int side) const { return ghost_points_[side == 0 ? 0 : 1]; }
+  static constexpr double kGhostOpacity = 0.35;
   static constexpr double kOverlayA[3] = {0.2, 0.85, 0.95}, kOverlayB[3] = {0.95, 0.3, 0.85};
 
   /// World positions drawn in the current frame: joints (end sites included), then valid markers.
@@ -95,7 +105,10 @@ class TakeScene {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> arrows_;
   std::vector<Eigen::Quaterniond> joint_rotations_;  ///< frames * joints (world)
   vtkSmartPointer<vtkActor> grid_;
-  std::vector<vtkSmartPointer<vtkActor>> overlay_actors_;
+  std::vector<vtkSmartPointer<vtkActor>> overlay_actors_, ghost_actors_;
+  std::vector<Eigen::Vector3d> ghost_points_[2];
+  void add_figure(const std::vector<Eigen::Vector3d>& pts, const std::vector<std::pair<int, int>>& bones,
+                  const double* colour, double opacity, std::vector<vtkSmartPointer<vtkActor>>& out);
 };
 
 }  // namespace mg::editor

@@ -265,7 +265,7 @@ void SearchTraceView::show_frame(int t) {
   };
   QString text = tr("<b>%1 s, frame %2</b>: clip %3 (%4) at %5. <b>%6</b>")
                      .arg(t_ / db_->rate_hz, 0, 'f', 2)
-                     .arg(t_)
+                     .arg(t_ + 1)  // counted from 1, as the timeline does
                      .arg(f.clip)
                      .arg(labels(f.clip).isEmpty() ? tr("no label") : labels(f.clip).toHtmlEscaped())
                      .arg(place(f.frame).toHtmlEscaped())

@@ -509,7 +509,9 @@ TEST(GraphEditor, TheSearchTraceRewindsEveryFrameOfAPlayback) {
       EXPECT_EQ(table->item(r, 0)->data(Qt::UserRole).toInt(), c.frame);
       EXPECT_EQ(table->item(r, 4)->text(), QString::number(c.d, 'g', 3));
       EXPECT_EQ(table->item(r, 1)->background().color(), SearchTraceView::cost_colour(c.d, f.threshold));
-      if (r > 0) EXPECT_LE(f.why.top[ix(r - 1)].d, c.d);
+      if (r > 0) {
+        EXPECT_LE(f.why.top[ix(r - 1)].d, c.d);
+      }
     }
   }
   ASSERT_GE(started, 0) << "the right curls start something";

@@ -169,4 +169,46 @@ TEST(MgstudioCli, AReplayScreenshotRefusesBadCapturesAndSitesAndShowsAGoodOne) {
   EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
 }
 
+// --export-review and --play as scripts run them: refused before anything opens when the
+// target is an input, a file of another kind or there is no project; a take that is not the
+// project's ends with status 1; good runs write the report with its table and the trace's
+// picture.
+TEST(MgstudioCli, ExportReviewAndPlayRefuseBadTargetsAndWriteGoodOnes) {
+  const auto dir = mg::test::scratch_dir("mgstudio_review");
+  const std::string proj = mg::test::demo_project(dir);
+  const auto graph = mg::test::demo_graph(dir, proj);
+  std::ofstream(dir / "notes.txt") << "notes\n";
+  std::ofstream(dir / "table.csv") << "take,action,motion\nx,y,z.bvh\n";
+  const std::vector<std::filesystem::path> watched{proj, graph, dir / "notes.txt", dir / "table.csv"};
+  std::vector<std::string> before;
+  for (const auto& f : watched) before.push_back(slurp(f));
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {proj + " --export-review " + proj, "refusing"},
+      {proj + " --export-review " + graph.string(), "refusing"},
+      {proj + " --export-review " + (dir / "table.html").string(),
+       "is a manifest CSV"},  // its table would be table.csv
+      {(dir / "demo" / "demo_curl_right.bvh").string() + " --export-review " + (dir / "r.html").string(),
+       "needs a project"},
+      {(dir / "demo" / "demo_curl_right.bvh").string() + " --play demo_curl_right", "needs a project"},
+      {proj + " --play no_such_take --screenshot " + (dir / "p.png").string(), "no take of that name"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const ToolRun r = studio(args + " --size 800x600");
+    EXPECT_EQ(r.status, 1) << args << " (124: it hung)\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
+  }
+  for (std::size_t i = 0; i < watched.size(); ++i) EXPECT_EQ(slurp(watched[i]), before[i]) << watched[i];
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.html"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.png"));
+
+  const auto html = dir / "review.html";
+  ToolRun r = studio(proj + " --export-review " + html.string() + " --size 800x600");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(slurp(html).find("<img class=\"strip\""), std::string::npos);
+  EXPECT_NE(slurp(dir / "review.csv").find("edge,from_node,to_node"), std::string::npos);
+  r = studio(proj + " --play demo_curl_right --screenshot " + (dir / "trace.png").string() + " --size 800x600");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(slurp(dir / "trace.png").substr(1, 3), "PNG");
+}
+
 }  // namespace

@@ -113,6 +113,30 @@ TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
       ASSERT_LT((synth.pose().translation(0, j) - played->motion.translation(static_cast<int>(i), j)).norm(), 1e-6);
     }
   }
+  // The two windows D compared, as ghosts: the source's first frame (the cut) in the source
+  // take's space, the destination's aligned onto it; the avatar plays the source's lead-in in
+  // that same space (joint by joint at the last frame before the cut), so the ghosts stand
+  // where the blend happens.
+  ASSERT_TRUE(w.scene()->has_ghosts());
+  const Database& db = *doc->built().database;
+  ASSERT_EQ(w.scene()->ghost(0).size(), static_cast<std::size_t>(db.point_count()));
+  for (int p = 0; p < db.point_count(); ++p) {
+    EXPECT_LT((w.scene()->ghost(0)[ix(p)] - db.point(e.source, p).cast<double>()).norm(), 1e-6);
+    EXPECT_LT((w.scene()->ghost(1)[ix(p)] - apply_alignment(e.alignment, db.point(e.target, p).cast<double>())).norm(),
+              1e-6);
+  }
+  w.set_playing(false);
+  w.set_frame(played->jump - 1);
+  const auto avatar = w.scene()->visible_points();
+  const Skeleton& skeleton = *rc->skeleton();
+  for (int p = 0; p < db.point_count(); ++p) {
+    int j = 0;
+    while (j < skeleton.size() && skeleton.joints[ix(j)].name != db.points[ix(p)]) ++j;
+    ASSERT_LT(j, skeleton.size()) << db.points[ix(p)];
+    EXPECT_LT((avatar[ix(j)] - db.point(played->frames[ix(played->jump - 1)], p).cast<double>()).norm(), 0.01)
+        << db.points[ix(p)];
+  }
+  w.set_playing(true);
   const auto& labels = w.label_track()->labels();
   ASSERT_EQ(labels.size(), 3u);
   EXPECT_EQ(labels[1].name, "blend");

@@ -333,14 +333,17 @@ TEST(ReviewReport, TheCsvHoldsEveryTransitionAndThePageEveryStrip) {
     const int e = static_cast<int>(*text::to_int(f[0]));
     ASSERT_EQ(g.edge(e).kind, EdgeKind::transition);
     EXPECT_NEAR(*text::to_double(f[8]), g.edge(e).distance, 1e-8 * (1 + g.edge(e).distance));
-    if (data.measured[ix(e)])
+    if (data.measured[ix(e)]) {
       EXPECT_NEAR(*text::to_double(f[10]), data.quality[ix(e)].foot_skate_cm,
                   1e-5 * (1 + data.quality[ix(e)].foot_skate_cm));
-    else
+    } else {
       EXPECT_EQ(f[10], "");
+    }
     EXPECT_EQ(f[13], g.edge(e).alive() ? "kept" : to_string(g.edge(e).removed));
     EXPECT_EQ(f[14], e == kept[3] ? "accepted" : e == kept[5] ? "rejected" : "unreviewed");
-    if (e == kept[3]) EXPECT_EQ(f[15], accepted.note);
+    if (e == kept[3]) {
+      EXPECT_EQ(f[15], accepted.note);
+    }
     ++rows;
   }
   EXPECT_EQ(rows, transitions);
@@ -359,7 +362,8 @@ TEST(ReviewReport, TheCsvHoldsEveryTransitionAndThePageEveryStrip) {
                 report_measures()[k].value(data.quality[ix(worst[k][i])]));
       for (std::size_t j = 0; j < i; ++j) {  // no near-copies
         const auto &a = g.edge(worst[k][i]), &b = g.edge(worst[k][j]);
-        EXPECT_TRUE(std::abs(g.node(a.from).frame - g.node(b.from).frame) > g.params.window ||
+        const bool same_ring = g.node(a.from).ring >= 0 && g.node(a.from).ring == g.node(b.from).ring;
+        EXPECT_TRUE((std::abs(g.node(a.from).frame - g.node(b.from).frame) > g.params.window && !same_ring) ||
                     std::abs(g.node(a.to).frame - g.node(b.to).frame) > g.params.window);
       }
     }
