@@ -171,6 +171,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(live_dock_, &QDockWidget::visibilityChanged, live_, &LiveController::set_active);
   connect(live_, &LiveController::pose_changed, this, &MainWindow::show_live_pose);
   connect(live_, &LiveController::message, this, &MainWindow::status);
+  connect(live_, &LiveController::rewind_ready, this,
+          [this, trace_dock](const std::shared_ptr<const Playback>& p, const TraceSource& source) {
+            playback_->show_session(p, source);
+            trace_dock->raise();
+          });
   distance_dock->raise();
   // The graph docks belong to projects: hidden until one is open.
   const std::vector<QDockWidget*> project_docks{graph_dock_,   transitions_dock_, trace_dock, distance_dock,

@@ -1,5 +1,7 @@
 #include "editor/controllers/live_controller.h"
 
+#include "core/runtime/synthesizer.h"
+
 #include <QAction>
 #include <QComboBox>
 #include <QDateTime>
@@ -15,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -74,6 +77,7 @@ LiveController::LiveController(Document* doc, QWidget* view_parent)
   connect(panel_, &LivePanel::start_requested, start_action_, &QAction::trigger);
   connect(panel_, &LivePanel::stop_requested, this, &LiveController::stop);
   connect(panel_, &LivePanel::replay_requested, this, &LiveController::choose_replay);
+  connect(panel_, &LivePanel::rewind_requested, this, &LiveController::rewind);
   connect(panel_, &LivePanel::site_chosen, this, &LiveController::set_site);
   connect(panel_, &LivePanel::record_toggled, this, &LiveController::set_record);
   connect(panel_, &LivePanel::calibrate_requested, this, [this]() {
@@ -260,6 +264,8 @@ bool LiveController::launch(bool replay, QString* why) {
   slot_site_ = slot_site;
   spans_.clear();
   latencies_ms_.clear();
+  session_.clear();
+  session_name_ = replay ? QStringLiteral("replay") : QStringLiteral("live");
   frames_ = 0;
   shown_ = nullptr;
   shown_label_.clear();
@@ -556,6 +562,7 @@ void LiveController::finish(const QString& why) {
   frame_timer_.stop();
   if (!active_) devices_timer_.stop();
   panel_->set_live(false);
+  panel_->set_rewindable(!session_.empty());
   panel_->show_status(text);
   emit message(text);
   emit live_changed(false);
@@ -631,7 +638,45 @@ void LiveController::drain_frames() {
     if (spans_.empty() || spans_.back().label != label) spans_.push_back({label, f.time_s, f.time_s});
     if (const auto& db = doc_->built().database) spans_.back().end_s = f.time_s + 1.0 / db->rate_hz;
     if (std::isfinite(f.latency_ms)) latencies_ms_.push_back(f.latency_ms);
+    session_.push_back(f);
+    if (session_.size() > kSessionFrames) session_.pop_front();
   }
+}
+
+std::shared_ptr<const Playback> LiveController::session_playback() const {
+  const auto db = doc_->built().database;
+  if (live() || session_.empty() || !db) return nullptr;
+  auto p = std::make_shared<Playback>();
+  p->input.rate_hz = db->rate_hz;
+  p->input.sites = static_cast<int>(session_.front().input_g.size());
+  std::optional<Synthesizer> synth;
+  if (std::all_of(db->takes.begin(), db->takes.end(), [](const auto& t) { return t.skeleton.has_value(); })) {
+    synth.emplace(*db);
+    p->motion.emplace();
+  }
+  for (const LiveFrame& f : session_) {
+    if (f.frame < 0 || static_cast<int>(f.input_g.size()) != p->input.sites) continue;
+    p->walk.push_back({f.clip, f.node, f.frame, f.d_min, f.threshold, f.left_by, f.why});
+    p->input.acc.insert(p->input.acc.end(), f.input_g.begin(), f.input_g.end());
+    if (synth) {  // the frames shown, through a Synthesizer: what the avatar did
+      synth->push(f.frame);
+      append_pose(*p->motion, synth->pose());
+    }
+  }
+  p->input.frames = static_cast<int>(p->walk.size());
+  if (synth) p->skeleton = synth->skeleton();
+  return p;
+}
+
+bool LiveController::rewind() {
+  const auto p = session_playback();
+  if (!p || p->walk.empty()) {
+    emit message(tr("There is no ended session to rewind"));
+    return false;
+  }
+  emit rewind_ready(p, {doc_->project().graph.string(), session_name_.toStdString(),
+                        std::string(search_mode_name(doc_->project().search.mode))});
+  return true;
 }
 
 void LiveController::tick() {

@@ -10,6 +10,7 @@
 #include <QStringList>
 #include <QTimer>
 #include <chrono>
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -19,6 +20,9 @@
 #include "core/devices/device_manager.h"
 #include "core/live/live_calibration.h"
 #include "core/mocap/motion.h"
+#include "core/runtime/playback.h"
+#include "core/runtime/search_trace.h"
+#include "editor/jobs/live_job.h"
 
 class QAction;
 class QWidget;
@@ -90,6 +94,14 @@ class LiveController : public QObject {
   int frames() const { return frames_; }
   /// Latencies from a frame's last sample to its pose, ms (the probe's backlog left out).
   const std::vector<double>& latencies_ms() const { return latencies_ms_; }
+  /// The last session (live or replayed, its last kSessionFrames) as a playback: each frame's
+  /// step and why, the input the search was given, and the motion a Synthesizer makes of the
+  /// frames shown (what the avatar did). Null while live or when there was none.
+  std::shared_ptr<const Playback> session_playback() const;
+  /// Hands session_playback() to the window to rewind (emits rewind_ready); false with a
+  /// message when there is nothing to rewind.
+  bool rewind();
+  static constexpr std::size_t kSessionFrames = 60 * 60 * 10;  ///< ten minutes at 60 Hz
 
  signals:
   /// The newest pose while live (the window shows it in the viewport).
@@ -98,6 +110,8 @@ class LiveController : public QObject {
   /// A calibration ended (its results in calibrations()).
   void calibrated();
   void message(const QString& text);
+  /// A session to rewind: the window shows it as a playback, its trace in the Search trace dock.
+  void rewind_ready(std::shared_ptr<const mg::Playback> playback, const mg::TraceSource& source);
 
  private:
   /// A new manager over the live controllers' backend or the replay's (recording or not); the
@@ -147,6 +161,8 @@ class LiveController : public QObject {
   QTimer devices_timer_, frame_timer_;
   std::vector<Span> spans_;
   std::vector<double> latencies_ms_;
+  std::deque<LiveFrame> session_;  ///< the frames of the last session, for a rewind
+  QString session_name_;           ///< "live" or "replay"
   int frames_ = 0;
   const WorldPose* shown_ = nullptr;
   std::shared_ptr<const WorldPose> pose_;

@@ -85,6 +85,16 @@ bool PlaybackController::start(int take, const SearchSettings& settings, QString
   return true;
 }
 
+void PlaybackController::show_session(std::shared_ptr<const Playback> playback, const TraceSource& source) {
+  if (!playback || playback->walk.empty()) return;
+  playback_ = std::move(playback);
+  trace_view_->set_trace(playback_, doc_->graph(), doc_->built().database, source);
+  edges_.clear();
+  for (const auto& f : playback_->walk)
+    if (edges_.empty() || edges_.back() != f.clip) edges_.push_back(f.clip);
+  emit ready(playback_);
+}
+
 void PlaybackController::show_frame(int frame) {
   if (!playback_ || frame < 0 || playback_->walk.empty()) {
     if (!graph_view_->walk().empty()) graph_view_->set_walk({});

@@ -82,6 +82,8 @@ void LiveJob::loop() {
       f.d_min = s.search.d_min;
       f.threshold = s.search.threshold;
       f.held = s.held;
+      f.why = s.search.why;
+      f.left_by = s.search.transition ? s.search.chosen : -1;
       f.latency_ms = session_.latency_ms(s, done);
       for (std::size_t site = 0; site < s.input.size(); ++site) {
         f.input_g.push_back(s.input[site]);

@@ -30,6 +30,8 @@ struct LiveFrame {
   /// Per database site: the acceleration the search was given, and the database's sensor at
   /// the frame played (zero when none), g, in the database's frame.
   std::vector<Eigen::Vector3f> input_g, database_g;
+  SearchWhy why;     ///< why the search did what it did (the Search trace dock rewinds it)
+  int left_by = -1;  ///< the clip is left through this edge after this frame (-1: it plays on)
 };
 
 struct LiveSnapshot {

@@ -63,8 +63,14 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   start_->setToolTip(tr("Run the online search from the controllers worn at the graph's sensor sites"));
   replay_ = new QPushButton(tr("Replay captures..."), this);
   replay_->setToolTip(tr("Play recorded controller captures through the same path in real time, as if live"));
+  rewind_ = new QPushButton(tr("Rewind"), this);
+  rewind_->setToolTip(
+      tr("The last session as a playback: the avatar on the timeline and, in the Search trace "
+         "dock, why the search did what it did at each frame"));
+  rewind_->setEnabled(false);
   buttons->addWidget(start_);
   buttons->addWidget(replay_);
+  buttons->addWidget(rewind_);
   calibrate_ = new QPushButton(tr("Calibrate"), this);
   calibrate_->setToolTip(
       tr("The performer stands still in the default pose for 2 s: each controller's mounting on its site comes "
@@ -127,6 +133,7 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
       emit start_requested();
   });
   connect(replay_, &QPushButton::clicked, this, &LivePanel::replay_requested);
+  connect(rewind_, &QPushButton::clicked, this, &LivePanel::rewind_requested);
   connect(calibrate_, &QPushButton::clicked, this, &LivePanel::calibrate_requested);
   connect(record_, &QCheckBox::toggled, this, &LivePanel::record_toggled);
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
@@ -213,8 +220,11 @@ void LivePanel::set_record(bool on) {
   record_->setChecked(on);
 }
 
+void LivePanel::set_rewindable(bool on) { rewind_->setEnabled(on && !live_); }
+
 void LivePanel::set_live(bool live, bool replay) {
   live_ = live;
+  if (live) rewind_->setEnabled(false);
   record_->setEnabled(!live);
   calibrate_->setEnabled(!live);
   start_->setText(live ? (replay ? tr("Stop replay (F5)") : tr("Stop live (F5)")) : tr("Start live (F5)"));

@@ -50,6 +50,9 @@ class LivePanel : public QWidget {
   LivePlot* plot() const { return plot_; }
   QPushButton* start_button() const { return start_; }
   QPushButton* replay_button() const { return replay_; }
+  QPushButton* rewind_button() const { return rewind_; }
+  /// Whether the last session can be rewound (it ended with frames).
+  void set_rewindable(bool on);
   QString now_text() const;
   QString status_text() const;
 
@@ -57,6 +60,7 @@ class LivePanel : public QWidget {
   void start_requested();
   void stop_requested();
   void replay_requested();
+  void rewind_requested();
   void calibrate_requested();
   /// The user chose the site of the controller `identity` ("" : not worn).
   void site_chosen(const QString& identity, const QString& site);
@@ -72,6 +76,7 @@ class LivePanel : public QWidget {
   QLabel* empty_;
   QPushButton* start_;
   QPushButton* replay_;
+  QPushButton* rewind_;
   QPushButton* calibrate_;
   std::map<std::string, QString> mounting_;
   std::vector<std::string> row_identity_;

@@ -32,9 +32,11 @@
 #include "editor/jobs/live_job.h"
 #include "editor/main_window.h"
 #include "editor/viewport/gl_setup.h"
+#include "editor/viewport/take_scene.h"
 #include "editor/viewport/vtk_viewport.h"
 #include "editor/views/live_panel.h"
 #include "editor/views/live_plot.h"
+#include "editor/views/trace_view.h"
 #include "tests/editor/editor_support.h"
 #include "tests/unit/live_support.h"
 
@@ -216,6 +218,37 @@ TEST(LiveDock, AReplayMovesTheAvatarAndShowsTheLabelsOfMgtoolLive) {
               live->frames(), gaps.size(), gaps.empty() ? 0 : gaps[gaps.size() / 2], p99,
               gaps.empty() ? 0 : gaps.back(), paints);
   RecordProperty("gui_gap_p99_ms", std::to_string(p99));
+
+  // Rewound: the session as a playback (the avatar on the timeline), each frame's record in
+  // the Search trace dock, a start's top candidate the way it took.
+  ASSERT_TRUE(live->panel()->rewind_button()->isEnabled());
+  QSignalSpy rewound(live, &LiveController::rewind_ready);
+  QTest::mouseClick(live->panel()->rewind_button(), Qt::LeftButton);
+  ASSERT_EQ(rewound.count(), 1);
+  EXPECT_TRUE(win.w.showing_playback());
+  const Playback* p = win.w.playback();
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(static_cast<int>(p->walk.size()), live->frames());
+  EXPECT_EQ(win.w.scene()->frames(), static_cast<int>(p->walk.size()));
+  EXPECT_EQ(p->input.frames, static_cast<int>(p->walk.size()));
+  win.w.set_playing(false);
+  auto* trace = win.w.findChild<SearchTraceView*>();
+  ASSERT_NE(trace, nullptr);
+  int starts = 0;
+  for (int k = 0; k < static_cast<int>(p->walk.size()); ++k) {
+    const PlayedFrame& f = p->walk[ix(k)];
+    if (f.why.rule == SearchRule::started) {
+      ++starts;
+      ASSERT_GT(f.why.count, 0);
+      EXPECT_EQ(f.left_by, f.why.top[0].way) << k;
+    }
+    if (k % 50 != 0) continue;
+    win.w.set_frame(k);
+    EXPECT_EQ(trace->frame(), k);
+    EXPECT_EQ(trace->candidates()->rowCount(), f.why.count) << k;
+    EXPECT_TRUE(trace->header_text().contains(SearchTraceView::explain(f.why.rule).toHtmlEscaped())) << k;
+  }
+  EXPECT_GT(starts, 0) << "the replayed curls start something";
 }
 
 TEST(LiveDock, FakeControllersGetTheirSitesFromTheTableAndSurviveAnUnplug) {

@@ -24,8 +24,20 @@ void* allocate(std::size_t n) {
 
 // The replaceable global allocation functions (aligned forms keep their defaults, which call
 // the aligned allocator directly: no reader here asks for over-aligned storage).
+// The nothrow forms too: left to the default, std::stable_sort's temporary buffer (nothrow new)
+// would be freed by the delete below, another allocator's block.
 void* operator new(std::size_t n) { return allocate(n); }
 void* operator new[](std::size_t n) { return allocate(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note(n);
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  note(n);
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

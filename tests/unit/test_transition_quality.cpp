@@ -305,10 +305,16 @@ TEST(ReviewReport, TheCsvHoldsEveryTransitionAndThePageEveryStrip) {
   data.graph = &g;
   data.quality.assign(g.edges.size(), {});
   data.measured.assign(g.edges.size(), false);
-  for (const auto& m : measure_transitions(db, g, 2)) {
-    data.quality[ix(m.edge)] = m.quality;
-    data.measured[ix(m.edge)] = true;
-  }
+  // Every 8th transition measured (all of them are, in the test above): the rest stay
+  // unmeasured, as while the editor's job runs.
+  const TransitionMeter meter(db);
+  Synthesizer synth(db);
+  int nth = 0;
+  for (int e = 0; e < static_cast<int>(g.edges.size()); ++e)
+    if (g.edge(e).kind == EdgeKind::transition && g.edge(e).alive() && nth++ % 8 == 0) {
+      data.quality[ix(e)] = meter.measure(play_transition(synth, db, g, e));
+      data.measured[ix(e)] = true;
+    }
   std::vector<int> kept;
   for (int e = 0; e < static_cast<int>(g.edges.size()); ++e)
     if (g.edge(e).alive() && g.edge(e).kind == EdgeKind::transition) kept.push_back(e);
