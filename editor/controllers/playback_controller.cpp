@@ -41,12 +41,7 @@ PlaybackController::PlaybackController(Document* doc, GraphView* graph_view, QWi
   });
   connect(job_, &PlaybackJob::finished, this, [this](std::shared_ptr<const Playback> p) {
     panel_->set_busy(false);
-    playback_ = std::move(p);
-    trace_view_->set_trace(playback_, doc_->graph(), doc_->built().database, source_);
-    edges_.clear();
-    for (const auto& f : playback_->walk)
-      if (edges_.empty() || edges_.back() != f.clip) edges_.push_back(f.clip);
-    emit ready(playback_);
+    show_session(std::move(p), source_);
   });
 }
 
@@ -86,7 +81,7 @@ bool PlaybackController::start(int take, const SearchSettings& settings, QString
 }
 
 void PlaybackController::show_session(std::shared_ptr<const Playback> playback, const TraceSource& source) {
-  if (!playback || playback->walk.empty()) return;
+  if (!playback) return;
   playback_ = std::move(playback);
   trace_view_->set_trace(playback_, doc_->graph(), doc_->built().database, source);
   edges_.clear();

@@ -38,8 +38,8 @@ class PlaybackController : public QObject {
   /// Frame `frame` of the playback is on screen (-1: the playback is not shown): the panel
   /// names its clip, node, d_min and threshold, the graph view marks the walk.
   void show_frame(int frame);
-  /// A playback made elsewhere (a live or replayed session) to rewind: shown as the last
-  /// playback (emits ready), its trace in the trace view.
+  /// A playback to show (one of ours once computed, or a live or replayed session to rewind):
+  /// kept as the last playback, its trace in the trace view; emits ready.
   void show_session(std::shared_ptr<const Playback> playback, const TraceSource& source);
 
  signals:
