@@ -15,6 +15,7 @@
 #include <clocale>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "core/base/file.h"
@@ -313,24 +314,23 @@ int main(int argc, char** argv) {
           },
           Qt::SingleShotConnection);
     };
-    const auto then = [&, show_transition, write_report, start_play]() {
-      if (!report.isEmpty()) {
-        const auto* model = window.review_controller()->inspector()->model();
-        if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
-          QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, write_report,
-                           Qt::SingleShotConnection);
-        else
-          write_report();
-      } else if (cli.isSet(play)) {
+    // `run` once every transition is measured: now, or when the measuring ends.
+    const auto when_measured = [&](const std::function<void()>& run) {
+      const auto* model = window.review_controller()->inspector()->model();
+      if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
+        QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, run,
+                         Qt::SingleShotConnection);
+      else
+        run();
+    };
+    const auto then = [&, show_transition, write_report, start_play, when_measured]() {
+      if (!report.isEmpty())
+        when_measured(write_report);
+      else if (cli.isSet(play))
         start_play();
-      } else if (cli.isSet(transition)) {
-        const auto* model = window.review_controller()->inspector()->model();
-        if (window.review_controller()->job()->running() || model->rowCount() == 0 || !model->measured(0))
-          QObject::connect(window.review_controller(), &mg::editor::ReviewController::measured, &app, show_transition,
-                           Qt::SingleShotConnection);
-        else
-          show_transition();
-      } else if (!replays.empty())
+      else if (cli.isSet(transition))
+        when_measured(show_transition);
+      else if (!replays.empty())
         start_replay();
       else if (!out.isEmpty())
         save_and_quit();

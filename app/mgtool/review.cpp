@@ -66,21 +66,26 @@ int review(const ReviewArgs& a) {
                     {"root_speed_change_mps", m.quality.root_speed_change_mps},
                     {"review", "unreviewed"}});
   }
-  // Every element by kind and reason, kept ones as "kept".
-  nlohmann::ordered_json removed = nlohmann::ordered_json::object();
-  for (const char* kind : {"clip", "transition", "self_loop"}) removed[kind] = nlohmann::ordered_json::object();
-  for (const auto& e : graph.edges) {
-    auto& slot = removed[mg::to_string(e.kind)][e.alive() ? "kept" : mg::to_string(e.removed)];
-    slot = (slot.is_null() ? 0 : slot.get<int>()) + 1;
-  }
-  nlohmann::ordered_json nodes = nlohmann::ordered_json::object();
-  for (const auto& n : graph.nodes) {
-    auto& slot = nodes[n.alive() ? "kept" : mg::to_string(n.removed)];
-    slot = (slot.is_null() ? 0 : slot.get<int>()) + 1;
-  }
-  // The labels whose clips pruning (or an edit) took out, with how many of how many.
-  nlohmann::ordered_json lost = nlohmann::ordered_json::array();
+  // Every element by kind and reason, kept ones as "kept" (a count of none is left out), and
+  // the labels whose clips pruning (or an edit) took out, with how many of how many.
   const mg::PruningSummary pruning = mg::pruning_summary(graph);
+  nlohmann::ordered_json removed = nlohmann::ordered_json::object(), nodes = nlohmann::ordered_json::object();
+  for (const char* kind : {"clip", "transition", "self_loop"}) removed[kind] = nlohmann::ordered_json::object();
+  const auto put = [](nlohmann::ordered_json& counts, const char* key, std::size_t n) {
+    if (n > 0) counts[key] = n;
+  };
+  put(nodes, "kept", ix(pruning.kept_nodes));
+  put(removed["clip"], "kept", ix(pruning.kept_clips));
+  put(removed["transition"], "kept", ix(pruning.kept_transitions));
+  put(removed["self_loop"], "kept", ix(pruning.kept_self_loops));
+  for (const mg::PruningGroup& g : pruning.reasons) {
+    const char* reason = mg::to_string(g.reason);
+    put(nodes, reason, g.nodes.size());
+    put(removed["clip"], reason, g.clips.size());
+    put(removed["transition"], reason, g.transitions.size());
+    put(removed["self_loop"], reason, g.self_loops.size());
+  }
+  nlohmann::ordered_json lost = nlohmann::ordered_json::array();
   for (const mg::LabelLoss* l : pruning.labels_that_lost_clips())
     lost.push_back({{"label", l->label}, {"clips", l->clips}, {"removed_clips", l->removed_clips.size()}});
   nlohmann::ordered_json worst = nlohmann::ordered_json::object();

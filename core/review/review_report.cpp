@@ -17,6 +17,21 @@ using text::html_escape;
 
 bool kept_transition(const GraphEdge& e) { return e.kind == EdgeKind::transition && e.alive(); }
 
+// The kept transitions that were measured, in edge order.
+std::vector<int> kept_measured(const ReviewData& data) {
+  std::vector<int> out;
+  for (int e = 0; e < static_cast<int>(data.graph->edges.size()); ++e)
+    if (kept_transition(data.graph->edge(e)) && data.measured_at(e)) out.push_back(e);
+  return out;
+}
+
+// Per edge, its review (null: none), matched once for the whole report.
+std::vector<const TransitionReview*> reviews_of(const ReviewData& data) {
+  std::vector<const TransitionReview*> out;
+  for (int i : reviews_by_edge(*data.graph, data.reviews)) out.push_back(i >= 0 ? &data.reviews[ix(i)] : nullptr);
+  return out;
+}
+
 std::string number(double v, int digits = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : ""; }
 
 std::string mark_of(const TransitionReview* r) { return r ? to_string(r->mark) : "unreviewed"; }
@@ -44,13 +59,6 @@ th, td { border: 1px solid #ccd; padding: 3px 8px; text-align: left; } td.n, th.
 
 }  // namespace
 
-const TransitionReview* ReviewData::review_of(int edge) const {
-  const TransitionReview key = review_key(*graph, edge);
-  for (const auto& r : reviews)
-    if (r.same_transition(key)) return &r;
-  return nullptr;
-}
-
 const std::vector<ReportMeasure>& report_measures() {
   static const std::vector<ReportMeasure> m{
       {"foot_skate_cm", "Foot skate", "cm", [](const TransitionQuality& q) { return q.foot_skate_cm; }},
@@ -65,9 +73,7 @@ std::vector<std::vector<int>> worst_transitions(const ReviewData& data, int n) {
   std::vector<std::vector<int>> out;
   const MotionGraph& g = *data.graph;
   for (const ReportMeasure& m : report_measures()) {
-    std::vector<int> edges;
-    for (int e = 0; e < static_cast<int>(g.edges.size()); ++e)
-      if (kept_transition(g.edge(e)) && ix(e) < data.measured.size() && data.measured[ix(e)]) edges.push_back(e);
+    std::vector<int> edges = kept_measured(data);
     std::stable_sort(edges.begin(), edges.end(),
                      [&](int a, int b) { return m.value(data.quality[ix(a)]) > m.value(data.quality[ix(b)]); });
     // Neighbouring cuts make near-copies of a transition (a ring's nodes, the candidates of one
@@ -120,15 +126,16 @@ std::string review_csv(const ReviewData& data) {
       "edge,from_node,to_node,source_take,source_frame,destination_take,destination_frame,labels,distance,turn_deg,"
       "foot_skate_cm,max_angular_velocity_jump_dps,root_speed_change_mps,status,review,note\n";
   const auto labels = labels_into(g);
+  const auto review = reviews_of(data);
   for (int e = 0; e < static_cast<int>(g.edges.size()); ++e) {
     const GraphEdge& edge = g.edge(e);
     if (edge.kind != EdgeKind::transition) continue;
     const TransitionReview key = review_key(g, e);
     std::string joined;
     for (const auto& l : labels[ix(edge.to)]) joined += (joined.empty() ? "" : ";") + l;
-    const bool known = ix(e) < data.measured.size() && data.measured[ix(e)];
+    const bool known = data.measured_at(e);
     const TransitionQuality q = known ? data.quality[ix(e)] : TransitionQuality{};
-    const TransitionReview* r = data.review_of(e);
+    const TransitionReview* r = review[ix(e)];
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e, edge.from, edge.to,
                        csv_field(key.from_take), key.from_frame, csv_field(key.to_take), key.to_frame,
                        csv_field(joined), number(edge.distance, 9), number(edge.alignment.theta * 180 / M_PI, 6),
@@ -143,6 +150,7 @@ std::string review_html(const ReviewData& data, const std::vector<std::vector<in
                         const std::map<int, std::string>& strips, const std::string& csv_name,
                         const std::string& stamp) {
   const MotionGraph& g = *data.graph;
+  const auto review = reviews_of(data);
   int total = 0, accepted = 0, rejected = 0, measured = 0;
   for (int e = 0; e < static_cast<int>(g.edges.size()); ++e) {
     const GraphEdge& edge = g.edge(e);
@@ -150,8 +158,8 @@ std::string review_html(const ReviewData& data, const std::vector<std::vector<in
         kept_transition(edge) || (edge.kind == EdgeKind::transition && edge.removed == Removal::rejected);
     if (!counted) continue;
     ++total;
-    measured += ix(e) < data.measured.size() && data.measured[ix(e)];
-    if (const TransitionReview* r = data.review_of(e))
+    measured += data.measured_at(e);
+    if (const TransitionReview* r = review[ix(e)])
       (r->mark == TransitionReview::Mark::accepted ? accepted : rejected) += 1;
   }
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>";
@@ -171,9 +179,7 @@ std::string review_html(const ReviewData& data, const std::vector<std::vector<in
        "percentile</th><th class=\"n\">worst</th></tr>\n";
   for (const ReportMeasure& m : report_measures()) {
     std::vector<double> v;
-    for (int e = 0; e < static_cast<int>(g.edges.size()); ++e)
-      if (kept_transition(g.edge(e)) && ix(e) < data.measured.size() && data.measured[ix(e)])
-        v.push_back(m.value(data.quality[ix(e)]));
+    for (int e : kept_measured(data)) v.push_back(m.value(data.quality[ix(e)]));
     std::sort(v.begin(), v.end());
     h += fmt::format("<tr><td>{} ({})</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>\n",
                      m.heading, m.unit, number(quantile(v, 0.5), 3), number(quantile(v, 0.95), 3),
@@ -192,7 +198,7 @@ std::string review_html(const ReviewData& data, const std::vector<std::vector<in
     for (int e : worst[k]) {
       const GraphEdge& edge = g.edge(e);
       const TransitionReview key = review_key(g, e);
-      const TransitionReview* r = data.review_of(e);
+      const TransitionReview* r = review[ix(e)];
       const TransitionQuality& q = data.quality[ix(e)];
       std::string joined;
       for (const auto& l : labels[ix(edge.to)]) joined += (joined.empty() ? "" : ", ") + l;

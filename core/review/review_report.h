@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/index.h"
 #include "core/database/project.h"
 #include "core/graph/motion_graph.h"
 #include "core/review/transition_quality.h"
@@ -23,8 +24,7 @@ struct ReviewData {
   std::vector<TransitionQuality> quality;
   std::vector<bool> measured;
   std::vector<TransitionReview> reviews;
-  /// The review of transition `edge`, or null.
-  const TransitionReview* review_of(int edge) const;
+  bool measured_at(int edge) const { return ix(edge) < measured.size() && measured[ix(edge)]; }
 };
 
 /// The measures the report ranks by, in report order: key (as in mgtool review's JSON), heading

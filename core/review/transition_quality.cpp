@@ -4,8 +4,10 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "core/base/error.h"
 #include "core/base/index.h"
@@ -47,6 +49,22 @@ TransitionReview review_key(const MotionGraph& graph, int edge) {
   cut(graph.edge(edge).from, key.from_take, key.from_frame);
   cut(graph.edge(edge).to, key.to_take, key.to_frame);
   return key;
+}
+
+std::vector<int> reviews_by_edge(const MotionGraph& graph, const std::vector<TransitionReview>& reviews) {
+  std::map<std::tuple<std::string, int, std::string, int>, int> by_cuts;
+  for (std::size_t i = 0; i < reviews.size(); ++i)
+    by_cuts[{reviews[i].from_take, reviews[i].from_frame, reviews[i].to_take, reviews[i].to_frame}] =
+        static_cast<int>(i);
+  std::vector<int> out(graph.edges.size(), -1);
+  if (by_cuts.empty()) return out;
+  for (int e = 0; e < static_cast<int>(graph.edges.size()); ++e) {
+    if (graph.edge(e).kind != EdgeKind::transition) continue;
+    const TransitionReview k = review_key(graph, e);
+    const auto it = by_cuts.find({k.from_take, k.from_frame, k.to_take, k.to_frame});
+    if (it != by_cuts.end()) out[ix(e)] = it->second;
+  }
+  return out;
 }
 
 std::vector<std::vector<std::string>> labels_into(const MotionGraph& graph) {

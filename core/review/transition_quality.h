@@ -35,6 +35,9 @@ inline constexpr double kPlantedSpeed = 0.3;    ///< m/s, horizontal
 /// Transition `edge`'s two cuts as a review names them (take and frame of the take at the
 /// database rate; the mark and note left empty). The edge must be in the graph.
 TransitionReview review_key(const MotionGraph& graph, int edge);
+/// Per edge of `graph`, the index into `reviews` of the review of that transition (matched by
+/// review_key), or -1 (no review, or no transition). One pass over each.
+std::vector<int> reviews_by_edge(const MotionGraph& graph, const std::vector<TransitionReview>& reviews);
 /// Per node, the labels of the alive clips leaving it (what a transition into it leads into),
 /// each once, in edge order.
 std::vector<std::vector<std::string>> labels_into(const MotionGraph& graph);

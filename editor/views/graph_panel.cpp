@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "core/base/index.h"
+#include "core/review/review_report.h"
 
 namespace mg::editor {
 namespace {
@@ -115,14 +116,11 @@ void GraphPanel::apply_colouring() {
   const bool known =
       graph_ && !quality_.empty() && quality_.size() == graph_->edges.size() && measured_.size() == quality_.size();
   if (colouring_ == Colouring::distance || !known) return view_->set_colours({}, {});
+  // The measures' colourings follow distance in report_measures()'s order.
+  const ReportMeasure& measure = report_measures().at(static_cast<std::size_t>(colouring_) - 1);
   std::vector<double> values(quality_.size(), std::nan(""));
-  for (std::size_t e = 0; e < quality_.size(); ++e) {
-    if (!measured_[e]) continue;
-    const auto& q = quality_[e];
-    values[e] = colouring_ == Colouring::foot_skate     ? q.foot_skate_cm
-                : colouring_ == Colouring::angular_jump ? q.max_angular_velocity_jump_dps
-                                                        : q.root_speed_change_mps;
-  }
+  for (std::size_t e = 0; e < quality_.size(); ++e)
+    if (measured_[e]) values[e] = measure.value(quality_[e]);
   view_->set_colours(colour_->itemText(static_cast<int>(colouring_)), std::move(values));
 }
 
@@ -148,23 +146,28 @@ void GraphPanel::fill_pruning() {
                count(ix(s.kept_transitions), tr("transition"), tr("transitions"))),
       {});
   for (const PruningGroup& g : s.reasons) {
+    // Each kind of element the reason removed: a part of the row's text and a row of its own.
+    const struct {
+      const std::vector<int>* ids;
+      bool nodes;
+      QString one, many;
+    } kinds[] = {{&g.nodes, true, tr("node"), tr("nodes")},
+                 {&g.clips, false, tr("clip"), tr("clips")},
+                 {&g.transitions, false, tr("transition"), tr("transitions")},
+                 {&g.self_loops, false, tr("self loop"), tr("self loops")}};
     QStringList parts;
-    if (!g.nodes.empty()) parts << count(g.nodes.size(), tr("node"), tr("nodes"));
-    if (!g.clips.empty()) parts << count(g.clips.size(), tr("clip"), tr("clips"));
-    if (!g.transitions.empty()) parts << count(g.transitions.size(), tr("transition"), tr("transitions"));
-    if (!g.self_loops.empty()) parts << count(g.self_loops.size(), tr("self loop"), tr("self loops"));
-    const QString reason = QString::fromLatin1(to_string(g.reason)).replace(QLatin1Char('_'), QLatin1Char(' '));
     Selection all;
-    all.nodes = g.nodes;
-    for (const auto* list : {&g.clips, &g.transitions, &g.self_loops})
-      all.edges.insert(all.edges.end(), list->begin(), list->end());
+    for (const auto& k : kinds)
+      if (!k.ids->empty()) {
+        parts << count(k.ids->size(), k.one, k.many);
+        auto& into = k.nodes ? all.nodes : all.edges;
+        into.insert(into.end(), k.ids->begin(), k.ids->end());
+      }
+    const QString reason = QString::fromLatin1(to_string(g.reason)).replace(QLatin1Char('_'), QLatin1Char(' '));
     auto* top = add(nullptr, tr("%1: %2").arg(reason, parts.join(QStringLiteral(", "))), std::move(all));
-    if (!g.nodes.empty()) add(top, count(g.nodes.size(), tr("node"), tr("nodes")), {g.nodes, {}, {}});
-    if (!g.clips.empty()) add(top, count(g.clips.size(), tr("clip"), tr("clips")), {{}, g.clips, {}});
-    if (!g.transitions.empty())
-      add(top, count(g.transitions.size(), tr("transition"), tr("transitions")), {{}, g.transitions, {}});
-    if (!g.self_loops.empty())
-      add(top, count(g.self_loops.size(), tr("self loop"), tr("self loops")), {{}, g.self_loops, {}});
+    for (const auto& k : kinds)
+      if (!k.ids->empty())
+        add(top, count(k.ids->size(), k.one, k.many), k.nodes ? Selection{*k.ids, {}, {}} : Selection{{}, *k.ids, {}});
   }
   const auto lost = s.labels_that_lost_clips();
   auto* labels =

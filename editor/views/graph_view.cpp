@@ -98,9 +98,7 @@ void GraphView::update_colour_range() {
   if (graph_)
     for (int i = 0; i < static_cast<int>(graph_->edges.size()); ++i) {
       const auto& e = graph_->edge(i);
-      // Jumps into and out of default rings are measured against the pose, not as D: left out.
-      const bool ring_jump = graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0;
-      if (e.kind == EdgeKind::transition && e.alive() && !e.ring && !ring_jump && std::isfinite(value_of(i)))
+      if (e.kind == EdgeKind::transition && e.alive() && !e.ring && !ring_jump(i) && std::isfinite(value_of(i)))
         v.push_back(value_of(i));
     }
   if (v.empty()) {
@@ -254,13 +252,16 @@ std::vector<QPointF> GraphView::edge_polyline(int edge) const {
   return pts;
 }
 
+bool GraphView::ring_jump(int edge) const {
+  const auto& e = graph_->edge(edge);
+  return e.kind == EdgeKind::transition && !e.ring && (graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0);
+}
+
 bool GraphView::drawn(int edge) const {
   // Jumps into and out of a default ring would cover everything (every ring node leaves to
   // every node near the pose): drawn only when one of their nodes is selected.
   const auto& e = graph_->edge(edge);
-  const bool touches_ring =
-      e.kind == EdgeKind::transition && !e.ring && (graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0);
-  return !touches_ring || selected_nodes_.count(e.from) || selected_nodes_.count(e.to) || edge == selected_edge_;
+  return !ring_jump(edge) || selected_nodes_.count(e.from) || selected_nodes_.count(e.to) || edge == selected_edge_;
 }
 
 QPointF GraphView::edge_point(int edge) const {
@@ -398,10 +399,8 @@ void GraphView::paintEvent(QPaintEvent*) {
   const double arc_width = shown.size() > 400 ? 1.0 : 1.6;
   for (int i : shown) {
     // Jumps into and out of a ring join a pose, not a window of D: drawn in the ring's colour.
-    const auto& e = graph_->edge(i);
-    const bool ring_jump = graph_->node(e.from).ring >= 0 || graph_->node(e.to).ring >= 0;
-    draw(i,
-         QPen(ring_jump ? QColor(kRing.red(), kRing.green(), kRing.blue(), 110) : colour_of(value_of(i)), arc_width));
+    draw(i, QPen(ring_jump(i) ? QColor(kRing.red(), kRing.green(), kRing.blue(), 110) : colour_of(value_of(i)),
+                 arc_width));
   }
   for (int i : structure) {
     const auto& e = graph_->edge(i);

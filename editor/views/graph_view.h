@@ -113,6 +113,9 @@ class GraphView : public QWidget {
   QPointF ring_position(int node) const;
   bool visible(bool alive) const { return alive || show_removed_; }
   bool drawn(int edge) const;
+  /// A transition (not of a ring) into or out of a default ring's node: it joins a pose, not
+  /// a window of D (left out of the colour range, drawn in the ring's colour).
+  bool ring_jump(int edge) const;
   void update_colour_range();
   void draw_colour_bar(QPainter& p, const QRectF& strip) const;
 

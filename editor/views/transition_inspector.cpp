@@ -15,8 +15,6 @@
 #include <QTableView>
 #include <QVBoxLayout>
 #include <cmath>
-#include <map>
-#include <tuple>
 
 #include "core/base/index.h"
 
@@ -55,17 +53,9 @@ void TransitionTableModel::set_reviews(const std::vector<TransitionReview>& revi
 
 void TransitionTableModel::match_reviews() {
   review_.assign(edges_.size(), -1);
-  if (graph_) {
-    std::map<std::tuple<std::string, int, std::string, int>, int> by_cuts;
-    for (std::size_t i = 0; i < reviews_.size(); ++i)
-      by_cuts[{reviews_[i].from_take, reviews_[i].from_frame, reviews_[i].to_take, reviews_[i].to_frame}] =
-          static_cast<int>(i);
-    for (std::size_t r = 0; r < edges_.size(); ++r) {
-      const TransitionReview k = review_key(*graph_, edges_[r]);
-      const auto it = by_cuts.find({k.from_take, k.from_frame, k.to_take, k.to_frame});
-      if (it != by_cuts.end()) review_[r] = it->second;
-    }
-  }
+  if (!graph_) return;
+  const std::vector<int> by_edge = reviews_by_edge(*graph_, reviews_);
+  for (std::size_t r = 0; r < edges_.size(); ++r) review_[r] = by_edge[ix(edges_[r])];
 }
 
 int TransitionTableModel::row_of(int edge) const {
