@@ -132,14 +132,27 @@ Action add_bench_commands(CLI::App& app) {
       ->check(CLI::Range(100, 200000));
   search->add_option("--steps", q->steps, "input frames timed per mode (default 3000)")->check(CLI::Range(10, 1000000));
   search->add_flag("--json", q->json, "print JSON");
+  auto b = std::make_shared<BuildBenchArgs>();
+  CLI::App* build = bench->add_subcommand(
+      "build", "The whole motion-graph build per stage, peak memory, and the graph file's size and load time");
+  build
+      ->add_option("--manifest", b->manifest,
+                   "manifest whose right_wrist takes make the databases, repeated with variations past its end "
+                   "(default: UTD-MHAD)")
+      ->check(CLI::ExistingFile);
+  build->add_option("--frames", b->sizes, "database sizes (default 10000 50000 200000), each in its own process")
+      ->check(CLI::Range(100, 2000000));
+  build->add_flag("--single", b->single, "build the first size only and print it as one JSON line");
+  build->add_flag("--json", b->json, "print JSON");
   auto l = std::make_shared<LiveBenchArgs>();
   CLI::App* live = bench->add_subcommand(
       "live", "Scripted controllers at their real rates through drivers, manager, assembler, search and synthesis");
   live->add_option("--devices", l->devices, "controllers (default 4)")->check(CLI::Range(1, 16));
   live->add_option("--seconds", l->seconds, "wall-clock seconds to run (default 5)")->check(CLI::Range(0.5, 600.0));
   live->add_flag("--json", l->json, "print JSON");
-  return [a, d, q, l, dist, search, live]() {
+  return [a, d, q, l, b, dist, search, live, build]() {
     if (live->parsed()) return bench_live(*l);
+    if (build->parsed()) return bench_build(*b);
     return dist->parsed() ? bench_distance(*d) : search->parsed() ? bench_search(*q) : bench_sync(*a);
   };
 }

@@ -20,6 +20,13 @@ std::string env_or_unset(const char* name);
 /// The demo performer's database (mg::demo::generate, its sensors at their known offsets): the
 /// benchmarks' skeletal database, with two forearm sensor sites.
 mg::Database demo_database();
+/// The takes of a manifest with a right-wrist sensor (UTD-MHAD's), in order, until the database
+/// reaches `frames`; past the manifest's end, copies of them at other tempi, turned and moved on
+/// the floor (so that no copy repeats another frame for frame), with their sensors and labels.
+mg::Database utd_database(const std::string& manifest, int frames);
+/// Runs `command` (a shell command line) and parses what it prints as JSON; throws naming
+/// `what` when it fails.
+nlohmann::json child_json(const std::string& command, const std::string& what);
 /// The q-quantile of v by nearest rank (0 for none).
 double quantile(std::vector<double> v, double q);
 
@@ -47,6 +54,15 @@ struct SearchBenchArgs {
 };
 
 int bench_search(const SearchBenchArgs& a);
+
+struct BuildBenchArgs {
+  std::string manifest = "../shared/data/utd-mhad/manifest.csv";
+  std::vector<int> sizes{10000, 50000, 200000};
+  bool single = false;  ///< one size only, as one JSON line (each table row runs in its own process)
+  bool json = false;
+};
+
+int bench_build(const BuildBenchArgs& a);
 
 struct LiveBenchArgs {
   int devices = 4;

@@ -182,13 +182,7 @@ nlohmann::json child_run(const DistanceBenchArgs& a, int frames) {
   std::string cmd = fmt::format("'{}' bench distance --single --json --frames {} --window {} --threads {} --rate {}",
                                 self_executable(), frames, a.window, a.threads, a.rate);
   for (const auto& f : a.takes) cmd += fmt::format(" --takes '{}'", f);
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start " + cmd);
-  std::string out;
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) out.append(buf.data(), n);
-  if (pclose(pipe) != 0) throw std::runtime_error("table row for " + std::to_string(frames) + " frames failed");
-  return nlohmann::json::parse(out);
+  return child_json(cmd, "table row for " + std::to_string(frames) + " frames");
 }
 
 }  // namespace

@@ -27,26 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Takes of the manifest with a wrist sensor, in order, until the database reaches `frames`.
-mg::Database search_database(const std::string& manifest, int frames) {
-  std::vector<mg::Take> takes;
-  std::vector<mg::TakeEntry> entries;
-  double total = 0;
-  for (const auto& row : mg::read_manifest(manifest)) {
-    if (total >= frames) break;
-    if (row.sensor_site != "right_wrist") continue;
-    mg::Take t = mg::import_manifest_row(row);
-    mg::TakeEntry e;
-    e.name = row.take;
-    e.labels = t.labels;
-    for (const auto& s : t.sensors) e.sensors.push_back({s.name, s.site, Eigen::Quaterniond::Identity(), {}});
-    total += t.duration_s() * 60.0;
-    takes.push_back(std::move(t));
-    entries.push_back(std::move(e));
-  }
-  return mg::build_database(takes, entries, mg::DatabaseParams{});
-}
-
 struct Cost {
   double median = 0, p99 = 0, max = 0;
   double steady_max = 0;  ///< the max after the first `settle` steps
@@ -71,7 +51,7 @@ Cost time_steps(const std::function<void(int)>& step, int steps, int settle = 0)
 int bench_search(const SearchBenchArgs& a) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int frames : a.sizes) {
-    const mg::Database db = search_database(a.manifest, frames);
+    const mg::Database db = utd_database(a.manifest, frames);
     const auto built = mg::build_motion_graph(db, mg::GraphParams{});
     // The input: the database's own sensor frames from a take in the middle, looped.
     const int S = db.sensor_count();
