@@ -73,9 +73,9 @@ int bench_build(const BuildBenchArgs& a) {
   nlohmann::json rows = nlohmann::json::array();
   for (int n : a.sizes) {
     if (!a.json) fmt::print(stderr, "building {} frames ...\n", n);
-    rows.push_back(child_json(fmt::format("'{}' bench build --single --frames {} --manifest '{}'", self_executable(),
-                                          n, a.manifest),
-                              fmt::format("the {}-frame build", n)));
+    rows.push_back(child_json(
+        fmt::format("'{}' bench build --single --frames {} --manifest '{}'", self_executable(), n, a.manifest),
+        fmt::format("the {}-frame build", n)));
   }
   j["runs"] = rows;
   if (a.json) {
@@ -92,8 +92,8 @@ int bench_build(const BuildBenchArgs& a) {
         "{:>8} {:>7} {:>8} {:>9.2f} | {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} | {:>8.1f} {:>8.0f} | "
         "{:>8.1f} {:>7.2f} {:>7.2f}\n",
         r["frames"].get<int>(), r["nodes"].get<int>(), r["edges"].get<int>(), r["import_s"].get<double>(),
-        s["distance"].get<double>(), s["candidates"].get<double>(), s["graph"].get<double>(),
-        s["prune"].get<double>(), s["merge"].get<double>(), s["default"].get<double>(), r["total_s"].get<double>(),
+        s["distance"].get<double>(), s["candidates"].get<double>(), s["graph"].get<double>(), s["prune"].get<double>(),
+        s["merge"].get<double>(), s["default"].get<double>(), r["total_s"].get<double>(),
         r["peak_rss_mb"]["build"].get<double>(), r["file"]["bytes"].get<double>() / 1e6,
         r["file"]["save_s"].get<double>(), r["file"]["load_s"].get<double>());
   }

@@ -342,10 +342,26 @@ int pick_representative(const MotionGraph& g, const std::vector<int>& run, const
   return -1;
 }
 
+// The alive edges at each node (an edge at both its ends; a self loop once), so that folding a
+// run visits the run's own edges rather than every edge of the graph.
+std::vector<std::vector<int>> edges_at_nodes(const MotionGraph& g) {
+  std::vector<std::vector<int>> at(g.nodes.size());
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    const auto& e = g.edges[i];
+    if (!e.alive()) continue;
+    at[ix(e.from)].push_back(static_cast<int>(i));
+    if (e.to != e.from) at[ix(e.to)].push_back(static_cast<int>(i));
+  }
+  return at;
+}
+
 // Folds a run of consecutive alive nodes of one take into `rep`: the run's inner clips go, the
 // clips into and out of the run meet at rep, every transition moves to rep with its distance
-// recomputed for the new cut; jumps inside the run become "stay" (the self loop).
-void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<int>& run, int rep) {
+// recomputed for the new cut; jumps inside the run become "stay" (the self loop). `at` is
+// edges_at_nodes of the graph (kept true for the edges that move to rep). The edges are visited
+// in index order, each changed on its own, so the result is that of visiting every edge.
+void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<int>& run, int rep,
+              std::vector<std::vector<int>>& at) {
   const int k = engine.window();
   const int rf = g.node(rep).frame;
   const std::set<int> group(run.begin(), run.end());
@@ -356,8 +372,13 @@ void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<in
     n.merged_into = rep;
     g.node(rep).merged_frames.push_back(n.frame);
   }
+  std::vector<int> touched;
+  for (int v : run) touched.insert(touched.end(), at[ix(v)].begin(), at[ix(v)].end());
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   const int gfirst = run.front(), glast = run.back();
-  for (auto& e : g.edges) {
+  for (int i : touched) {
+    auto& e = g.edge(i);
     if (!e.alive()) continue;
     const bool from_in = group.count(e.from) != 0, to_in = group.count(e.to) != 0;
     if (!from_in && !to_in) continue;
@@ -383,9 +404,19 @@ void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<in
       }
     }
   }
+  auto& kept = at[ix(rep)];
+  kept.clear();
   bool has_loop = false;
-  for (const auto& e : g.edges) has_loop |= e.alive() && e.kind == EdgeKind::self_loop && e.from == rep;
-  if (!has_loop) add_self_loop(g, rep);
+  for (int i : touched) {
+    const auto& e = g.edge(i);
+    if (!e.alive() || (e.from != rep && e.to != rep)) continue;
+    kept.push_back(i);
+    has_loop |= e.kind == EdgeKind::self_loop && e.from == rep;
+  }
+  if (!has_loop) {
+    add_self_loop(g, rep);
+    kept.push_back(static_cast<int>(g.edges.size()) - 1);
+  }
 }
 
 void drop_duplicate_transitions(MotionGraph& g) {
@@ -425,6 +456,7 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
   const int k = engine.window();
   std::vector<char> departs, arrives;
   transition_ends(g, departs, arrives);
+  auto at = edges_at_nodes(g);
   const auto by_take = nodes_by_take(g);
   for (std::size_t t = 0; t < g.takes.size(); ++t) {
     const auto& nodes = by_take[t];
@@ -447,7 +479,7 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
                                    nodes.begin() + static_cast<std::ptrdiff_t>(b));
         const int rep = pick_representative(g, run, departs, arrives, k);
         if (rep >= 0) {
-          fold_run(g, engine, run, rep);
+          fold_run(g, engine, run, rep, at);
           r.merged_nodes += static_cast<int>(run.size()) - 1;
         }
       }
@@ -487,7 +519,8 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
   transition_ends(g, departs, arrives);
   const int rep = pick_representative(g, nodes, departs, arrives, engine.window());
   if (rep < 0) throw InvalidArgument("no node of the selection keeps every transition window inside the take");
-  fold_run(g, engine, nodes, rep);
+  auto edges_at = edges_at_nodes(g);
+  fold_run(g, engine, nodes, rep, edges_at);
   drop_duplicate_transitions(g);
   return rep;
 }

@@ -10,6 +10,7 @@
 #include "core/base/file.h"
 #include "core/base/index.h"
 #include "core/database/database.h"
+#include "core/database/project.h"
 #include "core/demo/demo.h"
 #include "core/graph/graph_build.h"
 #include "core/graph/graph_file.h"
@@ -507,6 +508,118 @@ TEST(GraphEdit, DeleteMergeAndRebuildTheRings) {
   for (const auto& n : g.nodes) replaced += n.removed == Removal::replaced;
   EXPECT_EQ(replaced, 90);
   EXPECT_EQ(graph_to_json(graph_from_json(graph_to_json(g), "x")), graph_to_json(g));
+}
+
+// The build up to merging, as build_motion_graph runs it, and the merge's radius and tolerance.
+struct BeforeMerge {
+  MotionGraph graph;
+  int radius = 0;
+  double tolerance = 0;
+};
+BeforeMerge graph_before_merge(const Database& db, const DistanceEngine& engine, const GraphParams& params) {
+  ScanParams sp;
+  sp.trivial_gap = static_cast<int>(std::lround(params.trivial_gap_s * db.rate_hz));
+  const DistanceScan scan = scan_distances(engine, sp, {});
+  const double threshold = scan.histogram.quantile(params.threshold_quantile);
+  BeforeMerge b;
+  const int spacing = params.candidate_spacing > 0 ? params.candidate_spacing : params.window;
+  b.graph = make_graph(db, select_candidates(engine, scan, threshold, spacing), params, threshold);
+  prune_graph(b.graph, threshold, params.prune_per_label);
+  b.radius = std::max(1, params.window / 2);
+  b.tolerance = threshold / 2;
+  return b;
+}
+
+// The merge as first written, independent of the one under test: each run (read back from the
+// merged graph's merged_into, in take and frame order) folded by visiting every edge of the
+// graph, then the duplicate transitions dropped (the shorter kept, the first on a tie).
+void reference_merge(MotionGraph& g, const MotionGraph& merged, const DistanceEngine& engine) {
+  std::map<int, std::vector<int>> runs;  // rep -> its run
+  for (std::size_t v = 0; v < merged.nodes.size(); ++v)
+    if (merged.nodes[v].merged_into >= 0) runs[merged.nodes[v].merged_into].push_back(static_cast<int>(v));
+  std::vector<std::pair<int, int>> order;  // (first global frame of the run, rep)
+  for (auto& [rep, run] : runs) {
+    run.push_back(rep);
+    std::sort(run.begin(), run.end(), [&](int a, int b) { return g.node(a).frame < g.node(b).frame; });
+    order.push_back({g.node(run.front()).frame, rep});
+  }
+  std::sort(order.begin(), order.end());
+  const int k = engine.window();
+  for (const auto& [first_frame, rep] : order) {
+    const auto& run = runs[rep];
+    const std::set<int> in(run.begin(), run.end());
+    const int rf = g.node(rep).frame;
+    for (int v : run)
+      if (v != rep) {
+        g.node(v).removed = Removal::merged;
+        g.node(v).merged_into = rep;
+        g.node(rep).merged_frames.push_back(g.node(v).frame);
+      }
+    bool loop = false;
+    for (auto& e : g.edges) {
+      const bool a = in.count(e.from) != 0, b = in.count(e.to) != 0;
+      if (!e.alive() || (!a && !b)) continue;
+      if (e.kind == EdgeKind::self_loop) {
+        if (e.from != rep) e.removed = Removal::merged;
+      } else if (e.kind == EdgeKind::clip) {
+        if (a && b)
+          e.removed = Removal::merged;
+        else if (b && e.to == run.front())
+          e.to = rep, e.last = rf;
+        else if (a && e.from == run.back())
+          e.from = rep, e.first = rf;
+      } else {
+        if (a) e.from = rep, e.source = rf;
+        if (b) e.to = rep, e.target = rf - k;
+        if (a && b && e.from == e.to) {
+          e.removed = Removal::merged;
+        } else if (!e.ring && engine.valid(e.source) && engine.valid(e.target)) {
+          e.alignment = engine.pair(e.source, e.target);
+          e.distance = e.alignment.distance;
+        }
+      }
+    }
+    for (const auto& e : g.edges) loop |= e.alive() && e.kind == EdgeKind::self_loop && e.from == rep;
+    if (!loop) {
+      GraphEdge e;
+      e.kind = EdgeKind::self_loop;
+      e.from = e.to = rep;
+      g.add_edge(e);
+    }
+  }
+  std::map<std::pair<int, int>, int> kept;
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    auto& e = g.edges[i];
+    if (!e.alive() || e.kind != EdgeKind::transition) continue;
+    auto [it, fresh] = kept.emplace(std::pair{e.from, e.to}, static_cast<int>(i));
+    if (fresh) continue;
+    auto& other = g.edge(it->second);
+    (e.distance < other.distance ? other : e).removed = Removal::merged;
+    if (e.distance < other.distance) it->second = static_cast<int>(i);
+  }
+}
+
+void expect_merge_matches_the_full_scan(const Database& db) {
+  const GraphParams params;
+  const DistanceEngine engine(db, params.window);
+  const BeforeMerge before = graph_before_merge(db, engine, params);
+  MotionGraph merged = before.graph, reference = before.graph;
+  const MergeReport r = merge_similar_nodes(merged, engine, before.radius, before.tolerance);
+  ASSERT_GT(r.merged_nodes, 10);  // the comparison covers many runs
+  reference_merge(reference, merged, engine);
+  EXPECT_EQ(merged.edges.size(), reference.edges.size());
+  EXPECT_TRUE(graph_to_json(merged) == graph_to_json(reference)) << "the merged graphs differ";
+}
+
+TEST(GraphMerge, VisitingEachRunsOwnEdgesGivesTheGraphOfTheFullScanOnTheDemo) {
+  expect_merge_matches_the_full_scan(demo_database());
+}
+
+TEST(GraphMerge, VisitingEachRunsOwnEdgesGivesTheGraphOfTheFullScanOnUtdMhad) {
+  const auto dir = test::scratch_dir("merge_utd");
+  const Database db = build_database(project_from_manifest(test::small_utd_manifest(dir, 120)));
+  ASSERT_GT(db.frames, 15000);
+  expect_merge_matches_the_full_scan(db);
 }
 
 }  // namespace
