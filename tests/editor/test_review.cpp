@@ -170,7 +170,7 @@ TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
   EXPECT_EQ(inspector->progress_text(), QStringLiteral("1 of %1 transitions reviewed, 1 rejected").arg(kept));
   ASSERT_TRUE(doc->save(&error));
   const std::string project1 = test::file_text(dir / "demo.mgproj"), graph1 = doc->serialised_graph();
-  EXPECT_EQ(test::file_text(doc->graph_path()), graph1);
+  EXPECT_TRUE(graph_to_json(load_graph(doc->graph_path())) == graph1) << "the saved graph is the one shown";
 
   doc->undo_stack()->undo();  // the rejection: the transition is back, the note-only accept stays
   EXPECT_TRUE(doc->graph()->edge(chosen).alive());

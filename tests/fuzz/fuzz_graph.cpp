@@ -1,7 +1,7 @@
-// libFuzzer target for motion graph files (.mggraph): any input must load or be refused with a
-// ParseError naming the file. What loads must hold every invariant the searches and the editor
-// index by without checking (restated here, independently of the reader), and must save and
-// reload to the same text.
+// libFuzzer target for motion graph files (.mggraph, either version): any input must load or be
+// refused with a ParseError naming the file. What loads must hold every invariant the searches
+// and the editor index by without checking (restated here, independently of the reader), and
+// must save (version 2) and reload to the same bytes, and to the same version-1 text.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -60,10 +60,11 @@ void check_invariants(const mg::MotionGraph& g) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const mg::MotionGraph g = mg::graph_from_json(text, "fuzz.mggraph");
+    const mg::MotionGraph g = mg::parse_graph(text, "fuzz.mggraph");
     check_invariants(g);
-    const std::string saved = mg::graph_to_json(g);
-    if (mg::graph_to_json(mg::graph_from_json(saved, "saved.mggraph")) != saved) std::abort();
+    const std::string saved = mg::serialise_graph(g);
+    const mg::MotionGraph back = mg::parse_graph(saved, "saved.mggraph");
+    if (mg::serialise_graph(back) != saved || mg::graph_to_json(back) != mg::graph_to_json(g)) std::abort();
   } catch (const mg::ParseError&) {
   }
   return 0;

@@ -201,6 +201,10 @@ int main(int argc, char** argv) {
     }
     seed("fuzz_graph", "small.mggraph", file(fixtures / "small.mggraph"),
          [](const std::string& b) { mg::graph_from_json(b, "seed.mggraph"); });
+    // The same graph as version 2 writes it (header, then packed columns).
+    seed("fuzz_graph", "small_v2.mggraph",
+         mg::serialise_graph(mg::graph_from_json(file(fixtures / "small.mggraph"), "small.mggraph")),
+         [](const std::string& b) { mg::parse_graph(b, "seed.mggraph"); });
     const auto hid = [](const std::string& b) { mg::parse_hid_capture(b, "seed.txt"); };
     // Wii Remote reports as the remote sends them: each seed must decode as what it is.
     const auto decodes = [](const std::string& b) {

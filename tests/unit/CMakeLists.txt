@@ -10,7 +10,7 @@ target_link_libraries(mg_core_tests PRIVATE mg_eval mg_live mg_review mg_runtime
 gtest_discover_tests(mg_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS core)
 
 add_executable(mg_mgtool_tests test_mgtool.cpp test_mgtool_hostile.cpp test_mgtool_hid.cpp test_mgtool_live.cpp)
-target_link_libraries(mg_mgtool_tests PRIVATE mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt mg_options)
+target_link_libraries(mg_mgtool_tests PRIVATE mg_graph mg_test_support GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt mg_options)
 target_compile_definitions(mg_mgtool_tests PRIVATE MGTOOL_PATH="$<TARGET_FILE:mgtool>")
 add_dependencies(mg_mgtool_tests mgtool)
 gtest_discover_tests(mg_mgtool_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)

@@ -6,6 +6,8 @@
 #include <queue>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
@@ -355,7 +357,8 @@ TEST(GraphFile, SavedGraphReloadsIdentically) {
   const auto dir = test::scratch_dir("graph_file");
   save_graph(r.graph, dir / "g.mggraph");
   const MotionGraph back = load_graph(dir / "g.mggraph");
-  EXPECT_EQ(graph_to_json(back), read_file(dir / "g.mggraph"));
+  EXPECT_TRUE(serialise_graph(back) == read_file(dir / "g.mggraph"));
+  EXPECT_TRUE(graph_to_json(back) == graph_to_json(r.graph));
   ASSERT_EQ(back.nodes.size(), r.graph.nodes.size());
   ASSERT_EQ(back.edges.size(), r.graph.edges.size());
   for (std::size_t e = 0; e < back.edges.size(); ++e) {
@@ -364,6 +367,13 @@ TEST(GraphFile, SavedGraphReloadsIdentically) {
     EXPECT_EQ(back.edges[e].removed, r.graph.edges[e].removed);
   }
   EXPECT_EQ(back.rings.size(), r.graph.rings.size());
+  // Version 1 files (every element a JSON object) still read, and are saved as version 2.
+  write_file_atomic(dir / "v1.mggraph", graph_to_json(r.graph));
+  const MotionGraph v1 = load_graph(dir / "v1.mggraph");
+  EXPECT_TRUE(graph_to_json(v1) == graph_to_json(r.graph));
+  save_graph(v1, dir / "v1.mggraph");
+  EXPECT_TRUE(read_file(dir / "v1.mggraph") == read_file(dir / "g.mggraph"));
+  EXPECT_LT(read_file(dir / "g.mggraph").size() * 4, graph_to_json(r.graph).size());
 }
 
 TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
@@ -395,7 +405,7 @@ TEST(GraphFile, DamagedFilesNameTheFileAndThePlace) {
             std::string::npos);
   // A failed load leaves an existing file alone, and a save replaces it whole.
   save_graph(r.graph, dir / "kept.mggraph");
-  EXPECT_EQ(read_file(dir / "kept.mggraph"), good);
+  EXPECT_TRUE(read_file(dir / "kept.mggraph") == serialise_graph(r.graph));
 }
 
 // What the searches index without looking (issue 16: an empty ring crashed `play`): a graph
@@ -404,10 +414,11 @@ TEST(GraphFile, RingsThatTheSearchesRelyOnAreChecked) {
   const MotionGraph& good = demo_build().graph;
   ASSERT_FALSE(good.rings.empty());
   const auto dir = test::scratch_dir("graph_rings");
+  bool version_1 = true;  // each case in both versions
   auto error_of = [&](const std::function<void(MotionGraph&)>& damage) {
     MotionGraph g = good;
     damage(g);
-    write_file_atomic(dir / "bad.mggraph", graph_to_json(g));
+    write_file_atomic(dir / "bad.mggraph", version_1 ? graph_to_json(g) : serialise_graph(g));
     return test::parse_error_of([&] { load_graph(dir / "bad.mggraph"); });
   };
   const int frames = good.takes.back().first + good.takes.back().frames;
@@ -427,11 +438,75 @@ TEST(GraphFile, RingsThatTheSearchesRelyOnAreChecked) {
        },
        "node 1: merged into no other node"},
   };
-  for (const auto& [damage, expected] : cases) {
-    const std::string error = error_of(damage);
+  for (bool v1 : {true, false}) {
+    version_1 = v1;
+    for (const auto& [damage, expected] : cases) {
+      const std::string error = error_of(damage);
+      EXPECT_NE(error.find("bad.mggraph"), std::string::npos) << error;
+      EXPECT_NE(error.find(expected), std::string::npos) << error << (v1 ? " (version 1)" : " (version 2)");
+    }
+  }
+}
+
+// Version 2: a header (JSON) and packed columns. Every way of damaging either is refused with
+// the file and the part named, and a small file cannot make the reader allocate much.
+TEST(GraphFile, DamagedVersion2FilesNameTheFileAndThePart) {
+  const MotionGraph& good = demo_build().graph;
+  const auto dir = test::scratch_dir("graph_bad_v2");
+  const std::string bytes = serialise_graph(good);
+  const auto nul = bytes.find('\0');
+  ASSERT_NE(nul, std::string::npos);
+  const nlohmann::json header = nlohmann::json::parse(bytes.substr(0, nul));
+  const std::string payload = bytes.substr(nul + 1);
+  EXPECT_EQ(header["format_version"], 2);
+  EXPECT_EQ(header["nodes"], good.nodes.size());
+  EXPECT_EQ(header["edges"], good.edges.size());
+  EXPECT_EQ(header["removed"]["edges"]["outside_scc"],
+            std::count_if(good.edges.begin(), good.edges.end(),
+                          [](const GraphEdge& e) { return e.removed == Removal::outside_scc; }));
+  auto error_of = [&](const std::string& file) {
+    write_file_atomic(dir / "bad.mggraph", file);
+    return test::parse_error_of([&] { load_graph(dir / "bad.mggraph"); });
+  };
+  auto with_header = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& tail) {
+    nlohmann::json h = header;
+    edit(h);
+    return h.dump() + std::string(1, '\0') + tail;
+  };
+  // Where each column starts in the payload.
+  std::map<std::string, std::pair<std::size_t, std::size_t>> at;
+  for (std::size_t off = 0; const auto& c : header["columns"]) {
+    at[c["name"].get<std::string>()] = {off, c["bytes"].get<std::size_t>()};
+    off += c["bytes"].get<std::size_t>();
+  }
+  std::string flipped = payload;
+  flipped[at["transition.distance"].first + at["transition.distance"].second / 2] ^= 0x55;
+  const std::pair<std::string, std::string> cases[] = {
+      {with_header([](nlohmann::json&) {}, payload.substr(0, payload.size() - 10)), "runs past the end of the file"},
+      {with_header([](nlohmann::json&) {}, payload + "extra"), "goes on after its last column"},
+      {with_header([](nlohmann::json&) {}, flipped), "column transition.distance"},
+      {with_header([](nlohmann::json& h) { h["nodes"] = 2000000000; }, payload), "more than a file of"},
+      {with_header([](nlohmann::json& h) { h["edges"] = h["edges"].get<int>() - 1; }, payload), "column edge.kind has"},
+      {with_header([](nlohmann::json& h) { h["removed"]["nodes"]["merged"] = 1; }, payload),
+       "the removed counts do not match"},
+      {with_header([](nlohmann::json& h) { h["kinds"] = {"clip"}; }, payload), ": kind code "},
+      {with_header([](nlohmann::json& h) { h["labels"] = nlohmann::json::array(); }, payload),
+       "is not in the header's labels"},
+      {with_header([](nlohmann::json& h) { h["columns"].erase(h["columns"].size() - 1); },
+                   payload.substr(0, at["transition.dz"].first)),
+       "column transition.dz is missing"},
+      {with_header([](nlohmann::json& h) { h["format_version"] = 3; }, payload), "this build reads 1 to 2"},
+      {bytes.substr(0, nul / 2) + std::string(1, '\0') + payload, "bad.mggraph:byte"},
+  };
+  for (const auto& [file, expected] : cases) {
+    const std::string error = error_of(file);
     EXPECT_NE(error.find("bad.mggraph"), std::string::npos) << error;
     EXPECT_NE(error.find(expected), std::string::npos) << error;
   }
+  // A column's rows that break an element are named by the element.
+  MotionGraph wrong = good;
+  wrong.edges[5].to = static_cast<int>(wrong.nodes.size()) + 3;
+  EXPECT_NE(error_of(serialise_graph(wrong)).find("edge 5: node id out of range"), std::string::npos);
 }
 
 TEST(GraphFile, TheFuzzSeedIsAValidGraph) {

@@ -17,6 +17,7 @@
 #include <thread>
 #include <tuple>
 
+#include "tests/unit/graph_text.h"
 #include "tests/unit/mgtool_support.h"
 #include "tests/unit/support.h"
 
@@ -215,8 +216,8 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   EXPECT_GT(j["candidates"].get<int>(), 100);
   EXPECT_EQ(j["nodes"].get<int>(),
             j["scc_nodes"].get<int>() - j["merged_nodes"].get<int>() + j["default_nodes"].get<int>());
-  const auto file = nlohmann::json::parse(slurp(graph));
-  EXPECT_EQ(file["format_version"], 1);
+  EXPECT_EQ(mg::test::graph_file_header(graph)["format_version"], 2);
+  const auto file = mg::test::graph_file_text(graph);
   int alive = 0;
   for (const auto& n : file["nodes"]) alive += !n.contains("removed");
   EXPECT_EQ(alive, j["nodes"].get<int>());
@@ -226,7 +227,7 @@ TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   const std::string first = slurp(graph);
   r = run("build " + proj + " -o " + graph.string() + " --threshold 4%");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(slurp(graph), first);
+  EXPECT_TRUE(slurp(graph) == first);
   // A default pose by name and time; a bad one is a one-line error.
   r = run("build " + proj + " -o " + (dir / "b.mggraph").string() +
           " --json --default-pose demo_default_arms_forward:2.5s");
@@ -518,7 +519,7 @@ TEST(Mgtool, ReviewMeasuresEveryKeptTransitionAndSummarises) {
   const std::string proj = demo_project(dir);
   const auto graph = mg::test::demo_graph(dir, proj);
   // The graph file, read on its own: its kept transitions and removal reasons.
-  const auto file = nlohmann::json::parse(slurp(graph));
+  const auto file = mg::test::graph_file_text(graph);
   std::set<int> kept;
   std::map<std::string, int> transition_reasons;
   for (const auto& e : file["edges"]) {

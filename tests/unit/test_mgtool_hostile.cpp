@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "tests/unit/graph_text.h"
 #include "tests/unit/mgtool_support.h"
 #include "tests/unit/support.h"
 
@@ -45,7 +46,7 @@ TEST(MgtoolHostile, APlantedLinkIsNeverWrittenThrough) {
   EXPECT_TRUE(std::filesystem::is_symlink(dir / "g.mggraph.tmp~")) << "the planted link is left alone";
   for (const auto& out : {graph, linked}) {
     EXPECT_FALSE(std::filesystem::is_symlink(out)) << out;
-    EXPECT_EQ(nlohmann::json::parse(slurp(out))["format_version"], 1) << out;
+    EXPECT_EQ(mg::test::graph_file_header(out)["format_version"], 2) << out;
   }
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_NE(entry.path().filename().string().rfind(".g.mggraph.", 0), 0u) << "left over: " << entry.path();
@@ -65,7 +66,7 @@ TEST(MgtoolHostile, AGraphTheSearchCannotUseIsRefusedNotCrashedOn) {
   const auto dir = mg::test::scratch_dir("mgtool_bad_ring");
   const std::string proj = demo_project(dir);
   const auto graph = mg::test::demo_graph(dir, proj);
-  const nlohmann::json good = nlohmann::json::parse(slurp(graph));
+  const nlohmann::json good = mg::test::graph_file_text(graph);  // written back as version 1
   const std::string sensor = (dir / "demo" / "demo_curl_right.accel.csv").string();
   for (const auto& [key, value, expected] : std::vector<std::tuple<std::string, nlohmann::json, std::string>>{
            {"first", 100000000, "ring 0: its frames"}, {"nodes", nlohmann::json::array(), "ring 0: has no nodes"}}) {

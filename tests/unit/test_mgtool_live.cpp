@@ -168,14 +168,18 @@ TEST(MgtoolRecord, ARecordingOfScriptedControllersReplaysAndImports) {
     ASSERT_TRUE(std::filesystem::exists(hid));
     ASSERT_TRUE(std::filesystem::exists(csv));
     // The capture decodes through its driver, calibrated from the replies it recorded...
-    const auto decoded = nlohmann::json::parse(run("hid decode --json " + hid.string()).out);
+    const ToolRun d = run("hid decode --json " + hid.string());
+    ASSERT_EQ(d.status, 0) << d.out;
+    const auto decoded = nlohmann::json::parse(d.out);
     EXPECT_EQ(decoded["calibration"], "device");
     std::size_t samples = 0;
     for (const auto& rep : decoded["reports"]) samples += rep["samples"].size();
     // ...to as many samples as the CSV has rows, and the CSV reads as a sensor (`mgtool info`).
     const std::string text = slurp(csv);
     EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), samples + 1);
-    const auto info = nlohmann::json::parse(run("info --json " + csv.string()).out);
+    const ToolRun i = run("info --json " + csv.string());
+    ASSERT_EQ(i.status, 0) << i.out;
+    const auto info = nlohmann::json::parse(i.out);
     EXPECT_EQ(info["format"], "accel_csv") << info.dump();
     EXPECT_GT(samples, 30u);
   }
