@@ -30,8 +30,12 @@ Alignment align_point_clouds(const Eigen::Vector3f* a, const Eigen::Vector3f* b,
   const double c = std::cos(t.theta), s = std::sin(t.theta);
   t.dx = (xa - c * xb - s * zb) / sw;
   t.dz = (za + s * xb - c * zb) / sw;
-  for (int i = 0; i < n; ++i)
-    t.distance += w[i] * (a[i].cast<double>() - apply_alignment(t, b[i].cast<double>())).squaredNorm();
+  // The residuals after apply_alignment(t, b[i]), its cosine and sine taken once.
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d v = b[i].cast<double>();
+    const Eigen::Vector3d moved(c * v.x() + s * v.z() + t.dx, v.y(), -s * v.x() + c * v.z() + t.dz);
+    t.distance += w[i] * (a[i].cast<double>() - moved).squaredNorm();
+  }
   return t;
 }
 

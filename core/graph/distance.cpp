@@ -255,10 +255,15 @@ std::vector<float> DistanceEngine::window_weights() const {
 }
 
 Alignment DistanceEngine::pair(int i, int j) const {
-  std::vector<Eigen::Vector3f> a, b;
+  // Each thread's buffers, kept between calls: the build asks for a pair per candidate and per
+  // merged transition, hundreds of thousands of them.
+  thread_local std::vector<Eigen::Vector3f> a, b;
+  thread_local std::vector<float> w;
   window_points(i, a);
   window_points(j, b);
-  const auto w = window_weights();
+  w.resize(a.size());
+  for (int m = 0; m < k_; ++m)
+    for (int p = 0; p < points_; ++p) w[ix(m) * points_ + p] = db_->weights[ix(p)];
   return align_point_clouds(a.data(), b.data(), w.data(), static_cast<int>(w.size()));
 }
 

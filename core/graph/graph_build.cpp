@@ -9,9 +9,11 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 
 #include "core/base/error.h"
 #include "core/base/index.h"
+#include "core/base/parallel.h"
 
 namespace mg {
 namespace {
@@ -100,23 +102,41 @@ std::vector<Candidate> select_candidates(const DistanceEngine& engine, const Dis
   // Best first; a minimum within `spacing` frames of a kept one in both frames is dropped (flat
   // valleys, such as two still stretches, are full of minima that differ only by noise).
   const int cell = std::max(1, spacing);
-  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> grid;
-  std::vector<Candidate> out;
-  for (const auto& m : below) {
+  // The kept candidates by grid cell (cell i, cell j packed in 64 bits).
+  std::unordered_map<std::uint64_t, std::vector<std::pair<int, int>>> grid;
+  const auto key = [](int ci, int cj) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ci)) << 32) | static_cast<std::uint32_t>(cj);
+  };
+  auto near_kept = [&](const LocalMinimum& m) {
     const int ci = m.i / cell, cj = m.j / cell;
-    bool near = false;
-    for (int di = -1; di <= 1 && !near; ++di)
-      for (int dj = -1; dj <= 1 && !near; ++dj) {
-        const auto it = grid.find({ci + di, cj + dj});
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const auto it = grid.find(key(ci + di, cj + dj));
         if (it == grid.end()) continue;
         for (const auto& [a, b] : it->second)
-          if (std::abs(a - m.i) < spacing && std::abs(b - m.j) < spacing) near = true;
+          if (std::abs(a - m.i) < spacing && std::abs(b - m.j) < spacing) return true;
       }
-    if (near) continue;
-    const Alignment a = engine.pair(m.i, m.j);
-    if (a.distance > threshold) continue;
-    grid[{ci, cj}].push_back({m.i, m.j});
-    out.push_back({m.i, m.j, a});
+    return false;
+  };
+  // In batches: the next minima not near a kept one are measured exactly over the threads, then
+  // taken in order, each checked again against those kept before it in the batch. The same
+  // decisions as taking them one at a time; a few are measured in vain.
+  constexpr std::size_t kBatch = 4096;
+  std::vector<Candidate> out;
+  std::vector<std::size_t> batch;
+  std::vector<Alignment> exact;
+  for (std::size_t next = 0; next < below.size();) {
+    batch.clear();
+    for (; next < below.size() && batch.size() < kBatch; ++next)
+      if (!near_kept(below[next])) batch.push_back(next);
+    exact.resize(batch.size());
+    parallel_for(batch.size(), [&](std::size_t b) { exact[b] = engine.pair(below[batch[b]].i, below[batch[b]].j); });
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      const LocalMinimum& m = below[batch[b]];
+      if (near_kept(m) || exact[b].distance > threshold) continue;
+      grid[key(m.i / cell, m.j / cell)].push_back({m.i, m.j});
+      out.push_back({m.i, m.j, exact[b]});
+    }
   }
   std::sort(out.begin(), out.end(),
             [](const Candidate& a, const Candidate& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
@@ -357,11 +377,13 @@ std::vector<std::vector<int>> edges_at_nodes(const MotionGraph& g) {
 
 // Folds a run of consecutive alive nodes of one take into `rep`: the run's inner clips go, the
 // clips into and out of the run meet at rep, every transition moves to rep with its distance
-// recomputed for the new cut; jumps inside the run become "stay" (the self loop). `at` is
-// edges_at_nodes of the graph (kept true for the edges that move to rep). The edges are visited
-// in index order, each changed on its own, so the result is that of visiting every edge.
+// to be recomputed for the new cut (the transitions moved are added to `moved`;
+// measure_moved_transitions measures them once every run is folded); jumps inside the run become
+// "stay" (the self loop). `at` is edges_at_nodes of the graph (kept true for the edges that move
+// to rep). The edges are visited in index order, each changed on its own, so the result is that
+// of visiting every edge.
 void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<int>& run, int rep,
-              std::vector<std::vector<int>>& at) {
+              std::vector<std::vector<int>>& at, std::vector<int>& moved) {
   const int k = engine.window();
   const int rf = g.node(rep).frame;
   const std::set<int> group(run.begin(), run.end());
@@ -398,10 +420,7 @@ void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<in
         e.removed = Removal::merged;
         continue;
       }
-      if (!e.ring && engine.valid(e.source) && engine.valid(e.target)) {
-        e.alignment = engine.pair(e.source, e.target);
-        e.distance = e.alignment.distance;
-      }
+      moved.push_back(i);
     }
   }
   auto& kept = at[ix(rep)];
@@ -417,6 +436,21 @@ void fold_run(MotionGraph& g, const DistanceEngine& engine, const std::vector<in
     add_self_loop(g, rep);
     kept.push_back(static_cast<int>(g.edges.size()) - 1);
   }
+}
+
+// The distance and alignment of every transition a fold moved, at its final cuts, over the
+// machine's threads (an edge moved by two runs is measured once, at the cuts of both). Each
+// pair depends on nothing else, so the result is what measuring at every fold gave.
+void measure_moved_transitions(MotionGraph& g, const DistanceEngine& engine, std::vector<int> moved) {
+  std::sort(moved.begin(), moved.end());
+  moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
+  parallel_for(moved.size(), [&](std::size_t m) {
+    GraphEdge& e = g.edge(moved[m]);
+    if (!e.ring && engine.valid(e.source) && engine.valid(e.target)) {
+      e.alignment = engine.pair(e.source, e.target);
+      e.distance = e.alignment.distance;
+    }
+  });
 }
 
 void drop_duplicate_transitions(MotionGraph& g) {
@@ -457,6 +491,7 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
   std::vector<char> departs, arrives;
   transition_ends(g, departs, arrives);
   auto at = edges_at_nodes(g);
+  std::vector<int> moved;
   const auto by_take = nodes_by_take(g);
   for (std::size_t t = 0; t < g.takes.size(); ++t) {
     const auto& nodes = by_take[t];
@@ -479,13 +514,14 @@ MergeReport merge_similar_nodes(MotionGraph& g, const DistanceEngine& engine, in
                                    nodes.begin() + static_cast<std::ptrdiff_t>(b));
         const int rep = pick_representative(g, run, departs, arrives, k);
         if (rep >= 0) {
-          fold_run(g, engine, run, rep, at);
+          fold_run(g, engine, run, rep, at, moved);
           r.merged_nodes += static_cast<int>(run.size()) - 1;
         }
       }
       a = b;
     }
   }
+  measure_moved_transitions(g, engine, std::move(moved));
   drop_duplicate_transitions(g);
   r.nodes_after = g.alive_nodes();
   r.edges_after = g.alive_edges();
@@ -520,7 +556,9 @@ int merge_nodes(MotionGraph& g, const DistanceEngine& engine, std::vector<int> n
   const int rep = pick_representative(g, nodes, departs, arrives, engine.window());
   if (rep < 0) throw InvalidArgument("no node of the selection keeps every transition window inside the take");
   auto edges_at = edges_at_nodes(g);
-  fold_run(g, engine, nodes, rep, edges_at);
+  std::vector<int> moved;
+  fold_run(g, engine, nodes, rep, edges_at, moved);
+  measure_moved_transitions(g, engine, std::move(moved));
   drop_duplicate_transitions(g);
   return rep;
 }
