@@ -104,6 +104,32 @@ QVariant TransitionTableModel::headerData(int section, Qt::Orientation orientati
   return tr(names[section]);
 }
 
+bool TransitionTableModel::sort_number(int row, int column, double* value) const {
+  const int edge = edges_[ix(row)];
+  const GraphEdge& e = graph_->edge(edge);
+  const bool have = measured(row);
+  const TransitionQuality* q = have ? &quality_[ix(edge)] : nullptr;
+  switch (column) {
+    case kDistance:
+      *value = e.distance;
+      return true;
+    case kTurn:
+      *value = std::abs(e.alignment.theta * 180 / M_PI);
+      return true;
+    case kSkate:
+      *value = q ? q->foot_skate_cm : -1.0;
+      return true;
+    case kJump:
+      *value = q ? q->max_angular_velocity_jump_dps : -1.0;
+      return true;
+    case kRoot:
+      *value = q ? q->root_speed_change_mps : -1.0;
+      return true;
+    default:
+      return false;
+  }
+}
+
 QVariant TransitionTableModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid() || !graph_) return {};
   const int row = index.row();
@@ -120,20 +146,9 @@ QVariant TransitionTableModel::data(const QModelIndex& index, int role) const {
   };
   const double turn = e.alignment.theta * 180 / M_PI;
   if (role == kSortRole) {
-    switch (index.column()) {
-      case kDistance:
-        return e.distance;
-      case kTurn:
-        return std::abs(turn);
-      case kSkate:
-        return have ? q.foot_skate_cm : -1.0;
-      case kJump:
-        return have ? q.max_angular_velocity_jump_dps : -1.0;
-      case kRoot:
-        return have ? q.root_speed_change_mps : -1.0;
-      default:
-        return data(index, Qt::DisplayRole);
-    }
+    double x = 0;
+    if (sort_number(row, index.column(), &x)) return x;
+    return data(index, Qt::DisplayRole);
   }
   if (role == Qt::ForegroundRole && !e.alive()) return QColor(140, 140, 140);
   if (role == Qt::TextAlignmentRole && index.column() >= kDistance && index.column() <= kRoot)
@@ -193,6 +208,15 @@ void TransitionFilter::set_status(Status s) {
 void TransitionFilter::set_unreviewed_only(bool on) {
   unreviewed_ = on;
   invalidateFilter();
+}
+
+bool TransitionFilter::lessThan(const QModelIndex& a, const QModelIndex& b) const {
+  // The numeric columns straight from the model: a QVariant per comparison made sorting a
+  // graph's 340,000 transitions freeze the window for seconds.
+  const auto* m = static_cast<const TransitionTableModel*>(sourceModel());
+  double x = 0, y = 0;
+  if (m->graph() && m->sort_number(a.row(), a.column(), &x) && m->sort_number(b.row(), b.column(), &y)) return x < y;
+  return QSortFilterProxyModel::lessThan(a, b);
 }
 
 bool TransitionFilter::filterAcceptsRow(int row, const QModelIndex&) const {

@@ -52,6 +52,8 @@ class TransitionTableModel : public QAbstractTableModel {
   };
   Progress progress() const;
   std::string take_of(int row, bool destination) const;
+  /// The value row `row` sorts by in a numeric column (false for the text columns).
+  bool sort_number(int row, int column, double* value) const;
 
   int rowCount(const QModelIndex& parent = {}) const override;
   int columnCount(const QModelIndex& parent = {}) const override;
@@ -83,6 +85,7 @@ class TransitionFilter : public QSortFilterProxyModel {
 
  protected:
   bool filterAcceptsRow(int row, const QModelIndex& parent) const override;
+  bool lessThan(const QModelIndex& a, const QModelIndex& b) const override;
 
  private:
   QString take_, label_;

@@ -5,6 +5,9 @@
 // the graph and an evaluation runs, all on the demo performer as a project. Run under Xvfb:
 //   xvfb-run -a -s "-screen 0 2048x1300x24" build/dev/tests/bench/bench_gui_latency [--quick] [--json]
 // --quick measures the idle window, the imports and the redraws only (the test suite's smoke run).
+// --project P.mgproj opens that project instead (a large one, with its graph) and measures the
+// opening until its graph and distances are ready, then the graph view, the distance view and the
+// transition inspector each showing 40 elements in turn, one per turn of the event loop.
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QLineEdit>
@@ -27,6 +30,7 @@
 #include "core/demo/demo.h"
 #include "core/devices/fake_backend.h"
 #include "editor/controllers/live_controller.h"
+#include "editor/controllers/review_controller.h"
 #include "editor/document/document.h"
 #include "editor/jobs/build_graph_job.h"
 #include "editor/jobs/evaluation_job.h"
@@ -36,6 +40,8 @@
 #include "editor/viewport/vtk_viewport.h"
 #include "editor/views/build_dialog.h"
 #include "editor/views/evaluation_view.h"
+#include "editor/views/graph_view.h"
+#include "editor/views/transition_inspector.h"
 
 namespace {
 
@@ -91,23 +97,78 @@ std::filesystem::path demo_project() {
   return dir / "demo.mgproj";
 }
 
+// A large project with its graph: opening it until the graph and the distances are ready, then
+// 40 elements shown in turn in each of the views a supervisor goes through.
+void measure_large_project(MainWindow& w, const std::filesystem::path& project, std::vector<Figures>& runs,
+                           QString& failure) {
+  mg::editor::Document* doc = w.document();
+  bool ready = false;
+  QObject::connect(doc, &mg::editor::Document::database_ready, [&]() { ready = true; });
+  QObject::connect(doc, &mg::editor::Document::graph_error, [&](const QString& m) { failure = m; });
+  runs.push_back(measure(
+      "open the project and its graph", [&]() { w.open_file(QString::fromStdString(project.string())); },
+      [&]() { return (ready && !w.loading()) || !failure.isEmpty(); }));
+  if (!failure.isEmpty() || !doc->graph()) {
+    if (failure.isEmpty()) failure = QStringLiteral("the project has no graph");
+    return;
+  }
+  const mg::MotionGraph& g = *doc->graph();
+  std::vector<int> nodes, edges;
+  for (std::size_t v = 0; v < g.nodes.size(); ++v)
+    if (g.nodes[v].alive() && g.nodes[v].ring < 0) nodes.push_back(static_cast<int>(v));
+  for (std::size_t e = 0; e < g.edges.size(); ++e)
+    if (g.edges[e].alive() && g.edges[e].kind == mg::EdgeKind::transition && !g.edges[e].ring)
+      edges.push_back(static_cast<int>(e));
+  if (nodes.empty() || edges.empty()) {
+    failure = QStringLiteral("the graph has no nodes or transitions to show");
+    return;
+  }
+  constexpr int kShown = 40;
+  const auto spread = [](const std::vector<int>& v, int i) { return v[v.size() * static_cast<std::size_t>(i) / kShown]; };
+  int i = 0;
+  runs.push_back(measure(
+      "graph view: select 40 nodes in turn", [] {},
+      [&]() {
+        w.graph_view()->select_node(spread(nodes, i));
+        return ++i >= kShown;
+      }));
+  i = 0;
+  runs.push_back(measure(
+      "distance view: show 40 transition pairs", [] {},
+      [&]() {
+        const auto& e = g.edge(spread(edges, i));
+        w.show_pair(e.source, e.target);
+        return ++i >= kShown;
+      }));
+  i = 0;
+  runs.push_back(measure(
+      "inspector: select 40 transitions in turn", [] {},
+      [&]() {
+        w.review_controller()->inspector()->select_edge(spread(edges, i));
+        return ++i >= kShown;
+      }));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool quick = false, json = false;
+  std::string given;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
     else if (std::strcmp(argv[i], "--json") == 0)
       json = true;
+    else if (std::strcmp(argv[i], "--project") == 0 && i + 1 < argc)
+      given = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_gui_latency [--quick] [--json]\n");
+      std::fprintf(stderr, "usage: bench_gui_latency [--quick] [--json] [--project P.mgproj]\n");
       return 2;
     }
   }
   mg::editor::prepare_gl_environment();
   QApplication app(argc, argv);
-  const auto project = demo_project();
+  const auto project = given.empty() ? demo_project() : std::filesystem::path(given);
   MainWindow w;
   w.set_error_dialogs(false);
   w.resize(1500, 900);
@@ -129,6 +190,9 @@ int main(int argc, char** argv) {
         if (!t.isValid()) t.start();
         return t.elapsed() >= idle_ms;
       }));
+  if (!given.empty()) {
+    measure_large_project(w, project, runs, failure);
+  } else {
   int next = 0;
   runs.push_back(measure(
       "open the project, import every take", [&]() { w.open_file(QString::fromStdString(project.string())); },
@@ -226,6 +290,7 @@ int main(int argc, char** argv) {
     }
   }
   std::filesystem::remove_all(project.parent_path());
+  }
   if (!failure.isEmpty()) {
     std::fprintf(stderr, "bench_gui_latency: %s\n", qPrintable(failure));
     return 1;
