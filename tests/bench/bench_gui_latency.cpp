@@ -124,7 +124,9 @@ void measure_large_project(MainWindow& w, const std::filesystem::path& project, 
     return;
   }
   constexpr int kShown = 40;
-  const auto spread = [](const std::vector<int>& v, int i) { return v[v.size() * static_cast<std::size_t>(i) / kShown]; };
+  const auto spread = [](const std::vector<int>& v, int i) {
+    return v[v.size() * static_cast<std::size_t>(i) / kShown];
+  };
   int i = 0;
   runs.push_back(measure(
       "graph view: select 40 nodes in turn", [] {},
@@ -193,103 +195,103 @@ int main(int argc, char** argv) {
   if (!given.empty()) {
     measure_large_project(w, project, runs, failure);
   } else {
-  int next = 0;
-  runs.push_back(measure(
-      "open the project, import every take", [&]() { w.open_file(QString::fromStdString(project.string())); },
-      [&]() {
-        if (w.loading()) return false;
-        if (next >= static_cast<int>(doc->project().takes.size())) return true;
-        w.select(next++, 0);
-        return false;
-      }));
-  // What a redraw of the window costs by itself (software GL here): the frame shown moves on
-  // by one at every turn of the event loop.
-  int frame = 0;
-  runs.push_back(measure(
-      fmt::format("redraw: step the take shown {} frames", redraws), [] {},
-      [&]() {
-        w.set_frame(frame++);
-        return frame > redraws;
-      }));
-  if (!quick) {
-    mg::editor::BuildDialog* dialog = w.open_build_dialog();
-    bool built = false;
-    QObject::connect(dialog->job(), &mg::editor::BuildGraphJob::finished, [&]() { built = true; });
+    int next = 0;
     runs.push_back(measure(
-        "build the motion graph", [&]() { dialog->start(); }, [&]() { return built; }));
-    bool played = false;
-    auto* playback = w.findChild<mg::editor::PlaybackJob*>();
-    QObject::connect(playback, &mg::editor::PlaybackJob::finished, [&]() { played = true; });
+        "open the project, import every take", [&]() { w.open_file(QString::fromStdString(project.string())); },
+        [&]() {
+          if (w.loading()) return false;
+          if (next >= static_cast<int>(doc->project().takes.size())) return true;
+          w.select(next++, 0);
+          return false;
+        }));
+    // What a redraw of the window costs by itself (software GL here): the frame shown moves on
+    // by one at every turn of the event loop.
+    int frame = 0;
     runs.push_back(measure(
-        "play a take through the graph", [&]() { w.start_playback(0); }, [&]() { return played; }));
-    w.set_playing(false);
-    bool evaluated = false;
-    mg::editor::EvaluationView* view = w.evaluation_view();
-    view->actions_edit()->setText(QStringLiteral("curl_right,curl_left,tennis_serve,basketball_shot"));
-    view->unknown_edit()->setText(QStringLiteral("golf_swing"));
-    view->train_edit()->setText(QStringLiteral("repetition=1,2"));
-    view->test_edit()->setText(QStringLiteral("repetition=3"));
-    QObject::connect(w.evaluation_job(), &mg::editor::EvaluationJob::finished, [&]() { evaluated = true; });
-    QObject::connect(w.evaluation_job(), &mg::editor::EvaluationJob::failed, [&](const QString& m) { failure = m; });
-    runs.push_back(measure(
-        "evaluate (train repetitions 1-2, test 3)", [&]() { emit view->run_requested(); },
-        [&]() { return evaluated || !failure.isEmpty(); }));
+        fmt::format("redraw: step the take shown {} frames", redraws), [] {},
+        [&]() {
+          w.set_frame(frame++);
+          return frame > redraws;
+        }));
+    if (!quick) {
+      mg::editor::BuildDialog* dialog = w.open_build_dialog();
+      bool built = false;
+      QObject::connect(dialog->job(), &mg::editor::BuildGraphJob::finished, [&]() { built = true; });
+      runs.push_back(measure(
+          "build the motion graph", [&]() { dialog->start(); }, [&]() { return built; }));
+      bool played = false;
+      auto* playback = w.findChild<mg::editor::PlaybackJob*>();
+      QObject::connect(playback, &mg::editor::PlaybackJob::finished, [&]() { played = true; });
+      runs.push_back(measure(
+          "play a take through the graph", [&]() { w.start_playback(0); }, [&]() { return played; }));
+      w.set_playing(false);
+      bool evaluated = false;
+      mg::editor::EvaluationView* view = w.evaluation_view();
+      view->actions_edit()->setText(QStringLiteral("curl_right,curl_left,tennis_serve,basketball_shot"));
+      view->unknown_edit()->setText(QStringLiteral("golf_swing"));
+      view->train_edit()->setText(QStringLiteral("repetition=1,2"));
+      view->test_edit()->setText(QStringLiteral("repetition=3"));
+      QObject::connect(w.evaluation_job(), &mg::editor::EvaluationJob::finished, [&]() { evaluated = true; });
+      QObject::connect(w.evaluation_job(), &mg::editor::EvaluationJob::failed, [&](const QString& m) { failure = m; });
+      runs.push_back(measure(
+          "evaluate (train repetitions 1-2, test 3)", [&]() { emit view->run_requested(); },
+          [&]() { return evaluated || !failure.isEmpty(); }));
 
-    // Live mode with four scripted controllers at their full rates through the real drivers and
-    // device manager: two DualShock 4 (250 Hz) worn at the forearms, two Joy-Con (200 Hz) read
-    // but worn nowhere; the avatar follows in the viewport at the display rate. Twice: the
-    // window at 1280 x 800, then the viewport itself at 1280 x 800 (a larger window).
-    auto backend = std::make_unique<mg::FakeBackend>();
-    backend->plug(mg::ControllerKind::dualshock4, "ds4-left");
-    backend->plug(mg::ControllerKind::dualshock4, "ds4-right");
-    backend->plug(mg::ControllerKind::joycon_left, "joycon-l");
-    backend->plug(mg::ControllerKind::joycon_right, "joycon-r");
-    mg::editor::LiveController* live = w.live_controller();
-    live->set_backend(std::move(backend));
-    w.live_dock()->show();
-    w.live_dock()->raise();
-    QElapsedTimer up;
-    up.start();
-    const auto connected = [&]() {
-      int n = 0;
-      for (const auto& d : live->devices()) n += d.connected;
-      return n;
-    };
-    while (connected() < 4 && up.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
-    live->set_site(QStringLiteral("ds4-left"), QStringLiteral("left_forearm"));
-    live->set_site(QStringLiteral("ds4-right"), QStringLiteral("right_forearm"));
-    for (const bool big : {false, true}) {
-      if (big) {
-        w.resize(2000, 1250);
-        w.viewport()->setFixedSize(1280, 800);
-      } else {
-        w.resize(1280, 800);
+      // Live mode with four scripted controllers at their full rates through the real drivers and
+      // device manager: two DualShock 4 (250 Hz) worn at the forearms, two Joy-Con (200 Hz) read
+      // but worn nowhere; the avatar follows in the viewport at the display rate. Twice: the
+      // window at 1280 x 800, then the viewport itself at 1280 x 800 (a larger window).
+      auto backend = std::make_unique<mg::FakeBackend>();
+      backend->plug(mg::ControllerKind::dualshock4, "ds4-left");
+      backend->plug(mg::ControllerKind::dualshock4, "ds4-right");
+      backend->plug(mg::ControllerKind::joycon_left, "joycon-l");
+      backend->plug(mg::ControllerKind::joycon_right, "joycon-r");
+      mg::editor::LiveController* live = w.live_controller();
+      live->set_backend(std::move(backend));
+      w.live_dock()->show();
+      w.live_dock()->raise();
+      QElapsedTimer up;
+      up.start();
+      const auto connected = [&]() {
+        int n = 0;
+        for (const auto& d : live->devices()) n += d.connected;
+        return n;
+      };
+      while (connected() < 4 && up.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+      live->set_site(QStringLiteral("ds4-left"), QStringLiteral("left_forearm"));
+      live->set_site(QStringLiteral("ds4-right"), QStringLiteral("right_forearm"));
+      for (const bool big : {false, true}) {
+        if (big) {
+          w.resize(2000, 1250);
+          w.viewport()->setFixedSize(1280, 800);
+        } else {
+          w.resize(1280, 800);
+        }
+        for (int i = 0; i < 20; ++i) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+        LiveFigures lv;
+        lv.window = w.size();
+        lv.viewport = w.viewport()->size();
+        QString why;
+        const long paints_before = w.viewport()->paints();
+        Figures lf = measure(
+            fmt::format("live, window {}x{}: 4 fake controllers, 5 s", lv.window.width(), lv.window.height()),
+            [&]() {
+              if (!live->start_live(&why)) failure = why;
+            },
+            [&, t = QElapsedTimer()]() mutable {
+              if (!t.isValid()) t.start();
+              return !failure.isEmpty() || t.elapsed() >= 5000;
+            });
+        live->stop();
+        lv.fps = static_cast<double>(w.viewport()->paints() - paints_before) / lf.seconds;
+        lv.latency = live->latencies_ms();
+        for (const auto& d : live->devices()) lv.dropped += d.dropped;
+        lv.frames = live->frames();
+        lives.push_back(lv);
+        runs.push_back(std::move(lf));
       }
-      for (int i = 0; i < 20; ++i) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-      LiveFigures lv;
-      lv.window = w.size();
-      lv.viewport = w.viewport()->size();
-      QString why;
-      const long paints_before = w.viewport()->paints();
-      Figures lf = measure(
-          fmt::format("live, window {}x{}: 4 fake controllers, 5 s", lv.window.width(), lv.window.height()),
-          [&]() {
-            if (!live->start_live(&why)) failure = why;
-          },
-          [&, t = QElapsedTimer()]() mutable {
-            if (!t.isValid()) t.start();
-            return !failure.isEmpty() || t.elapsed() >= 5000;
-          });
-      live->stop();
-      lv.fps = static_cast<double>(w.viewport()->paints() - paints_before) / lf.seconds;
-      lv.latency = live->latencies_ms();
-      for (const auto& d : live->devices()) lv.dropped += d.dropped;
-      lv.frames = live->frames();
-      lives.push_back(lv);
-      runs.push_back(std::move(lf));
     }
-  }
-  std::filesystem::remove_all(project.parent_path());
+    std::filesystem::remove_all(project.parent_path());
   }
   if (!failure.isEmpty()) {
     std::fprintf(stderr, "bench_gui_latency: %s\n", qPrintable(failure));
