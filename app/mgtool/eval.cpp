@@ -37,6 +37,7 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
                      {"outcome", outcome_name(t.outcome)},
                      {"shown", t.shown},
                      {"lag_s", t.lag_s},
+                     {"wrong_s", t.wrong_s},
                      {"start_s", t.first / r.rate_hz}});
   nlohmann::ordered_json j;
   j["mode"] = r.mode;
@@ -54,6 +55,7 @@ nlohmann::json to_json(const mg::EvalResult& r, const mg::Protocol& p, const mg:
   j["type2_error"] = r.type2_error;
   const auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   j["lag_s"] = {{"median", or_null(r.lag_median_s)}, {"p90", or_null(r.lag_p90_s)}};
+  j["wrong_s"] = {{"median", or_null(r.wrong_median_s)}, {"p90", or_null(r.wrong_p90_s)}};
   j["search_us_per_frame"] = r.search_us_per_frame;
   j["frames"] = r.frames;
   j["rate_hz"] = r.rate_hz;
@@ -98,6 +100,9 @@ int eval(const EvalArgs& a) {
     fmt::print("{:<20} {:>3} {:>6.2f} {:>6.2f} {:>6.2f}\n", s.action, s.n, s.cr, s.ir, s.nr);
   fmt::print("accuracy {:.3f}   Type I {:.3f} ({} rest segments)", r.accuracy, r.type1_error, r.rest_segments);
   for (const auto& [u, e] : r.type2_error) fmt::print("   Type II {} {:.2f}", u, e);
+  if (r.wrong_median_s)
+    fmt::print("\nwrong action shown per unknown take: median {:.2f} s, p90 {:.2f} s", *r.wrong_median_s,
+               *r.wrong_p90_s);
   if (r.lag_median_s)
     fmt::print("\nlag median {:.2f} s, p90 {:.2f} s", *r.lag_median_s, *r.lag_p90_s);
   else

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include <fmt/format.h>
@@ -92,7 +93,7 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
   r.rate_hz = stream.rate_hz;
   std::map<std::string, ActionScore> per_action;
   for (const auto& a : actions) per_action[a].action = a;
-  std::vector<double> lags;
+  std::vector<double> lags, wrong;
   std::map<std::string, std::pair<int, int>> type2;  // unknown action -> errors, takes
   int rest_errors = 0;
   int previous_end = -1;  // end of the last take before a rest segment
@@ -129,6 +130,8 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
       ++u.second;
       u.first += !tr.shown.empty();
       tr.outcome = tr.shown.empty() ? Outcome::nr : Outcome::ir;
+      tr.wrong_s = std::accumulate(count.begin(), count.end(), 0) / stream.rate_hz;
+      wrong.push_back(tr.wrong_s);
     } else {
       tr.outcome = tr.shown.empty() ? Outcome::nr : tr.shown == seg.label ? Outcome::cr : Outcome::ir;
       auto& a = per_action[seg.label];
@@ -161,6 +164,8 @@ EvalResult score_walk(const MotionGraph& graph, const Database& db, const TestSt
   for (const auto& [a, v] : type2) r.type2_error[a] = v.second ? static_cast<double>(v.first) / v.second : 0;
   r.lag_median_s = quantile(lags, 0.5);
   r.lag_p90_s = quantile(lags, 0.9);
+  r.wrong_median_s = quantile(wrong, 0.5);
+  r.wrong_p90_s = quantile(wrong, 0.9);
   return r;
 }
 

@@ -10,7 +10,8 @@
 // - CR when the label shown most (in frames) among those is the take's, IR when it is another
 //   action, NR when no action was shown (the avatar stayed at rest);
 // - lag: from s to the first frame of a stretch with the take's label (CR takes);
-// - an unknown action's take is a Type II error when any action was shown for it;
+// - an unknown action's take is a Type II error when any action was shown for it; its wrong_s
+//   is how long actions were shown for it (the frames counted for the take, in seconds);
 // - a rest segment is a Type I error when an action stretch begins inside it, from G after the
 //   previous take's end (earlier ones belong to that take) to its end.
 // Frames of default-pose rings and unlabelled frames are rest.
@@ -65,6 +66,7 @@ struct TakeResult {
   Outcome outcome = Outcome::nr;
   std::string shown;          ///< label shown most ("" for none)
   double lag_s = -1;          ///< -1 when the take's label was never shown
+  double wrong_s = 0;         ///< unknown takes: seconds an action was shown for it
   int first = 0, frames = 0;  ///< in the stream
 };
 
@@ -90,6 +92,8 @@ struct EvalResult {
   double type1_error = 0;
   int rest_segments = 0;
   std::map<std::string, double> type2_error;  ///< per unknown action
+  /// Over the unknown takes: seconds of wrong action shown per take (none without unknown takes).
+  std::optional<double> wrong_median_s, wrong_p90_s;
   /// Seconds from an action's start to its first frame shown; none when nothing was recognised.
   std::optional<double> lag_median_s, lag_p90_s;
   double search_us_per_frame = 0;

@@ -1,5 +1,7 @@
 #include "editor/views/transition_inspector.h"
 
+#include <numeric>
+
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
@@ -42,6 +44,7 @@ void TransitionTableModel::set_graph(std::shared_ptr<const MotionGraph> graph, s
   }
   reviews_ = reviews;
   match_reviews();
+  order_rows();
   endResetModel();
 }
 
@@ -59,8 +62,58 @@ void TransitionTableModel::match_reviews() {
 }
 
 int TransitionTableModel::row_of(int edge) const {
-  const auto it = std::lower_bound(edges_.begin(), edges_.end(), edge);
-  return it != edges_.end() && *it == edge ? static_cast<int>(it - edges_.begin()) : -1;
+  return edge >= 0 && static_cast<std::size_t>(edge) < row_of_edge_.size() ? row_of_edge_[ix(edge)] : -1;
+}
+
+void TransitionTableModel::order_rows() {
+  const std::size_t n = edges_.size();
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  if (graph_ && sort_column_ >= 0) {
+    // Keys once per row, then one stable sort of the row numbers: the proxy's sort, asking for a
+    // QVariant (or even a number) through model indices at every comparison, froze the window
+    // for seconds on a graph of 500,000 transitions.
+    const bool up = sort_order_ == Qt::AscendingOrder;
+    double x = 0;
+    if (n > 0 && sort_number(0, sort_column_, &x)) {
+      std::vector<double> key(n);
+      for (std::size_t r = 0; r < n; ++r) sort_number(static_cast<int>(r), sort_column_, &key[r]);
+      std::stable_sort(perm.begin(), perm.end(),
+                       [&](int a, int b) { return up ? key[ix(a)] < key[ix(b)] : key[ix(b)] < key[ix(a)]; });
+    } else {
+      std::vector<QString> key(n);
+      for (std::size_t r = 0; r < n; ++r)
+        key[r] = data(index(static_cast<int>(r), sort_column_), Qt::DisplayRole).toString();
+      std::stable_sort(perm.begin(), perm.end(),
+                       [&](int a, int b) { return up ? key[ix(a)] < key[ix(b)] : key[ix(b)] < key[ix(a)]; });
+    }
+  }
+  const auto permute = [&](auto& v) {
+    auto old = v;
+    for (std::size_t r = 0; r < n; ++r) v[r] = old[ix(perm[r])];
+  };
+  permute(edges_);
+  permute(labels_);
+  permute(review_);
+  row_of_edge_.assign(graph_ ? graph_->edges.size() : 0, -1);
+  for (std::size_t r = 0; r < n; ++r) row_of_edge_[ix(edges_[r])] = static_cast<int>(r);
+}
+
+void TransitionTableModel::sort(int column, Qt::SortOrder order) {
+  sort_column_ = column;
+  sort_order_ = order;
+  emit layoutAboutToBeChanged({}, QAbstractItemModel::VerticalSortHint);
+  const QModelIndexList before = persistentIndexList();
+  std::vector<int> edge_of_before;
+  edge_of_before.reserve(static_cast<std::size_t>(before.size()));
+  for (const QModelIndex& i : before) edge_of_before.push_back(edges_[ix(i.row())]);
+  order_rows();
+  QModelIndexList after;
+  after.reserve(before.size());
+  for (qsizetype k = 0; k < before.size(); ++k)
+    after.push_back(index(row_of(edge_of_before[ix(k)]), before[k].column()));
+  changePersistentIndexList(before, after);
+  emit layoutChanged({}, QAbstractItemModel::VerticalSortHint);
 }
 
 const TransitionReview* TransitionTableModel::review_at(int row) const {
@@ -210,13 +263,9 @@ void TransitionFilter::set_unreviewed_only(bool on) {
   invalidateFilter();
 }
 
-bool TransitionFilter::lessThan(const QModelIndex& a, const QModelIndex& b) const {
-  // The numeric columns straight from the model: a QVariant per comparison made sorting a
-  // graph's 340,000 transitions freeze the window for seconds.
-  const auto* m = static_cast<const TransitionTableModel*>(sourceModel());
-  double x = 0, y = 0;
-  if (m->graph() && m->sort_number(a.row(), a.column(), &x) && m->sort_number(b.row(), b.column(), &y)) return x < y;
-  return QSortFilterProxyModel::lessThan(a, b);
+void TransitionFilter::sort(int column, Qt::SortOrder order) {
+  // The rows are sorted by the model (TransitionTableModel::sort); the filter keeps its order.
+  sourceModel()->sort(column, order);
 }
 
 bool TransitionFilter::filterAcceptsRow(int row, const QModelIndex&) const {

@@ -59,9 +59,12 @@ class TransitionTableModel : public QAbstractTableModel {
   int columnCount(const QModelIndex& parent = {}) const override;
   QVariant data(const QModelIndex& index, int role) const override;
   QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
+  /// Orders the rows by a column (kept for the next graph); the persistent indices follow.
+  void sort(int column, Qt::SortOrder order) override;
 
  private:
   void match_reviews();  ///< review_ from reviews_
+  void order_rows();     ///< edges_, labels_ and review_ in the sort order, and row_of_edge_
   std::shared_ptr<const MotionGraph> graph_;
   std::vector<int> edges_;
   std::vector<TransitionQuality> quality_;
@@ -69,6 +72,9 @@ class TransitionTableModel : public QAbstractTableModel {
   std::vector<int> review_;  ///< per row: index into reviews_, -1 for none
   std::vector<TransitionReview> reviews_;
   std::vector<std::string> labels_;  ///< per row, joined
+  std::vector<int> row_of_edge_;     ///< per edge of the graph: its row, -1 for none
+  int sort_column_ = -1;
+  Qt::SortOrder sort_order_ = Qt::AscendingOrder;
 };
 
 /// The inspector's filters over the table.
@@ -82,10 +88,11 @@ class TransitionFilter : public QSortFilterProxyModel {
   void set_distance(double lo, double hi);
   void set_status(Status s);
   void set_unreviewed_only(bool on);
+  /// Sorting is the model's (one sort of row numbers by precomputed keys): forwarded to it.
+  void sort(int column, Qt::SortOrder order) override;
 
  protected:
   bool filterAcceptsRow(int row, const QModelIndex& parent) const override;
-  bool lessThan(const QModelIndex& a, const QModelIndex& b) const override;
 
  private:
   QString take_, label_;

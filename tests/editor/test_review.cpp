@@ -65,6 +65,52 @@ void build_and_measure(MainWindow& w) {
   ASSERT_TRUE(measured.wait(120000));
 }
 
+// The Transitions table sorts in its model (one sort of row numbers): every column orders the
+// rows as the header says, in both directions, and the row selected stays selected.
+TEST(Review, TheTransitionTableSortsEveryColumnAndKeepsTheSelection) {
+  const auto dir = test::scratch_dir("review_sort");
+  MainWindow w;
+  ASSERT_NO_FATAL_FAILURE(open_demo(w, dir));
+  ASSERT_NO_FATAL_FAILURE(build_and_measure(w));
+  TransitionInspector* inspector = w.review_controller()->inspector();
+  TransitionTableModel* model = inspector->model();
+  QTableView* table = inspector->table();
+  const auto g = w.document()->graph();
+  ASSERT_GT(model->rowCount(), 100);
+  // A transition in the middle of the distance order, selected.
+  const int chosen =
+      table->model()->index(table->model()->rowCount() / 2, 0).data(TransitionTableModel::kEdgeRole).toInt();
+  ASSERT_TRUE(inspector->select_edge(chosen));
+  const auto shown = [&](int row, int column) {
+    const QModelIndex i = table->model()->index(row, column);
+    double x = 0;
+    const int edge = i.data(TransitionTableModel::kEdgeRole).toInt();
+    const bool numeric = model->sort_number(model->row_of(edge), column, &x);
+    return std::pair<double, QString>{numeric ? x : 0.0, numeric ? QString() : i.data(Qt::DisplayRole).toString()};
+  };
+  for (int column : {TransitionTableModel::kDistance, TransitionTableModel::kTurn, TransitionTableModel::kSkate,
+                     TransitionTableModel::kSource, TransitionTableModel::kStatus}) {
+    for (const Qt::SortOrder order : {Qt::AscendingOrder, Qt::DescendingOrder}) {
+      table->sortByColumn(column, order);
+      const int rows = table->model()->rowCount();
+      ASSERT_EQ(rows, model->rowCount());
+      for (int r = 1; r < rows; ++r) {
+        const auto a = shown(r - 1, column), b = shown(r, column);
+        const bool in_order = order == Qt::AscendingOrder ? !(b < a) : !(a < b);
+        ASSERT_TRUE(in_order) << "column " << column << " row " << r;
+      }
+      EXPECT_EQ(inspector->selected_edge(), chosen) << "column " << column;
+      EXPECT_EQ(model->edge_at(model->row_of(chosen)), chosen);
+    }
+  }
+  // Sorted by distance: the smallest first, as the graph says.
+  table->sortByColumn(TransitionTableModel::kDistance, Qt::AscendingOrder);
+  double least = 1e300;
+  for (const auto& e : g->edges)
+    if (e.kind == EdgeKind::transition) least = std::min(least, e.distance);
+  EXPECT_EQ(g->edge(table->model()->index(0, 0).data(TransitionTableModel::kEdgeRole).toInt()).distance, least);
+}
+
 TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
   const auto dir = test::scratch_dir("review_inspector");
   MainWindow w;

@@ -168,6 +168,9 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 0) << u;
   EXPECT_EQ(r.rest_segments, 21);
   EXPECT_FALSE(r.lag_median_s.has_value()) << "no lag is made up when nothing was recognised";
+  ASSERT_TRUE(r.wrong_median_s && r.wrong_p90_s);
+  EXPECT_EQ(*r.wrong_median_s, 0.0);
+  EXPECT_EQ(*r.wrong_p90_s, 0.0);
 
   // Each known take shows its own label from 0.5 s after its start for a second; each unknown
   // take shows "boxing" for 10 frames; one rest shows "throw" in its middle.
@@ -191,6 +194,11 @@ TEST(Scoring, RulesForCorrectIncorrectNotRecognisedLagAndErrors) {
   EXPECT_NEAR(*r.lag_median_s, 0.5, 1e-9);
   EXPECT_NEAR(*r.lag_p90_s, 0.5, 1e-9);
   for (const auto& [u, e] : r.type2_error) EXPECT_EQ(e, 1.0) << u;
+  // Each unknown take showed "boxing" for 10 frames: that long of wrong action, for every one.
+  EXPECT_NEAR(*r.wrong_median_s, 10 / p.stream.rate_hz, 1e-12);
+  EXPECT_NEAR(*r.wrong_p90_s, 10 / p.stream.rate_hz, 1e-12);
+  for (const auto& t : r.takes)
+    EXPECT_NEAR(t.wrong_s, t.kind == SegmentKind::unknown ? 10 / p.stream.rate_hz : 0.0, 1e-12) << t.take;
   EXPECT_NEAR(r.type1_error, 1.0 / 21, 1e-12);
   ASSERT_GT(rest_with_error, 0);
 

@@ -355,6 +355,18 @@ TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
     EXPECT_NEAR(a["cr"].get<double>() + a["ir"].get<double>() + a["nr"].get<double>(), 1.0, 1e-12) << name;
   }
   EXPECT_TRUE(j["type2_error"].contains("jog"));
+  // wrong_s: per unknown take, the seconds of action shown; median and p90 over them.
+  std::vector<double> wrong;
+  for (const auto& t : j["takes"])
+    if (t["unknown"].get<bool>()) {
+      wrong.push_back(t["wrong_s"].get<double>());
+      EXPECT_EQ(t["wrong_s"].get<double>() > 0, t["outcome"] == "ir") << t.dump();
+    }
+  ASSERT_EQ(wrong.size(), 2u);  // jog, trials 3 and 4
+  std::sort(wrong.begin(), wrong.end());
+  // Quantiles interpolated between the two (as the lag's).
+  EXPECT_NEAR(j["wrong_s"]["median"].get<double>(), (wrong[0] + wrong[1]) / 2, 1e-12);
+  EXPECT_NEAR(j["wrong_s"]["p90"].get<double>(), wrong[0] + 0.9 * (wrong[1] - wrong[0]), 1e-12);
   EXPECT_EQ(j["test_takes"], 8);
   EXPECT_EQ(j["takes"].size(), 8u);
   EXPECT_GT(j["frames"].get<int>(), 8 * 180);
