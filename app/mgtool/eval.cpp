@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/mgtool/commands.h"
+#include "app/mgtool/search_options.h"
 #include "core/base/error.h"
 #include "core/base/text.h"
 #include "core/eval/evaluation.h"
@@ -19,6 +20,7 @@ struct EvalArgs {
   std::string manifest, train, test, actions, unknown, fillers, filler_train;
   std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   std::vector<std::string> settings;
+  std::string preset;  ///< --preset (match mode), "" for none
   std::uint64_t seed = 1;
   double rest_s = 3.0;
   bool json = false;
@@ -76,7 +78,7 @@ int eval(const EvalArgs& a) {
   o.actions = mg::text::split_list(a.actions);
   o.unknown = mg::text::split_list(a.unknown);
   // Checked before the long part.
-  o.settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
+  o.settings = search_settings_from(a.mode, a.preset, a.settings);
   o.settings.match.fillers = mg::text::split_list(a.fillers);
   o.filler_train = a.filler_train;
   o.seed = a.seed;
@@ -131,6 +133,7 @@ Action add_eval_command(CLI::App& app) {
   e->add_option("--mode", a->mode, "search mode: match (ours, default) or paper (Cao and Kumar as published)")
       ->check(CLI::IsMember(mg::search_modes()));
   e->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");
+  add_preset_option(e, a->preset);
   e->add_option("--seed", a->seed, "order of the test takes and of the rest pieces (default 1)");
   e->add_option("--rest", a->rest_s, "seconds of rest before each test take (default 3)")->check(CLI::Range(0.5, 60.0));
   e->add_flag("--json", a->json, "print JSON");

@@ -14,6 +14,7 @@
 #include "app/mgtool/bench_common.h"
 #include "app/mgtool/commands.h"
 #include "app/mgtool/graph_project.h"
+#include "app/mgtool/search_options.h"
 #include "core/base/error.h"
 #include "core/base/index.h"
 #include "core/base/limits.h"
@@ -34,6 +35,7 @@ using clock = std::chrono::steady_clock;
 struct LiveArgs {
   std::string graph, project;
   std::vector<std::string> devices, replays, settings;
+  std::string preset;  ///< --preset (match mode), "" for none
   std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   double seconds = 0;  // 0: until the replays end (devices: 60 s)
   bool realtime = false, json = false;
@@ -102,7 +104,7 @@ int live(const LiveArgs& a) {
     throw mg::InvalidArgument(
         "give the controllers with --device ID=SITE or the captures with --replay CAPTURE=SITE "
         "(one per sensor site), not both and not neither");
-  const mg::SearchSettings settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
+  const mg::SearchSettings settings = search_settings_from(a.mode, a.preset, a.settings);
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(project_of_graph(a.graph, a.project));
   const mg::Database db = mg::build_database(project);
@@ -298,6 +300,7 @@ Action add_live_command(CLI::App& app) {
   c->add_option("--replay", a->replays, "capture CAPTURE=SITE, replayed through its controller's driver");
   c->add_option("--mode", a->mode, "search: match (default) or paper")->check(CLI::IsMember({"match", "paper"}));
   c->add_option("--set", a->settings, "search setting KEY=VALUE (mgtool settings lists them)");
+  add_preset_option(c, a->preset);
   c->add_option("--seconds", a->seconds, "stop after this long (default: the end of the replays; 60 s live)")
       ->check(CLI::Range(0.001, mg::kMaxRecordingSeconds));
   c->add_flag("--realtime", a->realtime, "replay at the recorded pace (through the device manager)");

@@ -10,6 +10,7 @@
 
 #include "app/mgtool/commands.h"
 #include "app/mgtool/graph_project.h"
+#include "app/mgtool/search_options.h"
 #include "core/base/error.h"
 #include "core/base/file.h"
 #include "core/base/index.h"
@@ -35,11 +36,12 @@ struct PlayArgs {
   std::string graph, project, sensor, site, out, walk, trace;
   std::string mode{mg::search_mode_name(mg::kDefaultSearchMode)};
   std::vector<std::string> settings;
+  std::string preset;  ///< --preset (match mode), "" for none
   bool json = false;
 };
 
 int play(const PlayArgs& a) {
-  const mg::SearchSettings settings = mg::parse_search_settings(mg::search_mode_from_name(a.mode), a.settings);
+  const mg::SearchSettings settings = search_settings_from(a.mode, a.preset, a.settings);
   const mg::MotionGraph graph = mg::load_graph(a.graph);
   const mg::Project project = mg::load_project(project_of_graph(a.graph, a.project));
   std::vector<std::filesystem::path> inputs = mg::input_files(project);
@@ -142,6 +144,7 @@ Action add_play_command(CLI::App& app) {
   p->add_option("--mode", a->mode, "search mode: match (ours, default) or paper")
       ->check(CLI::IsMember(mg::search_modes()));
   p->add_option("--set", a->settings, "KEY=VALUE setting of the mode (repeatable; `mgtool settings` lists the keys)");
+  add_preset_option(p, a->preset);
   p->add_flag("--json", a->json, "print a JSON summary");
   return [a]() { return play(*a); };
 }

@@ -338,6 +338,32 @@ TEST(Mgtool, CtrlCStopsABuildWithoutTouchingTheOutput) {
 
 namespace {
 
+// --preset names a point of the match mode (quick, balanced, sure); --set keys apply over it, and
+// it is refused for the paper mode and for names it does not know, on eval, play and live.
+TEST(Mgtool, PresetsAreTheMatchModesPointsAndSetKeysApplyOverThem) {
+  MG_REQUIRE_SHARED_DATA();
+  const std::string m = mg::test::data_file("utd-mhad/manifest.csv").string();
+  const std::string base = "eval --manifest " + m +
+                           " --actions boxing,bowling --train 'subject=2;trial=1' --test 'subject=2;trial=2' --json";
+  const auto settings_of = [&](const std::string& args) {
+    const ToolRun r = run(base + " " + args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.out;
+    return r.status == 0 ? nlohmann::json::parse(r.out)["settings"] : nlohmann::json();
+  };
+  EXPECT_EQ(settings_of("--preset sure")["start_after_s"], "0.6");
+  EXPECT_EQ(settings_of("--preset quick")["evidence"], "3");
+  EXPECT_EQ(settings_of("--preset balanced"), settings_of(""));
+  EXPECT_EQ(settings_of("--preset sure --set start_after_s=0.3")["start_after_s"], "0.3");
+  ToolRun r = run(base + " --preset sure --mode paper");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--preset applies to the match mode only"), std::string::npos) << r.out;
+  for (const char* command : {"eval", "play", "live"}) {
+    r = run(std::string(command) + " --preset toaster");
+    EXPECT_NE(r.status, 0) << command;
+    EXPECT_NE(r.out.find("--preset"), std::string::npos) << command << ": " << r.out;
+  }
+}
+
 TEST(Mgtool, EvalPrintsTheProtocolsKeysAndRejectsBadFilters) {
   MG_REQUIRE_SHARED_DATA();
   const std::string m = mg::test::data_file("utd-mhad/manifest.csv").string();
