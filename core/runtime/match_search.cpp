@@ -58,6 +58,8 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, const Mat
       history_(W_, S_, params_.gyro_weight),
       start_(params_) {
   if (!g_.rings.empty() && !g_.rings.front().nodes.empty()) ring_node_ = g_.rings.front().nodes.front();
+  if (params_.accept_q > 0)
+    accept_ = acceptance_limits(db_, table_, W_, params_.gyro_weight, params_.accept_q, params_.accept_scale);
   slow_tempo_ = *std::min_element(params_.tempi.begin(), params_.tempi.end());
   fast_tempo_ = *std::max_element(params_.tempi.begin(), params_.tempi.end());
   db_gyro_ = params_.gyro_weight > 0 && db_.gyro_everywhere();
@@ -301,7 +303,10 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       // At rest: onset, threshold, margin over every other motion. During an action only another
       // motion can interrupt it, by the margin over the one playing, held longer.
       const double rival = rival_of(r, playing);
-      const bool explained = params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame);  // the novelty gate
+      // The novelty gates: the matched window's variance explained, and the motion matched as well
+      // as its recorded repetitions match each other (the acceptance model).
+      const bool explained = (params_.fit <= 0 || b.d < params_.fit * variance_at(b.frame)) &&
+                             (accept_.acc.empty() || b.d < (use_gyro_ ? accept_.full : accept_.acc)[ix(c1)]);
       bool early = false;
       const bool on_time = timely(b, playing, &early);
       const bool is_stable = stable(c1, playing);

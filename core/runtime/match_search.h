@@ -48,6 +48,7 @@
 #include <Eigen/Geometry>
 
 #include "core/base/index.h"
+#include "core/runtime/acceptance.h"
 #include "core/runtime/frame_table.h"
 #include "core/runtime/local_search.h"
 #include "core/runtime/search_settings.h"
@@ -155,7 +156,8 @@ class MatchSearch final : public LocalSearch {
   int W_ = 1, H_ = 1, S_ = 1, still_frames_ = 1;
   GraphWays ways_;
   FrameTable table_;
-  int ring_node_ = -1;  ///< gateway of the first default ring (its exits reach every motion)
+  AcceptanceLimits accept_;  ///< per motion class (empty: the acceptance model is off)
+  int ring_node_ = -1;       ///< gateway of the first default ring (its exits reach every motion)
   WindowDistances distances_;
   InputHistory history_;
   mutable std::unordered_map<int, std::vector<ChainFrame>> chain_frames_;

@@ -52,6 +52,11 @@ const std::vector<Field<MatchParams>>& match_fields() {
             "the best motion's d must be below margin x the next motion's (and rest's)"),
       field("fit", &MatchParams::fit, Kind::real, 0, 100, false,
             "novelty gate: d must be below fit x the variance of the matched database window (0: off)"),
+      field("accept_q", &MatchParams::accept_q, Kind::real, 0, 1, false,
+            "acceptance model: a motion starts only when its d is below accept_scale x this quantile of the d of its "
+            "recorded repetitions against each other (0: off)"),
+      field("accept_scale", &MatchParams::accept_scale, Kind::real, 0, 100, true,
+            "the acceptance model's factor on that quantile"),
       field("stability", &MatchParams::stability, Kind::real, 0, 1, false,
             "at rest, the share of the frames since the onset in which the motion was the best (0: off)"),
       field("phase_s", &MatchParams::phase_s, Kind::real, 0, 10, false,

@@ -34,11 +34,15 @@ struct PaperParams {
 
 /// Our search (`match` mode, MatchSearch; the rules are described in match_search.h).
 struct MatchParams {
-  double window_s = 0.4;       ///< input window matched
-  double horizon_s = 6.0;      ///< how far into a destination chain a match may lie
-  double threshold = 0.5;      ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
-  double margin = 0.8;         ///< best label's d must be below margin x the next label's
-  double fit = 0;              ///< novelty gate: d below fit x the matched window's variance (0: off)
+  double window_s = 0.4;   ///< input window matched
+  double horizon_s = 6.0;  ///< how far into a destination chain a match may lie
+  double threshold = 0.5;  ///< on d = mean squared difference per frame and site, g^2 (+ gyro term)
+  double margin = 0.8;     ///< best label's d must be below margin x the next label's
+  double fit = 0;          ///< novelty gate: d below fit x the matched window's variance (0: off)
+  /// Acceptance model (acceptance.h): a motion starts only when its d is below accept_scale x the
+  /// accept_q quantile of how well its recorded repetitions match each other (0: off).
+  double accept_q = 0;
+  double accept_scale = 1;
   double stability = 0.4;      ///< at rest: the motion's share of the frames since onset it was best in
   double phase_s = 0.5;        ///< at rest: matched phase within this of the user's (0: off)
   double start_within_s = 3;   ///< at rest: start within this long of the onset (0: no limit)

@@ -217,7 +217,9 @@ QString SearchTraceView::explain(SearchRule rule) {
     case SearchRule::no_margin:
       return tr("no margin: the best match is not clearly better than its rival");
     case SearchRule::novel:
-      return tr("novel: the best match does not explain the recorded window (the novelty gate)");
+      return tr(
+          "novel: the best match does not explain the recorded window, or matches worse than the motion's recorded "
+          "repetitions match each other (the novelty gates)");
     case SearchRule::unstable:
       return tr("unstable: the best match has not been the best often enough since the onset");
     case SearchRule::off_time:

@@ -121,12 +121,29 @@ TEST(SearchSettings, MistakesAreNamed) {
 
 // What is printed reads back to the same parameters: each key at a value other than its default.
 TEST(SearchSettings, PrintedSettingsReadBackTheSame) {
-  const std::vector<std::string> kv{
-      "align_gravity=true", "evidence=2",  "fit=0.5",         "gyro_weight=0.1",       "hold=7",
-      "hold_interrupt=9",   "hold_min=3",  "horizon_s=4.5",   "interrupt=false",       "margin=0.7",
-      "onset_g=0.04",       "phase_s=0.2", "stability=0.3",   "start_after_s=0.6",     "start_within_s=2",
-      "still_g=0.02",       "still_s=0.3", "tempi=0.9,1,1.1", "threshold=0.123456789", "track_window_s=0.5",
-      "window_s=0.35"};
+  const std::vector<std::string> kv{"accept_q=0.9",
+                                    "accept_scale=1.5",
+                                    "align_gravity=true",
+                                    "evidence=2",
+                                    "fit=0.5",
+                                    "gyro_weight=0.1",
+                                    "hold=7",
+                                    "hold_interrupt=9",
+                                    "hold_min=3",
+                                    "horizon_s=4.5",
+                                    "interrupt=false",
+                                    "margin=0.7",
+                                    "onset_g=0.04",
+                                    "phase_s=0.2",
+                                    "stability=0.3",
+                                    "start_after_s=0.6",
+                                    "start_within_s=2",
+                                    "still_g=0.02",
+                                    "still_s=0.3",
+                                    "tempi=0.9,1,1.1",
+                                    "threshold=0.123456789",
+                                    "track_window_s=0.5",
+                                    "window_s=0.35"};
   const SearchSettings s = parse_search_settings(SearchMode::match, kv);
   EXPECT_EQ(search_settings_text(s), kv);
   EXPECT_EQ(search_setting_keys(SearchMode::match).size(), kv.size()) << "a key without a round-trip check here";

@@ -1,0 +1,136 @@
+// The acceptance model (core/runtime/acceptance.h) on the demo performer with each repetition
+// its own take: each action's limit is how well its repetitions match each other, checked against
+// a direct computation, and a limit nothing can meet keeps every motion from starting.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/base/index.h"
+#include "core/database/database.h"
+#include "core/demo/demo.h"
+#include "core/graph/graph_build.h"
+#include "core/runtime/acceptance.h"
+#include "core/runtime/frame_table.h"
+#include "core/runtime/match_search.h"
+
+namespace mg {
+namespace {
+
+struct SplitDemo {
+  Database db;
+  MotionGraph graph;
+};
+
+// Three repetitions of each action, each its own take, and the held poses.
+const SplitDemo& split_demo() {
+  static const SplitDemo d = [] {
+    demo::DemoOptions o;
+    o.repetitions = 3;
+    std::vector<Take> takes;
+    std::vector<TakeEntry> entries;
+    for (const auto& whole : demo::generate(o)) {
+      const bool action = !whole.take.labels.empty() && whole.take.name.find("default") == std::string::npos;
+      for (auto& t : action ? demo::split_repetitions(whole) : std::vector<demo::DemoTake>{whole}) {
+        TakeEntry e;
+        e.name = t.take.name;
+        e.labels = t.take.labels;
+        for (const auto& s : t.take.sensors)
+          e.sensors.push_back({s.name, s.site, {}, {SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0}});
+        entries.push_back(e);
+        takes.push_back(std::move(t.take));
+      }
+    }
+    SplitDemo out;
+    out.db = build_database(takes, entries, DatabaseParams{});
+    out.graph = build_motion_graph(out.db, GraphParams{}).graph;
+    return out;
+  }();
+  return d;
+}
+
+TEST(Acceptance, EachActionsLimitIsHowWellItsRepetitionsMatchEachOther) {
+  const SplitDemo& d = split_demo();
+  const MatchParams p;
+  const int W = static_cast<int>(std::lround(p.window_s * d.db.rate_hz));
+  const FrameTable table = make_frame_table(d.graph, d.db, p, W);
+  ASSERT_EQ(table.classes, 12);  // the nine actions and the three held poses (one take each)
+  const AcceptanceLimits worst = acceptance_limits(d.db, table, W, 0, 1.0, 1.0, 1 << 30);
+  const AcceptanceLimits half = acceptance_limits(d.db, table, W, 0, 0.5, 2.0, 1 << 30);
+  const int S = d.db.sensor_count();
+  int learnt = 0;
+  for (int c = 0; c < table.classes; ++c) {
+    // Directly: for every moving frame of the class, its best match in another take of the class.
+    double most = 0;
+    std::vector<double> best;
+    for (int a = 0; a < d.db.frames; ++a) {
+      if (table.motion[ix(a)] != c || !table.moving[ix(a)]) continue;
+      double least = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < d.db.frames; ++b) {
+        if (table.motion[ix(b)] != c || !table.moving[ix(b)] || table.take[ix(b)] == table.take[ix(a)]) continue;
+        double sum = 0;
+        for (int i = 0; i < W; ++i)
+          for (int s = 0; s < S; ++s)
+            sum += (d.db.sensor(std::max(a - i, table.take_first[ix(a)]), s) -
+                    d.db.sensor(std::max(b - i, table.take_first[ix(b)]), s))
+                       .squaredNorm();
+        least = std::min(least, sum / (W * S));
+      }
+      best.push_back(least);
+      most = std::max(most, least);
+    }
+    if (best.empty() || !std::isfinite(most)) {  // a held pose: one take, nothing to learn from
+      EXPECT_TRUE(std::isinf(worst.acc[ix(c)])) << c;
+      continue;
+    }
+    ++learnt;
+    ASSERT_GT(best.size(), 30u) << c;
+    EXPECT_NEAR(worst.acc[ix(c)], most, 1e-9 * std::max(1.0, most)) << "class " << c;
+    EXPECT_GT(worst.acc[ix(c)], 0) << "the repetitions differ";
+    EXPECT_LT(half.acc[ix(c)], 2 * most) << "the median is below the worst";
+    EXPECT_GT(half.acc[ix(c)], 0);
+  }
+  EXPECT_EQ(learnt, 9);
+}
+
+// Counted: the steps that start an action from the search (the rule `started`).
+TEST(Acceptance, ALimitNothingMeetsStartsNoMotionAndNoneLeavesTheSearchAsItWas) {
+  const SplitDemo& d = split_demo();
+  const auto shown = [&](const MatchParams& p) {
+    MatchSearch search(d.graph, d.db, p);
+    int actions = 0;
+    // Each repetition after two seconds of a held pose (the avatar at rest).
+    const auto& pose = *std::find_if(d.db.takes.begin(), d.db.takes.end(),
+                                     [](const DatabaseTake& t) { return t.name.find("default") != std::string::npos; });
+    for (std::size_t t = 0; t < d.db.takes.size(); ++t) {
+      if (d.db.takes[t].name.find("default") != std::string::npos) continue;
+      search.reset();
+      // The recorded frames a little off (0.02 g on one axis), as no performance repeats a
+      // recording exactly: d is never 0.
+      const auto input = [&](int f) {
+        std::vector<Eigen::Vector3f> v;
+        for (int k = 0; k < d.db.sensor_count(); ++k) v.push_back(d.db.sensor(f, k) + Eigen::Vector3f(0.02f, 0, 0));
+        return v;
+      };
+      for (int f = pose.first; f < pose.first + 120; ++f) search.step(input(f).data());
+      for (int f = d.db.takes[t].first; f < d.db.takes[t].first + d.db.takes[t].frames; ++f) {
+        const SearchStep s = search.step(input(f).data());
+        actions += s.why.rule == SearchRule::started;
+      }
+    }
+    return actions;
+  };
+  MatchParams off, none, generous;
+  none.accept_q = 1.0;
+  none.accept_scale = 1e-12;
+  generous.accept_q = 1.0;
+  generous.accept_scale = 100;
+  const int base = shown(off);
+  EXPECT_GE(base, 20) << "the performer's own repetitions are started (27 in all)";
+  EXPECT_EQ(shown(none), 0);
+  EXPECT_EQ(shown(generous), base);
+}
+
+}  // namespace
+}  // namespace mg
