@@ -554,7 +554,7 @@ MotionGraph read_version_2(const json& j, std::string_view payload, const std::s
     where = "columns";
     const ColumnsIn columns(j.at("columns"), payload);
     // A small file must not make the reader allocate gigabytes: what the header claims, in
-    // memory, may be at most 64 times the file plus 64 MB (real graphs take under 8 times).
+    // memory, may be at most 64 times the file plus 64 MB (the 66,728-frame graph takes about 4.5 times).
     const double budget = 64.0 * static_cast<double>(file_bytes) + 64e6;
     const double claimed = static_cast<double>(n_nodes64) * sizeof(GraphNode) +
                            static_cast<double>(n_edges64) * sizeof(GraphEdge) +

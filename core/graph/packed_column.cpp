@@ -11,8 +11,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "the packed columns are written as the machine holds them");
 
-// zstd level: 3 is zstd's default; higher levels cost more time than they save bytes here
-// (measured on a 66,728-frame graph: docs/file-formats.md).
+// zstd level: 3, zstd's default (other levels were not measured here).
 constexpr int kLevel = 3;
 
 // Byte planes: plane b holds byte b of every value.
