@@ -9,7 +9,7 @@ add_library(mg_editor STATIC
   jobs/load_take_job.cpp jobs/load_take_job.h
   document/document.cpp document/document.h
   jobs/import_job.cpp jobs/import_job.h jobs/live_job.cpp jobs/live_job.h
-  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/playback_job.cpp jobs/playback_job.h jobs/evaluation_job.cpp jobs/evaluation_job.h jobs/background.h
+  jobs/build_graph_job.cpp jobs/build_graph_job.h jobs/build_progress.cpp jobs/build_progress.h jobs/playback_job.cpp jobs/playback_job.h jobs/evaluation_job.cpp jobs/evaluation_job.h jobs/background.h
   jobs/sync_job.cpp jobs/sync_job.h jobs/measure_job.cpp jobs/measure_job.h
   views/signal_plot.cpp views/signal_plot.h views/distance_view.cpp views/distance_view.h
   views/graph_view.cpp views/graph_view.h views/graph_panel.cpp views/graph_panel.h views/build_dialog.cpp views/build_dialog.h views/playback_panel.cpp views/playback_panel.h views/evaluation_view.cpp views/evaluation_view.h views/search_settings_edit.cpp views/search_settings_edit.h views/live_panel.cpp views/live_panel.h views/live_plot.cpp views/live_plot.h

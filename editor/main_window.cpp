@@ -370,6 +370,8 @@ void MainWindow::choose_file() {
   if (!path.isEmpty()) open_file(path);
 }
 
+bool MainWindow::loading() const { return pending_.take >= 0 || doc_->graph_loading(); }
+
 void MainWindow::open_file(const QString& path) {
   set_playing(false);
   if (path.endsWith(QStringLiteral(".mgproj"), Qt::CaseInsensitive)) {
@@ -720,6 +722,7 @@ void MainWindow::open_project(const QString& path) {
   setWindowTitle(tr("%1 - Motion Graph Studio").arg(QFileInfo(path).fileName()));
   remember_project(path);
   emit project_opened();
+  if (doc_->graph_loading()) status(tr("Reading the motion graph..."));
   if (!doc_->project().takes.empty()) select(0, 0);
 }
 

@@ -60,8 +60,8 @@ class MainWindow : public QMainWindow {
   /// not yet imported is imported on a worker first (loading() meanwhile; take_loaded or
   /// load_failed follows).
   void select(int take, int sensor = 0);
-  /// A project take is being imported to be shown.
-  bool loading() const { return pending_.take >= 0; }
+  /// A project take is being imported to be shown, or the project's graph file being read.
+  bool loading() const;
   void set_frame(int frame);
   void set_playing(bool playing);
   bool playing() const { return timer_.isActive(); }

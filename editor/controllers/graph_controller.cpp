@@ -66,8 +66,14 @@ void GraphController::fail_unless(bool applied, const QString& error) {
 }
 
 void GraphController::on_graph_changed(GraphChange what) {
-  graph_view_->set_problem({});  // a new graph, or a new project whose graph error follows
-  graph_panel_->set_graph(doc_->graph());
+  if (has(what, GraphChange::graph)) {
+    graph_view_->set_problem({});  // a new graph, or a new project whose graph error follows
+    graph_view_->set_waiting(doc_->graph_loading()
+                                 ? tr("Reading the motion graph from %1...")
+                                       .arg(QString::fromStdString(doc_->project().graph.filename().string()))
+                                 : QString());
+    graph_panel_->set_graph(doc_->graph());
+  }
   const auto& b = doc_->built();
   if (has(what, GraphChange::distances)) {
     if (b.scan && b.database) {
@@ -76,7 +82,7 @@ void GraphController::on_graph_changed(GraphChange what) {
       std::vector<std::string> names;
       for (const auto& t : b.database->takes) names.push_back(t.name);
       distance_view_->set_takes(std::move(names), b.database->rate_hz);
-      distance_view_->set_data(b.scan, b.engine, starts);
+      distance_view_->set_data(b.scan, b.engine, starts, b.sorted_minima);
     } else {
       distance_view_->clear();
     }

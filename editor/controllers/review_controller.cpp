@@ -35,8 +35,8 @@ bool same_transitions(const MotionGraph& a, const MotionGraph& b) {
 
 ReviewController::ReviewController(Document* doc, QWidget* view_parent)
     : QObject(view_parent), doc_(doc), inspector_(new TransitionInspector(view_parent)), job_(new MeasureJob(this)) {
-  connect(doc_, &Document::graph_changed, this, [this]() {
-    refill();
+  connect(doc_, &Document::graph_changed, this, [this](GraphChange what) {
+    if (has(what, GraphChange::graph)) refill();  // the distances arriving leave the table as it is
     measure_if_needed();
   });
   connect(doc_, &Document::database_ready, this, &ReviewController::measure_if_needed);

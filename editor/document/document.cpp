@@ -173,21 +173,48 @@ class GraphCommand : public QUndoCommand {
 Document::Document(QObject* parent) : QObject(parent) {}
 
 Document::~Document() {
+  graph_read_.waitForFinished();
   for (auto& [index, future] : loading_) future.waitForFinished();
   for (auto& future : abandoned_) future.waitForFinished();
   for (auto& future : attaching_) future.waitForFinished();
 }
 
-void Document::prepare_database(const GraphParams& params) {
+void Document::read_graph(const std::shared_ptr<BuiltGraph>& state) {
+  const std::weak_ptr<BuiltGraph> loaded = state;
+  const quint64 generation = generation_;
+  graph_loading_ = true;
+  graph_read_ = run_in_background<MotionGraph>(
+      this, [file = project_.graph]() { return std::make_shared<const MotionGraph>(load_graph(file)); },
+      tr("cancelled"),
+      [this, loaded, generation](std::shared_ptr<const MotionGraph> graph, const QString& error) {
+        if (generation != generation_) return;  // another project was opened meanwhile
+        graph_loading_ = false;
+        const auto s = loaded.lock();
+        if (!graph) {
+          emit graph_error(error);
+          return;
+        }
+        // Gone (closed), or given a graph already: a build finished first and replaced the
+        // state, and undoing it comes back to this one, which is filled in.
+        if (!s || s->graph) return;
+        s->graph = std::move(graph);
+        // Edits need the database the graph was built from: prepared in the background.
+        prepare_database(s, s->graph->params);
+        if (s == state_) emit graph_changed(GraphChange::all);
+      });
+}
+
+void Document::prepare_database(const std::shared_ptr<BuiltGraph>& state, const GraphParams& params) {
   delete prepare_;  // a preparation for an earlier project is cancelled and waited for
   prepare_ = new BuildGraphJob(this);
-  const std::weak_ptr<BuiltGraph> loaded = state_;
+  const std::weak_ptr<BuiltGraph> loaded = state;
   connect(prepare_, &BuildGraphJob::finished, this, [this, loaded](const std::shared_ptr<const BuiltGraph>& b) {
     const auto s = loaded.lock();
     if (!s) return;  // the project was closed, or the state undone away for good
     s->database = b->database;
     s->engine = b->engine;
     s->scan = b->scan;
+    s->sorted_minima = b->sorted_minima;
     if (s != state_) return;  // a rebuild came first: an undo back to the loaded graph will find them
     emit database_ready();
     emit graph_changed(GraphChange::distances);  // the views pick up the distances
@@ -198,9 +225,11 @@ void Document::prepare_database(const GraphParams& params) {
 
 void Document::forget_open_project() {
   open_ = true;
-  ++generation_;  // imports still running for the project before are dropped when they end
+  ++generation_;  // imports and a graph read still running for the project before are dropped
   std::erase_if(abandoned_, [](const QFuture<void>& f) { return f.isFinished(); });
   for (auto& [index, future] : loading_) abandoned_.push_back(future);
+  if (graph_loading_) abandoned_.push_back(graph_read_);
+  graph_loading_ = false;
   loading_.clear();
   load_serials_.clear();
   takes_.clear();
@@ -222,19 +251,11 @@ bool Document::open(const QString& path, QString* error, const ApproveOutside& a
     return false;
   }
   forget_open_project();
-  QString graph_error_text;
-  if (!project_.graph.empty()) {
-    try {
-      state_->graph = std::make_shared<const MotionGraph>(load_graph(project_.graph));
-      // Edits need the database the graph was built from: prepared in the background.
-      prepare_database(state_->graph->params);
-    } catch (const std::exception& e) {
-      graph_error_text = QString::fromUtf8(e.what());
-    }
-  }
+  // The graph file (tens of megabytes for an hour of capture) is read on a worker: the project
+  // shows at once, its graph when read.
+  if (!project_.graph.empty()) read_graph(state_);
   emit project_opened();
   emit graph_changed(GraphChange::all);
-  if (!graph_error_text.isEmpty()) emit graph_error(graph_error_text);
   return true;
 }
 

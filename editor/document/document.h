@@ -47,6 +47,9 @@ class Document : public QObject {
   /// Saves atomically to the file it came from.
   bool save(QString* error);
   bool is_open() const { return open_; }
+  /// Whether the open project's graph file is still being read (on a worker, after open());
+  /// graph_changed or graph_error follows.
+  bool graph_loading() const { return graph_loading_; }
 
   const Project& project() const { return project_; }
   QUndoStack* undo_stack() { return &undo_; }
@@ -177,13 +180,19 @@ class Document : public QObject {
   /// sees the database.
   std::shared_ptr<BuiltGraph> state_ = std::make_shared<BuiltGraph>();
   BuildGraphJob* prepare_ = nullptr;  ///< builds the database for a graph loaded from a file
+  QFuture<void> graph_read_;          ///< the open project's graph file being read
+  bool graph_loading_ = false;
   /// What a newly opened or created project (already in project_) starts from: nothing of the
   /// one before (its imports, caches, undo history, graph).
   void forget_open_project();
   /// Drops take `index`'s imported data, its virtual signals and an import of it under way.
   void forget_loaded(int index);
   bool edit(const QString& text, const std::function<void(MotionGraph&)>& change, QString* error);
-  void prepare_database(const GraphParams& params);
+  /// Reads the project's graph file on a worker into `state` (the state the project opened
+  /// with), then prepares its database.
+  void read_graph(const std::shared_ptr<BuiltGraph>& state);
+  /// Builds the database, engine and scan of the graph in `state` on a worker, filling them in.
+  void prepare_database(const std::shared_ptr<BuiltGraph>& state, const GraphParams& params);
 };
 
 }  // namespace mg::editor

@@ -1,10 +1,22 @@
 #include "editor/jobs/build_graph_job.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/base/error.h"
 
 namespace mg::editor {
+namespace {
+
+std::shared_ptr<const std::vector<float>> sorted_minima(const DistanceScan& scan) {
+  auto d = std::make_shared<std::vector<float>>();
+  d->reserve(scan.minima.size());
+  for (const auto& m : scan.minima) d->push_back(m.distance);
+  std::sort(d->begin(), d->end());
+  return d;
+}
+
+}  // namespace
 
 void BuildGraphJob::report(const QString& stage, double fraction) {
   // Called on the worker; delivered on the GUI thread (dropped if the job is gone by then).
@@ -48,6 +60,7 @@ std::shared_ptr<const BuiltGraph> BuildGraphJob::run(const Project& project, con
       return !BackgroundJob::cancelled();
     });
     built->scan = std::make_shared<DistanceScan>(std::move(r.scan));
+    built->sorted_minima = sorted_minima(*built->scan);
     built->engine = std::move(r.engine);
     built->stats = r.stats;
     built->graph = std::make_shared<MotionGraph>(std::move(r.graph));
@@ -64,6 +77,7 @@ std::shared_ptr<const BuiltGraph> BuildGraphJob::run(const Project& project, con
         report(QStringLiteral("distance"), static_cast<double>(done) / static_cast<double>(total));
         return !BackgroundJob::cancelled();
       }));
+  built->sorted_minima = sorted_minima(*built->scan);
   return built;
 }
 

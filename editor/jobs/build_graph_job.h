@@ -17,6 +17,9 @@ struct BuiltGraph {
   std::shared_ptr<const Database> database;
   std::shared_ptr<const DistanceEngine> engine;  ///< at the graph's window, the one the build used
   std::shared_ptr<const DistanceScan> scan;
+  /// The distances of the scan's minima, ascending (for the distance view's candidate count; a
+  /// million minima take a tenth of a second to sort, so the worker does it).
+  std::shared_ptr<const std::vector<float>> sorted_minima;
   std::shared_ptr<const MotionGraph> graph;  ///< null when only the database was asked for
   BuildStats stats;
 };

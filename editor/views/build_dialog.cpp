@@ -4,12 +4,14 @@
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include "core/base/index.h"
 #include "editor/document/document.h"
 
 namespace mg::editor {
@@ -57,6 +59,23 @@ BuildDialog::BuildDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
   bar_->setValue(0);
   layout->addWidget(stage_);
   layout->addWidget(bar_);
+  // Each stage on a row: waiting, its fraction and time left while it runs, the time it took.
+  stage_rows_ = new QGridLayout();
+  stage_rows_->setColumnStretch(1, 1);
+  for (std::size_t k = 0; k < stages_.stages().size(); ++k) {
+    auto* title = new QLabel(QString::fromStdString(stages_.stages()[k].title), this);
+    auto* state = new QLabel(this);
+    stage_rows_->addWidget(title, static_cast<int>(k), 0);
+    stage_rows_->addWidget(state, static_cast<int>(k), 1);
+    stage_labels_.emplace_back(title, state);
+  }
+  layout->addLayout(stage_rows_);
+  show_stages();
+  tick_.setInterval(500);
+  connect(&tick_, &QTimer::timeout, this, [this]() {
+    stages_.tick(static_cast<double>(clock_.elapsed()) / 1000);
+    show_stages();
+  });
   auto* buttons = new QDialogButtonBox(this);
   build_ = buttons->addButton(tr("Build"), QDialogButtonBox::AcceptRole);
   cancel_ = buttons->addButton(QDialogButtonBox::Cancel);
@@ -69,16 +88,13 @@ BuildDialog::BuildDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
       reject();
   });
   connect(job_, &BuildGraphJob::progress, this, [this](const QString& stage, double f) {
-    static const QStringList order{QStringLiteral("takes"),   QStringLiteral("distance"), QStringLiteral("candidates"),
-                                   QStringLiteral("graph"),   QStringLiteral("prune"),    QStringLiteral("merge"),
-                                   QStringLiteral("default"), QStringLiteral("done")};
-    // Loading the takes and the distances are most of the work; the rest shares the last tenth.
-    const int k = static_cast<int>(order.indexOf(stage));
-    const double overall = k <= 0 ? 0.2 * f : k == 1 ? 0.2 + 0.7 * f : 0.9 + 0.1 * (k - 2) / 6.0;
-    bar_->setValue(static_cast<int>(1000 * overall));
-    stage_->setText(tr("Building: %1 (%2 %)").arg(stage).arg(static_cast<int>(100 * f)));
+    stages_.report(stage.toStdString(), f, static_cast<double>(clock_.elapsed()) / 1000);
+    show_stages();
   });
   connect(job_, &BuildGraphJob::finished, this, [this](const std::shared_ptr<const BuiltGraph>& b) {
+    tick_.stop();
+    stages_.report("done", 1, static_cast<double>(clock_.elapsed()) / 1000);
+    show_stages();
     doc_->take_build(b);
     stage_->setText(tr("Built: %1 nodes, %2 transitions").arg(b->stats.nodes).arg(b->stats.transitions));
     bar_->setValue(1000);
@@ -87,10 +103,12 @@ BuildDialog::BuildDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
     accept();
   });
   connect(job_, &BuildGraphJob::failed, this, [this](const QString& m) {
+    tick_.stop();
     stage_->setText(tr("Failed: %1").arg(m));
     build_->setEnabled(true);
   });
   connect(job_, &BuildGraphJob::cancelled, this, [this]() {
+    tick_.stop();
     stage_->setText(tr("Cancelled; the graph is unchanged"));
     bar_->setValue(0);
     build_->setEnabled(true);
@@ -109,10 +127,50 @@ GraphParams BuildDialog::params() const {
 
 void BuildDialog::set_quantile(double q) { quantile_->setValue(100 * q); }
 
+QString BuildDialog::stage_text(int k) const {
+  const auto& s = stages_.stages().at(ix(k));
+  switch (s.state) {
+    case BuildProgress::State::waiting:
+      return tr("waiting");
+    case BuildProgress::State::done:
+      return tr("done in %1 s").arg(s.seconds, 0, 'f', 1);
+    case BuildProgress::State::running:
+      break;
+  }
+  const auto left = stages_.left_s();
+  if (s.fraction <= 0) return tr("running for %1 s").arg(s.seconds, 0, 'f', 0);
+  return left ? tr("%1 %, %2 left")
+                    .arg(static_cast<int>(100 * s.fraction))
+                    .arg(QString::fromStdString(BuildProgress::duration(*left)))
+              : tr("%1 %, estimating the time left").arg(static_cast<int>(100 * s.fraction));
+}
+
+void BuildDialog::show_stages() {
+  const int running = stages_.running();
+  for (std::size_t k = 0; k < stage_labels_.size(); ++k) {
+    auto [title, state] = stage_labels_[k];
+    state->setText(stage_text(static_cast<int>(k)));
+    QFont f = title->font();
+    f.setBold(static_cast<int>(k) == running);
+    title->setFont(f);
+    state->setFont(f);
+    const bool waiting = stages_.stages()[k].state == BuildProgress::State::waiting;
+    title->setEnabled(!waiting);
+    state->setEnabled(!waiting);
+  }
+  bar_->setValue(static_cast<int>(1000 * stages_.overall()));
+  if (running >= 0)
+    stage_->setText(tr("Building: %1").arg(QString::fromStdString(stages_.stages()[ix(running)].title)));
+}
+
 void BuildDialog::start() {
   if (job_->running() || !doc_->is_open()) return;
   build_->setEnabled(false);
   stage_->setText(tr("Starting"));
+  stages_ = BuildProgress();
+  clock_.start();
+  tick_.start();
+  show_stages();
   job_->start(doc_->project(), params());
 }
 

@@ -3,13 +3,18 @@
 // with its stage and progress; Cancel stops it and keeps the graph that was there. The window
 // stays usable meanwhile (the dialog is not modal to the application).
 #include <QDialog>
+#include <QElapsedTimer>
+#include <QTimer>
 #include <memory>
+#include <vector>
 
 #include "core/graph/motion_graph.h"
 #include "editor/jobs/build_graph_job.h"
+#include "editor/jobs/build_progress.h"
 
 class QCheckBox;
 class QDoubleSpinBox;
+class QGridLayout;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -32,6 +37,11 @@ class BuildDialog : public QDialog {
   BuildGraphJob* job() const { return job_; }
   QPushButton* cancel_button() const { return cancel_; }
   QProgressBar* progress_bar() const { return bar_; }
+  /// The stages of the last build as shown (each stage's state and times).
+  const BuildProgress& stages() const { return stages_; }
+  /// The text of a stage's row (its title, then what it shows: waiting, a fraction and the time
+  /// left, or the time it took).
+  QString stage_text(int stage) const;
 
  signals:
   void built();
@@ -47,6 +57,12 @@ class BuildDialog : public QDialog {
   QCheckBox* keep_poses_;
   QProgressBar* bar_;
   QLabel* stage_;
+  QGridLayout* stage_rows_;
+  std::vector<std::pair<QLabel*, QLabel*>> stage_labels_;  ///< per stage: its title, its state
+  BuildProgress stages_;
+  QElapsedTimer clock_;
+  QTimer tick_;  ///< brings the running stage's time up while it reports nothing
+  void show_stages();
   QPushButton* build_;
   QPushButton* cancel_;
 };

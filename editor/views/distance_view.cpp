@@ -49,20 +49,24 @@ DistanceCanvas::DistanceCanvas(QWidget* parent) : QWidget(parent) {
 void DistanceCanvas::clear() {
   scan_.reset();
   engine_.reset();
-  sorted_minima_.clear();
+  sorted_minima_.reset();
   image_ = QImage();
   update();
 }
 
 void DistanceCanvas::set_data(std::shared_ptr<const DistanceScan> scan, std::shared_ptr<const DistanceEngine> engine,
-                              std::vector<int> take_starts) {
+                              std::vector<int> take_starts, std::shared_ptr<const std::vector<float>> sorted_minima) {
   scan_ = std::move(scan);
   engine_ = std::move(engine);
   take_starts_ = std::move(take_starts);
-  sorted_minima_.clear();
+  sorted_minima_ = std::move(sorted_minima);
   if (!scan_) return clear();
-  for (const auto& m : scan_->minima) sorted_minima_.push_back(m.distance);
-  std::sort(sorted_minima_.begin(), sorted_minima_.end());
+  if (!sorted_minima_) {
+    auto d = std::make_shared<std::vector<float>>();
+    for (const auto& m : scan_->minima) d->push_back(m.distance);
+    std::sort(d->begin(), d->end());
+    sorted_minima_ = std::move(d);
+  }
   const double lo = std::max(1e-12, scan_->histogram.quantile(0.001)),
                hi = std::max(lo * 10, scan_->histogram.quantile(0.9));
   log_lo_ = std::log10(lo);
@@ -77,9 +81,10 @@ void DistanceCanvas::set_threshold(double d) {
 }
 
 int DistanceCanvas::candidate_count() const {
+  if (!sorted_minima_) return 0;
   return static_cast<int>(
-      std::upper_bound(sorted_minima_.begin(), sorted_minima_.end(), static_cast<float>(threshold_)) -
-      sorted_minima_.begin());
+      std::upper_bound(sorted_minima_->begin(), sorted_minima_->end(), static_cast<float>(threshold_)) -
+      sorted_minima_->begin());
 }
 
 void DistanceCanvas::set_view(const QRectF& frames) {
@@ -292,9 +297,9 @@ double DistanceView::quantile() const { return slider_to_quantile(slider_->value
 void DistanceView::set_quantile(double q) { slider_->setValue(quantile_to_slider(q)); }
 
 void DistanceView::set_data(std::shared_ptr<const DistanceScan> scan, std::shared_ptr<const DistanceEngine> engine,
-                            std::vector<int> take_starts) {
+                            std::vector<int> take_starts, std::shared_ptr<const std::vector<float>> sorted_minima) {
   scan_ = scan;
-  canvas_->set_data(std::move(scan), std::move(engine), std::move(take_starts));
+  canvas_->set_data(std::move(scan), std::move(engine), std::move(take_starts), std::move(sorted_minima));
   update_text();
   legend_->update();
 }

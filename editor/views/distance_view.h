@@ -27,8 +27,10 @@ class DistanceCanvas : public QWidget {
   explicit DistanceCanvas(QWidget* parent = nullptr);
   static constexpr int kFullResolution = 600;
 
+  /// `sorted_minima`: the distances of the scan's minima, ascending, when already made (on a
+  /// worker); null: made here.
   void set_data(std::shared_ptr<const DistanceScan> scan, std::shared_ptr<const DistanceEngine> engine,
-                std::vector<int> take_starts);
+                std::vector<int> take_starts, std::shared_ptr<const std::vector<float>> sorted_minima = {});
   /// The takes' names (parallel to the take starts) and the frame rate, for the axes.
   void set_takes(std::vector<std::string> names, double rate_hz);
   void clear();
@@ -71,7 +73,7 @@ class DistanceCanvas : public QWidget {
   std::shared_ptr<const DistanceScan> scan_;
   std::shared_ptr<const DistanceEngine> engine_;
   std::vector<int> take_starts_;
-  std::vector<float> sorted_minima_;  ///< distances of the scan's minima, ascending
+  std::shared_ptr<const std::vector<float>> sorted_minima_;  ///< distances of the scan's minima, ascending
   double threshold_ = 0;
   double log_lo_ = -6, log_hi_ = 0;
   QRectF view_;
@@ -118,7 +120,7 @@ class DistanceView : public QWidget {
   double quantile() const;
   void set_quantile(double q);
   void set_data(std::shared_ptr<const DistanceScan> scan, std::shared_ptr<const DistanceEngine> engine,
-                std::vector<int> take_starts);
+                std::vector<int> take_starts, std::shared_ptr<const std::vector<float>> sorted_minima = {});
   void set_takes(std::vector<std::string> names, double rate_hz) { canvas_->set_takes(std::move(names), rate_hz); }
   void clear();
 

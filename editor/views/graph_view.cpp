@@ -43,6 +43,11 @@ void GraphView::set_problem(const QString& problem) {
   update();
 }
 
+void GraphView::set_waiting(const QString& what) {
+  waiting_ = what;
+  update();
+}
+
 void GraphView::set_graph(std::shared_ptr<const MotionGraph> graph) {
   graph_ = std::move(graph);
   max_frames_ = 1;
@@ -344,7 +349,8 @@ void GraphView::paintEvent(QPaintEvent*) {
   if (!graph_) {
     if (problem_.isEmpty()) {
       p.setPen(Qt::lightGray);
-      p.drawText(rect(), Qt::AlignCenter, tr("No motion graph: Graph > Build motion graph"));
+      p.drawText(rect(), Qt::AlignCenter,
+                 waiting_.isEmpty() ? tr("No motion graph: Graph > Build motion graph") : waiting_);
     } else {
       p.setPen(QColor(240, 170, 80));
       p.drawText(rect().adjusted(24, 24, -24, -24), Qt::AlignCenter | Qt::TextWordWrap,

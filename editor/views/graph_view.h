@@ -35,6 +35,9 @@ class GraphView : public QWidget {
   /// until a graph is shown; empty: none.
   void set_problem(const QString& problem);
   const QString& problem() const { return problem_; }
+  /// What the view is waiting for while it has no graph (the graph file being read), drawn in
+  /// the view instead of the hint to build one; empty: nothing.
+  void set_waiting(const QString& what);
   const MotionGraph* graph() const { return graph_.get(); }
   void set_show_removed(bool on);
   bool show_removed() const { return show_removed_; }
@@ -121,6 +124,7 @@ class GraphView : public QWidget {
 
   std::shared_ptr<const MotionGraph> graph_;
   QString problem_;
+  QString waiting_;
   bool show_removed_ = true;
   int cursor_ = -1;
   std::set<int> selected_nodes_;

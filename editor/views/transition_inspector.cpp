@@ -29,18 +29,17 @@ void TransitionTableModel::set_graph(std::shared_ptr<const MotionGraph> graph, s
   beginResetModel();
   graph_ = std::move(graph);
   edges_.clear();
-  labels_.clear();
+  node_labels_.clear();
   quality_ = std::move(quality);
   measured_ = std::move(measured);
   if (graph_) {
+    // Joined once per node: a graph has far fewer nodes than transitions.
     const auto after = labels_into(*graph_);
+    node_labels_.resize(after.size());
+    for (std::size_t v = 0; v < after.size(); ++v)
+      for (const auto& l : after[v]) node_labels_[v] += (node_labels_[v].empty() ? "" : ", ") + l;
     for (int e = 0; e < static_cast<int>(graph_->edges.size()); ++e)
-      if (graph_->edge(e).kind == EdgeKind::transition) {
-        edges_.push_back(e);
-        std::string joined;
-        for (const auto& l : after[ix(graph_->edge(e).to)]) joined += (joined.empty() ? "" : ", ") + l;
-        labels_.push_back(std::move(joined));
-      }
+      if (graph_->edge(e).kind == EdgeKind::transition) edges_.push_back(e);
   }
   reviews_ = reviews;
   match_reviews();
@@ -93,7 +92,6 @@ void TransitionTableModel::order_rows() {
     for (std::size_t r = 0; r < n; ++r) v[r] = old[ix(perm[r])];
   };
   permute(edges_);
-  permute(labels_);
   permute(review_);
   row_of_edge_.assign(graph_ ? graph_->edges.size() : 0, -1);
   for (std::size_t r = 0; r < n; ++r) row_of_edge_[ix(edges_[r])] = static_cast<int>(r);
@@ -216,7 +214,7 @@ QVariant TransitionTableModel::data(const QModelIndex& index, int role) const {
     case kDestination:
       return cut(e.to);
     case kLabels:
-      return QString::fromStdString(labels_[ix(row)]);
+      return QString::fromStdString(node_labels_[ix(e.to)]);
     case kDistance:
       return c.toString(e.distance, 'g', 4);
     case kTurn:

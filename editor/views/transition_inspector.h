@@ -64,15 +64,15 @@ class TransitionTableModel : public QAbstractTableModel {
 
  private:
   void match_reviews();  ///< review_ from reviews_
-  void order_rows();     ///< edges_, labels_ and review_ in the sort order, and row_of_edge_
+  void order_rows();     ///< edges_ and review_ in the sort order, and row_of_edge_
   std::shared_ptr<const MotionGraph> graph_;
   std::vector<int> edges_;
   std::vector<TransitionQuality> quality_;
   std::vector<bool> measured_;
   std::vector<int> review_;  ///< per row: index into reviews_, -1 for none
   std::vector<TransitionReview> reviews_;
-  std::vector<std::string> labels_;  ///< per row, joined
-  std::vector<int> row_of_edge_;     ///< per edge of the graph: its row, -1 for none
+  std::vector<std::string> node_labels_;  ///< per node: the labels of the clips it leads into, joined
+  std::vector<int> row_of_edge_;          ///< per edge of the graph: its row, -1 for none
   int sort_column_ = -1;
   Qt::SortOrder sort_order_ = Qt::AscendingOrder;
 };

@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(mg_editor_tests test_viewport.cpp test_graph_editor.cpp test_authoring.cpp test_annotating.cpp test_review.cpp test_view_baselines.cpp test_editor_hostile.cpp)
+add_executable(mg_editor_tests test_viewport.cpp test_graph_editor.cpp test_authoring.cpp test_annotating.cpp test_review.cpp test_view_baselines.cpp test_editor_hostile.cpp test_build_progress.cpp)
 target_link_libraries(mg_editor_tests PRIVATE mg_demo mg_editor mg_test_support Qt6::Test GTest::gtest mg_options)
 target_compile_definitions(mg_editor_tests PRIVATE
   MG_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the editor's tests: waiting for a project take imported on a worker, and comparing a
+// Shared by the editor's tests: waiting for a project take or graph read on a worker, and comparing a
 // rendered widget or frame with its reviewed baseline image.
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "editor/document/document.h"
 #include "editor/main_window.h"
 
 namespace mg::test {
@@ -22,13 +23,22 @@ inline std::string file_text(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-/// Lets the event loop run until the take `w` is importing is shown (at most `timeout_ms`, a
-/// bound against hanging, not a measurement); false when it is still loading then.
+/// Lets the event loop run until the take `w` is importing is shown and the project's graph
+/// file is read (at most `timeout_ms`, a bound against hanging, not a measurement); false when
+/// it is still loading then.
 inline bool settled(const editor::MainWindow& w, int timeout_ms = 30000) {
   QElapsedTimer clock;
   clock.start();
   while (w.loading() && clock.elapsed() < timeout_ms) QTest::qWait(5);
   return !w.loading();
+}
+
+/// The same for a document alone: until its graph file is read (graph() set, or graph_error).
+inline bool graph_read(const editor::Document& d, int timeout_ms = 30000) {
+  QElapsedTimer clock;
+  clock.start();
+  while (d.graph_loading() && clock.elapsed() < timeout_ms) QTest::qWait(5);
+  return !d.graph_loading();
 }
 
 /// Compares with tests/editor/baselines/NAME.png. On a mismatch or a missing baseline the actual

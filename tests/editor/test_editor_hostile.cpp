@@ -49,6 +49,7 @@ TEST(EditorHostile, AGraphThatFailsToLoadIsReportedInTheWindow) {
   QSignalSpy failed(&w, &MainWindow::load_failed);
   w.open_file(QString::fromStdString(path.string()));
   ASSERT_TRUE(w.document()->is_open());
+  ASSERT_TRUE(test::settled(w));
   ASSERT_GE(failed.count(), 1);
   EXPECT_TRUE(failed.front().front().toString().contains(QStringLiteral("notes.mggraph")));
   auto* view = w.findChild<GraphView*>();

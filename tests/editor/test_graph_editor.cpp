@@ -23,6 +23,7 @@
 #include <QTest>
 #include <QTimer>
 #include <QUndoStack>
+#include <numeric>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -117,8 +118,35 @@ TEST(GraphEditor, BuildRunsOnAWorkerWithProgressAndTheWindowKeepsResponding) {
   BuildDialog* dlg = win.w.open_build_dialog();
   ASSERT_NE(dlg, nullptr);
   QSignalSpy progress(dlg->job(), &BuildGraphJob::progress);
+  // What the running stage's row said at each report (the dialog took the report first), and
+  // every row once built (the dialog closes itself then, and is deleted).
+  QStringList running_rows, final_rows;
+  std::vector<double> final_seconds;
+  int final_bar = -1;
+  QObject::connect(dlg->job(), &BuildGraphJob::progress, dlg, [&]() {
+    if (const int r = dlg->stages().running(); r >= 0) running_rows << dlg->stage_text(r);
+  });
+  QObject::connect(dlg, &BuildDialog::built, [&]() {
+    for (int k = 0; k < static_cast<int>(dlg->stages().stages().size()); ++k) {
+      final_rows << dlg->stage_text(k);
+      final_seconds.push_back(dlg->stages().stages()[ix(k)].seconds);
+    }
+    final_bar = dlg->progress_bar()->value();
+  });
+  QElapsedTimer wall;
+  wall.start();
   const int ticks = win.build();
+  const double wall_s = static_cast<double>(wall.elapsed()) / 1000;
   EXPECT_GT(progress.count(), 5);
+  // Every stage shown, each done with the time it took; together no longer than the build was
+  // seen to take.
+  ASSERT_EQ(final_rows.size(), 7);
+  for (const QString& row : final_rows) EXPECT_TRUE(row.startsWith(QStringLiteral("done in "))) << row.toStdString();
+  EXPECT_LE(std::accumulate(final_seconds.begin(), final_seconds.end(), 0.0), wall_s + 0.01);
+  EXPECT_EQ(final_bar, 1000);
+  ASSERT_FALSE(running_rows.isEmpty());
+  EXPECT_FALSE(running_rows.filter(QStringLiteral(" %")).isEmpty())
+      << running_rows.join(QLatin1Char('|')).toStdString();
   // The event loop kept turning while the build ran on its worker (how long it ever waited is
   // a latency, measured by a benchmark under controlled load, not here).
   EXPECT_GT(ticks, 0);
@@ -282,6 +310,8 @@ TEST(GraphEditor, ClickingTheGraphMovesTheTimelineAndEveryEditUndoesAndSaves) {
   Document again;
   QSignalSpy ready(&again, &Document::database_ready);
   ASSERT_TRUE(again.open(project, &error)) << error.toStdString();
+  EXPECT_TRUE(again.graph_loading()) << "the graph file is read on a worker";
+  ASSERT_TRUE(test::graph_read(again));
   EXPECT_EQ(again.serialised_graph(), edited);
   ASSERT_TRUE(ready.wait(60000));
   // The distances were scanned again for the distance view: the same candidates as the build's.
@@ -311,6 +341,7 @@ TEST(GraphEditor, UndoingARebuildBringsBackItsDatabaseAndEngine) {
   Document doc;
   QString error;
   ASSERT_TRUE(doc.open(project, &error)) << error.toStdString();
+  ASSERT_TRUE(test::graph_read(doc));
   auto build = [&](int window) {
     BuildGraphJob job;
     QSignalSpy done(&job, &BuildGraphJob::finished);

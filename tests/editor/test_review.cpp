@@ -234,6 +234,7 @@ TEST(Review, TheInspectorPlaysEachTransitionAsTheSynthesizerDoesAndMarksUndo) {
   // Reopened: the marks and the rejected transition are there.
   Document reopened;
   ASSERT_TRUE(reopened.open(QString::fromStdString((dir / "demo.mgproj").string()), &error)) << error.toStdString();
+  ASSERT_TRUE(test::graph_read(reopened));
   EXPECT_EQ(reopened.serialised(), doc->serialised());
   EXPECT_EQ(reopened.serialised_graph(), graph1);
   ASSERT_NE(reopened.review_of(chosen), nullptr);
