@@ -142,16 +142,47 @@ Action add_bench_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   build->add_option("--frames", b->sizes, "database sizes (default 10000 50000 200000), each in its own process")
       ->check(CLI::Range(100, 2000000));
+  build
+      ->add_option("--quantile", b->quantile,
+                   "threshold: the fraction of pairs below it (default 0.05, the build's; a database 100 times "
+                   "larger wants one about 100 times smaller for a graph of the same density)")
+      ->check(CLI::Range(1e-7, 0.5));
+  CLI::Option* approximate =
+      build->add_flag("--approximate", b->approximate,
+                      "find the candidates with the approximate search (nearest windows by pose features) instead of "
+                      "the exact scan of every pair");
+  build
+      ->add_option("--neighbours", b->neighbours,
+                   "with --approximate: at most this many neighbours per window (default 64)")
+      ->check(CLI::Range(1, 1024))
+      ->needs(approximate);
   build->add_flag("--single", b->single, "build the first size only and print it as one JSON line");
   build->add_flag("--json", b->json, "print JSON");
+  auto c = std::make_shared<CandidatesBenchArgs>();
+  CLI::App* cand = bench->add_subcommand(
+      "candidates", "The approximate candidate search against the exact scan: recall, cost and sampled threshold");
+  cand->add_option("--manifest", c->manifest,
+                   "manifest whose right_wrist takes make the databases, repeated with variations past its end "
+                   "(default: UTD-MHAD)")
+      ->check(CLI::ExistingFile);
+  cand->add_option("--frames", c->sizes, "database sizes (default 20000); the exact scan runs at each")
+      ->check(CLI::Range(100, 300000));
+  cand->add_option("--neighbours", c->neighbours, "nearest windows per window to try (default 4 8 16 32)")
+      ->check(CLI::Range(1, 1024));
+  cand->add_option("--quantiles", c->quantiles,
+                   "thresholds as fractions of the pairs below them (default 0.001 0.005 0.05; the build's default "
+                   "is 0.05)")
+      ->check(CLI::Range(1e-6, 0.5));
+  cand->add_flag("--json", c->json, "print JSON");
   auto l = std::make_shared<LiveBenchArgs>();
   CLI::App* live = bench->add_subcommand(
       "live", "Scripted controllers at their real rates through drivers, manager, assembler, search and synthesis");
   live->add_option("--devices", l->devices, "controllers (default 4)")->check(CLI::Range(1, 16));
   live->add_option("--seconds", l->seconds, "wall-clock seconds to run (default 5)")->check(CLI::Range(0.5, 600.0));
   live->add_flag("--json", l->json, "print JSON");
-  return [a, d, q, l, b, dist, search, live, build]() {
+  return [a, d, q, l, b, c, dist, search, live, build, cand]() {
     if (live->parsed()) return bench_live(*l);
+    if (cand->parsed()) return bench_candidates(*c);
     if (build->parsed()) return bench_build(*b);
     return dist->parsed() ? bench_distance(*d) : search->parsed() ? bench_search(*q) : bench_sync(*a);
   };

@@ -27,7 +27,11 @@ nlohmann::ordered_json run_one(const BuildBenchArgs& a, int frames) {
   const mg::Database db = utd_database(a.manifest, frames);
   const double import_s = since(t0);
   const double rss_database = peak_rss_mb();
-  const auto built = mg::build_motion_graph(db, mg::GraphParams{});
+  mg::GraphParams params;
+  params.threshold_quantile = a.quantile;
+  params.approximate = a.approximate;
+  params.approximate_neighbours = a.neighbours;
+  const auto built = mg::build_motion_graph(db, params);
   const auto& st = built.stats;
   const double rss_build = peak_rss_mb();
   const auto file = std::filesystem::temp_directory_path() / fmt::format("mgtool-bench-build-{}.mggraph", getpid());
@@ -57,7 +61,16 @@ nlohmann::ordered_json run_one(const BuildBenchArgs& a, int frames) {
           {"total_s", s.total},
           {"share", share},
           {"peak_rss_mb", {{"database", rss_database}, {"build", rss_build}, {"end", peak_rss_mb()}}},
-          {"file", {{"bytes", bytes}, {"save_s", save_s}, {"load_s", load_s}}}};
+          {"file", {{"bytes", bytes}, {"save_s", save_s}, {"load_s", load_s}}},
+          {"approximate", a.approximate ? nlohmann::ordered_json{{"neighbours", a.neighbours},
+                                                                 {"dimensions", st.approximate.dimensions},
+                                                                 {"seeds", st.approximate.seeds},
+                                                                 {"evaluated", st.approximate.evaluated},
+                                                                 {"sample_s", st.approximate.sample_s},
+                                                                 {"features_s", st.approximate.features_s},
+                                                                 {"index_s", st.approximate.index_s},
+                                                                 {"search_s", st.approximate.search_s}}
+                                        : nlohmann::ordered_json()}};
 }
 
 }  // namespace
@@ -70,11 +83,14 @@ int bench_build(const BuildBenchArgs& a) {
   nlohmann::ordered_json j;
   j["machine"] = machine_json();
   j["manifest"] = a.manifest;
+  j["quantile"] = a.quantile;
   nlohmann::json rows = nlohmann::json::array();
   for (int n : a.sizes) {
     if (!a.json) fmt::print(stderr, "building {} frames ...\n", n);
     rows.push_back(child_json(
-        fmt::format("'{}' bench build --single --frames {} --manifest '{}'", self_executable(), n, a.manifest),
+        fmt::format("'{}' bench build --single --frames {} --manifest '{}' --quantile {}{}", self_executable(), n,
+                    a.manifest, a.quantile,
+                    a.approximate ? fmt::format(" --approximate --neighbours {}", a.neighbours) : std::string()),
         fmt::format("the {}-frame build", n)));
   }
   j["runs"] = rows;
@@ -98,6 +114,9 @@ int bench_build(const BuildBenchArgs& a) {
         r["file"]["save_s"].get<double>(), r["file"]["load_s"].get<double>());
   }
   fmt::print("import s: reading the takes (the baseline, not part of the build); each size ran in its own process\n");
+  if (a.approximate)
+    fmt::print("distance: the approximate candidate search ({} neighbours per window), not the exact scan\n",
+               a.neighbours);
   return 0;
 }
 

@@ -58,11 +58,24 @@ int bench_search(const SearchBenchArgs& a);
 struct BuildBenchArgs {
   std::string manifest = "../shared/data/utd-mhad/manifest.csv";
   std::vector<int> sizes{10000, 50000, 200000};
-  bool single = false;  ///< one size only, as one JSON line (each table row runs in its own process)
+  double quantile = 0.05;    ///< the threshold, as the fraction of pairs below it (the build's default)
+  bool approximate = false;  ///< the approximate candidate search instead of the exact scan
+  int neighbours = 64;       ///< ... with at most this many neighbours per window
+  bool single = false;       ///< one size only, as one JSON line (each table row runs in its own process)
   bool json = false;
 };
 
 int bench_build(const BuildBenchArgs& a);
+
+struct CandidatesBenchArgs {
+  std::string manifest = "../shared/data/utd-mhad/manifest.csv";
+  std::vector<int> sizes{20000};
+  std::vector<int> neighbours{4, 8, 16, 32};
+  std::vector<double> quantiles{0.001, 0.005, 0.05};  ///< thresholds, as fractions of the pairs
+  bool json = false;
+};
+
+int bench_candidates(const CandidatesBenchArgs& a);
 
 struct LiveBenchArgs {
   int devices = 4;

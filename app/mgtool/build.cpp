@@ -30,7 +30,9 @@ struct BuildArgs {
   std::string project, out, threshold, joints;
   std::vector<std::string> default_poses;
   int window = 10;
+  int neighbours = 64;
   bool json = false, per_label = false, largest_only = false, keep_project = false, progress = false;
+  bool approximate = false;
   int i = 0, j = 0;
 };
 
@@ -103,6 +105,8 @@ int build(const BuildArgs& a) {
       gp.threshold = *v;
   }
   for (const auto& s : a.default_poses) gp.default_poses.push_back(default_pose_frame(db, s));
+  gp.approximate = a.approximate;
+  gp.approximate_neighbours = a.neighbours;
 
   std::string last_stage;
   int last_percent = -1;
@@ -130,35 +134,40 @@ int build(const BuildArgs& a) {
   }
 
   const auto& s = result.stats;
-  const nlohmann::json j{{"graph", a.out},
-                         {"frames", s.frames},
-                         {"joints", s.joints},
-                         {"window", s.window},
-                         {"pairs", s.pairs},
-                         {"threshold", s.threshold},
-                         {"candidates", s.candidates},
-                         {"transitions", s.transitions},
-                         {"nodes", s.nodes},
-                         {"edges", s.edges},
-                         {"dead_ends_removed", s.dead_ends_removed},
-                         {"scc_nodes", s.scc_nodes},
-                         {"merged_nodes", s.merged_nodes},
-                         {"default_nodes", s.default_nodes},
-                         {"default_poses", result.graph.params.default_poses},
-                         {"merge",
-                          {{"nodes_before", s.merge.nodes_before},
-                           {"nodes_after", s.merge.nodes_after},
-                           {"edges_before", s.merge.edges_before},
-                           {"edges_after", s.merge.edges_after}}},
-                         {"seconds",
-                          {{"distance", s.seconds.distance},
-                           {"candidates", s.seconds.candidates},
-                           {"graph", s.seconds.graph},
-                           {"prune", s.seconds.prune},
-                           {"merge", s.seconds.merge},
-                           {"default", s.seconds.default_},
-                           {"total", s.seconds.total}}},
-                         {"peak_rss_mb", peak_rss_mb()}};
+  nlohmann::json j{{"graph", a.out},
+                   {"frames", s.frames},
+                   {"joints", s.joints},
+                   {"window", s.window},
+                   {"pairs", s.pairs},
+                   {"threshold", s.threshold},
+                   {"candidates", s.candidates},
+                   {"transitions", s.transitions},
+                   {"nodes", s.nodes},
+                   {"edges", s.edges},
+                   {"dead_ends_removed", s.dead_ends_removed},
+                   {"scc_nodes", s.scc_nodes},
+                   {"merged_nodes", s.merged_nodes},
+                   {"default_nodes", s.default_nodes},
+                   {"default_poses", result.graph.params.default_poses},
+                   {"merge",
+                    {{"nodes_before", s.merge.nodes_before},
+                     {"nodes_after", s.merge.nodes_after},
+                     {"edges_before", s.merge.edges_before},
+                     {"edges_after", s.merge.edges_after}}},
+                   {"seconds",
+                    {{"distance", s.seconds.distance},
+                     {"candidates", s.seconds.candidates},
+                     {"graph", s.seconds.graph},
+                     {"prune", s.seconds.prune},
+                     {"merge", s.seconds.merge},
+                     {"default", s.seconds.default_},
+                     {"total", s.seconds.total}}},
+                   {"peak_rss_mb", peak_rss_mb()}};
+  if (a.approximate)
+    j["approximate"] = {{"neighbours", a.neighbours},
+                        {"dimensions", s.approximate.dimensions},
+                        {"seeds", s.approximate.seeds},
+                        {"pairs_measured", s.approximate.evaluated}};
   if (a.json) {
     fmt::print("{}\n", j.dump(2));
     return 0;
@@ -166,6 +175,10 @@ int build(const BuildArgs& a) {
   fmt::print("{}: {} nodes, {} edges ({} transitions) from {} frames x {} points, window {}\n", a.out, s.nodes, s.edges,
              s.transitions, s.frames, s.joints, s.window);
   fmt::print("  threshold D <= {:.4g}: {} candidates of {} pairs\n", s.threshold, s.candidates, s.pairs);
+  if (a.approximate)
+    fmt::print(
+        "  approximate search: {} pairs measured ({} neighbour pairs within reach), the threshold from a sample\n",
+        s.approximate.evaluated, s.approximate.seeds);
   fmt::print("  pruning: {} transitions above threshold, {} dead-end nodes, {} nodes outside the kept part; {} kept\n",
              s.prune.above_threshold, s.dead_ends_removed, s.prune.outside_scc_nodes, s.scc_nodes);
   fmt::print("  merging: {} nodes folded; nodes {} -> {}, edges {} -> {}\n", s.merged_nodes, s.merge.nodes_before,
@@ -245,6 +258,14 @@ Action add_build_commands(CLI::App& app) {
   b->add_flag("--per-label", a->per_label,
               "also keep the largest strongly connected part holding each label (the default)");
   b->add_flag("--largest-only", a->largest_only, "keep only the largest strongly connected part (Kovar's rule)");
+  CLI::Option* approximate =
+      b->add_flag("--approximate", a->approximate,
+                  "find candidates among each window's nearest windows by pose features, the exact distance on those "
+                  "only, instead of every pair (for databases too large for the exact scan; performance.md)");
+  b->add_option("--neighbours", a->neighbours,
+                "with --approximate: at most this many neighbours per window start a search (default 64)")
+      ->check(CLI::Range(1, 4096))
+      ->needs(approximate);
   b->add_flag("--keep-project", a->keep_project, "do not record the graph in the project");
   b->add_flag("--json", a->json, "print JSON");
   b->add_flag("--progress", a->progress,

@@ -456,6 +456,12 @@ void DistanceHistogram::merge(const DistanceHistogram& o) {
   total += o.total;
 }
 
+void DistanceHistogram::add(float d, std::uint64_t n) {
+  if (counts.empty()) counts.assign(kHistBins, 0);
+  counts[bin_of(d)] += n;
+  total += n;
+}
+
 double DistanceHistogram::quantile(double q) const {
   if (total == 0) return 0;
   const double target = std::clamp(q, 0.0, 1.0) * static_cast<double>(total);

@@ -125,6 +125,8 @@ struct DistanceHistogram {
   std::vector<std::uint64_t> counts;
   std::uint64_t total = 0;
   void merge(const DistanceHistogram& o);
+  /// Counts n more distances d (the bins are made on first use).
+  void add(float d, std::uint64_t n = 1);
   /// The distance below which a fraction q of the counted pairs lie (to within 1/32 octave).
   double quantile(double q) const;
   /// The fraction of the counted pairs below distance d (the inverse of quantile, to within the

@@ -814,9 +814,17 @@ BuildResult build_motion_graph(const Database& db, const GraphParams& params,
   const DistanceEngine& engine = *out.engine;
   ScanParams sp;
   sp.trivial_gap = std::max(0, static_cast<int>(std::lround(params.trivial_gap_s * db.rate_hz)));
-  out.scan = scan_distances(engine, sp, [&](std::size_t done, std::size_t total) {
+  const auto distance_progress = [&](std::size_t done, std::size_t total) {
     return !progress || progress("distance", static_cast<double>(done) / static_cast<double>(total));
-  });
+  };
+  if (params.approximate) {
+    ApproximateParams ap;
+    ap.neighbours = params.approximate_neighbours;
+    out.scan = approximate_scan(engine, sp, params.threshold, params.threshold_quantile, ap, &st.approximate,
+                                distance_progress);
+  } else {
+    out.scan = scan_distances(engine, sp, distance_progress);
+  }
   st.seconds.distance = since(t0);
 
   auto t = Clock::now();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/database/database.h"
+#include "core/graph/approximate_search.h"
 #include "core/graph/distance.h"
 #include "core/graph/motion_graph.h"
 
@@ -119,6 +120,7 @@ struct BuildStats {
   } seconds;
   MergeReport merge;
   PruneReport prune;
+  ApproximateStats approximate;  ///< when params.approximate: the search's own figures
 };
 
 struct BuildResult {

@@ -90,6 +90,10 @@ ordered header_json(const MotionGraph& g, int version) {
                  {"default_run_s", p.default_run_s},
                  {"default_tolerance_m", p.default_tolerance_m},
                  {"default_poses", p.default_poses}};
+  if (p.approximate) {  // written only then: exact graphs keep the bytes they always had
+    j["params"]["candidate_search"] = "approximate";
+    j["params"]["approximate_neighbours"] = p.approximate_neighbours;
+  }
   j["threshold"] = g.threshold;
   return j;
 }
@@ -182,6 +186,15 @@ int read_header(const json& j, MotionGraph& g, std::string& where, int version) 
   g.params.default_run_s = real_at(p, "default_run_s", 0, 3600);
   g.params.default_tolerance_m = real_at(p, "default_tolerance_m", 0, 100);
   g.params.default_poses = ints_at(p, "default_poses");
+  if (p.contains("candidate_search")) {
+    const json& search = p.at("candidate_search");
+    if (!search.is_string() || (search != "exact" && search != "approximate"))
+      throw std::invalid_argument("candidate_search must be \"exact\" or \"approximate\"");
+    g.params.approximate = search == "approximate";
+    g.params.approximate_neighbours = int_at(p, "approximate_neighbours");
+    if (g.params.approximate_neighbours < 1 || g.params.approximate_neighbours > 4096)
+      throw std::invalid_argument("approximate_neighbours out of range");
+  }
   for (int f : g.params.default_poses)
     if (f < 0 || f >= frames) throw std::invalid_argument("default pose " + std::to_string(f) + " outside the takes");
   where = "header";

@@ -88,9 +88,13 @@ struct GraphParams {
   double trivial_gap_s = 0.5;        ///< same-take pairs closer than this are not candidates
   int candidate_spacing = 0;         ///< candidates closer than this in both frames are thinned; <= 0: window
   bool prune_per_label = true;       ///< also keep the largest strongly connected part holding each label
-  int merge_radius = 0;              ///< nodes of a take at most this many frames apart may merge; <= 0: window / 2
-  double merge_tolerance = 0;        ///< ... when D of their windows is at most this; <= 0: threshold / 2
-  double default_run_s = 0.5;        ///< length of the default-pose ring
+  /// Candidates from the nearest windows by pose features, the exact D only on those
+  /// (approximate_search.h), instead of every pair: for databases too large for N^2.
+  bool approximate = false;
+  int approximate_neighbours = 64;  ///< at most this many neighbours per window start descents, when approximate
+  int merge_radius = 0;             ///< nodes of a take at most this many frames apart may merge; <= 0: window / 2
+  double merge_tolerance = 0;       ///< ... when D of their windows is at most this; <= 0: threshold / 2
+  double default_run_s = 0.5;       ///< length of the default-pose ring
   /// "Close to the default pose": weighted RMS point distance after alignment, metres.
   double default_tolerance_m = 0.05;
   std::vector<int> default_poses;  ///< global frames; empty: picked automatically

@@ -205,6 +205,14 @@ int main(int argc, char** argv) {
     seed("fuzz_graph", "small_v2.mggraph",
          mg::serialise_graph(mg::graph_from_json(file(fixtures / "small.mggraph"), "small.mggraph")),
          [](const std::string& b) { mg::parse_graph(b, "seed.mggraph"); });
+    // ... and as an approximate build's, whose parameters name the search.
+    {
+      mg::MotionGraph g = mg::graph_from_json(file(fixtures / "small.mggraph"), "small.mggraph");
+      g.params.approximate = true;
+      g.params.approximate_neighbours = 32;
+      seed("fuzz_graph", "small_approximate_v2.mggraph", mg::serialise_graph(g),
+           [](const std::string& b) { mg::parse_graph(b, "seed.mggraph"); });
+    }
     const auto hid = [](const std::string& b) { mg::parse_hid_capture(b, "seed.txt"); };
     // Wii Remote reports as the remote sends them: each seed must decode as what it is.
     const auto decodes = [](const std::string& b) {

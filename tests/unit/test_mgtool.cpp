@@ -198,6 +198,31 @@ TEST(Mgtool, CorruptProjectIsOneLineAndExitStatusOne) {
   EXPECT_NE(r.out.find("bad.mgproj:byte"), std::string::npos) << r.out;
 }
 
+// The approximate candidate search from the command line, on the demo performer at a sparse
+// graph's threshold: nearly the exact build's candidates, far fewer pairs measured, and a graph
+// file that says how it was made.
+TEST(Mgtool, AnApproximateBuildFindsTheExactBuildsCandidatesMeasuringFewerPairs) {
+  const auto dir = mg::test::scratch_dir("mgtool_build_approximate");
+  const std::string proj = demo_project(dir);
+  ToolRun r =
+      run("build " + proj + " -o " + (dir / "exact.mggraph").string() + " --json --keep-project --threshold 0.5%");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto exact = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(exact.contains("approximate"));
+  const auto graph = dir / "approx.mggraph";
+  r = run("build " + proj + " -o " + graph.string() + " --json --keep-project --threshold 0.5% --approximate");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto approx = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(approx.contains("approximate"));
+  EXPECT_EQ(approx["approximate"]["neighbours"], 64);
+  EXPECT_LT(approx["approximate"]["pairs_measured"].get<double>(), 0.1 * exact["pairs"].get<double>());
+  // The threshold comes from a sample: near the exact one, and so are the candidates.
+  EXPECT_NEAR(approx["threshold"].get<double>() / exact["threshold"].get<double>(), 1.0, 0.1);
+  EXPECT_NEAR(approx["candidates"].get<double>() / exact["candidates"].get<double>(), 1.0, 0.1);
+  EXPECT_EQ(mg::test::graph_file_header(graph)["params"]["candidate_search"], "approximate");
+  EXPECT_FALSE(mg::test::graph_file_header(dir / "exact.mggraph")["params"].contains("candidate_search"));
+}
+
 TEST(Mgtool, BuildWritesTheGraphRecordsItInTheProjectAndReportsEveryStage) {
   const auto dir = mg::test::scratch_dir("mgtool_build");
   const std::string proj = demo_project(dir);

@@ -239,6 +239,27 @@ TEST(MgtoolHostile, ASmallFileCannotAskForGigabytes) {
 
 // Exit 0 with wrong output (issue 16, class 5): every number read from a file or an argument
 // is checked for type, finiteness and range where it enters; a key given twice is refused.
+// The approximate search's options: out of range or without --approximate, refused before
+// anything is read or written.
+TEST(MgtoolHostile, TheApproximateSearchsOptionsAreCheckedBeforeAnythingRuns) {
+  const auto dir = mg::test::scratch_dir("mgtool_approximate_options");
+  const std::string proj = demo_project(dir);
+  const std::string out = (dir / "a.mggraph").string();
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"build " + proj + " -o " + out + " --neighbours 8", "--neighbours requires --approximate"},
+           {"build " + proj + " -o " + out + " --approximate --neighbours 0", "--neighbours: Value 0 not in range"},
+           {"build " + proj + " -o " + out + " --approximate --neighbours 1e9", "--neighbours"},
+           {"bench build --neighbours 8", "--neighbours requires --approximate"},
+           {"bench candidates --frames 50", "--frames: Value 50 not in range"},
+           {"bench candidates --quantiles 0.9", "--quantiles: Value 0.9 not in range"},
+           {"bench candidates --manifest " + (dir / "none.csv").string(), "File does not exist"}}) {
+    const ToolRun r = run(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(MgtoolHostile, AbsurdNumbersAndRepeatedKeysAreRefusedWhereTheyEnter) {
   const auto dir = mg::test::scratch_dir("mgtool_absurd_numbers");
   const std::string proj = demo_project(dir);
