@@ -159,7 +159,7 @@ constexpr double kBig = 1e30;  // distances have no natural bound; anything fini
 
 // The header both versions share. Returns the frames the takes hold. `where` follows the part
 // being read, for the error message.
-int read_header(const json& j, MotionGraph& g, std::string& where, int version) {
+int read_header(const json& j, MotionGraph& g, std::string& where) {
   g.rate_hz = j.at("rate_hz").get<double>();
   if (!(g.rate_hz > 0 && g.rate_hz <= 1000)) throw std::invalid_argument("rate_hz must lie in (0, 1000]");
   g.points = j.at("points").get<std::vector<std::string>>();
@@ -199,7 +199,6 @@ int read_header(const json& j, MotionGraph& g, std::string& where, int version) 
     if (f < 0 || f >= frames) throw std::invalid_argument("default pose " + std::to_string(f) + " outside the takes");
   where = "header";
   g.threshold = real_at(j, "threshold", 0, kBig);
-  (void)version;
   return frames;
 }
 
@@ -291,7 +290,7 @@ MotionGraph read_version_1(const json& j, const std::string& file) {
     if (version != 1)
       throw std::invalid_argument("format_version " + std::to_string(version) +
                                   " keeps its nodes and edges in columns after the header, and this file has none");
-    const int frames = read_header(j, g, where, version);
+    const int frames = read_header(j, g, where);
     const json& nodes = j.at("nodes");
     const json& edges = j.at("edges");
     const auto n_nodes = static_cast<int>(nodes.size());
@@ -559,7 +558,7 @@ MotionGraph read_version_2(const json& j, std::string_view payload, const std::s
   try {
     const int version = format_version_of(j);
     if (version != 2) throw std::invalid_argument("format_version " + std::to_string(version) + " has no columns");
-    const int frames = read_header(j, g, where, version);
+    const int frames = read_header(j, g, where);
     const auto kinds = legend<EdgeKind>(j, "kinds", edge_kind_from_string);
     const auto reasons = legend<Removal>(j, "reasons", removal_from_string);
     const auto labels = j.at("labels").get<std::vector<std::string>>();
