@@ -165,8 +165,10 @@ Action add_bench_commands(CLI::App& app) {
                    "manifest whose right_wrist takes make the databases, repeated with variations past its end "
                    "(default: UTD-MHAD)")
       ->check(CLI::ExistingFile);
-  cand->add_option("--frames", c->sizes, "database sizes (default 20000); the exact scan runs at each")
-      ->check(CLI::Range(100, 300000));
+  cand->add_option("--frames", c->sizes,
+                   "database sizes (default 20000); the exact scan runs at each (N^2: about 30 minutes at a million "
+                   "frames on two cores)")
+      ->check(CLI::Range(100, 2000000));
   cand->add_option("--neighbours", c->neighbours, "nearest windows per window to try (default 4 8 16 32)")
       ->check(CLI::Range(1, 1024));
   cand->add_option("--quantiles", c->quantiles,
