@@ -33,6 +33,14 @@ int to_int(const json& v, const char* what) {
   return static_cast<int>(v.get<std::int64_t>());
 }
 int int_at(const json& o, const char* key) { return to_int(o.at(key), key); }
+// A count or a size: a JSON integer at or above 0 (a float such as 3e82 read as one would be
+// undefined behaviour; the fuzzer found it in a column's rows).
+std::uint64_t count_at(const json& o, const char* key) {
+  const json& v = o.at(key);
+  if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+    throw std::invalid_argument(std::string(key) + " must be a whole number at or above 0");
+  return v.get<std::uint64_t>();
+}
 int int_or(const json& o, const char* key, int fallback) { return o.contains(key) ? to_int(o.at(key), key) : fallback; }
 // A real number of the file within [lo, hi] (which also refuses what is no number).
 double real_at(const json& o, const char* key, double lo, double hi) {
@@ -490,8 +498,8 @@ class ColumnsIn {
     std::size_t at = 0;
     for (const json& c : list) {
       const std::string name = c.at("name").get<std::string>();
-      const auto rows = c.at("rows").get<std::uint64_t>();
-      const auto bytes = c.at("bytes").get<std::uint64_t>();
+      const auto rows = count_at(c, "rows");
+      const auto bytes = count_at(c, "bytes");
       if (bytes > payload.size() - at) throw std::invalid_argument("column " + name + " runs past the end of the file");
       if (!columns_.emplace(name, Column{payload.substr(at, bytes), rows}).second)
         throw std::invalid_argument("column " + name + " appears twice");
@@ -562,7 +570,7 @@ MotionGraph read_version_2(const json& j, std::string_view payload, const std::s
     const auto kinds = legend<EdgeKind>(j, "kinds", edge_kind_from_string);
     const auto reasons = legend<Removal>(j, "reasons", removal_from_string);
     const auto labels = j.at("labels").get<std::vector<std::string>>();
-    const auto n_nodes64 = j.at("nodes").get<std::uint64_t>(), n_edges64 = j.at("edges").get<std::uint64_t>();
+    const auto n_nodes64 = count_at(j, "nodes"), n_edges64 = count_at(j, "edges");
     where = "columns";
     const ColumnsIn columns(j.at("columns"), payload);
     // A small file must not make the reader allocate gigabytes: what the header claims, in

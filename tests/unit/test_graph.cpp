@@ -496,6 +496,12 @@ TEST(GraphFile, DamagedVersion2FilesNameTheFileAndThePart) {
                    payload.substr(0, at["transition.dz"].first)),
        "column transition.dz is missing"},
       {with_header([](nlohmann::json& h) { h["format_version"] = 3; }, payload), "this build reads 1 to 2"},
+      // Counts that are no whole numbers (the fuzzer's 3.1e82 rows were undefined behaviour).
+      {with_header([](nlohmann::json& h) { h["columns"][0]["rows"] = 3.11111e82; }, payload),
+       "rows must be a whole number at or above 0"},
+      {with_header([](nlohmann::json& h) { h["columns"][0]["bytes"] = -4; }, payload),
+       "bytes must be a whole number at or above 0"},
+      {with_header([](nlohmann::json& h) { h["edges"] = 1.5; }, payload), "edges must be a whole number"},
       {bytes.substr(0, nul / 2) + std::string(1, '\0') + payload, "bad.mggraph:byte"},
   };
   for (const auto& [file, expected] : cases) {
