@@ -499,7 +499,7 @@ DistanceScan approximate_scan(const DistanceEngine& engine, const ScanParams& sc
   st.search_s = since(t);
   st.queries = windows.size();
   st.seeds = seeds;
-  st.evaluated = evaluated + std::min<std::uint64_t>(params.sample_pairs, out.histogram.total);
+  st.evaluated = evaluated + samples.size();
   out.pairs = st.evaluated;
   if (stats) *stats = st;
   return out;

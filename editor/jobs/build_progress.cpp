@@ -13,7 +13,7 @@ BuildProgress::BuildProgress(bool graph_too) {
   // Shares of a build's time: from `mgtool bench build` (docs/performance.md), the distance is
   // most of it and every stage after it under a tenth; reading the takes varies with the files.
   stages_ = {{"takes", "Reading the takes"}, {"distance", "Frame distances"}};
-  weights_ = {0.2, 0.7};
+  weights_ = graph_too ? std::vector<double>{0.2, 0.7} : std::vector<double>{0.25, 0.75};
   if (graph_too) {
     const char* rest[][2] = {{"candidates", "Candidate transitions"},
                              {"graph", "Clips and transitions"},
@@ -24,8 +24,6 @@ BuildProgress::BuildProgress(bool graph_too) {
       stages_.push_back({r[0], r[1]});
       weights_.push_back(0.1 / 5);
     }
-  } else {
-    weights_ = {0.25, 0.75};
   }
 }
 
