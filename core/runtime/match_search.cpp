@@ -64,14 +64,17 @@ MatchSearch::MatchSearch(const MotionGraph& graph, const Database& db, const Mat
   fast_tempo_ = *std::max_element(params_.tempi.begin(), params_.tempi.end());
   db_gyro_ = params_.gyro_weight > 0 && db_.gyro_everywhere();
   reset();
+  // The nodes a walk at rest searches from, so that no step of a session pays for building them.
+  for (const auto& ring : g_.rings)
+    for (int n : ring.nodes) candidates(n);
 }
 
-const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) const {
-  const auto it = chain_frames_.find(node);
-  if (it != chain_frames_.end()) return it->second;
+const MatchSearch::Candidates& MatchSearch::candidates(int node) const {
+  const auto it = candidates_.find(node);
+  if (it != candidates_.end()) return *it->second;
   // The frames of the first horizon_s of every chain a way out of `node` leads to, each once
-  // (with the first way that reaches it).
-  std::vector<ChainFrame> out;
+  // (with the first way that reaches it), in the order the ways list them.
+  Candidates out;
   std::vector<char> seen_frame(static_cast<std::size_t>(db_.frames), 0);
   for (int e : ways_.ways[ix(node)]) {
     const auto& way = g_.edge(e);
@@ -83,11 +86,23 @@ const std::vector<MatchSearch::ChainFrame>& MatchSearch::chain_frames(int node) 
       for (int f = ck.first; f < ck.last && seen < H_; ++f, ++seen)
         if (!seen_frame[ix(f)]) {
           seen_frame[ix(f)] = 1;
-          out.push_back({f, e});
+          out.frame.push_back(f);
+          out.way.push_back(e);
+          // A filler's frame and a still stretch inside an action are rivals like rest.
+          const int cls = table_.motion[ix(f)];
+          out.kind.push_back(table_.filler[ix(f)]    ? Candidates::kRest
+                             : cls < 0               ? Candidates::kSkip
+                             : !table_.moving[ix(f)] ? Candidates::kRest
+                                                     : cls);
+          for (int c = 0; c < distances_.tempi(); ++c) out.copies.push_back(distances_.copy_of(c, f));
         }
     }
   }
-  return chain_frames_.emplace(node, std::move(out)).first->second;
+  for (const auto& known : distinct_candidates_)
+    if (known->frame == out.frame && known->way == out.way) return *candidates_.emplace(node, known).first->second;
+  auto made = std::make_shared<const Candidates>(std::move(out));
+  distinct_candidates_.push_back(made);
+  return *candidates_.emplace(node, std::move(made)).first->second;
 }
 
 bool MatchSearch::same_take(int a, int b) const { return table_.take[ix(a)] == table_.take[ix(b)]; }
@@ -191,22 +206,24 @@ void MatchSearch::calibrate(const Eigen::Vector3f* input) {
 MatchSearch::Ranking MatchSearch::rank(int from) {
   Ranking r;
   r.best.resize(static_cast<std::size_t>(table_.classes));
-  for (const ChainFrame& k : chain_frames(from)) {
-    const int f = k.frame;
-    const int cls = table_.motion[ix(f)];
-    if (table_.filler[ix(f)]) {  // a filler motion is a rival like rest
-      r.rest = std::min(r.rest, distance_at(f));
+  // Compared as window sums, divided into d once at the end (the search's hottest loop).
+  const Candidates& cand = candidates(from);
+  const int T = distances_.tempi();
+  const int* copies = cand.copies.data();
+  for (std::size_t i = 0; i < cand.kind.size(); ++i, copies += T) {
+    const int kind = cand.kind[i];
+    if (kind == Candidates::kSkip) continue;
+    const double s = distances_.sum_of_copies(copies);
+    if (kind == Candidates::kRest) {
+      r.rest = std::min(r.rest, s);
       continue;
     }
-    if (cls < 0) continue;
-    const double d = distance_at(f);
-    if (!table_.moving[ix(f)]) {  // a still stretch inside an action is rest
-      r.rest = std::min(r.rest, d);
-      continue;
-    }
-    auto& b = r.best[ix(cls)];
-    if (d < b.d) b = {d, k.way, f};
+    auto& b = r.best[ix(kind)];
+    if (s < b.d) b = {s, cand.way[i], cand.frame[i]};
   }
+  const double per_term = W_ * S_;
+  r.rest /= per_term;
+  for (auto& b : r.best) b.d /= per_term;
   for (int k = 0; k < table_.classes; ++k) {
     const double d = r.best[ix(k)].d;
     if (r.first < 0 || d < r.best[ix(r.first)].d) {

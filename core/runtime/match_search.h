@@ -42,6 +42,7 @@
 // (the still starts and ends of takes) and ring frames are rest. With no labels, each take is
 // its own motion.
 #include <limits>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -124,16 +125,20 @@ class MatchSearch final : public LocalSearch {
     double second = std::numeric_limits<double>::infinity();
     double rest = std::numeric_limits<double>::infinity();
   };
-  /// A database frame in the first horizon_s of a chain a way out of a node leads to.
-  struct ChainFrame {
-    int frame, way;
+  /// The database frames in the first horizon_s of the chains the ways out of a node lead to,
+  /// packed for the ranking that reads them every step: per frame its way, what it counts as
+  /// (kRest, kSkip or its motion class) and its copy frame at each tempo.
+  struct Candidates {
+    static constexpr int kRest = -2, kSkip = -1;
+    std::vector<int> frame, way, kind;
+    std::vector<int> copies;  ///< tempi per frame
   };
 
   int clip_leaving(int node) const { return ways_.clip_leaving(node); }
   /// The clip of the chain from `node` that holds `frame`, or -1.
   int clip_at(int node, int frame) const;
   bool same_take(int a, int b) const;
-  const std::vector<ChainFrame>& chain_frames(int node) const;
+  const Candidates& candidates(int node) const;
   void calibrate(const Eigen::Vector3f* input);
   Ranking rank(int from);
   /// What the best motion must beat by the margin: at rest the next motion and rest (the default
@@ -160,7 +165,10 @@ class MatchSearch final : public LocalSearch {
   int ring_node_ = -1;       ///< gateway of the first default ring (its exits reach every motion)
   WindowDistances distances_;
   InputHistory history_;
-  mutable std::unordered_map<int, std::vector<ChainFrame>> chain_frames_;
+  /// Per node, built when first needed (for the ring's nodes with the search); nodes whose ways
+  /// reach the same frames share one list (every node of a default ring does).
+  mutable std::unordered_map<int, std::shared_ptr<const Candidates>> candidates_;
+  mutable std::vector<std::shared_ptr<const Candidates>> distinct_candidates_;
   double slow_tempo_ = 1, fast_tempo_ = 1;  ///< the least and greatest of params_.tempi
   bool db_gyro_ = false, use_gyro_ = false;
   int t_ = 0;                             ///< input frames taken

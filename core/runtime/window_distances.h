@@ -61,12 +61,16 @@ class WindowDistances {
   /// search calls it for every candidate frame of every step.
   double sum_at(int frame) const {
     double best = std::numeric_limits<double>::infinity();
-    for (const Tempo& c : tempi_) {
-      // slot of copy frame k after the newest input t: (k - t) mod frames = k + base
-      int slot = c.of_frame[ix(frame)] + c.base;
-      if (slot >= c.frames) slot -= c.frames;
-      best = std::min(best, c.diag[ix(slot)]);
-    }
+    for (const Tempo& c : tempi_) best = std::min(best, c.sum_of_copy(c.of_frame[ix(frame)]));
+    return best;
+  }
+  int tempi() const { return static_cast<int>(tempi_.size()); }
+  /// The copy frame that stands for database `frame` at tempo `tempo`.
+  int copy_of(int tempo, int frame) const { return tempi_[ix(tempo)].of_frame[ix(frame)]; }
+  /// sum_at of the frame whose copy frames (copy_of, one per tempo in order) are `copies`.
+  double sum_of_copies(const int* copies) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < tempi_.size(); ++c) best = std::min(best, tempi_[c].sum_of_copy(copies[c]));
     return best;
   }
 
@@ -84,6 +88,12 @@ class WindowDistances {
     std::vector<double> diag;   ///< running window sums, slot (k - t) mod frames
     int base = 0;               ///< (-t) mod frames for the newest input t
     int refresh = 0;            ///< the first copy frame of the next rolling slice
+    /// The running sum of copy frame k: its slot after the newest input t is (k - t) mod frames.
+    double sum_of_copy(int k) const {
+      int slot = k + base;
+      if (slot >= frames) slot -= frames;
+      return diag[ix(slot)];
+    }
   };
   /// Sums the diagonal of copy frame j of `c` anew (after update for input time t).
   void exact_at(Tempo& c, const InputHistory& history, const float* sig, int C, int t, int j) const;
