@@ -49,6 +49,8 @@ const char* to_string(SearchRule rule) {
       return "chose";
     case SearchRule::fell_back:
       return "fell_back";
+    case SearchRule::left:
+      return "left";
   }
   return "?";
 }

@@ -126,7 +126,8 @@ void MatchSearch::reset(int node) {
   exact_next_ = false;
   tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
   raw_.clear();
-  quiet_run_ = onset_run_ = 0;
+  quiet_run_ = onset_run_ = astray_run_ = 0;
+  left_ = astray_ = false;
   onset_at_rest_ = false;
   start_.clear();
   best_since_onset_.assign(static_cast<std::size_t>(table_.classes), 0);
@@ -289,6 +290,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   // piece that trembles above still_g is still rest).
   quiet_run_ = onset ? 0 : quiet_run_ + 1;
   if (!onset) best_since_onset_.assign(static_cast<std::size_t>(table_.classes), 0);
+  if (quiet_run_ >= still_frames_) astray_ = false;
 
   const auto& c = g_.edge(clip_);
   out.clip = clip_;
@@ -327,12 +329,13 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       bool early = false;
       const bool on_time = timely(b, playing, &early);
       const bool is_stable = stable(c1, playing);
-      const bool confident = c1 != playing && onset && b.d < params_.threshold && b.d < params_.margin * rival &&
-                             explained && is_stable && on_time;
+      const bool confident = c1 != playing && onset && !astray_ && b.d < params_.threshold &&
+                             b.d < params_.margin * rival && explained && is_stable && on_time;
       why.rival = rival;
       // The first gate that failed (the order of `confident`), for the trace.
       why.rule = c1 == playing                     ? SearchRule::playing
                  : !onset                          ? SearchRule::still
+                 : astray_                         ? SearchRule::left
                  : !(b.d < params_.threshold)      ? SearchRule::above_threshold
                  : !(b.d < params_.margin * rival) ? SearchRule::no_margin
                  : !explained                      ? SearchRule::novel
@@ -350,6 +353,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         if (k < 0) f = b.frame, k = clip_at(to, f);
         if (k >= 0) {
           start_.clear();
+          left_ = false, astray_run_ = 0;
           why.rule = SearchRule::started;
           out.decided = true;
           out.chosen = b.way;
@@ -360,23 +364,39 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       }
     }
   }
+  if (params_.verify > 0 && playing >= 0 && calibrated_ && t_ >= W_ && !left_) {
+    astray_run_ = shown_match() < params_.verify * params_.threshold ? 0 : astray_run_ + 1;
+    left_ = astray_run_ >= std::max(1, static_cast<int>(std::lround(params_.verify_s * db_.rate_hz)));
+    astray_ = left_;
+  }
   if (++frame_ < c.last) return out;  // play on
   play_on(c, out);
   return out;
 }
 
+double MatchSearch::shown_match() const {
+  const int k = static_cast<int>(std::lround(params_.verify_window_s * db_.rate_hz));
+  double here = std::numeric_limits<double>::infinity();
+  for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k); f <= frame_ + k && f < db_.frames && same_take(f, frame_);
+       ++f)
+    here = std::min(here, distance_at(f));
+  return here;
+}
+
 void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   const int node = c.to;
-  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0;
+  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0 || left_;
+  const SearchRule rest_rule = left_ && quiet_run_ < still_frames_ ? SearchRule::left : SearchRule::to_rest;
   auto take = [&](int e, SearchRule rule) {
     out.decided = true, out.chosen = e, out.transition = true;
     out.why.rule = rule;
+    left_ = false, astray_run_ = 0;
     const int k = clip_leaving(g_.edge(e).to);
     enter(k, g_.edge(k).first);
   };
   if (!c.ring && action_over) {
     const int e = way_to_rest(node);
-    if (e >= 0) return take(e, SearchRule::to_rest);
+    if (e >= 0) return take(e, rest_rule);
   }
   const int on = continue_way(node);
   if (on >= 0 && !shows_filler(on)) {
@@ -390,7 +410,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   // stretch), else back to the default ring (the published search's fallback). Moving input: the
   // destination that starts closest to it. Never into a filler.
   int chosen = action_over ? way_to_rest(node) : -1;
-  SearchRule rule = chosen >= 0 ? SearchRule::to_rest : SearchRule::to_closest;
+  SearchRule rule = chosen >= 0 ? rest_rule : SearchRule::to_closest;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_.ways[ix(node)]) {
     if (chosen >= 0 && action_over) break;
@@ -406,10 +426,11 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
     const double d = distance_at(clip.first);
     if (d < best) best = d, chosen = e;
   }
-  if (chosen < 0) chosen = way_to_rest(node), rule = SearchRule::to_rest;
+  if (chosen < 0) chosen = way_to_rest(node), rule = rest_rule;
   if (chosen < 0) {
     const int start = ways_.start_clip(g_);
     out.why.rule = SearchRule::restarted;
+    left_ = false, astray_run_ = 0;
     return enter(start, g_.edge(start).first);
   }
   take(chosen, rule);

@@ -148,6 +148,9 @@ class MatchSearch final : public LocalSearch {
   /// rules after an onset at rest (`early`: the commit delay has not passed).
   bool stable(int motion, int playing) const;
   bool timely(const Best& b, int playing, bool* early) const;
+  /// Verification: d of the input against the motion shown, least within verify_window_s of the
+  /// frame shown in its take.
+  double shown_match() const;
   /// At the end of the clip playing: on along the take, back to rest, or to a destination.
   void play_on(const GraphEdge& c, SearchStep& out);
   void enter(int clip, int frame);
@@ -180,6 +183,9 @@ class MatchSearch final : public LocalSearch {
   StartRule start_;
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;                  ///< input frames in a row below the onset level
+  int astray_run_ = 0;                 ///< input frames in a row not matching the action shown (verify)
+  bool left_ = false;                  ///< the input left the action shown: to rest at the next way
+  bool astray_ = false;                ///< ... and no motion may start until the input is still again
   int onset_run_ = 0;                  ///< input frames in a row at or above it (since the user's onset)
   bool onset_at_rest_ = false;         ///< the avatar was at rest when the input's onset came
 };

@@ -77,6 +77,13 @@ const std::vector<Field<MatchParams>>& match_fields() {
             "consecutive frames another motion must win to interrupt the playing one"),
       field("track_window_s", &MatchParams::track_window_s, Kind::real, 0, 10, false,
             "an interrupting motion must beat the shown one within this of the shown frame, s (0: anywhere)"),
+      field("verify", &MatchParams::verify, Kind::real, 0, 100, false,
+            "while an action plays, the input must match it near the frame shown with d below verify x threshold, "
+            "else the avatar goes back to the default pose (0: off)"),
+      field("verify_s", &MatchParams::verify_s, Kind::real, 0, 10, false,
+            "how long the input may fail that check before the avatar leaves the action, s"),
+      field("verify_window_s", &MatchParams::verify_window_s, Kind::real, 0, 10, false,
+            "the check looks this far either side of the frame shown, s"),
       field("still_g", &MatchParams::still_g, Kind::real, 0, 4, false,
             "a window whose RMS deviation is below this is still, g"),
       field("onset_g", &MatchParams::onset_g, Kind::real, 0, 4, false,

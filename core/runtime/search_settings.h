@@ -53,6 +53,12 @@ struct MatchParams {
   bool interrupt = true;       ///< another motion winning clearly cuts the playing one short
   int hold_interrupt = 6;      ///< ... for this many consecutive frames
   double track_window_s = 0;   ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
+  /// Verification while an action plays: the input must keep matching the motion shown, within
+  /// verify_window_s of the frame shown, with d below verify x threshold; out of it for
+  /// verify_s, the avatar goes back to the default pose at the next way there (0: off).
+  double verify = 0;
+  double verify_s = 0.2;
+  double verify_window_s = 0.5;
   double still_g = 0.03;       ///< input window still: RMS deviation below this, g
   double onset_g = 0.05;       ///< a motion may start only at or above this RMS deviation, g
   double still_s = 0.25;       ///< input below the onset level this long ends an action

@@ -244,6 +244,8 @@ QString SearchTraceView::explain(SearchRule rule) {
       return tr("chose: at the clip's middle, the best under the threshold is taken at its end");
     case SearchRule::fell_back:
       return tr("fell back: at the clip's middle nothing was recognised, to a default ring or on");
+    case SearchRule::left:
+      return tr("left: the input stopped matching the action shown: back to the default pose, and nothing starts until the input is still");
   }
   return {};
 }

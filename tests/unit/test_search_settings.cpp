@@ -143,6 +143,9 @@ TEST(SearchSettings, PrintedSettingsReadBackTheSame) {
                                     "tempi=0.9,1,1.1",
                                     "threshold=0.123456789",
                                     "track_window_s=0.5",
+                                    "verify=2",
+                                    "verify_s=0.3",
+                                    "verify_window_s=0.4",
                                     "window_s=0.35"};
   const SearchSettings s = parse_search_settings(SearchMode::match, kv);
   EXPECT_EQ(search_settings_text(s), kv);
