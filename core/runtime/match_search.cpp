@@ -127,7 +127,7 @@ void MatchSearch::reset(int node) {
   tilt_.assign(static_cast<std::size_t>(S_), Eigen::Quaternionf::Identity());
   raw_.clear();
   quiet_run_ = onset_run_ = astray_run_ = 0;
-  left_ = astray_ = false;
+  astray_ = false;
   onset_at_rest_ = false;
   start_.clear();
   best_since_onset_.assign(static_cast<std::size_t>(table_.classes), 0);
@@ -353,8 +353,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         if (k < 0) f = b.frame, k = clip_at(to, f);
         if (k >= 0) {
           start_.clear();
-          left_ = false, astray_run_ = 0;
-          why.rule = SearchRule::started;
+                why.rule = SearchRule::started;
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;
@@ -364,10 +363,18 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
       }
     }
   }
-  if (params_.verify > 0 && playing >= 0 && calibrated_ && t_ >= W_ && !left_) {
+  if (params_.verify > 0 && playing >= 0 && calibrated_ && t_ >= W_) {
     astray_run_ = shown_match() < params_.verify * params_.threshold ? 0 : astray_run_ + 1;
-    left_ = astray_run_ >= std::max(1, static_cast<int>(std::lround(params_.verify_s * db_.rate_hz)));
-    astray_ = left_;
+    if (astray_run_ >= std::max(1, static_cast<int>(std::lround(params_.verify_s * db_.rate_hz)))) {
+      // The input has left the action shown: back to the default pose at once (the synthesizer
+      // blends the jump), and nothing starts until the input is still.
+      astray_ = true, astray_run_ = 0;
+      const int start = ways_.start_clip(g_);
+      out.decided = out.transition = true;
+      out.why.rule = SearchRule::left;
+      enter(start, g_.edge(start).first);
+      return out;
+    }
   }
   if (++frame_ < c.last) return out;  // play on
   play_on(c, out);
@@ -385,19 +392,18 @@ double MatchSearch::shown_match() const {
 
 void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   const int node = c.to;
-  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0 || left_;
-  const SearchRule rest_rule = left_ && quiet_run_ < still_frames_ ? SearchRule::left : SearchRule::to_rest;
+  const bool action_over = quiet_run_ >= still_frames_ || table_.motion[ix(c.last - 1)] < 0;
   auto take = [&](int e, SearchRule rule) {
     out.decided = true, out.chosen = e, out.transition = true;
     out.why.rule = rule;
-    left_ = false, astray_run_ = 0;
     const int k = clip_leaving(g_.edge(e).to);
     enter(k, g_.edge(k).first);
   };
   if (!c.ring && action_over) {
     const int e = way_to_rest(node);
-    if (e >= 0) return take(e, rest_rule);
+    if (e >= 0) return take(e, SearchRule::to_rest);
   }
+
   const int on = continue_way(node);
   if (on >= 0 && !shows_filler(on)) {
     const auto& k = g_.edge(on);
@@ -410,7 +416,7 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
   // stretch), else back to the default ring (the published search's fallback). Moving input: the
   // destination that starts closest to it. Never into a filler.
   int chosen = action_over ? way_to_rest(node) : -1;
-  SearchRule rule = chosen >= 0 ? rest_rule : SearchRule::to_closest;
+  SearchRule rule = chosen >= 0 ? SearchRule::to_rest : SearchRule::to_closest;
   double best = std::numeric_limits<double>::infinity();
   for (int e : ways_.ways[ix(node)]) {
     if (chosen >= 0 && action_over) break;
@@ -426,11 +432,10 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
     const double d = distance_at(clip.first);
     if (d < best) best = d, chosen = e;
   }
-  if (chosen < 0) chosen = way_to_rest(node), rule = rest_rule;
+  if (chosen < 0) chosen = way_to_rest(node), rule = SearchRule::to_rest;
   if (chosen < 0) {
     const int start = ways_.start_clip(g_);
     out.why.rule = SearchRule::restarted;
-    left_ = false, astray_run_ = 0;
     return enter(start, g_.edge(start).first);
   }
   take(chosen, rule);

@@ -184,8 +184,7 @@ class MatchSearch final : public LocalSearch {
   std::vector<int> best_since_onset_;  ///< per motion: frames it was the best since the input's onset
   int quiet_run_ = 0;                  ///< input frames in a row below the onset level
   int astray_run_ = 0;                 ///< input frames in a row not matching the action shown (verify)
-  bool left_ = false;                  ///< the input left the action shown: to rest at the next way
-  bool astray_ = false;                ///< ... and no motion may start until the input is still again
+  bool astray_ = false;                ///< the input left the action shown: nothing starts until it is still
   int onset_run_ = 0;                  ///< input frames in a row at or above it (since the user's onset)
   bool onset_at_rest_ = false;         ///< the avatar was at rest when the input's onset came
 };

@@ -55,7 +55,7 @@ struct MatchParams {
   double track_window_s = 0;   ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
   /// Verification while an action plays: the input must keep matching the motion shown, within
   /// verify_window_s of the frame shown, with d below verify x threshold; out of it for
-  /// verify_s, the avatar goes back to the default pose at the next way there (0: off).
+  /// verify_s, the avatar goes back to the default pose at once (0: off).
   double verify = 0;
   double verify_s = 0.2;
   double verify_window_s = 0.5;

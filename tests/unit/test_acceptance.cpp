@@ -1,11 +1,15 @@
-// The acceptance model (core/runtime/acceptance.h) on the demo performer with each repetition
-// its own take: each action's limit is how well its repetitions match each other, checked against
-// a direct computation, and a limit nothing can meet keeps every motion from starting.
+// The novelty checks of the match search on the demo performer with each repetition its own take.
+// The acceptance model (core/runtime/acceptance.h): each action's limit is how well its
+// repetitions match each other, checked against a direct computation, and a limit nothing can
+// meet keeps every motion from starting. Verification (`verify`): an action the input leaves
+// halfway is left for the default pose.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 
 #include "core/base/index.h"
 #include "core/database/database.h"
@@ -130,6 +134,66 @@ TEST(Acceptance, ALimitNothingMeetsStartsNoMotionAndNoneLeavesTheSearchAsItWas) 
   EXPECT_GE(base, 20) << "the performer's own repetitions are started (27 in all)";
   EXPECT_EQ(shown(none), 0);
   EXPECT_EQ(shown(generous), base);
+}
+
+// Each action is started from rest, then halfway through the input turns into a motion the
+// performer never recorded: with verification the avatar is back at rest within a second and starts nothing
+// before the input is still again; without it, it plays on.
+TEST(Verification, AnActionTheInputLeavesGoesBackToRestAndNothingStartsUntilTheInputIsStill) {
+  const SplitDemo& d = split_demo();
+  const auto& pose = *std::find_if(d.db.takes.begin(), d.db.takes.end(),
+                                   [](const DatabaseTake& t) { return t.name.find("default") != std::string::npos; });
+  const auto input = [&](int f) {  // a little off the recording, as in the test above
+    std::vector<Eigen::Vector3f> v;
+    for (int k = 0; k < d.db.sensor_count(); ++k) v.push_back(d.db.sensor(f, k) + Eigen::Vector3f(0.02f, 0, 0));
+    return v;
+  };
+  struct Outcome {
+    int tried = 0, back_at_rest = 0, started_while_astray = 0, left_rules = 0;
+  };
+  const auto run = [&](const MatchParams& p) {
+    MatchSearch search(d.graph, d.db, p);
+    Outcome o;
+    const int second = static_cast<int>(d.db.rate_hz);
+    for (std::size_t t = 0; t < d.db.takes.size(); ++t) {
+      const auto& take = d.db.takes[t];
+      if (take.name.find("default") != std::string::npos) continue;
+      search.reset();
+      for (int f = pose.first; f < pose.first + 2 * second; ++f) search.step(input(f).data());
+      // Its own recording until it is shown (and a fifth of a second more).
+      int f = take.first, shown_for = -1;
+      for (; f < take.first + take.frames && shown_for < second / 5; ++f) {
+        const SearchStep s = search.step(input(f).data());
+        if (shown_for >= 0 || s.why.rule == SearchRule::started) ++shown_for;
+      }
+      if (shown_for < 0 || f >= take.first + take.frames - second / 2) continue;  // never shown, or too late to leave
+      // A motion the performer never recorded: every sensor circling at 3 Hz, 1.2 g.
+      ++o.tried;
+      bool at_rest = false;
+      for (int k = 0; k < second; ++k) {
+        std::vector<Eigen::Vector3f> v = input(pose.first);
+        const double a = 2 * std::numbers::pi * 3 * k / d.db.rate_hz;
+        for (auto& x : v) x += 1.2f * Eigen::Vector3f(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)), 0);
+        const SearchStep s = search.step(v.data());
+        o.left_rules += s.decided && s.why.rule == SearchRule::left;
+        if (at_rest && s.why.rule == SearchRule::started) ++o.started_while_astray;
+        at_rest = at_rest || search.motion_of(s.frame) < 0;
+      }
+      o.back_at_rest += at_rest;
+    }
+    return o;
+  };
+  MatchParams off, on;
+  on.verify = 1;
+  const Outcome a = run(off), b = run(on);
+  ASSERT_GE(b.tried, 15) << "actions started and then left (27 repetitions in all)";
+  EXPECT_EQ(a.tried, b.tried) << "the same starts: verification only acts once an action plays";
+  EXPECT_GE(b.back_at_rest, b.tried * 9 / 10) << b.back_at_rest << " of " << b.tried;
+  EXPECT_GE(b.left_rules, b.back_at_rest / 2) << "the way to rest is taken as the rule `left`";
+  EXPECT_EQ(b.started_while_astray, 0);
+  EXPECT_LT(a.back_at_rest, b.back_at_rest) << "without verification the avatar plays on";
+  std::printf("left for rest within 1 s: %d of %d with verify=1, %d without\n", b.back_at_rest, b.tried,
+              a.back_at_rest);
 }
 
 }  // namespace
