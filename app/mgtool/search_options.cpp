@@ -6,9 +6,10 @@ namespace mgtool {
 
 void add_preset_option(CLI::App* command, std::string& preset) {
   command
-      ->add_option("--preset", preset,
-                   "match mode: quick (starts sooner), balanced (the default) or sure (holds each start 0.6 s: "
-                   "fewer false starts, longer lag); --set keys apply over it")
+      ->add_option(
+          "--preset", preset,
+          "match mode: quick (starts sooner), balanced (the default) or sure (holds each start 0.6 s and "
+          "leaves an action the input stops matching: fewer false starts, longer lag); --set keys apply over it")
       ->check(CLI::IsMember({"quick", "balanced", "sure"}));
 }
 
@@ -28,6 +29,7 @@ mg::SearchSettings search_settings_from(const std::string& mode, const std::stri
     const std::string key = kv.substr(0, kv.find('='));
     if (key == "evidence") s.match.evidence = given.evidence;
     if (key == "start_after_s") s.match.start_after_s = given.start_after_s;
+    if (key == "verify") s.match.verify = given.verify;
   }
   return s;
 }

@@ -40,7 +40,7 @@ enum class SearchRule : std::uint8_t {
   searching,        ///< paper: the first half of the clip, candidates collected
   chose,            ///< paper: the decision at the clip's middle, the best under the threshold
   fell_back,        ///< paper: the decision at the middle, nothing recognised: to a ring or on
-  left,             ///< the input stopped matching the action playing (verify): to the default ring, no start until still
+  left,  ///< the input stopped matching the action playing (verify): to the default ring, no start until still
 };
 const char* to_string(SearchRule rule);
 

@@ -353,7 +353,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
         if (k < 0) f = b.frame, k = clip_at(to, f);
         if (k >= 0) {
           start_.clear();
-                why.rule = SearchRule::started;
+          why.rule = SearchRule::started;
           out.decided = true;
           out.chosen = b.way;
           out.transition = true;
@@ -384,8 +384,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
 double MatchSearch::shown_match() const {
   const int k = static_cast<int>(std::lround(params_.verify_window_s * db_.rate_hz));
   double here = std::numeric_limits<double>::infinity();
-  for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k); f <= frame_ + k && f < db_.frames && same_take(f, frame_);
-       ++f)
+  for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k);
+       f <= frame_ + k && f < db_.frames && same_take(f, frame_); ++f)
     here = std::min(here, distance_at(f));
   return here;
 }

@@ -24,6 +24,9 @@
 //   Rest is the default ring's frames and every still database window, wherever it lies (the
 //   still start of a take labelled with its action is still rest), and every frame of a filler
 //   (`fillers`: labels of other motions held as rivals, never started or played);
+// - optionally (`verify`) verifies the action while it plays: the input must keep matching the
+//   motion shown near the frame shown; when it has not for `verify_s`, the avatar goes back to
+//   the default pose at once and nothing starts until the input is still;
 // - returns to the default ring as soon as the input has stayed below the onset level for
 //   `still_s` and the clip being played has ended its action, at the first node with a way into
 //   the ring (else through a destination that shows no action, else straight to the ring);

@@ -327,13 +327,15 @@ MatchParams with_responsiveness(MatchParams p, Responsiveness r) {
   const MatchParams d;
   p.evidence = r == Responsiveness::quick ? 3.0 : d.evidence;
   p.start_after_s = r == Responsiveness::sure ? 0.6 : d.start_after_s;
+  p.verify = r == Responsiveness::sure ? 1.0 : d.verify;
   return p;
 }
 
 int responsiveness_of(const MatchParams& p) {
   for (const Responsiveness r : {Responsiveness::quick, Responsiveness::balanced, Responsiveness::sure}) {
     const MatchParams q = with_responsiveness(p, r);
-    if (q.evidence == p.evidence && q.start_after_s == p.start_after_s) return static_cast<int>(r);
+    if (q.evidence == p.evidence && q.start_after_s == p.start_after_s && q.verify == p.verify)
+      return static_cast<int>(r);
   }
   return -1;
 }

@@ -43,27 +43,27 @@ struct MatchParams {
   /// accept_q quantile of how well its recorded repetitions match each other (0: off).
   double accept_q = 0;
   double accept_scale = 1;
-  double stability = 0.4;      ///< at rest: the motion's share of the frames since onset it was best in
-  double phase_s = 0.5;        ///< at rest: matched phase within this of the user's (0: off)
-  double start_within_s = 3;   ///< at rest: start within this long of the onset (0: no limit)
-  double start_after_s = 0;    ///< at rest: commit delay after the onset (0: at once)
-  int hold = 10;               ///< consecutive frames the same label must win
-  double evidence = 0;         ///< summed ln(rival / d) that ends the hold sooner (0: off)
-  int hold_min = 4;            ///< the least frames a label must win when `evidence` starts it
-  bool interrupt = true;       ///< another motion winning clearly cuts the playing one short
-  int hold_interrupt = 6;      ///< ... for this many consecutive frames
-  double track_window_s = 0;   ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
+  double stability = 0.4;     ///< at rest: the motion's share of the frames since onset it was best in
+  double phase_s = 0.5;       ///< at rest: matched phase within this of the user's (0: off)
+  double start_within_s = 3;  ///< at rest: start within this long of the onset (0: no limit)
+  double start_after_s = 0;   ///< at rest: commit delay after the onset (0: at once)
+  int hold = 10;              ///< consecutive frames the same label must win
+  double evidence = 0;        ///< summed ln(rival / d) that ends the hold sooner (0: off)
+  int hold_min = 4;           ///< the least frames a label must win when `evidence` starts it
+  bool interrupt = true;      ///< another motion winning clearly cuts the playing one short
+  int hold_interrupt = 6;     ///< ... for this many consecutive frames
+  double track_window_s = 0;  ///< interrupts compare with the shown motion near the shown frame (0: anywhere)
   /// Verification while an action plays: the input must keep matching the motion shown, within
   /// verify_window_s of the frame shown, with d below verify x threshold; out of it for
   /// verify_s, the avatar goes back to the default pose at once (0: off).
   double verify = 0;
   double verify_s = 0.2;
   double verify_window_s = 0.5;
-  double still_g = 0.03;       ///< input window still: RMS deviation below this, g
-  double onset_g = 0.05;       ///< a motion may start only at or above this RMS deviation, g
-  double still_s = 0.25;       ///< input below the onset level this long ends an action
-  bool align_gravity = false;  ///< calibrate tilt on the first still input window
-  double gyro_weight = 0.05;   ///< weight of angular-rate differences, g^2 per (rad/s)^2 (0: off)
+  double still_g = 0.03;                      ///< input window still: RMS deviation below this, g
+  double onset_g = 0.05;                      ///< a motion may start only at or above this RMS deviation, g
+  double still_s = 0.25;                      ///< input below the onset level this long ends an action
+  bool align_gravity = false;                 ///< calibrate tilt on the first still input window
+  double gyro_weight = 0.05;                  ///< weight of angular-rate differences, g^2 per (rad/s)^2 (0: off)
   std::vector<double> tempi{0.8, 1.0, 1.25};  ///< tempi the database is matched at
   /// Labels of filler motions: rivals like rest, never started or played. Not a text key: the
   /// command line's `--filler` and the editor's Filler actions field set it.
@@ -83,9 +83,10 @@ struct SearchSettings {
 
 /// The match mode's documented points on its trade-off between lag and false starts, from
 /// quick (starts sooner, plays a known motion for more unknown ones) to sure (holds each start
-/// from rest for 0.6 s, fewer false starts, longer lag): the Live dock's Responsiveness control.
-/// Each sets only `evidence` and `start_after_s` (balanced is their defaults); the measured lag
-/// and Type II of each on UTD-MHAD are in docs/evaluation-protocol.md.
+/// from rest for 0.6 s and leaves an action the input stops matching, fewer false starts, longer
+/// lag): the Live dock's Responsiveness control. Each sets only `evidence`, `start_after_s` and
+/// `verify` (balanced is their defaults); the measured lag, Type II and wrong_s of each on
+/// UTD-MHAD are in docs/evaluation-protocol.md.
 enum class Responsiveness { quick, balanced, sure };
 std::string_view responsiveness_name(Responsiveness r);
 /// `p` with the two parameters of `r`; the others as they were.

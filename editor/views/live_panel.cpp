@@ -86,22 +86,24 @@ LivePanel::LivePanel(QWidget* parent) : QWidget(parent) {
   auto* respond = new QHBoxLayout();
   respond->addWidget(new QLabel(tr("Responsiveness"), this));
   responsiveness_ = new QComboBox(this);
-  // Measured on UTD-MHAD (docs/evaluation-protocol.md, "How much the seed moves the figures":
-  // test split, mean of four seeds): the lag, and the share of unknown takes that start a known
-  // motion (Type II) for the arm circle and the jog.
+  // Reported on UTD-MHAD subjects 4-6 (docs/evaluation-protocol.md, settings chosen on 1-3): the
+  // lag, and the share of unknown takes that start a known motion (Type II) for the arm circle
+  // and the jog.
   responsiveness_->addItem(tr("Quick: starts sooner"), static_cast<int>(Responsiveness::quick));
   responsiveness_->setItemData(0,
-                               tr("evidence=3. On UTD-MHAD: lag median 0.47 s; Type II 0.81 (arm circle), 0.04 "
-                                  "(jog); accuracy 0.977"),
+                               tr("evidence=3. On UTD-MHAD subjects 4-6: lag median 0.47 s; Type II 1.00 (arm circle), "
+                                  "0 (jog); accuracy 0.958"),
                                Qt::ToolTipRole);
   responsiveness_->addItem(tr("Balanced"), static_cast<int>(Responsiveness::balanced));
-  responsiveness_->setItemData(
-      1, tr("The defaults. On UTD-MHAD: lag median 0.59 s; Type II 0.67 (arm circle), 0 (jog); accuracy 0.977"),
-      Qt::ToolTipRole);
+  responsiveness_->setItemData(1,
+                               tr("The defaults. On UTD-MHAD subjects 4-6: lag median 0.56 s; Type II 1.00 (arm "
+                                  "circle), 0 (jog); accuracy 0.958"),
+                               Qt::ToolTipRole);
   responsiveness_->addItem(tr("Sure: fewer false starts"), static_cast<int>(Responsiveness::sure));
   responsiveness_->setItemData(2,
-                               tr("start_after_s=0.6. On UTD-MHAD: lag median 0.88 s; Type II 0.19 (arm circle), 0 "
-                                  "(jog); accuracy 0.971"),
+                               tr("start_after_s=0.6 verify=1: holds each start 0.6 s and leaves an action the input "
+                                  "stops matching. On UTD-MHAD subjects 4-6: lag median 0.89 s; Type II 0.17 (arm "
+                                  "circle), 0 (jog); wrong action shown 0 s (p90); accuracy 0.979"),
                                Qt::ToolTipRole);
   respond->addWidget(responsiveness_);
   respond->addStretch(1);

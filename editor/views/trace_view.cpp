@@ -245,7 +245,9 @@ QString SearchTraceView::explain(SearchRule rule) {
     case SearchRule::fell_back:
       return tr("fell back: at the clip's middle nothing was recognised, to a default ring or on");
     case SearchRule::left:
-      return tr("left: the input stopped matching the action shown: back to the default pose, and nothing starts until the input is still");
+      return tr(
+          "left: the input stopped matching the action shown: back to the default pose, and nothing starts until the "
+          "input is still");
   }
   return {};
 }

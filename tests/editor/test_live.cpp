@@ -471,8 +471,9 @@ TEST(LiveDock, ResponsivenessIsSavedInTheProjectAndUndone) {
   const std::string before = doc->serialised();
   box->activated(box->findData(static_cast<int>(Responsiveness::sure)));
   EXPECT_EQ(doc->project().search.match.start_after_s, 0.6);
+  EXPECT_EQ(doc->project().search.match.verify, 1.0);
   EXPECT_NE(doc->serialised(), before);
-  EXPECT_TRUE(box->toolTip().contains(QStringLiteral("0.88 s"))) << box->toolTip().toStdString();
+  EXPECT_TRUE(box->toolTip().contains(QStringLiteral("0.89 s"))) << box->toolTip().toStdString();
   doc->undo_stack()->undo();
   EXPECT_EQ(doc->serialised(), before);
   EXPECT_EQ(box->currentData().toInt(), static_cast<int>(Responsiveness::balanced));

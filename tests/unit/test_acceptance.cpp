@@ -173,7 +173,8 @@ TEST(Verification, AnActionTheInputLeavesGoesBackToRestAndNothingStartsUntilTheI
       for (int k = 0; k < second; ++k) {
         std::vector<Eigen::Vector3f> v = input(pose.first);
         const double a = 2 * std::numbers::pi * 3 * k / d.db.rate_hz;
-        for (auto& x : v) x += 1.2f * Eigen::Vector3f(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)), 0);
+        for (auto& x : v)
+          x += 1.2f * Eigen::Vector3f(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)), 0);
         const SearchStep s = search.step(v.data());
         o.left_rules += s.decided && s.why.rule == SearchRule::left;
         if (at_rest && s.why.rule == SearchRule::started) ++o.started_while_astray;

@@ -169,7 +169,7 @@ TEST(SearchSettings, PrintedSettingsReadBackTheSame) {
 namespace mg {
 namespace {
 // The Live dock's Responsiveness points are the settings whose lag and Type II the evaluation
-// protocol reports (evidence=3; the defaults; start_after_s=0.6), and each is told back from them.
+// protocol reports (evidence=3; the defaults; start_after_s=0.6 with verify=1), and each is told back from them.
 TEST(SearchSettings, ResponsivenessPointsAreTheDocumentedSettings) {
   MatchParams p;
   p.margin = 0.7;  // a hand-set value elsewhere is kept
@@ -179,6 +179,8 @@ TEST(SearchSettings, ResponsivenessPointsAreTheDocumentedSettings) {
   EXPECT_EQ(quick.start_after_s, 0.0);
   EXPECT_EQ(sure.evidence, 0.0);
   EXPECT_EQ(sure.start_after_s, 0.6);
+  EXPECT_EQ(sure.verify, 1.0);
+  EXPECT_EQ(quick.verify, 0.0);
   EXPECT_EQ(quick.margin, 0.7);
   EXPECT_EQ(parse_search_settings(SearchMode::match, {"evidence=3"}).match.evidence, quick.evidence);
   EXPECT_EQ(responsiveness_of(quick), static_cast<int>(Responsiveness::quick));
