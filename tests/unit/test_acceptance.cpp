@@ -18,22 +18,22 @@
 #include "core/runtime/acceptance.h"
 #include "core/runtime/frame_table.h"
 #include "core/runtime/match_search.h"
+#include "core/runtime/search_settings.h"
 
 namespace mg {
 namespace {
 
-struct SplitDemo {
-  Database db;
-  MotionGraph graph;
+struct SplitTakes {
+  std::vector<Take> takes;
+  std::vector<TakeEntry> entries;
 };
 
 // Three repetitions of each action, each its own take, and the held poses.
-const SplitDemo& split_demo() {
-  static const SplitDemo d = [] {
+const SplitTakes& split_takes() {
+  static const SplitTakes d = [] {
     demo::DemoOptions o;
     o.repetitions = 3;
-    std::vector<Take> takes;
-    std::vector<TakeEntry> entries;
+    SplitTakes out;
     for (const auto& whole : demo::generate(o)) {
       const bool action = !whole.take.labels.empty() && whole.take.name.find("default") == std::string::npos;
       for (auto& t : action ? demo::split_repetitions(whole) : std::vector<demo::DemoTake>{whole}) {
@@ -42,12 +42,24 @@ const SplitDemo& split_demo() {
         e.labels = t.take.labels;
         for (const auto& s : t.take.sensors)
           e.sensors.push_back({s.name, s.site, {}, {SensorSync::Source::manual, t.sensor_offset_s, 1.0, 1.0}});
-        entries.push_back(e);
-        takes.push_back(std::move(t.take));
+        out.entries.push_back(e);
+        out.takes.push_back(std::move(t.take));
       }
     }
+    return out;
+  }();
+  return d;
+}
+
+struct SplitDemo {
+  Database db;
+  MotionGraph graph;
+};
+
+const SplitDemo& split_demo() {
+  static const SplitDemo d = [] {
     SplitDemo out;
-    out.db = build_database(takes, entries, DatabaseParams{});
+    out.db = build_database(split_takes().takes, split_takes().entries, DatabaseParams{});
     out.graph = build_motion_graph(out.db, GraphParams{}).graph;
     return out;
   }();
@@ -195,6 +207,71 @@ TEST(Verification, AnActionTheInputLeavesGoesBackToRestAndNothingStartsUntilTheI
   EXPECT_LT(a.back_at_rest, b.back_at_rest) << "without verification the avatar plays on";
   std::printf("left for rest within 1 s: %d of %d with verify=1, %d without\n", b.back_at_rest, b.tried,
               a.back_at_rest);
+}
+
+// Each of the demo's nine actions left out of the graph in turn and then performed (its three
+// repetitions, each after 2 s of the default pose). With the rejection model (the acceptance
+// limits, at the sure preset) no frame of any action is shown for it, while every repetition of
+// the action after it, still in the graph, is shown. The defaults without the model show some.
+TEST(Verification, AnActionLeftOutOfTheGraphIsNeverShownWhenPerformed) {
+  const SplitTakes& all = split_takes();
+  const SplitDemo& whole = split_demo();
+  const auto& names = demo::action_names();
+  const auto action_of = [&](const std::string& take) {  // "demo_<action>_r<N>"
+    for (const auto& n : names)
+      if (take.rfind("demo_" + n + "_r", 0) == 0) return n;
+    return std::string{};
+  };
+  const auto is_action = [&](const std::vector<std::string>& labels) {
+    return std::any_of(labels.begin(), labels.end(),
+                       [&](const std::string& l) { return std::find(names.begin(), names.end(), l) != names.end(); });
+  };
+  const auto pose = std::find_if(whole.db.takes.begin(), whole.db.takes.end(),
+                                 [](const DatabaseTake& t) { return t.name.find("default") != std::string::npos; });
+  ASSERT_NE(pose, whole.db.takes.end());
+  MatchParams model = with_responsiveness(MatchParams{}, Responsiveness::sure);
+  model.accept_q = 0.5;
+  const MatchParams plain;
+  int unknown_model = 0, unknown_plain = 0, known = 0, known_model = 0, known_plain = 0;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    SplitTakes kept;
+    for (std::size_t t = 0; t < all.takes.size(); ++t)
+      if (action_of(all.entries[t].name) != names[k])
+        kept.takes.push_back(all.takes[t]), kept.entries.push_back(all.entries[t]);
+    ASSERT_EQ(kept.takes.size() + 3, all.takes.size()) << names[k];
+    const Database db = build_database(kept.takes, kept.entries, DatabaseParams{});
+    const MotionGraph g = build_motion_graph(db, GraphParams{}).graph;
+    MatchSearch with_model(g, db, model), without(g, db, plain);
+    // Frames of the take during which the avatar shows an action.
+    const auto perform = [&](MatchSearch& search, const DatabaseTake& take) {
+      search.reset();
+      for (int f = pose->first; f < pose->first + 120; ++f) search.step(&whole.db.sensor(f, 0));
+      int frames = 0;
+      for (int f = take.first; f < take.first + take.frames; ++f)
+        frames += is_action(g.edge(search.step(&whole.db.sensor(f, 0)).clip).labels);
+      return frames;
+    };
+    for (const auto& take : whole.db.takes) {
+      const std::string a = action_of(take.name);
+      if (a == names[k]) {
+        const int shown = perform(with_model, take);
+        EXPECT_EQ(shown, 0) << take.name << " (left out of the graph) showed an action for " << shown << " frames";
+        unknown_model += shown;
+        unknown_plain += perform(without, take);
+      } else if (a == names[(k + 1) % names.size()]) {
+        ++known;
+        known_model += perform(with_model, take) > 0;
+        known_plain += perform(without, take) > 0;
+      }
+    }
+  }
+  EXPECT_EQ(known, 27);
+  EXPECT_EQ(known_model, known) << "every repetition of an action in the graph is still shown";
+  EXPECT_EQ(known_plain, known);
+  EXPECT_EQ(unknown_model, 0);
+  EXPECT_GT(unknown_plain, 100) << "without the model, left-out actions are shown as similar ones";
+  std::printf("frames of action shown for left-out actions: %d with the model, %d with the defaults\n", unknown_model,
+              unknown_plain);
 }
 
 }  // namespace

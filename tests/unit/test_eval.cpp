@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <set>
@@ -245,6 +246,40 @@ TEST(Evaluation, BothModesOnOneUtdSubjectAndOursIsBetter) {
   EXPECT_GT(ours.accuracy, paper.accuracy);
   EXPECT_GT(ours.lag_median_s.value_or(-1), 0);
   EXPECT_THROW(search_mode_from_name("nonsense"), InvalidArgument);
+}
+
+// Verification on real data (UTD-MHAD subject 1, trials 1-2 -> 3-4): an unknown arm circle
+// that the defaults show as a known action for seconds is cut short, the known takes keep
+// their outcome and no action starts in the still rest.
+TEST(Evaluation, VerificationCutsTheWrongActionShownForAnUnknownMotion) {
+  MG_REQUIRE_SHARED_DATA();
+  const Protocol& p = subject1();
+  SearchSettings verified;
+  verified.match.verify = 1;
+  const EvalResult plain = run_evaluation(p.graph, p.db, p.stream, SearchSettings{}, kActions, 1.0);
+  const EvalResult checked = run_evaluation(p.graph, p.db, p.stream, verified, kActions, 1.0);
+  double wrong_plain = 0, wrong_checked = 0;
+  int known = 0, kept = 0;
+  for (std::size_t i = 0; i < plain.takes.size(); ++i) {
+    const TakeResult &a = plain.takes[i], &b = checked.takes[i];
+    ASSERT_EQ(a.take, b.take);
+    if (a.kind == SegmentKind::unknown) {
+      wrong_plain += a.wrong_s, wrong_checked += b.wrong_s;
+      EXPECT_LE(b.wrong_s, a.wrong_s + 1e-9) << a.take;
+    } else if (a.kind == SegmentKind::action) {
+      ++known;
+      kept += a.outcome == b.outcome;
+    }
+  }
+  RecordProperty("wrong_s_plain", std::to_string(wrong_plain));
+  RecordProperty("wrong_s_verified", std::to_string(wrong_checked));
+  EXPECT_GT(wrong_plain, 2.0) << "the defaults show a known action for the arm circle";
+  EXPECT_LT(wrong_checked, 0.5 * wrong_plain);
+  EXPECT_EQ(known, 16);
+  EXPECT_GE(kept, 15) << "verification leaves the known takes' outcomes as they were";
+  EXPECT_EQ(checked.type1_error, 0);
+  std::printf("wrong action shown for the unknown takes: %.2f s with the defaults, %.2f s verified\n", wrong_plain,
+              wrong_checked);
 }
 
 TEST(Evaluation, TrainAndTestMustNotShareTakes) {
