@@ -71,12 +71,8 @@ double quantile(std::vector<double> v, double q) {
   return v[ix(std::lround(q * static_cast<double>(v.size() - 1)))];  // nearest rank
 }
 
-namespace {
-// Copy `copy` (1, 2, ...) of take t of `real`, appended to `db`, at most `room` frames: played at
-// another tempo, its point clouds turned about the vertical axis and moved on the floor (the
-// sensors, in their own frames, only re-timed), its labels re-timed with it.
 void append_variation(mg::Database& db, const mg::Database& real, const mg::DatabaseTake& t, int copy, int room) {
-  const double tempo = 0.85 + 0.3 * std::fmod(0.618034 * copy, 1.0);
+  const double tempo = copy == 0 ? 1.0 : 0.85 + 0.3 * std::fmod(0.618034 * copy, 1.0);
   const double turn = 2.399963 * copy, c = std::cos(turn), s = std::sin(turn);
   const Eigen::Vector3f shift(static_cast<float>(1.5 * std::sin(copy)), 0.f, static_cast<float>(1.5 * std::cos(copy)));
   const int n = std::min(room, std::max(2, static_cast<int>((t.frames - 1) / tempo) + 1));
@@ -113,7 +109,6 @@ void append_variation(mg::Database& db, const mg::Database& real, const mg::Data
   db.takes.push_back(std::move(dt));
   db.frames += n;
 }
-}  // namespace
 
 mg::Database utd_database(const std::string& manifest, int frames) {
   std::vector<mg::Take> takes;

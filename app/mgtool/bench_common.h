@@ -24,6 +24,11 @@ mg::Database demo_database();
 /// reaches `frames`; past the manifest's end, copies of them at other tempi, turned and moved on
 /// the floor (so that no copy repeats another frame for frame), with their sensors and labels.
 mg::Database utd_database(const std::string& manifest, int frames);
+/// Copy `copy` of take t of `real`, appended to `db`, at most `room` frames: copy 0 at its own
+/// tempo, the others at another tempo (0.85-1.15); each copy's point clouds turned about the
+/// vertical axis and moved on the floor (the sensors, in their own frames, only re-timed), its
+/// labels re-timed with it.
+void append_variation(mg::Database& db, const mg::Database& real, const mg::DatabaseTake& t, int copy, int room);
 /// Runs `command` (a shell command line) and parses what it prints as JSON; throws naming
 /// `what` when it fails.
 nlohmann::json child_json(const std::string& command, const std::string& what);

@@ -46,37 +46,11 @@ mg::Database bench_database(const std::vector<std::string>& files, double rate, 
   db.rate_hz = rate;
   db.points = real.points;
   db.weights = real.weights;
-  const auto J = static_cast<std::size_t>(real.point_count());
-  int copy = 0;
-  while (db.frames < frames) {
+  for (int copy = 0; db.frames < frames; ++copy)
     for (const auto& t : real.takes) {
       if (db.frames >= frames) break;
-      const double tempo = copy == 0 ? 1.0 : 0.85 + 0.3 * std::fmod(0.618034 * copy, 1.0);
-      const double turn = 2.399963 * copy, c = std::cos(turn), s = std::sin(turn);
-      const Eigen::Vector3f shift(static_cast<float>(1.5 * std::sin(copy)), 0.f,
-                                  static_cast<float>(1.5 * std::cos(copy)));
-      const int n = std::min(frames - db.frames, std::max(2, static_cast<int>((t.frames - 1) / tempo) + 1));
-      mg::DatabaseTake dt;
-      dt.name = fmt::format("{}#{}", t.name, copy);
-      dt.first = db.frames;
-      dt.frames = n;
-      for (int f = 0; f < n; ++f) {
-        const double src = std::min<double>(f * tempo, t.frames - 1);
-        const int f0 = static_cast<int>(src), f1 = std::min(f0 + 1, t.frames - 1);
-        const float u = static_cast<float>(src - f0);
-        for (std::size_t q = 0; q < J; ++q) {
-          const Eigen::Vector3f& a = real.point(t.first + f0, static_cast<int>(q));
-          const Eigen::Vector3f& b = real.point(t.first + f1, static_cast<int>(q));
-          const Eigen::Vector3f v = a + u * (b - a);
-          db.clouds.emplace_back(static_cast<float>(c * v.x() + s * v.z()) + shift.x(), v.y(),
-                                 static_cast<float>(-s * v.x() + c * v.z()) + shift.z());
-        }
-      }
-      db.takes.push_back(std::move(dt));
-      db.frames += n;
+      append_variation(db, real, t, copy, frames - db.frames);
     }
-    ++copy;
-  }
   return db;
 }
 

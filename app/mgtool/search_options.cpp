@@ -22,15 +22,7 @@ mg::SearchSettings search_settings_from(const std::string& mode, const std::stri
   const mg::Responsiveness r = preset == "quick"  ? mg::Responsiveness::quick
                                : preset == "sure" ? mg::Responsiveness::sure
                                                   : mg::Responsiveness::balanced;
-  // The preset's keys, but where --set gave one of them.
-  const mg::MatchParams given = s.match;
-  s.match = mg::with_responsiveness(s.match, r);
-  for (const auto& kv : key_values) {
-    const std::string key = kv.substr(0, kv.find('='));
-    if (key == "evidence") s.match.evidence = given.evidence;
-    if (key == "start_after_s") s.match.start_after_s = given.start_after_s;
-    if (key == "verify") s.match.verify = given.verify;
-  }
+  s.match = mg::with_responsiveness(s.match, r, key_values);  // the preset, but where --set gave a key
   return s;
 }
 

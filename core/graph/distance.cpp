@@ -696,4 +696,12 @@ DistanceScan scan_distances(const DistanceEngine& engine, const ScanParams& para
   return scan;
 }
 
+std::vector<float> DistanceScan::sorted_minimum_distances() const {
+  std::vector<float> d;
+  d.reserve(minima.size());
+  for (const auto& m : minima) d.push_back(m.distance);
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
 }  // namespace mg

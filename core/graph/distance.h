@@ -153,6 +153,9 @@ struct DistanceScan {
   std::vector<float> image;          ///< min of D over each pixel's block (+inf where none valid)
   std::uint64_t pairs = 0;           ///< pairs computed (tiles i <= j, incl. their halos)
   std::uint64_t refined = 0;         ///< of those, recomputed in double precision
+
+  /// The minima's distances, ascending (what the distance view counts candidates with).
+  std::vector<float> sorted_minimum_distances() const;
 };
 
 /// D over all pairs of valid windows, tile by tile on `threads` threads. `progress(done, total)`

@@ -331,6 +331,23 @@ MatchParams with_responsiveness(MatchParams p, Responsiveness r) {
   return p;
 }
 
+const std::vector<std::string>& responsiveness_keys() {
+  static const std::vector<std::string> keys{"evidence", "start_after_s", "verify"};
+  return keys;
+}
+
+MatchParams with_responsiveness(const MatchParams& p, Responsiveness r, const std::vector<std::string>& keep) {
+  MatchParams out = with_responsiveness(p, r);
+  for (const auto& kv : keep) {
+    const std::string key = kv.substr(0, kv.find('='));
+    if (std::find(responsiveness_keys().begin(), responsiveness_keys().end(), key) == responsiveness_keys().end())
+      continue;
+    for (const auto& f : match_fields())
+      if (f.info.key == key) std::visit([&](auto member) { out.*member = p.*member; }, f.member);
+  }
+  return out;
+}
+
 int responsiveness_of(const MatchParams& p) {
   for (const Responsiveness r : {Responsiveness::quick, Responsiveness::balanced, Responsiveness::sure}) {
     const MatchParams q = with_responsiveness(p, r);

@@ -89,8 +89,13 @@ struct SearchSettings {
 /// UTD-MHAD are in docs/evaluation-protocol.md.
 enum class Responsiveness { quick, balanced, sure };
 std::string_view responsiveness_name(Responsiveness r);
-/// `p` with the two parameters of `r`; the others as they were.
+/// `p` with the parameters of `r` (those of responsiveness_keys); the others as they were.
 MatchParams with_responsiveness(MatchParams p, Responsiveness r);
+/// The same, but the keys named in `keep` (KEY=VALUE texts as `--set` gives them) keep p's
+/// values: a preset with `--set` keys over it.
+MatchParams with_responsiveness(const MatchParams& p, Responsiveness r, const std::vector<std::string>& keep);
+/// The keys the points set.
+const std::vector<std::string>& responsiveness_keys();
 /// Which point `p` is on (its evidence and start_after_s), or -1 when on none (set by hand).
 int responsiveness_of(const MatchParams& p);
 

@@ -9,11 +9,7 @@ namespace mg::editor {
 namespace {
 
 std::shared_ptr<const std::vector<float>> sorted_minima(const DistanceScan& scan) {
-  auto d = std::make_shared<std::vector<float>>();
-  d->reserve(scan.minima.size());
-  for (const auto& m : scan.minima) d->push_back(m.distance);
-  std::sort(d->begin(), d->end());
-  return d;
+  return std::make_shared<const std::vector<float>>(scan.sorted_minimum_distances());
 }
 
 }  // namespace

@@ -61,12 +61,7 @@ void DistanceCanvas::set_data(std::shared_ptr<const DistanceScan> scan, std::sha
   take_starts_ = std::move(take_starts);
   sorted_minima_ = std::move(sorted_minima);
   if (!scan_) return clear();
-  if (!sorted_minima_) {
-    auto d = std::make_shared<std::vector<float>>();
-    for (const auto& m : scan_->minima) d->push_back(m.distance);
-    std::sort(d->begin(), d->end());
-    sorted_minima_ = std::move(d);
-  }
+  if (!sorted_minima_) sorted_minima_ = std::make_shared<const std::vector<float>>(scan_->sorted_minimum_distances());
   const double lo = std::max(1e-12, scan_->histogram.quantile(0.001)),
                hi = std::max(lo * 10, scan_->histogram.quantile(0.9));
   log_lo_ = std::log10(lo);

@@ -206,6 +206,13 @@ TEST(DistanceScan, SmallTilesAgreeWithTheFullMatrixAcrossTileEdges) {
   // Values agree to 1e-4, so only near ties between neighbours may flip.
   EXPECT_GE(static_cast<double>(same), 0.98 * static_cast<double>(expected.size()));
   EXPECT_LE(scan.minima.size(), expected.size() + expected.size() / 50);
+  // The minima's distances ascending: the scan's own, each once.
+  const std::vector<float> sorted = scan.sorted_minimum_distances();
+  ASSERT_EQ(sorted.size(), scan.minima.size());
+  EXPECT_TRUE(std::is_sorted(sorted.begin(), sorted.end()));
+  EXPECT_EQ(sorted.front(), std::min_element(scan.minima.begin(), scan.minima.end(), [](const auto& a, const auto& b) {
+                              return a.distance < b.distance;
+                            })->distance);
 
   // The histogram counts every non-trivial pair i < j of valid windows once.
   std::uint64_t pairs = 0;

@@ -379,6 +379,10 @@ TEST(Mgtool, PresetsAreTheMatchModesPointsAndSetKeysApplyOverThem) {
   EXPECT_EQ(settings_of("--preset quick")["evidence"], "3");
   EXPECT_EQ(settings_of("--preset balanced"), settings_of(""));
   EXPECT_EQ(settings_of("--preset sure --set start_after_s=0.3")["start_after_s"], "0.3");
+  EXPECT_EQ(settings_of("--preset sure")["verify"], "1");
+  const nlohmann::json unverified = settings_of("--preset sure --set verify=0");
+  EXPECT_FALSE(unverified.contains("verify")) << unverified.dump();  // back at its default, not printed
+  EXPECT_EQ(unverified["start_after_s"], "0.6");
   ToolRun r = run(base + " --preset sure --mode paper");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("--preset applies to the match mode only"), std::string::npos) << r.out;

@@ -190,6 +190,17 @@ TEST(SearchSettings, ResponsivenessPointsAreTheDocumentedSettings) {
   both.start_after_s = 0.6;
   EXPECT_EQ(responsiveness_of(both), -1) << "set by hand: on no point";
   EXPECT_EQ(responsiveness_name(Responsiveness::sure), "sure");
+  // A preset with --set keys over it: the keys given keep their values, the rest is the point's.
+  MatchParams given = p;
+  given.verify = 0.3;
+  given.hold = 7;
+  const MatchParams over = with_responsiveness(given, Responsiveness::sure, {"verify=0.3", "hold=7"});
+  EXPECT_EQ(over.verify, 0.3);
+  EXPECT_EQ(over.start_after_s, 0.6);
+  EXPECT_EQ(over.hold, 7);
+  EXPECT_EQ(with_responsiveness(given, Responsiveness::sure, {}).verify, 1.0);
+  const std::vector<std::string> keys = search_setting_keys(SearchMode::match);
+  for (const auto& key : responsiveness_keys()) EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }
 }  // namespace
 }  // namespace mg
