@@ -241,12 +241,7 @@ double MatchSearch::rival_of(const Ranking& r, int playing) const {
   double rival = playing < 0 ? std::min(r.second, r.rest) : r.best[ix(playing)].d;
   if (playing >= 0 && params_.track_window_s > 0) {
     // Against the motion shown where it is shown: does the user still do what the avatar does?
-    const int k = static_cast<int>(std::lround(params_.track_window_s * db_.rate_hz));
-    double here = std::numeric_limits<double>::infinity();
-    for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k);
-         f <= frame_ + k && f < db_.frames && same_take(f, frame_); ++f)
-      here = std::min(here, distance_at(f));
-    rival = here;
+    rival = shown_match(params_.track_window_s);
   }
   // The user may be standing as the default pose does: rest is a rival too.
   if (playing < 0)
@@ -364,7 +359,7 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
     }
   }
   if (params_.verify > 0 && playing >= 0 && calibrated_ && t_ >= W_) {
-    astray_run_ = shown_match() < params_.verify * params_.threshold ? 0 : astray_run_ + 1;
+    astray_run_ = shown_match(params_.verify_window_s) < params_.verify * params_.threshold ? 0 : astray_run_ + 1;
     if (astray_run_ >= std::max(1, static_cast<int>(std::lround(params_.verify_s * db_.rate_hz)))) {
       // The input has left the action shown: back to the default pose at once (the synthesizer
       // blends the jump), and nothing starts until the input is still.
@@ -381,8 +376,8 @@ SearchStep MatchSearch::step(const Eigen::Vector3f* input, const Eigen::Vector3f
   return out;
 }
 
-double MatchSearch::shown_match() const {
-  const int k = static_cast<int>(std::lround(params_.verify_window_s * db_.rate_hz));
+double MatchSearch::shown_match(double seconds) const {
+  const int k = static_cast<int>(std::lround(seconds * db_.rate_hz));
   double here = std::numeric_limits<double>::infinity();
   for (int f = std::max(table_.take_first[ix(frame_)], frame_ - k);
        f <= frame_ + k && f < db_.frames && same_take(f, frame_); ++f)

@@ -151,9 +151,9 @@ class MatchSearch final : public LocalSearch {
   /// rules after an onset at rest (`early`: the commit delay has not passed).
   bool stable(int motion, int playing) const;
   bool timely(const Best& b, int playing, bool* early) const;
-  /// Verification: d of the input against the motion shown, least within verify_window_s of the
-  /// frame shown in its take.
-  double shown_match() const;
+  /// d of the input against the motion shown, least within `seconds` of the frame shown in its
+  /// take (verification, and interrupts with track_window_s).
+  double shown_match(double seconds) const;
   /// At the end of the clip playing: on along the take, back to rest, or to a destination.
   void play_on(const GraphEdge& c, SearchStep& out);
   void enter(int clip, int frame);
