@@ -398,7 +398,6 @@ void MatchSearch::play_on(const GraphEdge& c, SearchStep& out) {
     const int e = way_to_rest(node);
     if (e >= 0) return take(e, SearchRule::to_rest);
   }
-
   const int on = continue_way(node);
   if (on >= 0 && !shows_filler(on)) {
     const auto& k = g_.edge(on);

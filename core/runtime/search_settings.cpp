@@ -336,14 +336,20 @@ const std::vector<std::string>& responsiveness_keys() {
   return keys;
 }
 
+namespace {
+// The member behind a responsiveness key.
+const Field<MatchParams>& responsiveness_field(const std::string& key) {
+  const auto& fields = match_fields();
+  return *std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.info.key == key; });
+}
+}  // namespace
+
 MatchParams with_responsiveness(const MatchParams& p, Responsiveness r, const std::vector<std::string>& keep) {
   MatchParams out = with_responsiveness(p, r);
   for (const auto& kv : keep) {
     const std::string key = kv.substr(0, kv.find('='));
-    if (std::find(responsiveness_keys().begin(), responsiveness_keys().end(), key) == responsiveness_keys().end())
-      continue;
-    for (const auto& f : match_fields())
-      if (f.info.key == key) std::visit([&](auto member) { out.*member = p.*member; }, f.member);
+    if (std::find(responsiveness_keys().begin(), responsiveness_keys().end(), key) != responsiveness_keys().end())
+      std::visit([&](auto member) { out.*member = p.*member; }, responsiveness_field(key).member);
   }
   return out;
 }
@@ -351,7 +357,9 @@ MatchParams with_responsiveness(const MatchParams& p, Responsiveness r, const st
 int responsiveness_of(const MatchParams& p) {
   for (const Responsiveness r : {Responsiveness::quick, Responsiveness::balanced, Responsiveness::sure}) {
     const MatchParams q = with_responsiveness(p, r);
-    if (q.evidence == p.evidence && q.start_after_s == p.start_after_s && q.verify == p.verify)
+    if (std::all_of(responsiveness_keys().begin(), responsiveness_keys().end(), [&](const std::string& key) {
+          return std::visit([&](auto member) { return q.*member == p.*member; }, responsiveness_field(key).member);
+        }))
       return static_cast<int>(r);
   }
   return -1;

@@ -96,7 +96,7 @@ MatchParams with_responsiveness(MatchParams p, Responsiveness r);
 MatchParams with_responsiveness(const MatchParams& p, Responsiveness r, const std::vector<std::string>& keep);
 /// The keys the points set.
 const std::vector<std::string>& responsiveness_keys();
-/// Which point `p` is on (its evidence and start_after_s), or -1 when on none (set by hand).
+/// Which point `p` is on (its values of responsiveness_keys), or -1 when on none (set by hand).
 int responsiveness_of(const MatchParams& p);
 
 /// One key of a mode as users see it.
